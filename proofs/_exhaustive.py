@@ -25,7 +25,7 @@ says it was reached and the run is not exhaustive); the command-line runs have n
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
@@ -218,3 +218,21 @@ def exhaustive_report(
         f"{sum(t.maps for t in tallies)} (scheme, map, kernel match) cases, free algebra"
     )
     return rep
+
+
+def exhaustive_proof(
+    title: str, results: dict[str, str], doc: str, default: int = 6
+) -> tuple[Callable[..., Any], Callable[[Sequence[str] | None], int]]:
+    """``(run, main)`` of a proof module that is one :func:`exhaustive_report`."""
+    from ._common import Report, main_for
+
+    def run(
+        max_darts: int = default,
+        *,
+        timeout: float = 120.0,
+        limit: int | None = None,
+        names: tuple[str, ...] | None = None,
+    ) -> Report:
+        return exhaustive_report(title, results, max_darts, limit=limit, names=names)
+
+    return run, main_for(run, doc, default)

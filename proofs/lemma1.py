@@ -10,27 +10,11 @@ and Theorem 1 checker (why enumeration and not the solver: :mod:`proofs._exhaust
 
 from __future__ import annotations
 
-from ._common import Report, main_for
-from ._exhaustive import exhaustive_report
+from ._exhaustive import exhaustive_proof
 
-
-def run(
-    max_darts: int = 6,
-    *,
-    timeout: float = 120.0,
-    limit: int | None = None,
-    names: tuple[str, ...] | None = None,
-) -> Report:
-    return exhaustive_report(
-        "Lemma 1",
-        {"Lemma 1": "holds", "Def 10 (extension exists)": "holds"},
-        max_darts,
-        limit=limit,
-        names=names,
-    )
-
-
-main = main_for(run, __doc__ or "", 6)
+run, main = exhaustive_proof(
+    "Lemma 1", {"Lemma 1": "holds", "Def 10 (extension exists)": "holds"}, __doc__ or ""
+)
 
 if __name__ == "__main__":  # pragma: no cover
     raise SystemExit(main())

@@ -10,21 +10,9 @@ enumeration** of every kernel match into every G-map up to the bound (see
 
 from __future__ import annotations
 
-from ._common import Report, main_for
-from ._exhaustive import exhaustive_report
+from ._exhaustive import exhaustive_proof
 
-
-def run(
-    max_darts: int = 6,
-    *,
-    timeout: float = 120.0,
-    limit: int | None = None,
-    names: tuple[str, ...] | None = None,
-) -> Report:
-    return exhaustive_report("Theorem 3", {"Thm 3": "holds"}, max_darts, limit=limit, names=names)
-
-
-main = main_for(run, __doc__ or "", 6)
+run, main = exhaustive_proof("Theorem 3", {"Thm 3": "holds"}, __doc__ or "")
 
 if __name__ == "__main__":  # pragma: no cover
     raise SystemExit(main())
