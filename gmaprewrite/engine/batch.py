@@ -235,6 +235,11 @@ def _attempt(
     is returned (nothing written), any other is raised."""
     R = engine.reader()
     b = engine.bind(rule, R)
+    fast = b.fast
+    if fast is not None:
+        app = fast(hooks, P, journal.entries)  # None: declined, nothing written
+        if app is not None:
+            return app
     try:
         prep = engine.prepare(b, hooks, P, R)
     except EngineError as exc:

@@ -61,6 +61,7 @@ from .errors import (
     ParameterError,
     PropagationClash,
 )
+from .fast import build_fast
 from .plan import CompiledRule, compile_rule
 from .terms import CompiledTerm, Reader, TermCompiler, _NotRawValue, to_value
 
@@ -172,6 +173,8 @@ class BoundRule:
         "evals",
         "evals_safe",
         "extra",
+        "fast",
+        "fast_factory",
         "params",
         "plan",
         "raw_cols",
@@ -182,7 +185,9 @@ class BoundRule:
         "walks",
     )
 
-    def __init__(self, rule: Any, plan: CompiledRule, M: GMap, reader: Reader) -> None:
+    def __init__(
+        self, rule: Any, plan: CompiledRule, M: GMap, reader: Reader, *, fast: bool = False
+    ) -> None:
         self.rule = rule
         self.plan = plan
         self.reader = reader
@@ -225,6 +230,17 @@ class BoundRule:
         self.all_classes = group(lambda c: True)
         self.walks = any(c.mode == "traverse" and not c.closed for c in plan.classes)
         """Whether some class needs the result's orbit (the virtual overlay)."""
+        self.fast_factory = build_fast(self, M, _FAST_HELPERS) if fast else None
+        """``factory(reader, M) → applier`` generated for this rule (:mod:`.fast`), or None."""
+        self.fast = None
+        """The generated applier bound to :attr:`reader` (None: the generic path only)."""
+        self.rebind(reader)
+
+    def rebind(self, reader: Reader) -> None:
+        """Point the bound rule (and its generated applier) at *reader*'s views."""
+        self.reader = reader
+        f = self.fast_factory
+        self.fast = f(reader, reader.M) if f is not None else None
 
 
 # -- journal --------------------------------------------------------------------------------------
@@ -382,6 +398,11 @@ class Journal:
             elif op == "alpha":
                 _, i, d, old = e
                 M._alpha[i, d] = old
+            elif op == "alpha_many":
+                flat = e[1]
+                alpha = M._alpha
+                for k in range(0, len(flat), 3):
+                    alpha[flat[k], flat[k + 1]] = flat[k + 2]
             elif op == "alphas":
                 _, i, arr, old = e
                 M._alpha[i, arr] = old
@@ -518,6 +539,10 @@ class Engine:
         literal Def 10 + 11 do on overlapping matches.
     validate
         Validate the map once (Def 4 + Def 5) before the first application.
+    fast
+        Run single applications through the applier generated for the rule
+        (:mod:`.fast`) when it has one (default); the generic path runs whenever the
+        generated one declines, and always with ``False``.  Results are identical.
 
     Examples
     --------
@@ -540,8 +565,10 @@ class Engine:
         checks: bool = True,
         check_overlap: bool = True,
         validate: bool = False,
+        fast: bool = True,
     ) -> None:
         self.M = M
+        self._fast = fast
         self.checks = checks
         self.check_overlap = check_overlap
         self._reader = Reader(M)
@@ -603,10 +630,12 @@ class Engine:
             if b.reader is R:
                 return b
             if b.signature == R.storage_signature():
-                b.reader = R
+                b.rebind(R)
                 return b
         plan = self.compile(rule)
-        b = self._bound[id(rule)] = BoundRule(rule, plan, self.M, R)
+        b = self._bound[id(rule)] = BoundRule(
+            rule, plan, self.M, R, fast=self._fast and self.check_overlap
+        )
         return b
 
     # -- public API ---------------------------------------------------------------------------------
@@ -640,7 +669,22 @@ class Engine:
             hl = [hooks]
         else:
             hl = self._hook_darts(plan, hooks)
-        prep = self.prepare(b, hl, params if params is not None else {}, R)
+        P = params if params is not None else {}
+        fast = b.fast
+        if fast is not None:
+            journal = Journal(plan.name)
+            try:
+                app = fast(hl, P, journal.entries)
+            except BaseException:
+                journal.undo(self.M)
+                self._reader = Reader(self.M)
+                raise
+            if app is not None:
+                if self._keep:
+                    self._history.append(journal)
+                return app
+            # declined before writing anything: the generic path decides
+        prep = self.prepare(b, hl, P, R)
         journal = Journal(plan.name)
         try:
             app = self.commit(prep, journal, R)
@@ -1222,6 +1266,34 @@ class Engine:
         M._count += k
         journal.entries.append(("count", k))
         return ds, R
+
+
+def _alloc(M: GMap, R: Reader, k: int, E: list) -> list[int]:
+    """The slots of :meth:`Engine._allocate` (free slots first; journalled in *E*), without
+    growing the arrays and without initialising the slots (the generated appliers do)."""
+    free = M._free
+    take = min(k, len(free))
+    popped = free[len(free) - take :] if take else []
+    fresh = k - take
+    size = M._size
+    if popped:
+        E.append(("sslots", Journal.small_state(M, R, popped)))
+    if fresh:
+        E.append(("fresh", size, size + fresh))
+    if take:
+        del free[len(free) - take :]
+    E.append(("free_pop", popped, size))
+    M._size = size + fresh
+    return popped + list(range(size, size + fresh))
+
+
+_FAST_HELPERS = {
+    "_App": Application,
+    "_alloc": _alloc,
+    "_orbit": Engine._orbit,
+    "_orbit2": _orbit2,
+    "_orbit2_ov": _orbit2_ov,
+}
 
 
 def apply_rule(

@@ -1,0 +1,665 @@
+"""Straight-line appliers generated once per bound rule: the fast path of one application.
+
+:meth:`Engine.apply <gmaprewrite.engine.core.Engine.apply>` interprets a plan in two
+phases (:meth:`~gmaprewrite.engine.core.Engine.prepare`, then
+:meth:`~gmaprewrite.engine.core.Engine.commit`): loops over the walk, the evaluators, the
+classes, journal snapshots built by generic helpers.  For a rule whose every value is a
+raw float (the paper's small rules on float columns) this module generates, once per
+bound rule, Python source doing the same work *unrolled*: the walk as assignments, the
+close and injectivity checks as comparisons, the raw terms inlined component-wise (the
+same floating-point operations in the same order as the kernels of :mod:`.terms`, so the
+values are bit-identical; other raw terms call their compiled closure), m*, non-overlap
+(Lemma 2), the result orbits, and the journalled writes in the order and format of
+``commit``.
+
+The applier ``fast(hooks, params, entries)`` returns the
+:class:`~gmaprewrite.engine.core.Application`, or ``None`` *before writing anything*
+whenever anything is not the plain case — a failed check, an evaluation error, a value
+that is not a finite float, too little capacity — and the engine then runs the generic
+path, which reports the precise error (or handles the case) exactly as before.  So
+failures keep the map bit-identical, and the generic path stays the reference: the
+tests compare the two bit for bit (``tests/engine/test_fast.py``), and both with the
+literal instantiation.
+
+Not generated (the generic path runs): safe plans and engines without the non-overlap
+check, rules that always fail the dangling condition, rules writing or checking an
+embedding stored as objects or exact numbers, terms without a raw evaluator.
+
+Examples
+--------
+>>> from gmaprewrite.data import Vector
+>>> from gmaprewrite.gmap.build import polygon
+>>> from gmaprewrite.schemes.library import load_library
+>>> from gmaprewrite.engine import Engine
+>>> eng = Engine(polygon(4))
+>>> b = eng.bind(load_library()["fold_edge"])
+>>> b.fast is not None
+True
+>>> eng.apply(load_library()["fold_edge"], 0, {"w": Vector(0, 1)}).created
+[8, 9]
+>>> b.fast([0], {}, []) is None                  # no $w: the generic path reports it
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from ..data.terms import App, Const, Term
+from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar, Param
+from .terms import POINT_SORTS, VECTOR_SORTS, raw_of
+
+__all__ = ["build_fast"]
+
+_NO = -1
+
+
+def _width(sort: str) -> int:
+    """Components of a raw value of *sort* (0: a scalar; −1: not a raw float sort)."""
+    if sort == "real":
+        return 0
+    if sort in POINT_SORTS:
+        return POINT_SORTS[sort]
+    if sort in VECTOR_SORTS:
+        return VECTOR_SORTS[sort]
+    if sort == "color":
+        return 3
+    return -1
+
+
+def _meets2(Ai, Aj, d: int, other: tuple) -> bool:
+    """Whether the ⟨i j⟩-orbit of d (two involutions) holds a dart of *other*."""
+    x = d
+    a, b = Ai, Aj
+    while True:
+        y = a[x]
+        if y == x:
+            break
+        if y == d:
+            return False
+        if y in other:
+            return True
+        x = y
+        a, b = b, a
+    x = d
+    a, b = Aj, Ai
+    while True:
+        y = a[x]
+        if y == x:
+            return False
+        if y in other:
+            return True
+        x = y
+        a, b = b, a
+
+
+def _meets(A, d: int, dims: tuple[int, ...], other: tuple) -> bool:
+    """Whether the ⟨dims⟩-orbit of d holds a dart of *other*."""
+    out = [d]
+    seen = {d}
+    rows = [A[i] for i in dims]
+    for x in out:
+        for r in rows:
+            y = r[x]
+            if y not in seen:
+                if y in other:
+                    return True
+                seen.add(y)
+                out.append(y)
+    return False
+
+
+class _NoInline(Exception):
+    pass
+
+
+class _Gen:
+    """Source of one applier (see the module docstring)."""
+
+    def __init__(self, b: Any, M: Any) -> None:
+        self.b = b
+        self.plan = b.plan
+        self.M = M
+        self.lines: list[str] = []
+        self.ns: dict[str, Any] = {}
+        self.k = 0
+        self.cache: dict[Term, tuple[int, list[str]]] = {}
+        self.emb_ix: dict[str, int] = {}
+        self.float_cols = b.raw_cols
+        self.sorts: dict[Term, str] = {}
+
+    # -- helpers -------------------------------------------------------------------------------
+    def tmp(self, p: str = "t") -> str:
+        self.k += 1
+        return f"{p}{self.k}"
+
+    def const(self, v: Any) -> str:
+        name = self.tmp("K")
+        self.ns[name] = v
+        return name
+
+    def emb(self, name: str) -> int:
+        """Index of a raw float column (views mk{k}, rw{k}_{c} are bound by the factory)."""
+        if name not in self.float_cols:
+            raise _NoInline
+        k = self.emb_ix.get(name)
+        if k is None:
+            k = self.emb_ix[name] = len(self.emb_ix)
+        return k
+
+    def emit(self, line: str, ind: int = 2) -> None:
+        self.lines.append("    " * ind + line)
+
+    def D(self, r: int) -> str:
+        nl = self.plan.n_left
+        return f"m{r}" if r < nl else f"c{r - nl}"
+
+    def V(self, r: int) -> str:
+        """D[r] on the virtual result (placeholders −2, −3, … for created darts)."""
+        nl = self.plan.n_left
+        return f"m{r}" if r < nl else str(-2 - (r - nl))
+
+    def sort(self, t: Term) -> str:
+        return self.comp.sort(t)
+
+    # -- terms ------------------------------------------------------------------------------------
+    def node(self, t: Term) -> str:
+        if isinstance(t, NodeVar):
+            return f"m{self.plan.index[t.name]}"
+        if isinstance(t, Neighbour):
+            root = t.root()
+            d = f"m{self.plan.index[root.name]}"
+            for i in t.path():
+                d = f"A{i}[{d}]"
+            return d
+        raise _NoInline
+
+    def term(self, t: Term, ind: int) -> tuple[int, list[str]]:
+        """Inline code for raw term *t*: (width, component locals); raises _NoInline."""
+        hit = self.cache.get(t)
+        if hit is not None:
+            return hit
+        w = _width(self.sort(t))
+        if w < 0:
+            raise _NoInline
+        n = max(w, 1)
+        if isinstance(t, LabelOf):
+            k = self.emb(t.embedding)
+            d = self.tmp("d")
+            self.emit(f"{d} = {self.node(t.node)}", ind)
+            self.emit(f"if not mk{k}[{d}]:", ind)
+            self.emit("return None", ind + 1)
+            out = [self.tmp("x") for _ in range(n)]
+            for c, x in enumerate(out):
+                self.emit(f"{x} = rw{k}_{c}[{d}]", ind)
+        elif isinstance(t, Param):
+            r = self.tmp("p")
+            self.emit(f"{r} = _raw_of(P[{t.name!r}])", ind)
+            if w == 0:
+                self.emit(f"if {r} is None or type({r}) is tuple:", ind)
+                self.emit("return None", ind + 1)
+                out = [r]
+            else:
+                self.emit(f"if type({r}) is not tuple or len({r}) != {w}:", ind)
+                self.emit("return None", ind + 1)
+                out = [self.tmp("x") for _ in range(n)]
+                self.emit(f"{', '.join(out)}, = {r}", ind)
+        elif isinstance(t, Const):
+            r = raw_of(t.value)
+            if r is None or (type(r) is tuple) != (w > 0) or (w and len(r) != w):
+                raise _NoInline
+            out = [self.const(x) for x in (r if w else (r,))]
+        elif isinstance(t, App):
+            out = self.app(t, w, ind)
+        else:
+            raise _NoInline
+        res = (w, out)
+        self.cache[t] = res
+        return res
+
+    def reads_float(self, t: Term) -> bool:
+        return any(
+            isinstance(s, (LabelOf, Collect)) and s.embedding in self.float_cols
+            for s in t.subterms()
+        )
+
+    def app(self, t: App, w: int, ind: int) -> list[str]:
+        name = t.name
+        if name not in ("+", "-", "*", "/", "vec", "center", "mix"):
+            raise _NoInline
+        if not self.reads_float(t) or not self.comp._paper_impl(t):
+            raise _NoInline  # exact or object arithmetic: not the raw kernels
+        args = []
+        for a in t.args:
+            if isinstance(a, App) and not self.reads_float(a):
+                raise _NoInline
+            args.append(self.term(a, ind))
+        n = max(w, 1)
+        out = [self.tmp("x") for _ in range(n)]
+        if name in ("+", "-") and len(args) == 2:
+            (wa, a), (wb, b) = args
+            if wa != wb or wa != w:
+                raise _NoInline
+            for x, p, q in zip(out, a, b):
+                self.emit(f"{x} = {p} {name} {q}", ind)
+        elif name == "-" and len(args) == 1:
+            (wa, a) = args[0]
+            if wa != w:
+                raise _NoInline
+            for x, p in zip(out, a):
+                self.emit(f"{x} = -{p}", ind)
+        elif name == "*" and len(args) == 2:
+            (wa, a), (wb, b) = args
+            if wa and not wb and wa == w:  # tuple(x * b for x in a)
+                for x, p in zip(out, a):
+                    self.emit(f"{x} = {p} * {b[0]}", ind)
+            elif wb and not wa and wb == w:  # tuple(x * a for x in b)
+                for x, q in zip(out, b):
+                    self.emit(f"{x} = {q} * {a[0]}", ind)
+            elif not wa and not wb and not w:
+                self.emit(f"{out[0]} = {a[0]} * {b[0]}", ind)
+            else:
+                raise _NoInline
+        elif name == "/" and len(args) == 2:
+            (wa, a), (wb, b) = args
+            if wb or wa != w:
+                raise _NoInline
+            self.emit(f"if {b[0]} == 0:", ind)
+            self.emit("return None", ind + 1)
+            for x, p in zip(out, a):
+                self.emit(f"{x} = {p} / {b[0]}", ind)
+        elif name in ("vec", "center", "mix") and len(args) == 2:
+            (wa, a), (wb, b) = args
+            if not wa or wa != wb or wa != w:
+                raise _NoInline
+            for x, p, q in zip(out, a, b):
+                if name == "vec":
+                    self.emit(f"{x} = {q} - {p}", ind)
+                elif name == "center":
+                    self.emit(f"{x} = {p} + ({q} - {p}) / 2", ind)
+                else:
+                    self.emit(f"{x} = ({p} + {q}) / 2", ind)
+            if name == "mix":
+                self.emit(f"if not ({' and '.join(f'0 <= {x} <= 1' for x in out)}):", ind)
+                self.emit("return None", ind + 1)
+        else:
+            raise _NoInline
+        return out
+
+    def closure_term(self, j: int, ind: int) -> tuple[int, list[str]]:
+        """Term j through its compiled raw closure (unpacked by sort)."""
+        t = self.plan.terms[j]
+        raw = self.b.cterms[j].raw
+        w = _width(self.sort(t))
+        if raw is None or w < 0:
+            raise _NoInline
+        f = self.const(raw)
+        r = self.tmp("v")
+        self.emit(f"{r} = {f}(R, m, P)", ind)
+        if w == 0:
+            self.emit(f"if type({r}) is tuple:", ind)
+            self.emit("return None", ind + 1)
+            out = [r]
+        else:
+            self.emit(f"if type({r}) is not tuple or len({r}) != {w}:", ind)
+            self.emit("return None", ind + 1)
+            out = [self.tmp("x") for _ in range(w)]
+            self.emit(f"{', '.join(out)}, = {r}", ind)
+        res = (w, out)
+        self.cache[t] = res
+        return res
+
+    # -- the applier ----------------------------------------------------------------------------------
+    def build(self) -> str:
+        from .terms import TermCompiler
+
+        b, plan = self.b, self.plan
+        self.comp = TermCompiler(plan.scheme, self.M, plan.index)
+        nl, n = plan.n_left, plan.n
+        E = self.emit
+        cols = [name for name, _raw in b.signature]
+        col_ix = {name: k for k, name in enumerate(cols)}
+
+        E("def fast(hl, P, E):", 1)
+        E("size = M._size")
+        for k in range(len(plan.hooks)):
+            E(f"m{k} = hl[{k}]")
+            E(f"if not (0 <= m{k} < size and alive[m{k}]):")
+            E("return None", 3)
+        for s, i, t in plan.walk:
+            E(f"m{t} = A{i}[m{s}]")
+        for s, i, t in plan.closes:
+            E(f"if A{i}[m{s}] != m{t}:")
+            E("return None", 3)
+        if nl == 2:
+            E("if m0 == m1:")
+            E("return None", 3)
+        elif nl > 2:
+            E(f"if len({{{', '.join(f'm{k}' for k in range(nl))}}}) != {nl}:")
+            E("return None", 3)
+        for p in b.params:
+            E(f"if {p!r} not in P:")
+            E("return None", 3)
+        E(f"m = [{', '.join(f'm{k}' for k in range(nl))}]")
+
+        # evaluation (Def 9): every term, in the generic order
+        used = {j for _k, _e, j in plan.mstar}
+        for c in plan.classes:
+            if c.mode != "none":
+                used.update(j for _r, j in c.labelled)
+        needed: set[int] = set()
+        E("try:")
+        for j, (raw, _obj) in enumerate(b.evals):
+            t = plan.terms[j]
+            if raw is None:
+                if j in used or not (isinstance(t, LabelOf) and isinstance(t.node, NodeVar)):
+                    raise _NoInline  # an object-valued term
+                d = f"m{plan.index[t.node.name]}"
+                E(f"if not nm{col_ix[t.embedding]}[{d}]:", 3)
+                E("return None", 4)
+                continue
+            needed.add(j)
+            try:
+                mark = len(self.lines)
+                snap = (dict(self.cache), dict(self.ns), dict(self.emb_ix))
+                self.term(t, 3)
+            except _NoInline:
+                del self.lines[mark:]
+                self.cache, self.ns, self.emb_ix = snap
+                self.closure_term(j, 3)
+        E("except Exception:")
+        E("return None", 3)
+        vals = {j: self.cache[plan.terms[j]] for j in needed}
+
+        # m* (Def 12)
+        for k, emb, j in plan.mstar:
+            if j not in vals:
+                raise _NoInline
+            e = self.emb(emb)
+            w, comps = vals[j]
+            if w != _width(b.sorts[emb]):
+                raise _NoInline
+            conds = [f"mk{e}[m{k}]"] + [f"rw{e}_{c}[m{k}] == {x}" for c, x in enumerate(comps)]
+            E(f"if not ({' and '.join(conds)}):")
+            E("return None", 3)
+
+        # non-overlap (Lemma 2)
+        for dims, classes, _embs in plan.overlap:
+            for ci, cl in enumerate(classes[:-1]):
+                other = [f"m{k}" for cj, c2 in enumerate(classes) if cj != ci for k in c2]
+                tup = f"({', '.join(other)},)"
+                if len(dims) == 2:
+                    E(f"if _meets2(A{dims[0]}, A{dims[1]}, m{cl[0]}, {tup}):")
+                else:
+                    E(f"if _meets(A, m{cl[0]}, {dims!r}, {tup}):")
+                E("return None", 3)
+
+        # capacity: the generic path grows the arrays
+        k_add, n_del = plan.n_added, len(plan.deleted)
+        if k_add:
+            E(f"fresh = {k_add} - len(M._free) - {n_del}")
+            E("if fresh > 0 and size + fresh > CAP:")
+            E("return None", 3)
+
+        # the virtual result and the result orbits of the relabelled classes
+        ov_needed = bool(plan.relinks) and b.walks
+        if ov_needed:
+            per: dict[int, list[str]] = {}
+            for i, r, t in plan.relinks:
+                per.setdefault(i, []).append(f"{self.V(r)}: {self.V(t) if t >= 0 else _NO}")
+            for i in range(n + 1):
+                E(f"ov{i} = {{{', '.join(per.get(i, []))}}}")
+        writes: list[tuple] = []  # (emb index, kind, class, term id, orbit local)
+        for emb, classes in b.active:
+            e = self.emb(emb)
+            ew = _width(b.sorts[emb])
+            first_walk: list[tuple[str, int]] = []  # (orbit local, term id) of earlier walks
+            for c in classes:
+                j = c.term
+                if j not in vals or vals[j][0] != ew:
+                    raise _NoInline
+                if not c.uniform:
+                    for _r, j2 in c.labelled:
+                        if j2 != j:
+                            if j2 not in vals:
+                                raise _NoInline
+                            a = ", ".join(vals[j][1])
+                            bb = ", ".join(vals[j2][1])
+                            E(f"if ({a},) != ({bb},):")
+                            E("return None", 3)
+                if c.mode == "new":
+                    writes.append((e, "static", [self.D(r) for r in c.added], [], j, None))
+                    continue
+                if c.closed:
+                    darts = [self.D(r) for r in c.nodes]
+                    olds = [self.D(r) for r in c.nodes if r < nl]
+                    writes.append((e, "static", darts, olds, j, None))
+                    continue
+                start = self.V(c.nodes[0])
+                o = self.tmp("o")
+                if first_walk:
+                    # an earlier walk of this embedding may already hold the orbit (then
+                    # the values must agree, Def 11)
+                    E(f"{o} = None")
+                    E(f"{o}s = ()")
+                    for q, (ol, j0) in enumerate(first_walk):
+                        E(f"{'el' if q else ''}if {start} in {ol}s:")
+                        if j0 != j:
+                            a = ", ".join(vals[j0][1])
+                            bb = ", ".join(vals[j][1])
+                            E(f"if ({a},) != ({bb},):", 3)
+                            E("return None", 4)
+                        else:
+                            E("pass", 3)
+                    E("else:")
+                    ind = 3
+                else:
+                    ind = 2
+                if len(c.dims) == 2:
+                    i0, i1 = c.dims
+                    if ov_needed:
+                        E(f"{o} = _orbit2_ov(A{i0}, ov{i0}, A{i1}, ov{i1}, {start})", ind)
+                    else:
+                        E(f"{o} = _orbit2(A{i0}, A{i1}, {start})", ind)
+                else:
+                    ovs = f"[{', '.join(f'ov{i}' for i in range(n + 1))}]" if ov_needed else "None"
+                    E(f"{o} = _orbit(A, {ovs}, {start}, {c.dims!r})", ind)
+                E(f"{o}s = set({o})", ind)
+                first_walk.append((o, j))
+                writes.append((e, "walk", None, None, j, o))
+        # values written must be floats a float64 column stores exactly
+        checked: set[int] = set()
+        for _e, _kind, _d, _o, j, _ol in writes:
+            if j in checked:
+                continue
+            checked.add(j)
+            conds = " and ".join(f"type({x}) is float and {x} == {x}" for x in vals[j][1])
+            E(f"if not ({conds}):")
+            E("return None", 3)
+
+        # -- commit: the generic commit, unrolled (same journal entries) ------------------------
+        A_all = [f"A{i}" for i in range(n + 1)]
+        ncols = len(cols)
+        if n_del:
+            E(f"dl = sorted([{', '.join(f'm{k}' for k in plan.deleted)}])")
+            E("names = M._names")
+            E(
+                "E.append(('dslots', (dl, "
+                f"[[{', '.join(f'{a}[s]' for a in A_all)}] for s in dl], "
+                f"[[{', '.join(f'nm{c}[s]' for c in range(ncols))}] for s in dl], "
+                "[[rows[s] for rows in OBJ] for s in dl] if OBJ else None, OBJ_NAMES, "
+                "None if names is None else [names[s] for s in dl])))"
+            )
+            E("if names is not None:")
+            E("for s in dl:", 3)
+            E("nmv = names[s]", 4)
+            E("if nmv is not None:", 4)
+            E("del M._index[nmv]", 5)
+            E("names[s] = None", 5)
+            E("for s in dl:")
+            E("alive[s] = False", 3)
+            for a in A_all:
+                E(f"{a}[s] = s", 3)
+            for c in range(ncols):
+                E(f"nm{c}[s] = False", 3)
+            E("for rows in OBJ:", 3)
+            E("rows[s] = None", 4)
+            E("M._free.extend(dl)")
+            E(f"E.append(('free_push', {n_del}))")
+            E(f"M._count -= {n_del}")
+            E(f"E.append(('count', -{n_del}))")
+        else:
+            E("dl = []")
+        cs = [f"c{t}" for t in range(k_add)]
+        if k_add:
+            E("free = M._free")
+            E("if not free:")
+            E(f"E.append(('fresh', size, size + {k_add}))", 3)
+            E("E.append(('free_pop', [], size))", 3)
+            E(f"M._size = size + {k_add}", 3)
+            for t, c in enumerate(cs):
+                E(f"{c} = size + {t}" if t else f"{c} = size", 3)
+            E(f"created = [{', '.join(cs)}]", 3)
+            E("else:")
+            E(f"created = _alloc(M, R, {k_add}, E)", 3)
+            E(f"{', '.join(cs)}, = created", 3)
+            # initial state of the created slots (what relinks / static writes override
+            # is left out)
+            linked = {(i, r) for i, r, _t in plan.relinks}
+            static_masks = {
+                (e, d) for e, kind, darts, _o, _j, _ol in writes if kind == "static" for d in darts
+            }
+            for t, c in enumerate(cs):
+                r = nl + t
+                for i in range(n + 1):
+                    if (i, r) not in linked:
+                        E(f"A{i}[{c}] = {c}")
+                E(f"alive[{c}] = True")
+                for name in cols:
+                    ci = col_ix[name]
+                    e = self.emb_ix.get(name)
+                    if e is not None and (e, c) in static_masks:
+                        continue
+                    E(f"nm{ci}[{c}] = False")
+            E("if OBJ:")
+            E("for s in created:", 3)
+            E("for rows in OBJ:", 4)
+            E("rows[s] = None", 5)
+            E(f"M._count += {k_add}")
+            E(f"E.append(('count', {k_add}))")
+        else:
+            E("created = []")
+        # relinks (preserved darts journalled; created ones are restored with their slots)
+        pres = [(i, r, t) for i, r, t in plan.relinks if r < nl]
+        if pres:
+            E(
+                "E.append(('alpha_many', ("
+                + ", ".join(f"{i}, {self.D(r)}, A{i}[{self.D(r)}]" for i, r, _t in pres)
+                + ")))"
+            )
+        for i, r, t in plan.relinks:
+            E(f"A{i}[{self.D(r)}] = {self.D(t) if t >= 0 else _NO}")
+        # relabelling
+        static_count = 0
+        dyn: list[str] = []
+        for e, kind, darts, olds, j, o in writes:
+            comps = vals[j][1]
+            emb = next(nm for nm, k in self.emb_ix.items() if k == e)
+            if kind == "static":
+                static_count += len(darts)
+                if olds:
+                    E(
+                        f"E.append(('raw', {emb!r}, [{', '.join(olds)}], "
+                        f"[{', '.join(f'mk{e}[{x}]' for x in olds)}], "
+                        "["
+                        + ", ".join(
+                            "(" + ", ".join(f"rw{e}_{c}[{x}]" for c in range(len(comps))) + ",)"
+                            for x in olds
+                        )
+                        + "]))"
+                    )
+                for x in darts:
+                    for c, v in enumerate(comps):
+                        E(f"rw{e}_{c}[{x}] = {v}")
+                    E(f"mk{e}[{x}] = True")
+                continue
+            ind = 2
+            E(f"if {o} is not None:")
+            ind = 3
+            if k_add:
+                E(f"{o}n = [x if x >= 0 else created[-2 - x] for x in {o}]", ind)
+                E(f"{o} = [x for x in {o} if x >= 0]", ind)
+            else:
+                E(f"{o}n = {o}", ind)
+            E(f"if {o}:", ind)
+            E(
+                f"E.append(('raw', {emb!r}, {o}, [mk{e}[x] for x in {o}], "
+                f"[({', '.join(f'rw{e}_{c}[x]' for c in range(len(comps)))},) for x in {o}]))",
+                ind + 1,
+            )
+            E(f"for x in {o}n:", ind)
+            for c, v in enumerate(comps):
+                E(f"rw{e}_{c}[x] = {v}", ind + 1)
+            E(f"mk{e}[x] = True", ind + 1)
+            dyn.append(f"len({o}n)")
+        E("M._touch()")
+        if dyn:
+            terms = " + ".join(f"(len({o}n) if {o} is not None else 0)" for *_x, o in writes if o)
+            E(f"rel = {static_count} + {terms}")
+        else:
+            E(f"rel = {static_count}")
+        E("return _App(NAME, PLAN, m + created, created, dl, rel)")
+
+        # -- the factory: binds the views of one reader -------------------------------------------
+        head = ["def factory(R, M):"]
+        head.append(f"    {', '.join(A_all)}, = R.A")
+        head.append("    A = R.A")
+        head.append("    alive = R.alive")
+        head.append("    CAP = len(R.alive)")
+        if ncols:
+            head.append(
+                f"    {', '.join(f'nm{c}' for c in range(ncols))}, = "
+                "[mask for mask, _rows in R.num.values()]"
+            )
+        head.append("    OBJ = [rows for _m, rows in R.num.values() if type(rows) is not tuple]")
+        head.append(
+            "    OBJ_NAMES = [nm for nm, (_m, rows) in R.num.items() if type(rows) is not tuple]"
+        )
+        for name, e in self.emb_ix.items():
+            w = max(_width(b.sorts[name]), 1)
+            head.append(
+                f"    mk{e}, ({', '.join(f'rw{e}_{c}' for c in range(w))},) = R.raw[{name!r}]"
+            )
+        return "\n".join(head + self.lines + ["    return fast"])
+
+
+def build_fast(b: Any, M: Any, helpers: dict[str, Any]) -> Callable | None:
+    """The factory ``factory(reader, M) → fast`` of bound rule *b*, or ``None`` when the
+    rule is not one the generator handles (the generic path then always runs).
+
+    *helpers* supplies the engine's ``_App`` (Application), ``_alloc``, ``_orbit``,
+    ``_orbit2``, ``_orbit2_ov``.
+    """
+    plan = b.plan
+    if plan.safe or plan.dangling:
+        return None
+    g = _Gen(b, M)
+    try:
+        src = g.build()
+    except _NoInline:
+        return None
+    ns: dict[str, Any] = dict(helpers)
+    ns.update(g.ns)
+    ns.update(
+        _meets2=_meets2,
+        _meets=_meets,
+        _raw_of=raw_of,
+        NAME=plan.name,
+        PLAN=plan,
+    )
+    code = compile(src, f"<engine fast path of {plan.name!r}>", "exec")
+    exec(code, ns)  # the source is generated above from the plan (no user text)
+    factory = ns["factory"]
+    factory.source = src  # type: ignore[attr-defined]
+    return factory

@@ -1,0 +1,133 @@
+"""The generated appliers (engine.fast) against the generic path: bit-identical maps,
+journals that undo to the same bytes, and the same failures (the generated applier
+declines, the generic path reports)."""
+
+from __future__ import annotations
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from gmaprewrite.data import Point, Vector
+from gmaprewrite.engine import Engine, EngineError
+from gmaprewrite.gmap.build import grid_quads, polygon
+from gmaprewrite.gmap.store import GMap
+from gmaprewrite.schemes.library import load_library
+
+from ._kit import PALETTE_FLOAT, colour_faces, same_snapshot, snapshot
+from .test_vs_literal import PARAMS, fixed_maps, paper_maps, usable
+
+LIB = load_library()
+
+#: the paper's small rules on float columns: these must get a generated applier
+FAST_RULES = ("translate_vertex", "remove_edge", "fold_edge", "triangulate_4", "face_stretch")
+
+
+def run(M: GMap, rule, hooks, P, fast: bool, history: int = 1):
+    eng = Engine(M, checks=False, fast=fast, history=history)
+    try:
+        app = eng.apply(rule, hooks, P)
+    except EngineError as exc:
+        return eng, (type(exc), exc.reason, str(exc))
+    return eng, (app.darts, app.created, app.deleted, app.relabelled)
+
+
+def same_both_ways(M0: GMap, rule, hooks, P) -> str:
+    A, B = M0.copy(), M0.copy()
+    ea, ra = run(A, rule, hooks, P, fast=True)
+    eb, rb = run(B, rule, hooks, P, fast=False)
+    assert ra == rb, (rule.name, hooks, ra, rb)
+    assert same_snapshot(snapshot(A), snapshot(B)), (rule.name, hooks)
+    ea.undo()
+    eb.undo()
+    assert same_snapshot(snapshot(A), snapshot(M0)), (rule.name, hooks, "fast undo")
+    assert same_snapshot(snapshot(B), snapshot(M0)), (rule.name, hooks, "generic undo")
+    return "fail" if isinstance(ra[0], type) else "apply"
+
+
+def test_the_small_rules_get_a_generated_applier():
+    M = colour_faces(grid_quads(3, 3), PALETTE_FLOAT)
+    eng = Engine(M)
+    for name in FAST_RULES:
+        assert eng.bind(LIB[name]).fast is not None, name
+    # safe mode and engines without the non-overlap check use the generic path only
+    assert Engine(M, check_overlap=False).bind(LIB["fold_edge"]).fast is None
+    assert Engine(M, checks=False).bind(LIB["remove_edge_inconsistent"]).fast is None
+    assert Engine(M, fast=False).bind(LIB["fold_edge"]).fast is None
+
+
+def test_fast_equals_generic_on_every_rule_and_many_hooks():
+    outcomes = set()
+    for M0 in fixed_maps():
+        for name in usable("paper"):
+            rule = LIB[name]
+            P = {p: PARAMS[p] for p in rule.params}
+            darts = M0.darts().tolist()
+            if len(rule.hooks) == 1:
+                cands = [[d] for d in darts[:: max(1, len(darts) // 10)]]
+            else:
+                few = darts[:: max(1, len(darts) // 5)]
+                cands = [[a, b] for a in few for b in few if a != b]
+            for hooks in cands:
+                outcomes.add((name, same_both_ways(M0, rule, hooks, P)))
+    for name in FAST_RULES:
+        assert (name, "apply") in outcomes, name
+        assert name == "translate_vertex" or (name, "fail") in outcomes, name
+
+
+@given(st.data())
+def test_fast_equals_generic_on_random_maps(data):
+    M = data.draw(paper_maps(), label="map")
+    name = data.draw(st.sampled_from(usable("paper")), label="rule")
+    rule = LIB[name]
+    darts = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(darts)) for _ in rule.hooks]
+    same_both_ways(M, rule, hooks, {p: PARAMS[p] for p in rule.params})
+
+
+def test_declined_cases_fall_back_to_the_generic_path():
+    fold = LIB["fold_edge"]
+    M = polygon(4)
+    # missing and non-float parameters, non-finite values, a dead hook
+    for P, hook in (
+        ({}, 0),
+        ({"w": Vector(float("inf"), 0.0)}, 0),
+        ({"w": Point(1, 2)}, 0),
+        ({"w": 3}, 0),
+        ({"w": Vector(0, 1)}, 99),
+    ):
+        same_both_ways(M, fold, [hook], P)
+    # a NaN value is not stored raw: declined, nothing journalled or written
+    before = snapshot(M)
+    entries: list = []
+    fast = Engine(M).bind(fold).fast
+    assert fast([0], {"w": Vector(float("nan"), 0.0)}, entries) is None
+    assert entries == [] and same_snapshot(before, snapshot(M))
+
+
+def test_growth_and_recycled_slots():
+    """Applications that grow the arrays (generic path) and reuse free slots (fast)."""
+    fold, rm = LIB["fold_edge"], LIB["remove_edge"]
+    A = colour_faces(grid_quads(2, 2), PALETTE_FLOAT)
+    B = A.copy()
+    ea, eb = Engine(A, history=0), Engine(B, history=0, fast=False)
+    P = {"w": Vector(0.0, -0.5)}
+    for k in range(40):
+        for eng in (ea, eb):
+            eng.apply(fold, 0, P)
+        assert same_snapshot(snapshot(A), snapshot(B)), k
+    for eng in (ea, eb):
+        eng.apply(rm, 1)
+    for k in range(3):
+        for eng in (ea, eb):
+            eng.apply(fold, 0, P)  # takes the slots remove_edge freed
+        assert same_snapshot(snapshot(A), snapshot(B)), k
+    assert A.is_valid()
+
+
+def test_named_maps():
+    from gmaprewrite.examples.objects import COL, POS, two_faces
+
+    T = GMap.from_graph(two_faces(), 2, [POS, COL])
+    assert T._names is not None
+    same_both_ways(T, LIB["remove_edge"], [T.dart("c")], {})
+    same_both_ways(T, LIB["fold_edge"], [T.dart("a")], {"w": Vector(0, 1)})
