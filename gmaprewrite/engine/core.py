@@ -672,15 +672,19 @@ class Engine:
         P = params if params is not None else {}
         fast = b.fast
         if fast is not None:
-            journal = Journal(plan.name)
+            entries: list[tuple] = []  # the journal's entries (a Journal only when kept)
             try:
-                app = fast(hl, P, journal.entries)
+                app = fast(hl, P, entries)
             except BaseException:
+                journal = Journal(plan.name)
+                journal.entries = entries
                 journal.undo(self.M)
                 self._reader = Reader(self.M)
                 raise
             if app is not None:
                 if self._keep:
+                    journal = Journal(plan.name)
+                    journal.entries = entries
                     self._history.append(journal)
                 return app
             # declined before writing anything: the generic path decides

@@ -46,6 +46,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from ..data.paper import Point, Vector
 from ..data.terms import App, Const, Term
 from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar, Param
 from .terms import POINT_SORTS, VECTOR_SORTS, raw_of
@@ -195,7 +196,12 @@ class _Gen:
                 self.emit(f"{x} = rw{k}_{c}[{d}]", ind)
         elif isinstance(t, Param):
             r = self.tmp("p")
-            self.emit(f"{r} = _raw_of(P[{t.name!r}])", ind)
+            self.emit(f"{r} = P[{t.name!r}]", ind)
+            self.emit(
+                f"{r} = {r}.coords if type({r}) is _Vector or type({r}) is _Point "
+                f"else _raw_of({r})",
+                ind,
+            )
             if w == 0:
                 self.emit(f"if {r} is None or type({r}) is tuple:", ind)
                 self.emit("return None", ind + 1)
@@ -224,8 +230,43 @@ class _Gen:
             for s in t.subterms()
         )
 
+    def bary(self, t: App, w: int, ind: int) -> list[str]:
+        """``bary(π⟨o′⟩(u))`` over a closed L-class: the first labelled dart of each
+        π-class, sorted, summed by ``sum(…, 0)`` in that order, divided by their number
+        (the kernel's operations)."""
+        c = t.args[0]
+        if not isinstance(c, Collect) or not w or not self.comp._paper_impl(t):
+            raise _NoInline
+        classes = self.comp.closed_collect(c)
+        if not classes or _width(self.embs_sort(c.embedding)) != w:
+            raise _NoInline
+        e = self.emb(c.embedding)
+        pts = []
+        for cls in classes:
+            q = self.tmp("q")
+            for z, k in enumerate(cls):
+                self.emit(f"{'el' if z else ''}if mk{e}[m{k}]:", ind)
+                comps = ", ".join(f"rw{e}_{cc}[m{k}]" for cc in range(w))
+                self.emit(f"{q} = ({comps},)", ind + 1)
+            self.emit("else:", ind)
+            self.emit("return None", ind + 1)
+            pts.append(q)
+        srt = [self.tmp("q") for _ in pts]
+        self.emit(f"{', '.join(srt)}, = sorted([{', '.join(pts)}])", ind)
+        out = [self.tmp("x") for _ in range(w)]
+        for cc, x in enumerate(out):
+            items = ", ".join(f"{q}[{cc}]" for q in srt)
+            # sum() as the kernel (Python ≥ 3.12 sums floats compensated)
+            self.emit(f"{x} = sum(({items},), 0) / {len(srt)}", ind)
+        return out
+
+    def embs_sort(self, emb: str) -> str:
+        return self.b.sorts[emb]
+
     def app(self, t: App, w: int, ind: int) -> list[str]:
         name = t.name
+        if name == "bary" and len(t.args) == 1:
+            return self.bary(t, w, ind)
         if name not in ("+", "-", "*", "/", "vec", "center", "mix"):
             raise _NoInline
         if not self.reads_float(t) or not self.comp._paper_impl(t):
@@ -309,6 +350,44 @@ class _Gen:
         res = (w, out)
         self.cache[t] = res
         return res
+
+    def orbit2(self, o: str, dims: tuple[int, ...], s: str, ov: set[int] | None, ind: int):
+        """``o = _orbit2(...)`` (or ``_orbit2_ov`` on the virtual result) inlined: the
+        orbit of two involutions walked both ways from *s*, in the same order."""
+        E = self.emit
+        i0, i1 = dims
+
+        def step(i: int, k: int) -> None:
+            if ov is not None and i in ov:
+                E(f"y = ov{i}.get(x)", k)
+                E("if y is None:", k)
+                E(f"y = A{i}[x]", k + 1)
+            else:
+                E(f"y = A{i}[x]", k)
+
+        stop = "y == x or y == -1" if ov is not None else "y == x"
+        E(f"{o} = [{s}]", ind)
+        E(f"x = {s}", ind)
+        E("cyc = False", ind)
+        E("while True:", ind)
+        for i in (i0, i1):
+            step(i, ind + 1)
+            E(f"if {stop}:", ind + 1)
+            E("break", ind + 2)
+            E(f"if y == {s}:", ind + 1)
+            E("cyc = True", ind + 2)
+            E("break", ind + 2)
+            E(f"{o}.append(y)", ind + 1)
+            E("x = y", ind + 1)
+        E("if not cyc:", ind)
+        E(f"x = {s}", ind + 1)
+        E("while True:", ind + 1)
+        for i in (i1, i0):
+            step(i, ind + 2)
+            E(f"if {stop}:", ind + 2)
+            E("break", ind + 3)
+            E(f"{o}.append(y)", ind + 2)
+            E("x = y", ind + 2)
 
     # -- the applier ----------------------------------------------------------------------------------
     def build(self) -> str:
@@ -410,6 +489,9 @@ class _Gen:
                 per.setdefault(i, []).append(f"{self.V(r)}: {self.V(t) if t >= 0 else _NO}")
             for i in range(n + 1):
                 E(f"ov{i} = {{{', '.join(per.get(i, []))}}}")
+            ov_dims = set(per)
+        else:
+            ov_dims = set()
         writes: list[tuple] = []  # (emb index, kind, class, term id, orbit local)
         for emb, classes in b.active:
             e = self.emb(emb)
@@ -457,11 +539,7 @@ class _Gen:
                 else:
                     ind = 2
                 if len(c.dims) == 2:
-                    i0, i1 = c.dims
-                    if ov_needed:
-                        E(f"{o} = _orbit2_ov(A{i0}, ov{i0}, A{i1}, ov{i1}, {start})", ind)
-                    else:
-                        E(f"{o} = _orbit2(A{i0}, A{i1}, {start})", ind)
+                    self.orbit2(o, c.dims, start, ov_dims if ov_needed else None, ind)
                 else:
                     ovs = f"[{', '.join(f'ov{i}' for i in range(n + 1))}]" if ov_needed else "None"
                     E(f"{o} = _orbit(A, {ovs}, {start}, {c.dims!r})", ind)
@@ -655,6 +733,8 @@ def build_fast(b: Any, M: Any, helpers: dict[str, Any]) -> Callable | None:
         _meets2=_meets2,
         _meets=_meets,
         _raw_of=raw_of,
+        _Vector=Vector,
+        _Point=Point,
         NAME=plan.name,
         PLAN=plan,
     )

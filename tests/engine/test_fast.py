@@ -131,3 +131,39 @@ def test_named_maps():
     assert T._names is not None
     same_both_ways(T, LIB["remove_edge"], [T.dart("c")], {})
     same_both_ways(T, LIB["fold_edge"], [T.dart("a")], {"w": Vector(0, 1)})
+
+
+def test_a_failure_inside_the_generated_commit_is_rolled_back(monkeypatch):
+    """An exception after the generated applier started writing (here: the store's
+    _touch, its last call) is undone from its journal: the map is bit-identical."""
+    for name, hook, P in (
+        ("fold_edge", 0, {"w": Vector(0.0, 1.0)}),
+        ("remove_edge", 1, {}),
+        ("triangulate_4", 0, {}),
+        ("translate_vertex", 5, {"v": Vector(0.5, 0.0)}),
+    ):
+        M = colour_faces(grid_quads(2, 2), PALETTE_FLOAT)
+        eng = Engine(M, history=0)
+        rule = LIB[name]
+        assert eng.bind(rule).fast is not None
+        before = snapshot(M)
+        calls = []
+        real = GMap._touch
+
+        def boom(self, real=real, calls=calls):
+            calls.append(1)
+            if len(calls) == 1:
+                raise KeyboardInterrupt
+            real(self)
+
+        monkeypatch.setattr(GMap, "_touch", boom)
+        try:
+            eng.apply(rule, hook, P)
+        except KeyboardInterrupt:
+            pass
+        else:  # pragma: no cover
+            raise AssertionError("no failure injected")
+        monkeypatch.setattr(GMap, "_touch", real)
+        assert same_snapshot(before, snapshot(M)), name
+        eng.apply(rule, hook, P)  # and the engine still works
+        assert M.is_valid()
