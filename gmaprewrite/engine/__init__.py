@@ -9,6 +9,10 @@
   virtual result) before any write, then journalled writes; a failure leaves the map
   bit-identical on its used slots, :meth:`Engine.undo` reverts the last k applications
   (:mod:`.core`);
+- :mod:`.fast` — per bound rule, a generated straight-line applier doing the same
+  checks, evaluation and journalled writes unrolled (the paper's small rules on float
+  columns: a few µs per application); it declines before writing anything whenever the
+  case is not plain, and the generic path above — the reference — decides;
 - :func:`apply_batch` — a rule at many hooks, ``sequential`` (given order, re-walked on
   the current map, vanished matches skipped) or ``simultaneous`` (matches and values from
   the initial map, refused on overlap), with a numpy path used when it provably gives

@@ -17,6 +17,11 @@ An application at hook darts runs in two phases:
 Cost: O(|rule| + the orbits the rule touches); no full-map scan, no array copy (the
 arrays grow geometrically, as :meth:`GMap.add_darts` does).
 
+:meth:`Engine.apply` (and the per-match batch path) first runs the rule's generated
+applier (:mod:`.fast`: both phases unrolled, same checks, same journal entries); it
+returns ``None`` before any write when the case is not plain, and the two phases
+below then decide — they are the reference the generated code is tested against.
+
 Examples
 --------
 >>> from gmaprewrite.gmap.build import grid_quads
