@@ -10,6 +10,7 @@ small bound under pytest.
 from __future__ import annotations
 
 import argparse
+import inspect
 import random
 import sys
 import time
@@ -97,15 +98,63 @@ class Report:
 def main_for(
     run: Callable[..., Report], doc: str, default: int
 ) -> Callable[[Sequence[str] | None], int]:
-    """The ``main`` of a proof module: ``--max-darts N``, ``--timeout S``."""
+    """The ``main`` of a proof module.
+
+    Options offered are those *run* accepts: ``--max-darts N`` always; ``--timeout S``
+    (per solver call), ``--budget S`` (wall-clock budget of an exhaustive enumeration; a
+    run that reaches it fails, it is not exhaustive), ``--limit K`` (maps per scheme: a
+    sample, not a proof), ``--names A,B`` (schemes to run).  Progress goes to stderr.
+    """
+    params = inspect.signature(run).parameters
+    accepted = set(params)
+
+    def default_of(name: str) -> Any:
+        d = params[name].default
+        return None if d is inspect.Parameter.empty else d
 
     def main(argv: Sequence[str] | None = None) -> int:
-        ap = argparse.ArgumentParser(description=doc.strip().splitlines()[0])
-        ap.add_argument("--max-darts", type=int, default=default)
-        ap.add_argument("--timeout", type=float, default=120.0)
+        ap = argparse.ArgumentParser(
+            description=doc.strip().splitlines()[0],
+            epilog=doc,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        ap.add_argument("--max-darts", type=int, default=default, help=f"bound (default {default})")
+        if "timeout" in accepted:
+            ap.add_argument(
+                "--timeout",
+                type=float,
+                default=default_of("timeout"),
+                help=f"seconds per solver call ({default_of('timeout')})",
+            )
+        if "budget" in accepted:
+            ap.add_argument(
+                "--budget",
+                type=float,
+                default=None,
+                help="wall-clock seconds for the enumeration (default: none); reaching it fails",
+            )
+        if "limit" in accepted:
+            ap.add_argument(
+                "--limit",
+                type=int,
+                default=default_of("limit"),
+                help="maps per scheme: a sample, not a proof (default: every map)",
+            )
+        if "names" in accepted:
+            ap.add_argument("--names", default=None, help="comma-separated scheme names")
         args = ap.parse_args(argv)
+        if args.max_darts < 1:
+            ap.error(f"--max-darts must be at least 1, not {args.max_darts}")
+        kw: dict[str, Any] = {}
+        for opt in ("timeout", "budget", "limit"):
+            if opt in accepted:
+                kw[opt] = getattr(args, opt)
+        if "names" in accepted and args.names:
+            kw["names"] = tuple(x.strip() for x in args.names.split(",") if x.strip())
+        if "progress" in accepted:
+            kw["progress"] = lambda msg: print(msg, file=sys.stderr, flush=True)
         t0 = time.perf_counter()
-        rep = run(args.max_darts, timeout=args.timeout)
+        rep = run(args.max_darts, **kw)
         print(rep.table())
         print(f"({time.perf_counter() - t0:.1f} s)")
         return 0 if rep.ok else 1

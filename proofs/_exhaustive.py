@@ -19,12 +19,13 @@ the project's checkers.  It is complete up to the bound:
 The bound is ``max(N, |L| + 2)`` darts per scheme, so that every rule meets maps larger
 than its own pattern.  ``limit`` caps the number of maps per scheme (the report then
 says it was reached and the run is not exhaustive); the command-line runs have no cap
-(N = 6: about 37 000 cases, 5 minutes per module), the pytest runs cap at 20.
+(N = 6: about 37 000 cases, 5 minutes per module; ``--budget S`` bounds the time and a run that reaches it fails), the pytest runs cap at 20.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -35,7 +36,7 @@ from gmaprewrite.checks.embedding import embedding_condition_violations
 from gmaprewrite.checks.lemmas import weak_full_match_violations
 from gmaprewrite.checks.overlap import extension_overlap_violations
 from gmaprewrite.checks.topological import TopologicalRule
-from gmaprewrite.errors import GmapRewriteError
+from gmaprewrite.errors import GmapRewriteError, UnknownNameError
 from gmaprewrite.gmap import GMapGraph
 from gmaprewrite.gmap.embedding import label_of
 from gmaprewrite.schemes.instantiate import (
@@ -59,6 +60,8 @@ class Tally:
     scheme: str
     maps: int = 0
     limited: bool = False
+    #: ``"limit"`` (the caller's sample size) or ``"budget"`` (time ran out), if stopped early
+    stopped: str | None = None
     checked: dict[str, int] = field(default_factory=dict)
     failures: dict[str, list[str]] = field(default_factory=dict)
 
@@ -99,21 +102,66 @@ def _lemma3_conclusion(er: Any, embs: Iterable[Any]) -> list[Any]:
     return out
 
 
-@lru_cache(maxsize=8)
 def enumerate_lemmas(
-    max_darts: int, limit: int | None = None, names: tuple[str, ...] | None = None
+    max_darts: int,
+    limit: int | None = None,
+    names: tuple[str, ...] | None = None,
+    *,
+    budget: float | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> tuple[Tally, ...]:
-    """Run every scheme on every kernel match into every small map (module docstring)."""
+    """Run every scheme on every kernel match into every small map (module docstring).
+
+    *budget* is a wall-clock allowance in seconds for the whole enumeration: the schemes
+    not finished when it runs out are marked ``stopped="budget"`` (the report then fails:
+    a run that did not finish is not a proof).  *progress* receives one line per scheme.
+    Runs without budget or progress are cached (several proof modules share one run)."""
+    if budget is None and progress is None:
+        return _enumerate_cached(max_darts, limit, names)
+    return _enumerate(max_darts, limit, names, budget, progress)
+
+
+@lru_cache(maxsize=8)
+def _enumerate_cached(
+    max_darts: int, limit: int | None, names: tuple[str, ...] | None
+) -> tuple[Tally, ...]:
+    return _enumerate(max_darts, limit, names, None, None)
+
+
+def _enumerate(
+    max_darts: int,
+    limit: int | None,
+    names: tuple[str, ...] | None,
+    budget: float | None,
+    progress: Callable[[str], None] | None,
+) -> tuple[Tally, ...]:
     schemes = schemes_for_lemmas()
     if names is not None:
+        unknown = sorted(set(names) - set(schemes))
+        if unknown:
+            raise UnknownNameError(
+                f"unknown scheme(s) {', '.join(unknown)} for the exhaustive enumeration; "
+                f"known: {', '.join(schemes)}"
+            )
         schemes = {k: v for k, v in schemes.items() if k in names}
+    deadline = None if budget is None else time.perf_counter() + budget
     out = []
-    for name, scheme in schemes.items():
-        out.append(_one(name, scheme, max_darts, limit))
+    for i, (name, scheme) in enumerate(schemes.items(), 1):
+        t = time.perf_counter()
+        tally = _one(name, scheme, max_darts, limit, deadline)
+        out.append(tally)
+        if progress is not None:
+            stop = f", stopped: {tally.stopped}" if tally.stopped else ""
+            progress(
+                f"[{i}/{len(schemes)}] {name}: {tally.maps} maps, "
+                f"{time.perf_counter() - t:.1f} s{stop}"
+            )
     return tuple(out)
 
 
-def _one(name: str, scheme: Any, max_darts: int, limit: int | None) -> Tally:
+def _one(
+    name: str, scheme: Any, max_darts: int, limit: int | None, deadline: float | None = None
+) -> Tally:
     tally = Tally(name)
     n = scheme.dimension
     embs = tuple(scheme.embeddings)
@@ -128,6 +176,11 @@ def _one(name: str, scheme: Any, max_darts: int, limit: int | None) -> Tally:
     for Gr in completions(La, n, bound, limit=None if limit is None else limit + 1):
         if limit is not None and tally.maps >= limit:
             tally.limited = True
+            tally.stopped = "limit"
+            break
+        if deadline is not None and time.perf_counter() > deadline:
+            tally.limited = True
+            tally.stopped = "budget"
             break
         tally.maps += 1
         G = GMapGraph(free_labels(Gr, embs), n, embs)
@@ -194,13 +247,20 @@ def exhaustive_report(
     *,
     limit: int | None = None,
     names: tuple[str, ...] | None = None,
+    budget: float | None = None,
+    progress: Callable[[str], None] | None = None,
 ):
     """A report over :func:`enumerate_lemmas`: for each result, ``"holds"`` (no failure
-    wherever the hypotheses held) or ``"fails"`` (a failure is expected: a finding)."""
+    wherever the hypotheses held) or ``"fails"`` (a failure is expected: a finding).
+
+    A run stopped by *limit* is a sample (said in the title and a note); a run stopped by
+    *budget* fails with a line saying which schemes were not finished."""
     from ._common import Report
 
-    rep = Report(f"{title} (maps of at most max(N, |L|+2) darts, N = {max_darts}; exhaustive)")
-    tallies = enumerate_lemmas(max_darts, limit, names)
+    tallies = enumerate_lemmas(max_darts, limit, names, budget=budget, progress=progress)
+    sampled = any(t.stopped == "limit" for t in tallies)
+    kind = f"a sample of at most {limit} maps per scheme" if sampled else "exhaustive"
+    rep = Report(f"{title} (maps of at most max(N, |L|+2) darts, N = {max_darts}; {kind})")
     for result, expect in results.items():
         total = sum(t.checked.get(result, 0) for t in tallies)
         failing = [t for t in tallies if t.failures.get(result)]
@@ -211,9 +271,20 @@ def exhaustive_report(
             else f"{failing[0].scheme}: {failing[0].failures[result][0]}"
         )
         rep.add(result, "over every kernel match", expect, got, got == expect, 0.0, detail)
-    limited = [t.scheme for t in tallies if t.limited]
+    limited = [t.scheme for t in tallies if t.stopped == "limit"]
     if limited:
         rep.notes.append(f"map limit {limit} reached for: {', '.join(limited)}")
+    unfinished = [t.scheme for t in tallies if t.stopped == "budget"]
+    if unfinished:
+        rep.add(
+            "enumeration",
+            f"finished within the budget of {budget:g} s",
+            "finished",
+            "budget reached",
+            False,
+            0.0,
+            f"not finished: {', '.join(unfinished)} (raise --budget, or choose --names)",
+        )
     rep.notes.append(
         f"{sum(t.maps for t in tallies)} (scheme, map, kernel match) cases, free algebra"
     )
@@ -229,10 +300,13 @@ def exhaustive_proof(
     def run(
         max_darts: int = default,
         *,
-        timeout: float = 120.0,
+        budget: float | None = None,
         limit: int | None = None,
         names: tuple[str, ...] | None = None,
+        progress: Callable[[str], None] | None = None,
     ) -> Report:
-        return exhaustive_report(title, results, max_darts, limit=limit, names=names)
+        return exhaustive_report(
+            title, results, max_darts, limit=limit, names=names, budget=budget, progress=progress
+        )
 
     return run, main_for(run, doc, default)

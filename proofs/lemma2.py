@@ -20,6 +20,7 @@ extension produces no overlap in L⊕m, K⊕m, R⊕m.  Checked two ways:
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 from gmaprewrite.gmap.topological import cell_counts
 from gmaprewrite.schemes.library import load_library
@@ -37,6 +38,8 @@ def run(
     names: tuple[str, ...] | None = None,
     solver_bound: int | None = None,
     solver_names: tuple[str, ...] | None = None,
+    budget: float | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> Report:
     rep = exhaustive_report(
         "Lemma 2",
@@ -48,6 +51,8 @@ def run(
         max_darts,
         limit=limit,
         names=names,
+        budget=budget,
+        progress=progress,
     )
     bound = solver_bound or max(12, max_darts)
     lib = load_library()

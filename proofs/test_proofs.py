@@ -69,3 +69,37 @@ def test_theorem4() -> None:
             limit=10,
         )
     )
+
+
+def test_an_exhaustive_run_out_of_time_fails_and_says_which_schemes() -> None:
+    rep = lemma1.run(4, budget=0.0, names=("remove_edge", "fold_edge"))
+    assert not rep.ok
+    (line,) = rep.failures()
+    assert line.got == "budget reached"
+    assert "remove_edge" in line.detail and "fold_edge" in line.detail
+
+
+def test_a_limited_run_calls_itself_a_sample() -> None:
+    rep = lemma4.run(4, limit=2, names=("fold_edge",))
+    assert "a sample of at most 2 maps" in rep.title
+    assert "exhaustive" not in rep.title
+
+
+def test_progress_reports_every_scheme() -> None:
+    seen: list[str] = []
+    theorem3.run(4, limit=3, names=("fold_edge", "remove_edge"), progress=seen.append)
+    assert [s.split("]")[0] for s in seen] == ["[1/2", "[2/2"]
+
+
+def test_unknown_scheme_names_are_refused() -> None:
+    from gmaprewrite.errors import UnknownNameError
+
+    with pytest.raises(UnknownNameError, match="no_such_rule"):
+        lemma3.run(4, names=("no_such_rule",))
+
+
+def test_the_command_line_refuses_a_bound_below_one(capsys) -> None:
+    with pytest.raises(SystemExit) as exc:
+        lemma1.main(["--max-darts", "0"])
+    assert exc.value.code == 2
+    assert "--max-darts must be at least 1" in capsys.readouterr().err

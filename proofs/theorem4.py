@@ -29,6 +29,7 @@ restricted to non-overlapping kernel matches, replayed with ``apply_scheme``:
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Any
 
 from gmaprewrite.checks import theorem1_violations, theorem4_violations
@@ -98,9 +99,11 @@ def run(
     max_darts: int = 16,
     *,
     timeout: float = 120.0,
-    limit: int = 60,
+    limit: int | None = None,
     exhaustive_darts: int = 4,
     names: tuple[str, ...] | None = None,
+    budget: float | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> Report:
     rep = Report(
         f"Theorem 4 — embedding consistency preservation of instantiation (N = {max_darts})"
@@ -200,7 +203,14 @@ def run(
         time.perf_counter() - t,
         v.violations[0].message[:90] if v.kind == "counterexample" else "",
     )
-    ex = exhaustive_report("", {"Thm 4 (instance exists)": "holds"}, exhaustive_darts, limit=limit)
+    ex = exhaustive_report(
+        "",
+        {"Thm 4 (instance exists)": "holds"},
+        exhaustive_darts,
+        limit=limit,
+        budget=budget,
+        progress=progress,
+    )
     for line in ex.lines:
         line.subject = "exhaustive: " + line.subject
         rep.lines.append(line)
