@@ -10,8 +10,10 @@ Workloads (3-G-maps; the same darts, links and positions on both sides):
 - **Doo–Sabin** — shipped ``DooSabin3D`` and ``doo_sabin_3d`` on the cube, levels 1–3
   (4 in full runs);
 - **sewing** — K unit cubes in a row: SewA3 of the K − 1 shared faces (hooks given),
-  then UnSewA3 of them; ours one application per pair and one batch
-  (:func:`gmaprewrite.orbitrules.apply_batch`).
+  then UnSewA3 of them; ours one application per pair (a single application on a small
+  orbit takes the engine's local path, :mod:`gmaprewrite.orbitrules.local`) and one
+  batch (:func:`gmaprewrite.orbitrules.apply_batch`).  A second table gives the cost
+  of one application (µs) of the one-by-one rows, side by side.
 
 Columns: jerboapy seconds (from Python), ours with numpy expression evaluation
 (``vectorise="auto"``, the default), ours evaluating each orbit's expression in Python
@@ -338,6 +340,17 @@ def main() -> None:
     )
     if why:
         print(f"  jerboapy: {why}")
+    print()
+    n = k - 1
+    head2 = f"{'one application (µs)':32} {'darts':>8} {'jerboapy':>10} {'ours':>9} {'ratio':>9}"
+    print(head2)
+    print("-" * len(head2))
+    for label, j, o in (("SewA3", js, t_sew), ("UnSewA3", ju, t_unsew)):
+        jus = None if j is None else j / n * 1e6
+        print(
+            f"{label + f' (one of {n}, one by one)':32} {len(M):8d} "
+            f"{'—' if jus is None else f'{jus:10.1f}'} {o / n * 1e6:9.1f} {ratio(jus, o / n * 1e6)}"
+        )
     print()
     print("ratio = jerboapy seconds / ours (> 1: ours faster).  jerboapy's DooSabin3D collects")
     print("positions over the whole volume <0 1 2> for each vertex (quadratic); ours reads the")

@@ -6,7 +6,10 @@ darts with one step array per orbit position; every rule node is an array of dar
 aligned with X; a letter is one vectorised ``link_many``, an explicit arc another.
 The same pipeline applied to the disjoint union of several hook orbits is the **batch**
 path (:func:`apply_batch`, :func:`apply_everywhere`): triangulating every face, or a
-whole-mesh subdivision, is one pass of numpy over all darts.
+whole-mesh subdivision, is one pass of numpy over all darts.  A single application
+(:func:`apply`) on a small orbit takes the **local** path instead
+(:mod:`.local`: the same semantics in plain Python, with per-rule and per-orbit-shape
+plans cached), where numpy's fixed cost per call would dominate.
 
 Semantics (the same as :func:`~gmaprewrite.orbitrules.unfold.apply_unfolded`,
 property-tested against it): the match follows the hooks and the explicit L arcs; the
@@ -50,8 +53,10 @@ from ..gmap import _store_kernels as K
 from ..gmap.orbit_type import Embedding
 from ..gmap.store import GMap
 from ..schemes.terms import Collect, Param
+from .local import apply_local, plan_for
 from .rule import OrbitRule
 from .terms import evaluate_expression
+from .unfold import hooks_of
 
 __all__ = [
     "OrbitApplication",
@@ -134,6 +139,7 @@ class Compiled:
     R_nodes: tuple[str, ...]
     R_letters: tuple[tuple[str, int, int], ...]
     R_arcs: tuple[tuple[str, str, int], ...]
+    cache: dict[str, Any] = field(default_factory=dict, repr=False)  # the local plan
 
 
 @lru_cache(maxsize=256)
@@ -174,18 +180,57 @@ def compile_rule(rule: OrbitRule) -> Compiled:
     )
 
 
-@dataclass
 class OrbitApplication:
     """The record of one (batch) application: result darts per R node, created and
-    deleted darts, number of matched orbits."""
+    deleted darts (int64 arrays; given as lists by the local path and converted on
+    first access), number of matched orbits, number of darts outside the rule that got
+    a value."""
 
-    rule: OrbitRule
-    darts: dict[str, np.ndarray]
-    added: np.ndarray
-    deleted: np.ndarray
-    instances: int
-    touched: int = 0
-    values: dict[str, int] = field(default_factory=dict)
+    __slots__ = ("_added", "_darts", "_deleted", "instances", "rule", "touched", "values")
+
+    def __init__(
+        self,
+        rule: OrbitRule,
+        darts: Mapping[str, Any],
+        added: Any,
+        deleted: Any,
+        instances: int,
+        touched: int = 0,
+        values: dict[str, int] | None = None,
+    ) -> None:
+        self.rule = rule
+        self._darts = darts
+        self._added = added
+        self._deleted = deleted
+        self.instances = instances
+        self.touched = touched
+        self.values = {} if values is None else values
+
+    @staticmethod
+    def _array(x: Any) -> np.ndarray:
+        return x if isinstance(x, np.ndarray) else np.asarray(x, dtype=np.int64)
+
+    @property
+    def darts(self) -> dict[str, np.ndarray]:
+        if not all(isinstance(v, np.ndarray) for v in self._darts.values()):
+            self._darts = {a: self._array(v) for a, v in self._darts.items()}
+        return self._darts  # type: ignore[return-value]
+
+    @property
+    def added(self) -> np.ndarray:
+        self._added = self._array(self._added)
+        return self._added
+
+    @property
+    def deleted(self) -> np.ndarray:
+        self._deleted = self._array(self._deleted)
+        return self._deleted
+
+    def __repr__(self) -> str:
+        return (
+            f"<OrbitApplication {self.rule.name}: {self.instances} match(es), "
+            f"{len(self._added)} created, {len(self._deleted)} deleted>"
+        )
 
 
 # -- matching -----------------------------------------------------------------------------------
@@ -715,12 +760,12 @@ def _core(
     undo = _Undo(M, old_darts)
     try:
         DR: dict[str, np.ndarray] = {a: D[a] for a in kept}
-        added = []
-        for a in rule.right:
-            if a not in DR:
-                DR[a] = M.add_darts(N).astype(np.int64)
-                added.append(DR[a])
-        undo.added = np.concatenate(added) if added else np.zeros(0, np.int64)
+        new_nodes = [a for a in rule.right if a not in DR]
+        undo.added = (
+            M.add_darts(N * len(new_nodes)).astype(np.int64) if new_nodes else np.zeros(0, np.int64)
+        )
+        for j, a in enumerate(new_nodes):
+            DR[a] = undo.added[j * N : (j + 1) * N]
         deleted = (
             np.concatenate([D[a] for a in rule.deleted]) if rule.deleted else np.zeros(0, np.int64)
         )
@@ -984,10 +1029,17 @@ def _propagate(
 
 # -- public API ---------------------------------------------------------------------------------
 def _prepare(rule: OrbitRule, M: GMap, unsafe: bool) -> Compiled:
-    rule = for_map(rule, M.embeddings)
-    if rule.dimension != M.n:
+    """The compiled rule for the map's embeddings, cached on the rule object (the
+    rule-level checks run once per rule and embeddings)."""
+    embs = M.embeddings
+    cache = rule._engine
+    C = cache.get(embs)
+    if C is None:
+        if len(cache) >= 16:
+            cache.clear()
+        C = cache[embs] = compile_rule(for_map(rule, embs))
+    if C.rule.dimension != M.n:
         raise RuleError(f"rule {rule.name!r} has dimension {rule.dimension}, the map {M.n}")
-    C = compile_rule(rule)
     if C.violations and not unsafe:
         raise RuleError(
             f"orbit rule {rule.name!r} breaks the conditions of Theorem 1 for orbit variables; "
@@ -1014,11 +1066,24 @@ def apply(
     *unsafe* applies a rule that breaks the conditions; *vectorise* (``"auto"``, True,
     False) chooses numpy evaluation of the expressions (:mod:`.vector`) — "auto" when
     there are many orbits to value and the columns are float columns.
-    """
-    from .unfold import hooks_of
 
+    A match of at most :data:`.local.LIMIT` slots (hook-orbit darts × nodes) is applied
+    by the local path (:func:`.local.apply_local`); there ``vectorise=False`` evaluates
+    expressions with the algebra and otherwise float columns are computed on their rows
+    (the same floats).
+    """
     C = _prepare(rule, M, unsafe)
-    hs = hooks_of(C.rule, hooks)
+    names = C.rule.hooks
+    if type(hooks) is list and len(hooks) == len(names):
+        hs = dict(zip(names, hooks))
+    elif type(hooks) is int and len(names) == 1:
+        hs = {names[0]: hooks}
+    else:
+        hs = hooks_of(C.rule, hooks)
+    local = apply_local(plan_for(C), M, hs, params, verify, vectorise)
+    if local is not None:
+        DR, added, deleted, touched = local
+        return OrbitApplication(C.rule, DR, added, deleted, 1, touched)
     X, steps, D, _sizes = _instances(C, M, [hs])
     return _core(C, M, X, steps, D, 1, params, verify, vectorise)
 
@@ -1035,8 +1100,6 @@ def apply_batch(
 ) -> OrbitApplication:
     """Apply *rule* at several pairwise disjoint matches in one vectorised pass (the
     result is the sequential application in any order, the matches being disjoint)."""
-    from .unfold import hooks_of
-
     C = _prepare(rule, M, unsafe)
     hs = C.rule.hooks
     arr = None

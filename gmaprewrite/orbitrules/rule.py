@@ -120,6 +120,7 @@ class OrbitRule:
     """
 
     __slots__ = (
+        "_engine",
         "_key",
         "algebra",
         "dimension",
@@ -343,6 +344,8 @@ class OrbitRule:
         self.algebra = algebra
         self.params: dict[str, str] = pars
         self.doc = doc
+        # the engine's compiled forms, per map embeddings (not part of the value)
+        self._engine: dict[Any, Any] = {}
         self._key = (
             self.name,
             self.dimension,

@@ -1,0 +1,1231 @@
+"""One application on a small matched orbit, in plain Python (the engine's local path).
+
+:func:`~gmaprewrite.orbitrules.engine.apply` at one match costs, on the numpy path, a few
+hundred numpy calls on arrays of a handful of darts: their fixed cost, not the work,
+dominates.  This module does the same application with Python ints and lists, on the
+memoryviews of the store's α rows and float columns, and caches everything that depends
+only on the rule and on the *shape* of the hook orbit:
+
+- per rule (and the map's embeddings; :class:`Plan`, built once from the engine's
+  :class:`~gmaprewrite.orbitrules.engine.Compiled`, which holds the rule-level checks):
+  the L checks that the traversal does not already imply, the R relinks that do change
+  something (a letter or arc of a preserved node that L already has, alone in its
+  dimension at the node, is the map's link already), the open nodes per embedding, the
+  expressions compiled for float rows;
+- per hook-orbit shape (the breadth-first step table of the hook orbit, a canonical form
+  of the rooted orbit, :class:`_Shape`): the traversal of the other hooks, the L check
+  tables, the relinks as slot pairs, and per embedding the classes of the unfolded R
+  with the slot that values each (first expressed slot, else first preserved slot).
+
+Per application the work is proportional to the matched orbits and to the result orbits
+that leave the rule (which get the new values): a breadth-first traversal, the checks of
+the match (hook orbits isomorphic, L letters and arcs, injectivity) every time, one
+evaluation per class, the relinks, the label writes, the spread outside the rule with its
+clash check (Lemma 2).  Semantics are those of the numpy path (the module docstring of
+:mod:`.engine`), property-tested against the literal unfolding.
+
+Values: ``vectorise=False`` or ``verify=True`` evaluate each class's expression with the
+rule's algebra (:func:`~gmaprewrite.orbitrules.terms.evaluate_expression`), as the
+literal application does.  Otherwise, on float columns, expressions built from labels,
+collects, numbers, parameters and the stock ``+ - * / vec center mix bary`` of
+:data:`~gmaprewrite.orbitrules.algebra.MODELLER_ALGEBRA` are evaluated on the stored
+float rows directly, each function mirroring the algebra's arithmetic step by step
+(same operations, same order — collects summed in the multiset's canonical order), so
+the values are the same floats; anything else (a user's function, a gather, an
+unlabelled read, a non-float result) falls back to the algebra for that embedding.
+
+Transactional: everything that can fail on the match, the values, or a missing value
+(E4) fails before the map changes; a clash found while spreading values (after the
+relinks) undoes the α entries and labels written, restores a column converted to
+object storage, and deletes the created darts.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+
+from ..data.terms import App, Const, Term
+from ..errors import EmbeddingError, GmapRewriteError, MatchError, Violation
+from ..gmap.store import GMap
+from ..schemes.terms import Collect, LabelOf
+from .terms import dart_path, evaluate_expression
+
+__all__ = ["LIMIT", "Plan", "apply_local", "plan_for"]
+
+#: The local path is taken when (number of darts of the hook orbit) × (number of nodes
+#: of the larger side) is at most this; larger matches go to the numpy path.
+LIMIT = 1024
+
+_SHAPES_PER_RULE = 256
+
+
+class _Unsupported(Exception):
+    """No row evaluation for this expression or these values (use the algebra)."""
+
+
+# -- rule-level plan ------------------------------------------------------------------------------
+class _EmbRule:
+    """Per (rule, embedding name, embedding orbit): expressions and open nodes."""
+
+    __slots__ = ("dims", "exprs", "open_dims", "open_nodes", "raw", "raw_ok")
+
+    def __init__(self, P: Plan, name: str, dims: frozenset[int]) -> None:
+        rule = P.rule
+        self.dims = tuple(sorted(dims))
+        self.exprs: dict[int, Term] = {}
+        for r, a in enumerate(P.R_nodes):
+            t = rule.expression(a, name)
+            if t is not None:
+                self.exprs[r] = t
+        self.open_dims = {
+            r: tuple(sorted(rule.open_dims(P.R_nodes[r]) & dims)) for r in P.preserved_r
+        }
+        self.open_nodes = [r for r in P.preserved_r if self.open_dims[r]]
+        self.raw: dict[int, Callable[[_Ctx, int], Any] | None] = {
+            r: _compile_raw(t, rule.algebra, P.hooks, P.orbit) for r, t in self.exprs.items()
+        }
+        self.raw_ok = all(f is not None for f in self.raw.values())
+
+
+class Plan:
+    """What one local application of a compiled rule needs that does not depend on the
+    map (built once per compiled rule, :func:`plan_for`)."""
+
+    def __init__(self, C: Any) -> None:
+        rule = C.rule
+        self.rule = rule
+        self.orbit: tuple[int, ...] = tuple(rule.orbit)
+        self.hooks: tuple[str, ...] = tuple(rule.hooks)
+        self.first = rule.hooks[0]
+        self.L_nodes = list(rule.left)
+        self.R_nodes = list(C.R_nodes)
+        self.idx = {a: r for r, a in enumerate(self.R_nodes)}
+        self.preserved_r = [r for r, a in enumerate(self.R_nodes) if a in rule.left]
+        self.added = [a for a in self.R_nodes if a not in rule.left]
+        self.deleted = list(rule.deleted)
+        self.L_order = tuple(C.L_order)
+        hooks = set(rule.hooks)
+        # a hook's letter equal to the orbit's dimension at its position holds by the
+        # traversal (first hook) or by the isomorphism check (other hooks)
+        self.L_checks = [
+            (a, p, x) for a, p, x in C.L_letters if not (a in hooks and x == self.orbit[p])
+        ]
+        self.L_arcs = tuple(C.L_arcs)
+        L_letters = set(C.L_letters)
+        L_arcs = {(frozenset((a, b)), i) for a, b, i in C.L_arcs}
+
+        def alone(a: str, i: int) -> bool:
+            return rule.dims("R", a).count(i) == 1
+
+        # R relinks that change something; a letter or arc that L has (checked by the
+        # match), alone in its dimension at its nodes, is the map's link already
+        self.R_letters = tuple(C.R_letters)
+        self.R_arcs = tuple(C.R_arcs)
+        self.letter_ops = [
+            (a, p, x)
+            for a, p, x in C.R_letters
+            if not (a in rule.left and (a, p, x) in L_letters and alone(a, x))
+        ]
+        self.arc_ops = [
+            (a, b, i)
+            for a, b, i in C.R_arcs
+            if not (
+                a in rule.left
+                and b in rule.left
+                and (frozenset((a, b)), i) in L_arcs
+                and alone(a, i)
+                and alone(b, i)
+            )
+        ]
+        self.params = sorted(rule.params)
+        self.consistent = bool(C.consistent)
+        # without violations the relinks are what the classes assume (one arc per
+        # dimension at every dart): the spread can skip the rule's own links
+        self.safe = not C.violations
+        self.width = max(len(self.R_nodes), len(self.L_nodes), 1)
+        self.shapes: dict[tuple[tuple[int, ...], ...], _Shape] = {}
+        self.embs: dict[tuple[str, frozenset[int]], _EmbRule] = {}
+
+    def emb(self, name: str, dims: frozenset[int]) -> _EmbRule:
+        key = (name, dims)
+        e = self.embs.get(key)
+        if e is None:
+            e = self.embs[key] = _EmbRule(self, name, dims)
+        return e
+
+
+def plan_for(C: Any) -> Plan:
+    """The local plan of a compiled rule (cached on it)."""
+    P = C.cache.get("local")
+    if P is None:
+        P = C.cache["local"] = Plan(C)
+    return P
+
+
+# -- shape-level plan ------------------------------------------------------------------------------
+class _EmbShape:
+    """The classes of one embedding in the unfolded R, for one hook-orbit shape."""
+
+    __slots__ = ("classes", "eval_at", "eval_rm", "expressed", "open_slots", "pres_at", "slot_k")
+
+    def __init__(self, P: Plan, S: _Shape, E: _EmbRule, dims: frozenset[int]) -> None:
+        N = S.N
+        steps = S.steps
+        nS = len(P.R_nodes) * N
+        up = list(range(nS))
+
+        def find(x: int) -> int:
+            while up[x] != x:
+                up[x] = up[up[x]]
+                x = up[x]
+            return x
+
+        def union(a: int, b: int) -> None:
+            ra, rb = find(a), find(b)
+            if ra < rb:
+                up[rb] = ra
+            elif rb < ra:
+                up[ra] = rb
+
+        for a, p, x in P.R_letters:
+            if x in dims:
+                base = P.idx[a] * N
+                st = steps[p]
+                for m in range(N):
+                    union(base + m, base + st[m])
+        for a, b, i in P.R_arcs:
+            if i in dims and a != b:
+                ba, bb = P.idx[a] * N, P.idx[b] * N
+                for m in range(N):
+                    union(ba + m, bb + m)
+        k_of_root: dict[int, int] = {}
+        slot_k = [0] * nS
+        classes: list[list[int]] = []
+        for s in range(nS):
+            r = find(s)
+            k = k_of_root.get(r)
+            if k is None:
+                k = k_of_root[r] = len(classes)
+                classes.append([])
+            classes[k].append(s)
+            slot_k[s] = k
+        self.classes = classes
+        self.slot_k = slot_k
+        exprs = E.exprs
+        pres = set(P.preserved_r)
+        self.eval_at = [next((s for s in c if s // N in exprs), -1) for c in classes]
+        self.pres_at = [next((s for s in c if s // N in pres), -1) for c in classes]
+        self.expressed = [k for k, s in enumerate(self.eval_at) if s >= 0]
+        self.eval_rm = [(k, *divmod(self.eval_at[k], N)) for k in self.expressed]
+        opened = set(E.open_nodes)
+        self.open_slots = [[s for s in c if s // N in opened] for c in classes]
+
+
+class _Shape:
+    """Per hook-orbit shape: traversal, check tables, relinks, embedding classes."""
+
+    __slots__ = (
+        "N",
+        "_groups",
+        "by_name",
+        "checks",
+        "embs",
+        "links",
+        "orbit",
+        "parent",
+        "steps",
+        "undo_slots",
+    )
+
+    def __init__(self, P: Plan, steps: tuple[tuple[int, ...], ...]) -> None:
+        k = len(P.orbit)
+        N = len(steps[0]) if k else 1
+        self.N = N
+        self.steps = steps
+        parent: list[tuple[int, int]] = [(0, 0)] * N
+        seen = [False] * N
+        seen[0] = True
+        for m in range(N):
+            for p in range(k):
+                j = steps[p][m]
+                if not seen[j]:
+                    seen[j] = True
+                    parent[j] = (m, p)
+        self.parent = parent[1:]
+        self.checks = [(a, p, x, steps[p]) for a, p, x in P.L_checks]
+        invol = [all(st[st[m]] == m for m in range(N)) for st in steps]
+        links: list[tuple[int, list[int], list[int]]] = []
+        for a, p, x in P.letter_ops:
+            base = P.idx[a] * N
+            st = steps[p]
+            ms = [m for m in range(N) if m <= st[m]] if invol[p] else list(range(N))
+            links.append((x, [base + m for m in ms], [base + st[m] for m in ms]))
+        for a, b, i in P.arc_ops:
+            ba, bb = P.idx[a] * N, P.idx[b] * N
+            ss = [ba + m for m in range(N)]
+            links.append((i, ss, ss if a == b else [bb + m for m in range(N)]))
+        self.links = links
+        pres = set(P.preserved_r)
+        seen_w: set[tuple[int, int]] = set()
+        undo: list[tuple[int, int]] = []
+        for i, ss, ts in links:
+            for s in (*ss, *ts):
+                if s // N in pres and (i, s) not in seen_w:
+                    seen_w.add((i, s))
+                    undo.append((i, s))
+        self.undo_slots = undo
+        self.embs: dict[tuple[str, frozenset[int]], _EmbShape] = {}
+        self.by_name: dict[str, tuple[Any, _EmbRule, _EmbShape]] = {}
+        self.orbit = P.orbit
+        self._groups: dict[Any, list[list[int]]] = {}
+
+    def groups(self, e: Any) -> list[list[int]]:
+        """The positions of the hook orbit grouped by ⟨orbit ∩ e⟩-classes, in the order
+        of their first position."""
+        g = self._groups.get(e)
+        if g is None:
+            N = self.N
+            up = list(range(N))
+
+            def find(x: int) -> int:
+                while up[x] != x:
+                    up[x] = up[up[x]]
+                    x = up[x]
+                return x
+
+            for p, i in enumerate(self.orbit):
+                if i in e:
+                    for m, j in enumerate(self.steps[p]):
+                        a, b = find(m), find(j)
+                        if a != b:
+                            up[max(a, b)] = min(a, b)
+            by: dict[int, list[int]] = {}
+            for m in range(N):
+                by.setdefault(find(m), []).append(m)
+            g = self._groups[e] = list(by.values())
+        return g
+
+    def emb(self, P: Plan, name: str, dims: frozenset[int]) -> _EmbShape:
+        key = (name, dims)
+        e = self.embs.get(key)
+        if e is None:
+            e = self.embs[key] = _EmbShape(P, self, P.emb(name, dims), dims)
+        return e
+
+
+# -- columns as memoryviews -------------------------------------------------------------------------
+_VIEWS: dict[int, tuple[Any, Any, list[memoryview], memoryview]] = {}
+
+
+def _views(col: Any) -> tuple[list[memoryview], memoryview]:
+    """Memoryviews of a float column's rows and mask (cached while the arrays live)."""
+    hit = _VIEWS.get(id(col))
+    if hit is not None and hit[0] is col.data and hit[1] is col.mask:
+        return hit[2], hit[3]
+    if len(_VIEWS) >= 16:
+        _VIEWS.clear()
+    data, mask = col.data, col.mask
+    mvs = [memoryview(data[j]) for j in range(data.shape[0])]
+    mk = memoryview(mask)
+    _VIEWS[id(col)] = (data, mask, mvs, mk)
+    return mvs, mk
+
+
+# -- row evaluation of expressions ---------------------------------------------------------------------
+class _Cols(dict):
+    """name → (row memoryviews, mask memoryview, scalar sort?) of the map's float columns."""
+
+    def __init__(self, M: GMap) -> None:
+        super().__init__()
+        self.M = M
+
+    def __missing__(self, name: str) -> tuple[list[memoryview], memoryview, bool]:
+        col = self.M._cols.get(name)
+        if col is None or col.codec is None or not col.codec.name.endswith("/float"):
+            raise _Unsupported
+        mvs, mk = _views(col)
+        c = self[name] = (mvs, mk, col.codec.sort == "real")
+        return c
+
+
+class _Ctx:
+    __slots__ = ("D", "M", "S", "algebra", "cols", "params", "rows")
+
+    def __init__(
+        self,
+        M: GMap,
+        D: Mapping[str, list[int]],
+        params: Mapping[str, Any],
+        algebra: Any,
+        S: _Shape,
+    ) -> None:
+        self.M = M
+        self.S = S
+        self.D = D
+        self.rows = M._rows_mv()
+        self.params = params
+        self.algebra = algebra
+        self.cols = _Cols(M)
+
+
+class _MS(list):
+    """A multiset of float rows, sorted (the canonical order of :class:`Multiset`)."""
+
+
+def _as_floats(v: Any) -> Any:
+    """An exact value (number, point, vector, colour) in floats, as Python's mixed
+    arithmetic with a float converts it."""
+    if isinstance(v, (int, float, Fraction)) and not isinstance(v, bool):
+        return float(v)
+    coords = getattr(v, "coords", None)
+    if isinstance(coords, tuple):
+        return tuple([float(c) for c in coords])
+    if all(hasattr(v, c) for c in ("r", "g", "b")):
+        return (float(v.r), float(v.g), float(v.b))
+    raise _Unsupported
+
+
+def _exact(t: Term, algebra: Any, params: Mapping[str, Any]) -> Any:
+    """A subterm without map reads, evaluated by the algebra."""
+    from ..schemes.terms import Param
+
+    if isinstance(t, Const):
+        return t.value
+    if isinstance(t, Param):
+        if t.name not in params:
+            raise _Unsupported
+        return params[t.name]
+    if isinstance(t, App):
+        return algebra.apply(t.name, tuple(_exact(a, algebra, params) for a in t.args))
+    raise _Unsupported
+
+
+# float arithmetic of the stock functions on float operands (the algebra's own
+# arithmetic reduces to it: its exact branches and normalisations need non-floats)
+def _g_plus(a: Any, b: Any) -> Any:
+    if isinstance(a, tuple):
+        return tuple([x + y for x, y in zip(a, b)])
+    return a + b
+
+
+def _g_minus(*args: Any) -> Any:
+    if len(args) == 1:
+        a = args[0]
+        return tuple([-x for x in a]) if isinstance(a, tuple) else -a
+    a, b = args
+    if isinstance(a, tuple):
+        return tuple([x - y for x, y in zip(a, b)])
+    return a - b
+
+
+def _g_times(a: Any, b: Any) -> Any:
+    if isinstance(a, tuple):
+        return tuple([x * b for x in a])
+    if isinstance(b, tuple):
+        return tuple([a * x for x in b])
+    return a * b
+
+
+def _g_divide(a: Any, b: Any) -> Any:
+    if b == 0:
+        raise _Unsupported  # the algebra raises its ZeroDivisionError
+    if isinstance(a, tuple):
+        return tuple([x / b for x in a])
+    return a / b
+
+
+def _g_vec(p: Any, q: Any) -> Any:
+    return tuple([b - a for a, b in zip(p, q)])
+
+
+def _g_half(p: Any, q: Any) -> Any:  # center (orbitrules.algebra) and mix (paper)
+    return tuple([(a + b) / 2 for a, b in zip(p, q)])
+
+
+def _g_bary(ms: Any) -> Any:  # paper.bary: sum in the multiset's order, from 0
+    n = len(ms)
+    return tuple([sum([p[k] for p in ms], 0) / n for k in range(len(ms[0]))])
+
+
+_FLOAT_FUNCTIONS: dict[str, Callable[..., Any]] = {
+    "+": _g_plus,
+    "-": _g_minus,
+    "*": _g_times,
+    "/": _g_divide,
+    "vec": _g_vec,
+    "center": _g_half,
+    "mix": _g_half,
+}
+
+
+def _stock(algebra: Any, name: str) -> bool:
+    """Every profile of *name* is implemented by the stock function of the modeller's
+    algebra (whose float arithmetic the row functions are)."""
+    from .algebra import MODELLER_ALGEBRA
+
+    syms = algebra.signature.profiles(name)
+    if not syms:
+        return False
+    try:
+        return all(algebra.implementation(s) is MODELLER_ALGEBRA.implementation(s) for s in syms)
+    except Exception:
+        return False
+
+
+def _dart_fn(root: str, path: tuple[int, ...]) -> Callable[[_Ctx, int], int]:
+    def go(ctx: _Ctx, m: int) -> int:
+        d = ctx.D[root][m]
+        rows = ctx.rows
+        for i in path:
+            if d < 0:
+                raise _Unsupported
+            d = rows[i][d]
+        return d
+
+    return go
+
+
+def _compile_raw(
+    t: Term, algebra: Any, hooks: tuple[str, ...] = (), orbit: tuple[int, ...] = ()
+) -> Callable[[_Ctx, int], Any] | None:
+    """*t* as a function ``(ctx, m) -> value in floats`` (a tuple of floats or a float)
+    when its value is computed from float rows (the value the algebra gives, in the
+    same float operations), else ``None``.  Subterms without map reads are evaluated
+    by the algebra and converted."""
+    fn, is_float = _fast(t, algebra, hooks, frozenset(orbit))
+    return fn if is_float else None
+
+
+def _fast(
+    t: Term, algebra: Any, hooks: Any = (), orbit: frozenset[int] = frozenset()
+) -> tuple[Any, bool]:
+    """(function, float-typed?); a function of ``None`` means no row evaluation."""
+    from ..schemes.terms import Param
+
+    if isinstance(t, LabelOf):
+        root, path = dart_path(t.node)
+        name = t.embedding
+        if not path:
+
+            def label0(ctx: _Ctx, m: int) -> Any:
+                d = ctx.D[root][m]
+                mvs, mk, scalar = ctx.cols[name]
+                if d < 0 or not mk[d]:
+                    raise _Unsupported
+                return mvs[0][d] if scalar else tuple([mv[d] for mv in mvs])
+
+            return label0, True
+        dart = _dart_fn(root, path)
+
+        def label(ctx: _Ctx, m: int) -> Any:
+            d = dart(ctx, m)
+            mvs, mk, scalar = ctx.cols[name]
+            if d < 0 or not mk[d]:
+                raise _Unsupported
+            return mvs[0][d] if scalar else tuple([mv[d] for mv in mvs])
+
+        return label, True
+    if isinstance(t, App) and t.name == "bary" and len(t.args) == 1:
+        c = t.args[0]
+        if not isinstance(c, Collect) or not _stock(algebra, "bary"):
+            return None, True
+        root, path = dart_path(c.node)
+        dart = _dart_fn(root, path)
+        name = c.embedding
+        outer = tuple(sorted(c.orbit.dims))
+        if not path and root in hooks and frozenset(outer) == orbit:
+            # the collect of a hook's own orbit: its darts and their classes are known
+            # from the traversal (the shape)
+
+            def bary_hook(ctx: _Ctx, m: int) -> Any:
+                mvs, mk, scalar = ctx.cols[name]
+                if scalar:
+                    raise _Unsupported
+                S = ctx.S
+                groups = S.groups(ctx.M._col(name).emb.orbit.dims)
+                return _g_bary(_hook_collect(ctx.D[root], groups, mvs, mk))
+
+            return bary_hook, True
+
+        def bary(ctx: _Ctx, m: int) -> Any:
+            d = dart(ctx, m)
+            mvs, mk, scalar = ctx.cols[name]
+            if d < 0 or scalar:
+                raise _Unsupported
+            return _g_bary(_raw_collect(ctx, d, outer, name, mvs, mk))
+
+        return bary, True
+    if isinstance(t, (Const, Param)) or (isinstance(t, App) and not _reads(t)):
+        if isinstance(t, Param) or any(isinstance(x, Param) for x in t.subterms()):
+            return (lambda ctx, m: _exact(t, ctx.algebra, ctx.params)), False
+        try:
+            v = _exact(t, algebra, {})
+        except Exception:
+            return None, False
+        return (lambda ctx, m: v), False
+    if isinstance(t, App):
+        g = _FLOAT_FUNCTIONS.get(t.name)
+        if g is None or not _stock(algebra, t.name):
+            return None, True
+        parts = [_fast(a, algebra, hooks, orbit) for a in t.args]
+        if any(f is None for f, _fl in parts):
+            return None, True
+        fs = [f if fl else _converted(f) for f, fl in parts]
+        if len(fs) == 1:
+            (f0,) = fs
+            return (lambda ctx, m: g(f0(ctx, m))), True
+        f0, f1 = fs
+        return (lambda ctx, m: g(f0(ctx, m), f1(ctx, m))), True
+    return None, True  # gathers, collects elsewhere, node terms as values, variables
+
+
+def _reads(t: Term) -> bool:
+    from ..schemes.terms import NodeVar
+
+    return any(isinstance(x, (LabelOf, Collect, NodeVar)) for x in t.subterms()) or any(
+        type(x).__name__ == "Gather" for x in t.subterms()
+    )
+
+
+def _converted(f: Callable[[_Ctx, int], Any]) -> Callable[[_Ctx, int], Any]:
+    return lambda ctx, m: _as_floats(f(ctx, m))
+
+
+def _hook_collect(
+    darts: list[int], groups: list[list[int]], mvs: list[memoryview], mk: memoryview
+) -> _MS:
+    """:func:`_raw_collect` of a hook orbit, whose classes are *groups* (positions)."""
+    out = _MS()
+    for g in groups:
+        val = None
+        for m in g:
+            y = darts[m]
+            if mk[y]:
+                v = tuple([mv[y] for mv in mvs])
+                if val is None:
+                    val = v
+                elif v != val:
+                    raise _Unsupported
+        if val is None:
+            raise _Unsupported
+        out.append(val)
+    out.sort()
+    return out
+
+
+def _raw_collect(
+    ctx: _Ctx, d: int, outer: tuple[int, ...], name: str, mvs: list[memoryview], mk: memoryview
+) -> _MS:
+    """``π⟨o′⟩(d)`` on float rows (:meth:`GMap.collect`), sorted, or :class:`_Unsupported`
+    (an unlabelled class, two values in a class: the algebra path reports them)."""
+    M = ctx.M
+    rows = ctx.rows
+    orows = [rows[i] for i in outer]
+    e = M._col(name).emb.orbit.dims
+    irows = [rows[i] for i in outer if i in e]
+    order = [d]
+    seen = {d}
+    k = 0
+    while k < len(order):
+        x = order[k]
+        k += 1
+        for r in orows:
+            y = r[x]
+            if y not in seen:
+                if y < 0:
+                    raise _Unsupported
+                seen.add(y)
+                order.append(y)
+    done: set[int] = set()
+    out = _MS()
+    for x in order:
+        if x in done:
+            continue
+        cls = [x]
+        done.add(x)
+        j = 0
+        while j < len(cls):
+            y = cls[j]
+            j += 1
+            for r in irows:
+                z = r[y]
+                if z >= 0 and z not in done:
+                    done.add(z)
+                    cls.append(z)
+        val = None
+        for y in cls:
+            if mk[y]:
+                v = tuple([mv[y] for mv in mvs])
+                if val is None:
+                    val = v
+                elif v != val:
+                    raise _Unsupported
+        if val is None:
+            raise _Unsupported
+        out.append(val)
+    out.sort()
+    return out
+
+
+_isfinite = math.isfinite
+
+
+# -- the application -----------------------------------------------------------------------------------
+class _Log:
+    """The undo record of one local application."""
+
+    __slots__ = ("M", "added", "alpha", "cols", "objects")
+
+    def __init__(self, M: GMap) -> None:
+        self.M = M
+        self.alpha: list[tuple[memoryview, int, int]] = []
+        self.objects: list[tuple[Any, int, bool, Any]] = []
+        self.cols: list[tuple[Any, Any]] = []  # column snapshots (before a conversion)
+        self.added: list[int] = []
+
+    def rollback(self) -> None:
+        for col, d, old_mask, old in reversed(self.objects):
+            col.mask[d] = old_mask
+            col.data[d] = old
+        for col, snap in reversed(self.cols):
+            col.codec, col.data, col.mask = snap.codec, snap.data, snap.mask
+        for row, d, old in reversed(self.alpha):
+            row[d] = old
+        if self.added:
+            self.M.delete_darts(self.added)
+        self.M._touch()
+
+
+def _clash(rule: Any, name: str, a: Any, b: Any, x: int, y: int) -> EmbeddingError:
+    return EmbeddingError(
+        f"{rule.name!r}: after the rewrite one {name}-orbit holds {a!r} and {b!r} — two parts "
+        "of the rule meet outside it (the overlap of Lemma 2) or the rule merges orbits "
+        "without an expression",
+        [Violation("Lemma 2 non-overlap", "clash outside the rule", (int(x), int(y)), clause=name)],
+    )
+
+
+def _e4(rule: Any, name: str) -> EmbeddingError:
+    return EmbeddingError(
+        f"{rule.name!r}: an {name}-orbit of new darts gets no value (no expression "
+        "and no preserved dart in it); give the rule an expression for it",
+        [
+            Violation(
+                "orbit rule consistency",
+                f"{name} orbit without value",
+                (),
+                clause="E4 missing expression",
+            )
+        ],
+    )
+
+
+def apply_local(
+    P: Plan,
+    M: GMap,
+    hs: Mapping[str, int],
+    params: Mapping[str, Any] | None,
+    verify: bool,
+    vectorise: bool | str,
+) -> tuple[dict[str, list[int]], list[int], list[int], int] | None:
+    """Apply at one match, or ``None`` when the hook orbit is too large (or has a
+    missing link) for the local path.  Returns (darts per R node, created, deleted,
+    number of darts outside the rule given a value)."""
+    rule = P.rule
+    size, alive = M._size, M._alive
+    for h, d in hs.items():
+        if not (type(d) is int and 0 <= d < size and alive[d]) and not M.is_dart(d):
+            raise MatchError(f"hook {h} is given {d!r}, which is not a live dart")
+    rows = M._rows_mv()
+    rs = [rows[i] for i in P.orbit]
+    # -- the hook orbit: breadth-first along the orbit's dimensions in word order ----------
+    d0 = int(hs[P.first])
+    darts = [d0]
+    index = {d0: 0}
+    steps: list[list[int]] = [[] for _ in rs]
+    cap = LIMIT // P.width
+    if cap <= 0:
+        return None
+    k = 0
+    while k < len(darts):
+        x = darts[k]
+        for r, st in zip(rs, steps):
+            y = r[x]
+            j = index.get(y)
+            if j is None:
+                if y < 0:
+                    return None
+                j = len(darts)
+                if j >= cap:
+                    return None
+                index[y] = j
+                darts.append(y)
+            st.append(j)
+        k += 1
+    key = tuple(map(tuple, steps))
+    S = P.shapes.get(key)
+    if S is None:
+        if len(P.shapes) >= _SHAPES_PER_RULE:
+            P.shapes.clear()
+        S = P.shapes[key] = _Shape(P, key)
+    N = S.N
+    # -- the match ------------------------------------------------------------------------
+    D: dict[str, list[int]] = {P.first: darts}
+    for h in P.hooks[1:]:
+        Dh = [int(hs[h])]
+        for pm, p in S.parent:
+            Dh.append(rs[p][Dh[pm]])
+        for r, st in zip(rs, S.steps):
+            if [r[x] for x in Dh] != [Dh[j] for j in st]:
+                raise MatchError(
+                    f"{rule.name!r}: the orbit of hook {h} at dart {hs[h]} is not isomorphic "
+                    f"to that of {P.first} at {hs[P.first]} along the traversal"
+                )
+        D[h] = Dh
+    for b, a, i in P.L_order:
+        row = rows[i]
+        D[b] = [row[x] for x in D[a]]
+    for a, p, x, st in S.checks:
+        row = rows[x]
+        Da = D[a]
+        if [row[y] for y in Da] != [Da[j] for j in st]:
+            m = next(m for m in range(N) if row[Da[m]] != Da[st[m]])
+            raise MatchError(
+                f"{rule.name!r} does not match: node {a} is labelled with {x} at position "
+                f"{p} but dart {Da[m]} has α{x} = {row[Da[m]]}, not {Da[st[m]]}"
+            )
+    for a, b, i in P.L_arcs:
+        row = rows[i]
+        Da, Db = D[a], D[b]
+        if [row[x] for x in Da] != Db or (a != b and [row[x] for x in Db] != Da):
+            raise MatchError(f"{rule.name!r} does not match: the L arc {a}–{i}–{b} has no image")
+    if len(P.L_nodes) > 1:
+        every = set(darts)
+        for a in P.L_nodes[1:]:
+            every.update(D[a])
+        if len(every) != N * len(P.L_nodes):
+            raise MatchError(
+                f"{rule.name!r} does not match injectively at these hooks: two rule darts would "
+                "be one dart of the map (matches are injective)"
+            )
+    pv = params or {}
+    if P.params:
+        missing = [p for p in P.params if p not in pv]
+        if missing:
+            raise GmapRewriteError(
+                f"rule {rule.name!r} needs the parameter(s) {', '.join('$' + p for p in missing)}"
+            )
+    # -- the values, read before any change -------------------------------------------------
+    R_nodes = P.R_nodes
+    todo = []
+    ctx: _Ctx | None = None
+    raw_allowed = vectorise is not False and not verify and P.consistent
+    for name, col in M._cols.items():
+        dims = col.emb.orbit.dims
+        ent = S.by_name.get(name)
+        if ent is None or ent[0] != dims:
+            fd = frozenset(dims)
+            E = P.emb(name, fd)
+            ent = S.by_name[name] = (dims, E, S.emb(P, name, fd))
+        _dims, E, ES = ent
+        codec = col.codec
+        vals: list[Any] = [None] * len(ES.classes)
+        rows_mode = codec is not None  # values are the column's rows (else objects)
+        if ES.expressed:
+            done = False
+            if raw_allowed and E.raw_ok and rows_mode and codec.name.endswith("/float"):
+                if ctx is None:
+                    ctx = _Ctx(M, D, pv, rule.algebra, S)
+                raw = E.raw
+                width = codec.width
+                try:
+                    for kk, r, m in ES.eval_rm:
+                        v = raw[r](ctx, m)  # type: ignore[misc]
+                        if type(v) is not tuple:
+                            v = (v,)
+                        if len(v) != width or not all(map(_isfinite, v)):
+                            raise _Unsupported
+                        vals[kk] = v
+                    done = True
+                except (_Unsupported, ArithmeticError, TypeError, ValueError, GmapRewriteError):
+                    pass
+            if not done:
+                _algebra_values(P, M, D, N, E, ES, vals, pv, verify or not P.consistent, name)
+                if rows_mode:
+                    enc = [codec.try_encode(vals[kk]) for kk in ES.expressed]
+                    if all(e is not None for e in enc):
+                        for kk, e in zip(ES.expressed, enc):
+                            vals[kk] = e
+                    else:
+                        rows_mode = False  # the column will turn to objects (col.set)
+        # classes without an expression: the old value of their first preserved dart
+        if len(ES.expressed) < len(vals):
+            if rows_mode:
+                mvs, mk = _views(col)
+            for kk, s in enumerate(ES.eval_at):
+                if s >= 0:
+                    continue
+                sp = ES.pres_at[kk]
+                if sp < 0:
+                    raise _e4(rule, name)
+                r, m = divmod(sp, N)
+                d = D[R_nodes[r]][m]
+                if rows_mode:
+                    vals[kk] = tuple([mv[d] for mv in mvs]) if mk[d] else None
+                else:
+                    vals[kk] = col.get(d) if col.mask[d] else None
+        todo.append((name, col, E, ES, vals, rows_mode))
+    # -- the change -------------------------------------------------------------------------
+    log = _Log(M)
+    deleted: list[int] = []
+    try:
+        DR: dict[str, list[int]] = {a: D[a] for a in R_nodes if a in D}
+        if P.added:
+            new = M.add_darts(N * len(P.added)).tolist()
+            log.added = new
+            for j, a in enumerate(P.added):
+                DR[a] = new[j * N : (j + 1) * N]
+            rows = M._rows_mv()
+        flat: list[int] = []
+        for a in R_nodes:
+            flat += DR[a]
+        alog = log.alpha
+        for a in P.deleted:
+            deleted += D[a]
+        if deleted:
+            # isolated until they are deleted at the end (the undo restores their links)
+            for row in rows:
+                for d in deleted:
+                    alog.append((row, d, row[d]))
+                    row[d] = d
+        for i, s in S.undo_slots:
+            row = rows[i]
+            d = flat[s]
+            alog.append((row, d, row[d]))
+        for i, ss, ts in S.links:
+            row = rows[i]
+            for s, t in zip(ss, ts):
+                row[flat[s]] = flat[t]
+            if ss is not ts:
+                for s, t in zip(ss, ts):
+                    row[flat[t]] = flat[s]
+        # every walk (and its clash check) before any label is written
+        writes = []
+        for name, col, E, ES, vals, rows_mode in todo:
+            out_d: list[int] = []
+            out_k: list[int] = []
+            if ES.expressed and E.open_nodes:
+                walk = _spread_safe if P.safe else _spread_all
+                walk(P, M, name, col, E, ES, vals, rows_mode, flat, N, out_d, out_k)
+            writes.append((col, ES, vals, rows_mode, out_d, out_k))
+        touched = 0
+        # columns turning into objects first (logged); then rows, which cannot fail
+        for col, ES, vals, rows_mode, out_d, out_k in writes:
+            if not rows_mode:
+                _write_objects(log, col, ES, vals, flat, log.added, out_d, out_k)
+                touched += len(out_d)
+    except BaseException:
+        log.rollback()
+        raise
+    for col, ES, vals, rows_mode, out_d, out_k in writes:
+        if rows_mode:
+            _write_rows(col, ES, vals, flat, out_d, out_k)
+            touched += len(out_d)
+    if deleted:
+        M.delete_darts(deleted)
+    M._touch()
+    return DR, log.added, deleted, touched
+
+
+def _algebra_values(
+    P: Plan,
+    M: GMap,
+    D: Mapping[str, list[int]],
+    N: int,
+    E: _EmbRule,
+    ES: _EmbShape,
+    vals: list[Any],
+    params: Mapping[str, Any],
+    check_all: bool,
+    name: str,
+) -> None:
+    """The class values by the algebra (the literal evaluation); with *check_all*, every
+    expressed slot is evaluated and must give its class's value."""
+    rule = P.rule
+    L_nodes = P.L_nodes
+
+    def value_at(s: int) -> Any:
+        r, m = divmod(s, N)
+        asg = {b: D[b][m] for b in L_nodes}
+        return evaluate_expression(
+            E.exprs[r], assignment=asg, view=M, algebra=rule.algebra, params=params
+        )
+
+    for kk in ES.expressed:
+        vals[kk] = value_at(ES.eval_at[kk])
+    if not check_all:
+        return
+    for r in E.exprs:
+        for m in range(N):
+            s = r * N + m
+            kk = ES.slot_k[s]
+            v = value_at(s)
+            if v != vals[kk]:
+                raise EmbeddingError(
+                    f"{rule.name!r}: the {name}-orbit of the result containing the copy of "
+                    f"dart {D[P.first][m]} in {P.R_nodes[r]} gets two values, {vals[kk]!r} and "
+                    f"{v!r}: the rule is not embedding-consistent here",
+                    [
+                        Violation(
+                            "orbit rule consistency",
+                            f"two values {vals[kk]!r} and {v!r}",
+                            (),
+                            clause="dynamic",
+                        )
+                    ],
+                )
+
+
+def _show(col: Any, v: Any, rows_mode: bool) -> Any:
+    if rows_mode and v is not None:
+        return col.codec.decode(list(v))
+    return v
+
+
+def _spread_safe(
+    P: Plan,
+    M: GMap,
+    name: str,
+    col: Any,
+    E: _EmbRule,
+    ES: _EmbShape,
+    vals: list[Any],
+    rows_mode: bool,
+    flat: list[int],
+    N: int,
+    out_d: list[int],
+    out_k: list[int],
+) -> None:
+    """The darts outside the rule that the expressed open classes reach in the result,
+    with their class (appended to *out_d*, *out_k*); a rule dart of another value
+    reached is the clash of Lemma 2.
+
+    Each result ⟨e⟩-orbit holding an expressed class is walked once: a class is entered
+    at its darts of open nodes, which step along their open dimensions only (their other
+    dimensions lead, the rule being without violations, to darts of the same class); a
+    dart outside the rule steps along every dimension of e; reaching a rule dart enters
+    its class, whose value must be the walk's."""
+    rows = M._rows_mv()
+    erows = [rows[i] for i in E.dims]
+    node_rows = {r: [rows[i] for i in E.open_dims[r]] for r in E.open_nodes}
+    rule_k = dict(zip(flat, ES.slot_k))
+    classes = ES.classes
+    open_slots = ES.open_slots
+    entered = [False] * len(vals)
+    # darts already reached: outside darts, and every dart of an entered class
+    seen: set[int] = set()
+    for k in ES.expressed:
+        if entered[k] or not open_slots[k]:
+            continue
+        entered[k] = True
+        seen.update([flat[s] for s in classes[k]])
+        vk = vals[k]
+        start = j = len(out_d)
+        pend = [k]
+        while pend:
+            kk = pend.pop()
+            for s in open_slots[kk]:
+                x = flat[s]
+                for row in node_rows[s // N]:
+                    y = row[x]
+                    if y in seen:
+                        continue
+                    ky = rule_k.get(y)
+                    if ky is None:
+                        seen.add(y)
+                        out_d.append(y)
+                    else:  # a rule dart of a class not entered yet
+                        if vals[ky] != vk:
+                            raise _clash(
+                                P.rule,
+                                name,
+                                _show(col, vals[ky], rows_mode),
+                                _show(col, vk, rows_mode),
+                                x,
+                                y,
+                            )
+                        entered[ky] = True
+                        seen.update([flat[t] for t in classes[ky]])
+                        pend.append(ky)
+            # the outside darts found so far, breadth-first (out_d is the queue)
+            while j < len(out_d):
+                x = out_d[j]
+                j += 1
+                for row in erows:
+                    y = row[x]
+                    if y in seen:
+                        continue
+                    ky = rule_k.get(y)
+                    if ky is None:
+                        seen.add(y)
+                        out_d.append(y)
+                    else:
+                        if vals[ky] != vk:
+                            raise _clash(
+                                P.rule,
+                                name,
+                                _show(col, vals[ky], rows_mode),
+                                _show(col, vk, rows_mode),
+                                x,
+                                y,
+                            )
+                        entered[ky] = True
+                        seen.update([flat[t] for t in classes[ky]])
+                        pend.append(ky)
+        out_k.extend([k] * (len(out_d) - start))
+
+
+def _spread_all(
+    P: Plan,
+    M: GMap,
+    name: str,
+    col: Any,
+    E: _EmbRule,
+    ES: _EmbShape,
+    vals: list[Any],
+    rows_mode: bool,
+    flat: list[int],
+    N: int,
+    out_d: list[int],
+    out_k: list[int],
+) -> None:
+    """:func:`_spread_safe` for rules with violations: every dart reached steps along
+    every dimension of e (the relinks may not be what the classes assume)."""
+    slot_k = ES.slot_k
+    rule_k = dict(zip(flat, slot_k))
+    expressed = set(ES.expressed)
+    rows = M._rows_mv()
+    erows = [rows[i] for i in E.dims]
+    assigned: dict[int, int] = {}
+    for r in E.open_nodes:
+        base = r * N
+        for m in range(N):
+            s = base + m
+            k = slot_k[s]
+            if k not in expressed:
+                continue
+            d0 = flat[s]
+            if d0 in assigned:
+                continue
+            assigned[d0] = k
+            stack = [d0]
+            while stack:
+                x = stack.pop()
+                for row in erows:
+                    y = row[x]
+                    ka = assigned.get(y)
+                    if ka is None:
+                        ka = rule_k.get(y)
+                        if ka is None:
+                            assigned[y] = k
+                            out_d.append(y)
+                            out_k.append(k)
+                            stack.append(y)
+                            continue
+                        assigned[y] = ka
+                        stack.append(y)
+                    if ka != k and vals[ka] != vals[k]:
+                        raise _clash(
+                            P.rule,
+                            name,
+                            _show(col, vals[ka], rows_mode),
+                            _show(col, vals[k], rows_mode),
+                            x,
+                            y,
+                        )
+
+
+_NUMPY_WRITES = 128  # from this many darts, one numpy write is cheaper than memoryviews
+
+
+def _write_objects(
+    log: _Log,
+    col: Any,
+    ES: _EmbShape,
+    vals: list[Any],
+    flat: list[int],
+    fresh: list[int],
+    out_d: list[int],
+    out_k: list[int],
+) -> None:
+    """Label the R darts and the outside darts reached with Python values (an object
+    column, or a column that a value without an exact row turns into one), logged."""
+    darts = flat + out_d
+    ks = ES.slot_k + out_k
+    if col.codec is not None:
+        # col.set converts the column; the snapshot restores it
+        log.cols.append((col, col.copy()))
+        by_k: dict[int, list[int]] = {}
+        for d, kk in zip(darts, ks):
+            by_k.setdefault(kk, []).append(d)
+        for kk, ds in by_k.items():
+            col.set(np.asarray(ds, dtype=np.int64), vals[kk])
+        return
+    new = set(fresh)
+    obj = log.objects
+    for d, kk in zip(darts, ks):
+        v = vals[kk]
+        if d not in new:
+            obj.append((col, d, bool(col.mask[d]), col.data[d]))
+        col.data[d] = v
+        col.mask[d] = v is not None
+
+
+def _write_rows(
+    col: Any,
+    ES: _EmbShape,
+    vals: list[Any],
+    flat: list[int],
+    out_d: list[int],
+    out_k: list[int],
+) -> None:
+    """Label the R darts and the outside darts reached with rows (``None``: unlabelled)
+    of a numeric column.  Nothing can fail here, so nothing is logged."""
+    darts = flat + out_d
+    ks = ES.slot_k + out_k
+    if None in vals:
+        mvs, mk = _views(col)
+        for d, kk in zip(darts, ks):
+            v = vals[kk]
+            if v is None:
+                mk[d] = False
+            else:
+                for mv, x in zip(mvs, v):
+                    mv[d] = x
+                mk[d] = True
+        return
+    if len(darts) >= _NUMPY_WRITES:
+        idx = np.asarray(darts, dtype=np.int64)
+        table = np.asarray(vals, dtype=np.float64).reshape(len(vals), -1)
+        col.data[:, idx] = table[np.asarray(ks, dtype=np.int64)].T
+        col.mask[idx] = True
+        return
+    mvs, mk = _views(col)
+    if len(mvs) == 3:
+        m0, m1, m2 = mvs
+        for d, kk in zip(darts, ks):
+            v0, v1, v2 = vals[kk]
+            m0[d] = v0
+            m1[d] = v1
+            m2[d] = v2
+            mk[d] = True
+        return
+    for d, kk in zip(darts, ks):
+        for mv, x in zip(mvs, vals[kk]):
+            mv[d] = x
+        mk[d] = True

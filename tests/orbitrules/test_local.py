@@ -1,0 +1,381 @@
+"""The local path of the engine (one application on a small orbit in plain Python,
+:mod:`gmaprewrite.orbitrules.local`) against the literal unfolding and the numpy path.
+
+On random maps and hooks every library rule is applied literally (unfold + DPO), by the
+local path and by the numpy path (forced with ``LIMIT = 0``): all fail or all succeed
+with isomorphic results (values compared exactly).  The row evaluation of expressions
+(float columns, ``vectorise="auto"``) gives exactly the algebra's values.  A failed local
+application — on the match, on a value, or on a clash found after the relinks — leaves
+the map equal to what it was (``==``: darts, α, names, values).
+"""
+
+from __future__ import annotations
+
+import contextlib
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from gmaprewrite.data.paper import Point, Vector
+from gmaprewrite.errors import EmbeddingError, GmapRewriteError
+from gmaprewrite.gmap.build import cube, disjoint_union, grid_quads, polygon
+from gmaprewrite.orbitrules import apply, engine, load_orbit_library, load_orules
+from gmaprewrite.orbitrules import local as local_path
+from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
+
+from ._kit import both, same_map
+
+LIB = load_orbit_library()
+LOCAL_2D = [
+    "triangulate",
+    "triangulate_color",
+    "cone_face",
+    "extrude_face",
+    "insert_vertex",
+    "collapse_edge",
+    "sew_a0",
+    "sew_a1",
+    "sew_a2",
+    "unsew_a0",
+    "unsew_a1",
+    "unsew_a2",
+]
+WHOLE_2D = ["catmull_clark", "doo_sabin", "loop_subdivision", "dual", "duplicate"]
+EMB = ["pos: <1 2> -> point2D", "col: <0 1> -> color"]
+LOCAL_3D = ["extrude_3d", "cone_3d", "insert_vertex_3d", "triangulate_3d", "unsew_a3_3d"]
+
+
+def params_for(rule, dim="2D", exact=True):
+    if not rule.params:
+        return None
+    if exact:
+        return {"v": Vector(1, 2) if dim == "2D" else Vector(1, 2, 3)}
+    return {"v": Vector(0.25, -1.5) if dim == "2D" else Vector(0.25, -1.5, 0.1)}
+
+
+@contextlib.contextmanager
+def numpy_path():
+    old = local_path.LIMIT
+    local_path.LIMIT = 0
+    try:
+        yield
+    finally:
+        local_path.LIMIT = old
+
+
+def run(rule, M, hooks, params=None, **kw):
+    """The result of applying on a copy, or the exception; and the copy."""
+    D = M.copy()
+    try:
+        apply(rule, D, hooks, params, **kw)
+    except GmapRewriteError as exc:
+        return exc, D
+    return D, D
+
+
+def failed(x):
+    return isinstance(x, GmapRewriteError)
+
+
+def check_all_paths(rule, M, hooks, dim="2D", exact=True):
+    params = params_for(rule, dim, exact)
+    lit, _ = both(rule, M, hooks, params)
+    loc, after_loc = run(rule, M, hooks, params, vectorise=False)
+    rows, after_rows = run(rule, M, hooks, params)
+    with numpy_path():
+        num, _ = run(rule, M, hooks, params, vectorise=False)
+    assert failed(lit) == failed(loc) == failed(num) == failed(rows), (
+        rule.name,
+        hooks,
+        lit,
+        loc,
+        num,
+        rows,
+    )
+    if failed(loc):
+        # transactional: nothing changed
+        assert after_loc == M and after_rows == M, (rule.name, hooks)
+        return False
+    assert same_map(lit, loc), (rule.name, hooks)
+    assert same_map(num, loc), (rule.name, hooks)
+    assert same_map(rows, loc), (rule.name, hooks)
+    assert not loc.validate()
+    return True
+
+
+def _jittered(M, seed):
+    rng = np.random.default_rng(seed)
+    for r in M.representatives(M.embedding("pos").orbit).tolist():
+        p = M.label(r, "pos")
+        M.set_orbit_label(r, "pos", Point(*[float(c) + rng.normal() * 0.1 for c in p.coords]))
+    return M
+
+
+# -- the three paths agree ------------------------------------------------------------------------
+@settings(max_examples=60)
+@given(st.data())
+def test_local_numpy_and_literal_agree_on_random_maps(data):
+    M = data.draw(embedded_gmaps(EMB, maps=gmaps(dim=2, max_darts=8)))
+    rule = LIB[data.draw(st.sampled_from(LOCAL_2D + WHOLE_2D))]
+    ds = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+    check_all_paths(rule, M, hooks)
+
+
+@settings(max_examples=30)
+@given(st.data())
+def test_local_numpy_and_literal_agree_on_partial_maps(data):
+    """Some orbits unlabelled: row reads fall back, inherited values may be ⊥."""
+    M = data.draw(embedded_gmaps(EMB, maps=gmaps(dim=2, max_darts=8), total=False))
+    rule = LIB[data.draw(st.sampled_from(LOCAL_2D))]
+    ds = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+    params = params_for(rule)
+    loc, after = run(rule, M, hooks, params)
+    with numpy_path():
+        num, _ = run(rule, M, hooks, params)
+    assert failed(loc) == failed(num), (rule.name, hooks, loc, num)
+    if failed(loc):
+        assert after == M
+    else:
+        assert same_map(loc, num)
+
+
+@settings(max_examples=40)
+@given(st.data())
+def test_row_evaluation_is_the_algebra_on_float_surfaces(data):
+    """Float positions (jittered): the row evaluation of the local path gives the
+    algebra's floats exactly; the literal and numpy paths agree."""
+    M = _jittered(data.draw(surfaces(max_size=3)), data.draw(st.integers(0, 99)))
+    name = data.draw(
+        st.sampled_from(
+            [
+                "triangulate",
+                "cone_face",
+                "extrude_face",
+                "insert_vertex",
+                "collapse_edge",
+                "sew_a2",
+                "unsew_a2",
+                "sew_a0",
+            ]
+        )
+    )
+    rule = LIB[name]
+    dim = M.embedding("pos").sort[-2:]
+    ds = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+    exact = data.draw(st.booleans())
+    check_all_paths(rule, M, hooks, dim, exact)
+
+
+@settings(max_examples=30)
+@given(st.data())
+def test_sewing_two_float_polygons_all_paths(data):
+    """Sewings merge vertices at their middle (``center``): float rows, exact."""
+    ks = data.draw(st.tuples(st.integers(1, 5), st.integers(1, 5)))
+    A = _jittered(polygon(ks[0]), data.draw(st.integers(0, 99)))
+    B = _jittered(polygon(ks[1]), data.draw(st.integers(0, 99)))
+    M = disjoint_union(A, B)
+    rule = LIB[data.draw(st.sampled_from(["sew_a0", "sew_a1", "sew_a2"]))]
+    a = data.draw(st.integers(0, len(A) - 1))
+    b = len(A) + data.draw(st.integers(0, len(B) - 1))
+    if rule.name != "sew_a2":
+        # sew_a0/a1 need free darts: open the polygons at the chosen darts first
+        for d in (a, b):
+            i = 0 if rule.name == "sew_a0" else 1
+            M.unsew(i, d) if M.alpha(d, i) != d else None
+    check_all_paths(rule, M, [a, b], exact=False)
+
+
+def test_3d_rules_on_the_cube_all_paths():
+    for name in LOCAL_3D:
+        for d in (0, 7, 30):
+            check_all_paths(LIB[name], _jittered(cube(dim=3), d), d, "3D", exact=False)
+
+
+def _row(k):
+    parts = []
+    for c in range(k):
+        C = cube(dim=3)
+        dd, _ = C.values("pos")
+        C.set_values(np.arange(len(C)), "pos", dd.T + np.array([float(c), 0, 0]))
+        parts.append(C)
+    return disjoint_union(*parts)
+
+
+def _pairs(M, k):
+    def key(d):
+        p = M.label(d, "pos")
+        q = M.label(M.alpha(d, 0), "pos")
+        r = M.label(M.alpha(M.alpha(d, 1), 0), "pos")
+        return (p.coords, q.coords, r.coords)
+
+    first = next(
+        d
+        for d in range(48)
+        if M.label(d, "pos").x == 1
+        and M.label(M.alpha(d, 0), "pos").x == 1
+        and M.label(M.alpha(M.alpha(d, 1), 0), "pos").x == 1
+    )
+    out = []
+    for c in range(k - 1):
+        a = first + 48 * c
+        b = next(e for e in range(48 * (c + 1), 48 * (c + 2)) if key(e) == key(a))
+        out.append((a, b))
+    return out
+
+
+def test_sewing_a_row_of_cubes_all_paths():
+    """The benchmark's workload: SewA3 of the shared faces one by one, then UnSewA3;
+    also with the second cube moved (the sewn vertices move to the middle)."""
+    M = _row(4)
+    pairs = _pairs(M, 4)
+    moved = M.copy()
+    for d in range(48, 96):
+        p = moved.label(d, "pos")
+        moved.set_label(d, "pos", Point(p.x + 0.25, p.y, p.z - 0.125))
+    for G in (M, moved):
+        seq, ref = G.copy(), G.copy()
+        for a, b in pairs:
+            assert check_all_paths(LIB["sew_a3_3d"], seq, [a, b], "3D")
+            apply(LIB["sew_a3_3d"], seq, [a, b])
+            with numpy_path():
+                apply(LIB["sew_a3_3d"], ref, [a, b])
+            assert seq == ref
+        for a, _b in pairs:
+            assert check_all_paths(LIB["unsew_a3_3d"], seq, a, "3D")
+            apply(LIB["unsew_a3_3d"], seq, a)
+            with numpy_path():
+                apply(LIB["unsew_a3_3d"], ref, a)
+            assert seq == ref
+        if G is M:  # the cubes touch: the middle of each pair is the old vertex
+            assert same_map(seq, G)
+
+
+# -- failures leave the map as it was -------------------------------------------------------------
+def test_a_clash_after_the_relinks_is_undone():
+    """sew_a2 of two edges of one square sharing a vertex: the two merged vertices meet
+    outside the rule with two values (Lemma 2) — found after the relinks, undone."""
+    for M, hooks in ((polygon(4), [0, 2]), (grid_quads(2, 1), [0, 6])):
+        before = M.copy()
+        with pytest.raises(EmbeddingError, match="Lemma 2"):
+            apply(LIB["sew_a2"], M, hooks)
+        assert before == M
+        with numpy_path(), pytest.raises(EmbeddingError):
+            apply(LIB["sew_a2"], M, hooks)
+        assert same_map(M, before)
+
+
+@settings(max_examples=60)
+@given(st.data())
+def test_failed_local_applications_leave_the_map_equal(data):
+    M = data.draw(
+        st.one_of(
+            embedded_gmaps(EMB, maps=gmaps(dim=2, max_darts=8)),
+            surfaces(max_size=2),
+        )
+    )
+    rule = LIB[data.draw(st.sampled_from(LOCAL_2D))]
+    ds = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+    before = M.copy()
+    dim = M.embedding("pos").sort[-2:]
+    try:
+        apply(rule, M, hooks, params_for(rule, dim))
+    except GmapRewriteError:
+        assert before == M
+    else:
+        assert not M.validate()
+
+
+def test_an_inconsistent_rule_applied_unsafely_is_undone():
+    bad = next(
+        iter(
+            load_orules(
+                "dimension 2\nembedding pos: <1 2> -> point2D\n"
+                "rule r\n orbit <0 2>\n L:\n  n0 <0 2>\n R:\n  n0 <_ 2> [pos = n0.pos]\n  n1 <1 2>\n"
+                "  n0 -0- n1\nend"
+            ).values()
+        )
+    )
+    M = grid_quads(2, 2)
+    before = M.copy()
+    with pytest.raises(GmapRewriteError):
+        apply(bad, M, 2, unsafe=True)
+    assert before == M
+
+
+# -- the row evaluation only mirrors the stock algebra ----------------------------------------------
+def test_a_user_function_is_evaluated_by_its_algebra():
+    """An algebra overriding ``center``: the local path must call it, not the float
+    arithmetic of the stock one."""
+    from gmaprewrite.orbitrules import OrbitRule
+
+    base = LIB["sew_a2"]
+    alg = base.algebra.extend(functions={"center": lambda p, q: p})
+    rule = OrbitRule(
+        "sew_first",
+        base.dimension,
+        base.orbit,
+        left=base.left,
+        right=base.right,
+        left_arcs=base.left_arcs,
+        right_arcs=base.right_arcs,
+        hooks=base.hooks,
+        expressions=base.expressions,
+        embeddings=base.embeddings,
+        algebra=alg,
+    )
+    M = disjoint_union(polygon(4), polygon(4))
+    M.set_values(np.arange(8, 16), "pos", M.values("pos")[0].T[8:16] + np.array([0.5, 7.0]))
+    a, b = 0, 8
+    got = M.copy()
+    apply(rule, got, [a, b])
+    assert got.label(a, "pos") == M.label(a, "pos")  # the first point, not the middle
+    lit, _ = both(rule, M, [a, b])
+    assert same_map(lit, got)
+
+
+def test_plans_are_cached_per_rule_and_embeddings():
+    M = polygon(5)
+    apply(LIB["triangulate"], M, 0)
+    C = engine._prepare(LIB["triangulate"], M, False)
+    assert engine._prepare(LIB["triangulate"], M, False) is C
+    P = local_path.plan_for(C)
+    assert local_path.plan_for(C) is P
+    n = len(P.shapes)
+    apply(LIB["triangulate"], polygon(5), 0)
+    assert len(P.shapes) == n  # the same face shape
+    apply(LIB["triangulate"], polygon(7), 0)
+    assert len(P.shapes) == n + 1
+
+
+def test_the_local_path_is_taken_for_small_orbits_only(monkeypatch):
+    calls = []
+    real = engine._instances
+    monkeypatch.setattr(engine, "_instances", lambda *a: calls.append(1) or real(*a))
+    apply(LIB["triangulate"], polygon(6), 0)
+    assert not calls
+    big = polygon(local_path.LIMIT)  # 2 * LIMIT darts in the face
+    apply(LIB["triangulate"], big, 0)
+    assert calls and not big.validate()
+
+
+@settings(max_examples=25)
+@given(st.data())
+def test_verify_evaluates_every_slot_and_changes_nothing_else(data):
+    """``verify=True`` evaluates each expression at every slot with the algebra (the
+    library's rules are consistent: the same result as without)."""
+    M = _jittered(data.draw(surfaces(max_size=2)), data.draw(st.integers(0, 99)))
+    rule = LIB[data.draw(st.sampled_from(["triangulate", "cone_face", "insert_vertex"]))]
+    dim = M.embedding("pos").sort[-2:]
+    hooks = [data.draw(st.sampled_from(M.darts().tolist())) for _ in rule.hooks]
+    params = params_for(rule, dim, exact=False)
+    plain, _ = run(rule, M, hooks, params)
+    checked, _ = run(rule, M, hooks, params, verify=True)
+    assert failed(plain) == failed(checked)
+    if not failed(plain):
+        assert plain == checked
