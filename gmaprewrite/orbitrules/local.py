@@ -131,6 +131,8 @@ class Plan:
             for a, p, x in C.R_letters
             if not (a in rule.left and (a, p, x) in L_letters and alone(a, x))
         ]
+        # (created darts are loops in every dimension: a loop on an added node, alone
+        # in its dimension there, is there already)
         self.arc_ops = [
             (a, b, i)
             for a, b, i in C.R_arcs
@@ -141,6 +143,7 @@ class Plan:
                 and alone(a, i)
                 and alone(b, i)
             )
+            and not (a == b and a not in rule.left and alone(a, i))
         ]
         self.params = sorted(rule.params)
         self.consistent = bool(C.consistent)
@@ -149,6 +152,7 @@ class Plan:
         self.safe = not C.violations
         self.width = max(len(self.R_nodes), len(self.L_nodes), 1)
         self.shapes: dict[tuple[tuple[int, ...], ...], _Shape] = {}
+        self.last: _Shape | None = None  # the shape of the last application
         self.embs: dict[tuple[str, frozenset[int]], _EmbRule] = {}
 
     def emb(self, name: str, dims: frozenset[int]) -> _EmbRule:
@@ -171,7 +175,16 @@ def plan_for(C: Any) -> Plan:
 class _EmbShape:
     """The classes of one embedding in the unfolded R, for one hook-orbit shape."""
 
-    __slots__ = ("classes", "eval_at", "eval_rm", "expressed", "open_slots", "pres_at", "slot_k")
+    __slots__ = (
+        "classes",
+        "eval_at",
+        "eval_rm",
+        "exits",
+        "expressed",
+        "open_slots",
+        "pres_at",
+        "slot_k",
+    )
 
     def __init__(self, P: Plan, S: _Shape, E: _EmbRule, dims: frozenset[int]) -> None:
         N = S.N
@@ -224,6 +237,8 @@ class _EmbShape:
         self.eval_rm = [(k, *divmod(self.eval_at[k], N)) for k in self.expressed]
         opened = set(E.open_nodes)
         self.open_slots = [[s for s in c if s // N in opened] for c in classes]
+        # per class: (slot, dimension) of the steps that may leave the rule
+        self.exits = [[(s, i) for s in os for i in E.open_dims[s // N]] for os in self.open_slots]
 
 
 class _Shape:
@@ -745,34 +760,39 @@ def apply_local(
     rs = [rows[i] for i in P.orbit]
     # -- the hook orbit: breadth-first along the orbit's dimensions in word order ----------
     d0 = int(hs[P.first])
-    darts = [d0]
-    index = {d0: 0}
-    steps: list[list[int]] = [[] for _ in rs]
     cap = LIMIT // P.width
     if cap <= 0:
         return None
-    k = 0
-    while k < len(darts):
-        x = darts[k]
-        for r, st in zip(rs, steps):
-            y = r[x]
-            j = index.get(y)
-            if j is None:
-                if y < 0:
-                    return None
-                j = len(darts)
-                if j >= cap:
-                    return None
-                index[y] = j
-                darts.append(y)
-            st.append(j)
-        k += 1
-    key = tuple(map(tuple, steps))
-    S = P.shapes.get(key)
-    if S is None:
-        if len(P.shapes) >= _SHAPES_PER_RULE:
-            P.shapes.clear()
-        S = P.shapes[key] = _Shape(P, key)
+    S = P.last
+    darts = _replay(S, rs, d0) if S is not None and cap >= S.N else None
+    if darts is None:
+        # the traversal itself (the shape differs from the last one's)
+        darts = [d0]
+        index = {d0: 0}
+        steps: list[list[int]] = [[] for _ in rs]
+        k = 0
+        while k < len(darts):
+            x = darts[k]
+            for r, st in zip(rs, steps):
+                y = r[x]
+                j = index.get(y)
+                if j is None:
+                    if y < 0:
+                        return None
+                    j = len(darts)
+                    if j >= cap:
+                        return None
+                    index[y] = j
+                    darts.append(y)
+                st.append(j)
+            k += 1
+        key = tuple(map(tuple, steps))
+        S = P.shapes.get(key)
+        if S is None:
+            if len(P.shapes) >= _SHAPES_PER_RULE:
+                P.shapes.clear()
+            S = P.shapes[key] = _Shape(P, key)
+        P.last = S
     N = S.N
     # -- the match ------------------------------------------------------------------------
     D: dict[str, list[int]] = {P.first: darts}
@@ -942,6 +962,24 @@ def apply_local(
     return DR, log.added, deleted, touched
 
 
+def _replay(S: _Shape, rs: list[memoryview], d0: int) -> list[int] | None:
+    """The breadth-first traversal from *d0* when its orbit has the shape *S*: the darts
+    reached along *S*'s tree, if every step of *S*'s table holds and they are distinct
+    (then the traversal would meet them in this order); else ``None``."""
+    darts = [d0]
+    for pm, p in S.parent:
+        y = rs[p][darts[pm]]
+        if y < 0:
+            return None
+        darts.append(y)
+    for r, st in zip(rs, S.steps):
+        if [r[x] for x in darts] != [darts[j] for j in st]:
+            return None
+    if len(set(darts)) != len(darts):
+        return None
+    return darts
+
+
 def _algebra_values(
     P: Plan,
     M: GMap,
@@ -1022,46 +1060,34 @@ def _spread_safe(
     its class, whose value must be the walk's."""
     rows = M._rows_mv()
     erows = [rows[i] for i in E.dims]
-    node_rows = {r: [rows[i] for i in E.open_dims[r]] for r in E.open_nodes}
     rule_k = dict(zip(flat, ES.slot_k))
-    classes = ES.classes
-    open_slots = ES.open_slots
+    get = rule_k.get
+    exits = ES.exits
     entered = [False] * len(vals)
-    # darts already reached: outside darts, and every dart of an entered class
-    seen: set[int] = set()
+    seen: set[int] = set()  # the outside darts reached
     for k in ES.expressed:
-        if entered[k] or not open_slots[k]:
+        if entered[k] or not exits[k]:
             continue
         entered[k] = True
-        seen.update([flat[s] for s in classes[k]])
         vk = vals[k]
         start = j = len(out_d)
         pend = [k]
         while pend:
-            kk = pend.pop()
-            for s in open_slots[kk]:
+            for s, i in exits[pend.pop()]:
                 x = flat[s]
-                for row in node_rows[s // N]:
-                    y = row[x]
-                    if y in seen:
-                        continue
-                    ky = rule_k.get(y)
-                    if ky is None:
-                        seen.add(y)
-                        out_d.append(y)
-                    else:  # a rule dart of a class not entered yet
-                        if vals[ky] != vk:
-                            raise _clash(
-                                P.rule,
-                                name,
-                                _show(col, vals[ky], rows_mode),
-                                _show(col, vk, rows_mode),
-                                x,
-                                y,
-                            )
-                        entered[ky] = True
-                        seen.update([flat[t] for t in classes[ky]])
-                        pend.append(ky)
+                y = rows[i][x]
+                if y in seen:
+                    continue
+                ky = get(y)
+                if ky is None:
+                    seen.add(y)
+                    out_d.append(y)
+                elif not entered[ky]:
+                    if vals[ky] != vk:
+                        raise _clash(P.rule, name, _show(col, vals[ky], rows_mode),
+                                     _show(col, vk, rows_mode), x, y)  # fmt: skip
+                    entered[ky] = True
+                    pend.append(ky)
             # the outside darts found so far, breadth-first (out_d is the queue)
             while j < len(out_d):
                 x = out_d[j]
@@ -1070,22 +1096,15 @@ def _spread_safe(
                     y = row[x]
                     if y in seen:
                         continue
-                    ky = rule_k.get(y)
+                    ky = get(y)
                     if ky is None:
                         seen.add(y)
                         out_d.append(y)
-                    else:
+                    elif not entered[ky]:
                         if vals[ky] != vk:
-                            raise _clash(
-                                P.rule,
-                                name,
-                                _show(col, vals[ky], rows_mode),
-                                _show(col, vk, rows_mode),
-                                x,
-                                y,
-                            )
+                            raise _clash(P.rule, name, _show(col, vals[ky], rows_mode),
+                                         _show(col, vk, rows_mode), x, y)  # fmt: skip
                         entered[ky] = True
-                        seen.update([flat[t] for t in classes[ky]])
                         pend.append(ky)
         out_k.extend([k] * (len(out_d) - start))
 
