@@ -181,6 +181,24 @@ class FileFormatError(GmapRewriteError, ValueError):
         self.line = line
         self.column = column
 
+    def __str__(self) -> str:
+        """The message, then one line per violation; a violation whose ``details`` hold a
+        ``line`` (and ``column``) is prefixed with its own ``path:line:column``."""
+        if not self.violations:
+            return self.message
+        lines = [self.message]
+        for v in self.violations:
+            d = dict(v.details)
+            if isinstance(d.get("line"), int):
+                where = f"{self.path}:" if self.path is not None else "line "
+                where += str(d["line"])
+                if isinstance(d.get("column"), int):
+                    where += f":{d['column']}"
+                lines.append(f"  - {where}: {v}")
+            else:
+                lines.append(f"  - {v}")
+        return "\n".join(lines)
+
 
 class DataError(GmapRewriteError, ValueError):
     """A signature, algebra or data value is malformed (SPEC §5).
@@ -195,18 +213,99 @@ class TermError(GmapRewriteError, ValueError):
 
 
 class ParseError(TermError):
-    """Text could not be parsed; carries the line and column (1-based)."""
+    """Text could not be parsed; carries the line and column (1-based).
 
-    def __init__(self, message: str, *, line: int, column: int, source: str | None = None):
+    Parameters
+    ----------
+    message
+        What is wrong and the fix.  With ``related``, ``{0}``, ``{1}`` … in it stand
+        for those positions (written ``line:column``; other braces doubled).
+    line, column
+        Where the problem is (1-based).
+    source
+        The file name or label shown before the position.
+    snippet
+        The offending text with a caret under the column, shown after the message.
+    related
+        Other positions the message names (``(line, column)``), e.g. where an
+        unclosed bracket was opened.
+
+    Attributes
+    ----------
+    reason
+        The message with its positions filled in, without position prefix or snippet.
+
+    Examples
+    --------
+    >>> e = ParseError("'(' opened at {0} is not closed", line=1, column=9, related=[(1, 4)])
+    >>> str(e), e.reason
+    ("1:9: '(' opened at 1:4 is not closed", "'(' opened at 1:4 is not closed")
+    >>> print(e.relocated(7, 12, source="t.rules"))
+    t.rules:7:20: '(' opened at 7:15 is not closed
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        line: int,
+        column: int,
+        source: str | None = None,
+        snippet: str | None = None,
+        related: Iterable[tuple[int, int]] = (),
+    ):
+        self.related: tuple[tuple[int, int], ...] = tuple(related)
+        self.template = message
+        self.reason = (
+            message.format(*(f"{ln}:{cn}" for ln, cn in self.related)) if self.related else message
+        )
         where = f"{source}:" if source else ""
-        super().__init__(f"{where}{line}:{column}: {message}")
+        tail = f"\n{snippet}" if snippet else ""
+        super().__init__(f"{where}{line}:{column}: {self.reason}{tail}")
         self.line = line
         self.column = column
         self.source = source
+        self.snippet = snippet
+
+    def relocated(
+        self, line: int, column: int, *, source: str | None = None, snippet: str | None = None
+    ) -> ParseError:
+        """The same error for text that starts at ``line:column`` of ``source``: every
+        position (this one and the related ones) moved there; ``snippet`` replaces the
+        old one (which shows the text alone)."""
+
+        def move(ln: int, cn: int) -> tuple[int, int]:
+            return (line + ln - 1, column + cn - 1 if ln == 1 else cn)
+
+        ln, cn = move(self.line, self.column)
+        return ParseError(
+            self.template,
+            line=ln,
+            column=cn,
+            source=source,
+            snippet=snippet,
+            related=[move(*p) for p in self.related],
+        )
 
 
 class TypeCheckError(TermError):
-    """A term is ill-typed against its signature and embeddings."""
+    """A term is ill-typed against its signature and embeddings.
+
+    ``term`` is the checked term and ``subterm`` the offending subterm, when known
+    (``None``: the term as a whole, or not known).
+    """
+
+    def __init__(
+        self,
+        message: str,
+        violations: Iterable[Violation] = (),
+        *,
+        term: Any = None,
+        subterm: Any = None,
+    ) -> None:
+        super().__init__(message, violations)
+        self.term = term
+        self.subterm = subterm
 
 
 class EvaluationError(GmapRewriteError):

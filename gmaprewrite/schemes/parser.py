@@ -67,7 +67,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from ..data.signature import Sort, as_sort
-from ..data.terms import App, Const, Term, Var
+from ..data.terms import App, Const, Position, Term, Var
 from ..errors import ParseError, TermError
 from ..gmap.orbit_type import OrbitType
 from .terms import Collect, LabelOf, Neighbour, NodeVar, Param, is_alpha_name
@@ -135,14 +135,21 @@ class _Source:
                 break
         return line + 1, offset - self.line_starts[line] + 1
 
-    def error(self, message: str, offset: int) -> ParseError:
+    def error(self, message: str, offset: int, related: tuple[int, ...] = ()) -> ParseError:
+        """The error at ``offset``; with ``related`` offsets, ``{0}``, ``{1}`` … in
+        ``message`` name their positions (see :class:`~gmaprewrite.errors.ParseError`)."""
         line, col = self.where(offset)
         start = self.line_starts[line - 1]
         end = self.text.find("\n", start)
         src_line = self.text[start : end if end >= 0 else len(self.text)]
         caret = " " * (col - 1) + "^"
         return ParseError(
-            f"{message}\n  {src_line}\n  {caret}", line=line, column=col, source=self.source
+            message,
+            line=line,
+            column=col,
+            source=self.source,
+            snippet=f"  {src_line}\n  {caret}",
+            related=[self.where(o) for o in related],
         )
 
 
@@ -199,6 +206,7 @@ class _Parser:
         self.variables = variables
         self.params = params
         self.number_sort = number_sort
+        self.anchors: dict[int, int] = {}  # id(term) -> offset of the token that built it
 
     # -- token helpers ------------------------------------------------------------------
     @property
@@ -219,9 +227,16 @@ class _Parser:
             return "the text ends"
         return f"found {t.text!r}"
 
-    def error(self, message: str, t: Token | None = None) -> ParseError:
+    def error(
+        self, message: str, t: Token | None = None, related: tuple[Token, ...] = ()
+    ) -> ParseError:
         t = t or self.tok
-        return self.src.error(message, t.offset)
+        return self.src.error(message, t.offset, tuple(r.offset for r in related))
+
+    def at(self, term: Term, tok: Token) -> Term:
+        """Record that ``term`` was built at ``tok`` (see :func:`_parse_located`)."""
+        self.anchors[id(term)] = tok.offset
+        return term
 
     def expect(self, kind: str, context: str) -> Token:
         if self.tok.kind != kind:
@@ -243,30 +258,30 @@ class _Parser:
     def sum(self) -> Term:
         left = self.product()
         while self.tok.kind == "OP" and self.tok.text in "+-":
-            op = self.advance().text
-            left = App(op, (left, self.product()))
+            op = self.advance()
+            left = self.at(App(op.text, (left, self.product())), op)
         return left
 
     def product(self) -> Term:
         left = self.unary()
         while self.tok.kind == "OP" and self.tok.text in "*/":
-            op = self.advance().text
-            left = App(op, (left, self.unary()))
+            op = self.advance()
+            left = self.at(App(op.text, (left, self.unary())), op)
         return left
 
     def unary(self) -> Term:
         if self.tok.kind == "OP" and self.tok.text == "-":
-            self.advance()
+            minus = self.advance()
             if self.tok.kind == "NUMBER":
-                return self.number(negative=True)
-            return App("-", (self.unary(),))
+                return self.at(self.number(negative=True), minus)
+            return self.at(App("-", (self.unary(),)), minus)
         return self.primary()
 
     def number(self, negative: bool = False) -> Term:
         t = self.advance()
         text = ("-" if negative else "") + t.text
         value: int | float = float(text) if any(c in t.text for c in ".eE") else int(text)
-        return Const(value, self.number_sort)
+        return self.at(Const(value, self.number_sort), t)
 
     def no_step_on_value(self, value: Term) -> Term:
         if self.tok.kind in ("DOT", "AT"):
@@ -283,14 +298,15 @@ class _Parser:
         if t.kind == "PARAM":
             self.advance()
             name = t.text[1:]
-            return Param(name, self.params.get(name))
+            return self.at(Param(name, self.params.get(name)), t)
         if t.kind == "LPAREN":
             self.advance()
             inner = self.sum()
             if self.tok.kind != "RPAREN":
                 raise self.error(
-                    f"expected ')' to close the '(' opened at {t.line}:{t.column}, "
-                    f"but {self.describe(self.tok)}"
+                    f"expected ')' to close the '(' opened at {{0}}, "
+                    f"but {_esc(self.describe(self.tok))}",
+                    related=(t,),
                 )
             self.advance()
             return self.no_step_on_value(inner)
@@ -319,11 +335,12 @@ class _Parser:
             if self.tok.kind != "RPAREN":
                 raise self.error(
                     f"expected ',' or ')' in the arguments of {name}(…) opened at "
-                    f"{nxt.line}:{nxt.column}, but {self.describe(self.tok)}"
+                    f"{{0}}, but {_esc(self.describe(self.tok))}",
+                    related=(nxt,),
                 )
             self.advance()
             try:
-                app = App(name, tuple(args))
+                app = self.at(App(name, tuple(args)), name_tok)
             except TermError as exc:
                 raise self.error(exc.message, name_tok) from None
             return self.no_step_on_value(app)
@@ -334,15 +351,16 @@ class _Parser:
             if self.tok.kind != "RPAREN":
                 raise self.error(
                     f"expected ')' to close the collect {name}{orbit}( opened at "
-                    f"{open_tok.line}:{open_tok.column}, but {self.describe(self.tok)}"
+                    f"{{0}}, but {_esc(self.describe(self.tok))}",
+                    related=(open_tok,),
                 )
             self.advance()
-            return self.no_step_on_value(Collect(name, orbit, node))
+            return self.no_step_on_value(self.at(Collect(name, orbit, node), name_tok))
         if nxt.kind in ("DOT", "AT"):
-            return self.access(NodeVar(name))
+            return self.access(self.at(NodeVar(name), name_tok))
         if name in self.variables:
-            return Var(name, self.variables[name])
-        return App(name, ())
+            return self.at(Var(name, self.variables[name]), name_tok)
+        return self.at(App(name, ()), name_tok)
 
     def orbit(self) -> OrbitType:
         open_tok = self.advance()
@@ -362,8 +380,9 @@ class _Parser:
             parts.append(tk)
         if self.tok.kind != "RANGLE":
             raise self.error(
-                f"expected a dimension or the closing bracket of the orbit type opened at "
-                f"{open_tok.line}:{open_tok.column}, but {self.describe(self.tok)}"
+                "expected a dimension or the closing bracket of the orbit type opened at "
+                f"{{0}}, but {_esc(self.describe(self.tok))}",
+                related=(open_tok,),
             )
         self.advance()
         if len(parts) == 1 and not separated and len(parts[0].text) > 1:
@@ -380,7 +399,7 @@ class _Parser:
                     f"expected a dimension after '@' (e@2 is e.α2), but {self.describe(tk)}"
                 )
             self.advance()
-            return Neighbour(node, int(tk.text))
+            return self.at(Neighbour(node, int(tk.text)), tk)
         if self.tok.kind == "DOT":
             nxt = self.peek()
             if nxt.kind != "NAME":
@@ -393,7 +412,7 @@ class _Parser:
                 return None
             self.advance()
             self.advance()
-            return Neighbour(node, i)
+            return self.at(Neighbour(node, i), nxt)
         return None
 
     def access(self, node: Term) -> Term:
@@ -405,7 +424,7 @@ class _Parser:
         if self.tok.kind == "DOT":
             self.advance()
             emb = self.advance()
-            t = LabelOf(node, emb.text)
+            t = self.at(LabelOf(node, emb.text), emb)
             if self.tok.kind in ("DOT", "AT"):
                 raise self.error(
                     f"{t} is a label (a value), not a node: no '.' or '@' may follow it; "
@@ -422,7 +441,7 @@ class _Parser:
                 f"{self.describe(tk)}"
             )
         self.advance()
-        node: Term = NodeVar(tk.text)
+        node: Term = self.at(NodeVar(tk.text), tk)
         while True:
             nxt = self.step(node)
             if nxt is None:
@@ -436,6 +455,40 @@ class _Parser:
                 emb,
             )
         return node
+
+
+def _esc(text: str) -> str:
+    """``text`` inside a message with ``{0}`` position fields (braces doubled)."""
+    return text.replace("{", "{{").replace("}", "}}")
+
+
+def _parse_located(
+    text: str, *, params: Mapping[str, Sort | str] | None = None
+) -> tuple[Term, dict[Position, tuple[int, int]], tuple[int, int]]:
+    """``parse_term(text, params=params)``, where each position of the term (a tuple of
+    child indices, :meth:`~gmaprewrite.data.terms.Term.positions`) is written in
+    ``text``, and where the term starts (``(line, column)``, 1-based).
+
+    A subterm is located at the token that builds it: a function's or a collect's
+    name, an operator, the ``αi`` of a step, the embedding name of a label read, the
+    node name, the number or the ``$parameter``.
+
+    Examples
+    --------
+    >>> t, at, start = _parse_located("mix(a.col, a.α3.col)")
+    >>> at[()], at[(1,)], at[(1, 0)], at[(1, 0, 0)], start
+    ((1, 1), (1, 17), (1, 14), (1, 12), (1, 1))
+    """
+    ps = {k: as_sort(s) for k, s in (params or {}).items()}
+    src = _Source(text, None)
+    parser = _Parser(src, {}, ps, as_sort("real"))
+    term = parser.parse()
+    located = {}
+    for p in term.positions():
+        off = parser.anchors.get(id(term.at(p)))
+        if off is not None:
+            located[p] = src.where(off)
+    return term, located, (parser.tokens[0].line, parser.tokens[0].column)
 
 
 def parse_term(

@@ -42,9 +42,12 @@ unless a ``K:`` side is written.  Labels that a modeller leaves implicit are add
 :func:`~gmaprewrite.schemes.scheme.complete_labels` (a rule may say ``complete no`` to
 switch that off).
 
-Errors are :class:`~gmaprewrite.errors.FileFormatError` with the file, line and column;
-a rule that parses but is not a valid scheme (Def 7) is reported with the line of its
-``rule`` header and every violation.
+Errors are :class:`~gmaprewrite.errors.FileFormatError` with the file, line and column
+of the culprit; every position in a message is a file position (a term's syntax error
+names where its brackets were opened in the file).  A rule that parses but is not a
+valid scheme (Def 7) is reported with every violation, each located at its culprit
+(``line`` and ``column`` in its ``details``): for an ill-typed term, the offending
+subterm (e.g. the name of an unknown function), inside the ``let`` that wrote it.
 
 Examples
 --------
@@ -78,11 +81,12 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from ..data.algebra import Algebra
-from ..data.terms import App, Term
-from ..errors import EmbeddingError, FileFormatError, GmapRewriteError, ParseError
+from ..data.terms import App, Position, Term
+from ..errors import EmbeddingError, FileFormatError, GmapRewriteError, ParseError, Violation
 from ..gmap.orbit_type import Embedding
-from .parser import parse_term
+from .parser import _parse_located
 from .scheme import RuleScheme, complete_scheme, scheme_graph
+from .terms import _hint
 
 __all__ = ["dump_rules", "load_rules", "load_rules_file", "scheme_to_text"]
 
@@ -105,6 +109,10 @@ class _RuleBlock:
     hooks: list[str] = field(default_factory=list)
     doc: str = ""
     sides: dict[str, Any] = field(default_factory=dict)
+    #: where things are written, ``(line, column)``: ``"rule"`` (the name),
+    #: ``"dimension"``, ``("side", S)``, ``("param", p)``, ``("param sort", p)``,
+    #: ``("embedding", e)``, ``("hook", h)``
+    at: dict[Any, tuple[int, int]] = field(default_factory=dict)
 
 
 def _strip(line: str) -> str:
@@ -163,6 +171,9 @@ class _RuleLexer:
 
     def __init__(self, source: str | None) -> None:
         self.source = source
+        self.lines: list[str] = []  # the file's lines, for the snippets of term errors
+        #: where the file defaults are written (``"dimension"``, ``("embedding", e)``)
+        self.default_at: dict[Any, tuple[int, int]] = {}
 
     def error(
         self, msg: str, line: int, col: int = 1, violations: Iterable = ()
@@ -187,7 +198,8 @@ class _RuleLexer:
         cur: Any = None
         side: str | None = None
         explicit_embs = False
-        for lineno, raw in enumerate(text.splitlines(), start=1):
+        self.lines = text.splitlines()
+        for lineno, raw in enumerate(self.lines, start=1):
             line = _strip(raw)
             if not line.strip():
                 continue
@@ -195,19 +207,29 @@ class _RuleLexer:
             body = line.strip()
             word, _, rest = body.partition(" ")
             rest = rest.strip()
+            rest_col = col + body.index(rest, len(word)) if rest else col + len(body) + 1
             if cur is None:
                 if word == "rule":
                     if not re.fullmatch(_NAME, rest):
-                        raise err(f"rule name {rest!r} must be an identifier", lineno, col + 5)
+                        raise err(
+                            f"rule name {rest!r} must be an identifier (letters, digits, _; "
+                            "not starting with a digit)",
+                            lineno,
+                            rest_col,
+                        )
                     cur = self.rule_type(rest, lineno)
+                    cur.at["rule"] = (lineno, rest_col)
                     side = None
                     explicit_embs = False
                     continue
                 if word == "dimension":
-                    default_dim = self.natural(rest, lineno, col)
+                    default_dim = self.natural(rest, lineno, rest_col)
+                    self.default_at["dimension"] = (lineno, rest_col)
                     continue
                 if word == "embedding":
-                    default_embs.append(self.embedding(rest, lineno, col))
+                    emb = self.embedding(rest, lineno, rest_col)
+                    self.default_at[("embedding", emb.name)] = (lineno, rest_col)
+                    default_embs.append(emb)
                     continue
                 raise err(
                     f"expected 'rule NAME', 'dimension N' or 'embedding ...', not {body!r}",
@@ -219,35 +241,73 @@ class _RuleLexer:
                 cur = None
                 continue
             if word == "rule":
-                raise err(f"rule {cur.name!r} (line {cur.line}) has no 'end'", lineno, col)
+                raise err(
+                    f"rule {cur.name!r} (line {cur.line}) has no 'end'; close it with 'end' "
+                    "before the next rule",
+                    lineno,
+                    col,
+                )
             m_side = side_re.fullmatch(body)
             if m_side:
                 if m_side.group(1) in self.refused_sides:
                     raise err(self.refused_sides[m_side.group(1)], lineno, col)
                 side = m_side.group(1)
                 if side in cur.sides:
-                    raise err(f"side {side} of rule {cur.name!r} is given twice", lineno, col)
+                    first = cur.at[("side", side)][0]
+                    raise err(
+                        f"side {side} of rule {cur.name!r} is given twice (first at line "
+                        f"{first}); write all its items under one '{side}:'",
+                        lineno,
+                        col,
+                    )
                 cur.sides[side] = self.side_type()
+                cur.at[("side", side)] = (lineno, col)
                 continue
             if side is not None:
                 self.item(cur, side, body, lineno, col)
             elif word == "dimension":
-                cur.dimension = self.natural(rest, lineno, col)
+                cur.dimension = self.natural(rest, lineno, rest_col)
+                cur.at["dimension"] = (lineno, rest_col)
             elif word == "embedding":
                 if not explicit_embs:
                     cur.embeddings = []
                     explicit_embs = True
-                cur.embeddings.append(self.embedding(rest, lineno, col))
+                emb = self.embedding(rest, lineno, rest_col)
+                if ("embedding", emb.name) in cur.at:
+                    first = cur.at[("embedding", emb.name)][0]
+                    raise err(
+                        f"embedding {emb.name!r} of rule {cur.name!r} is declared twice "
+                        f"(first at line {first}); keep one declaration",
+                        lineno,
+                        rest_col,
+                    )
+                cur.at[("embedding", emb.name)] = (lineno, rest_col)
+                cur.embeddings.append(emb)
             elif word == "param":
-                m = re.fullmatch(rf"({_NAME})\s*:\s*({_NAME})", rest)
-                if not m:
-                    raise err(f"write a parameter as 'param NAME: SORT', not {body!r}", lineno, col)
-                cur.params[m.group(1)] = m.group(2)
+                self.param(cur, rest, body, lineno, col, rest_col)
             elif word == "hook":
-                cur.hooks = rest.replace(",", " ").split()
+                cur.hooks = []
+                for hm in re.finditer(r"[^\s,]+", rest):
+                    hcol = rest_col + hm.start()
+                    if not re.fullmatch(_NAME, hm.group()):
+                        raise err(
+                            f"hook {hm.group()!r} is not a node name; write 'hook a' (or "
+                            "'hook a b', one node of L per connected component)",
+                            lineno,
+                            hcol,
+                        )
+                    cur.hooks.append(hm.group())
+                    cur.at.setdefault(("hook", hm.group()), (lineno, hcol))
             elif word == "doc":
                 m = re.fullmatch(r"\"(.*)\"|'(.*)'", rest)
                 if not m:
+                    if rest[:1] in ("'", '"'):
+                        raise err(
+                            f"the documentation string opened here is not closed; end it "
+                            f"with {rest[0]} on the same line",
+                            lineno,
+                            rest_col,
+                        )
                     raise err('write the documentation between quotes: doc "..."', lineno, col)
                 cur.doc = m.group(1) if m.group(1) is not None else m.group(2)
             elif not self.directive(cur, word, rest, body, lineno, col):
@@ -257,20 +317,50 @@ class _RuleLexer:
                     col,
                 )
         if cur is not None:
-            raise err(f"rule {cur.name!r} (line {cur.line}) has no 'end'", cur.line)
+            raise err(
+                f"rule {cur.name!r} (line {cur.line}) has no 'end'; close it with 'end' "
+                "after its last item",
+                *cur.at["rule"],
+            )
         return default_dim, default_embs, rules
+
+    def param(self, rule: Any, rest: str, body: str, line: int, col: int, rest_col: int) -> None:
+        """Read ``param NAME: SORT`` (``rest`` starts at column ``rest_col``)."""
+        m = re.fullmatch(rf"({_NAME})\s*:\s*({_NAME})", rest)
+        if not m:
+            raise self.error(
+                f"write a parameter as 'param NAME: SORT' (e.g. 'param v: vector2D'), not {body!r}",
+                line,
+                rest_col,
+            )
+        name = m.group(1)
+        if name in rule.params:
+            first = rule.at[("param", name)][0]
+            raise self.error(
+                f"parameter {name!r} of rule {rule.name!r} is declared twice (first at line "
+                f"{first}); keep one declaration",
+                line,
+                rest_col,
+            )
+        rule.params[name] = m.group(2)
+        rule.at[("param", name)] = (line, rest_col)
+        rule.at[("param sort", name)] = (line, rest_col + m.start(2))
 
     def load(
         self, text: str, build: Callable[[Any, int | None, list[Embedding]], _Built]
     ) -> dict[str, _Built]:
         """``{name: build(block, default dimension, default embeddings)}`` in file order."""
         default_dim, default_embs, parsed = self.parse(text)
-        out: dict[str, _Built] = {}
+        first: dict[str, int] = {}
         for rt in parsed:
-            if rt.name in out:
-                raise self.error(f"rule {rt.name!r} is defined twice", rt.line)
-            out[rt.name] = build(rt, default_dim, default_embs)
-        return out
+            if rt.name in first:
+                raise self.error(
+                    f"rule {rt.name!r} is defined twice (first at line {first[rt.name]}); "
+                    "rename one of them",
+                    *rt.at["rule"],
+                )
+            first[rt.name] = rt.line
+        return {rt.name: build(rt, default_dim, default_embs) for rt in parsed}
 
     def natural(self, text: str, line: int, col: int) -> int:
         if not text.isdigit():
@@ -302,10 +392,13 @@ class _RuleLexer:
         *,
         what: str = "term",
         nested: bool = False,
+        keys: dict[tuple[str, str], tuple[int, int]] | None = None,
     ) -> None:
         """Record ``side.labels[n][emb] = (text, line, col)`` for every ``emb = text`` of
         ``inner`` (the text inside the ``[`` at column ``open_col``) and node ``n``;
-        ``nested``: split at the ``;`` outside brackets only."""
+        ``nested``: split at the ``;`` outside brackets only.  With ``keys``, record
+        there where each ``(n, emb)`` is written, and refuse a second label of ``n``
+        for ``emb``."""
         offset = 0
         for part in _split_top(inner, ";") if nested else inner.split(";"):
             piece = part.strip()
@@ -320,38 +413,95 @@ class _RuleLexer:
                 )
             term_col = pcol + piece.index(lm.group(2))
             for n in names:
+                if keys is not None:
+                    if (n, lm.group(1)) in keys:
+                        first = keys[(n, lm.group(1))][0]
+                        raise self.error(
+                            f"node {n} already has a {lm.group(1)} label on this side (line "
+                            f"{first}); write one label per embedding",
+                            line,
+                            pcol,
+                        )
+                    keys[(n, lm.group(1))] = (line, pcol)
                 side.labels.setdefault(n, {})[lm.group(1)] = (lm.group(2), line, term_col)
 
     def dimension(self, rt: _RuleBlock, default_dim: int | None) -> int:
         """The rule's dimension, else the file's."""
         dim = rt.dimension if rt.dimension is not None else default_dim
         if dim is None:
-            raise self.error(f"rule {rt.name!r} has no dimension; write 'dimension N'", rt.line)
+            raise self.error(
+                f"rule {rt.name!r} has no dimension; write 'dimension N' in the rule (before "
+                "its sides) or at the top of the file",
+                *self.rule_at(rt),
+            )
         return dim
+
+    def rule_at(self, rt: _RuleBlock) -> tuple[int, int]:
+        """Where the name of rule ``rt`` is written."""
+        return rt.at.get("rule", (rt.line, 1))
+
+    def embedding_at(self, rt: _RuleBlock, name: str) -> tuple[int, int] | None:
+        """Where the embedding ``name`` that rule ``rt`` uses is declared."""
+        return rt.at.get(("embedding", name)) or self.default_at.get(("embedding", name))
 
     def require_sides(self, rt: _RuleBlock) -> None:
         for s in ("L", "R"):
             if s not in rt.sides:
                 raise self.error(
-                    f"rule {rt.name!r} has no {s} side; write '{s}:' and its items", rt.line
+                    f"rule {rt.name!r} has no {s} side; write '{s}:' and its items",
+                    *self.rule_at(rt),
                 )
 
-    def invalid(self, rt: _RuleBlock, what: str, exc: GmapRewriteError) -> FileFormatError:
-        """The rule at ``rt`` parsed but is not a valid ``what``; every violation kept."""
+    def invalid(
+        self,
+        rt: _RuleBlock,
+        what: str,
+        exc: GmapRewriteError,
+        locate: Callable[[Violation], tuple[int, int] | None] | None = None,
+    ) -> FileFormatError:
+        """The rule at ``rt`` parsed but is not a valid ``what``; every violation kept.
+
+        ``locate`` says where a violation's culprit is written (``None``: unknown); a
+        located violation gets ``line`` and ``column`` details, and the error is at the
+        first located one (else at the rule's name)."""
+        violations = []
+        first = None
+        for v in exc.violations:
+            where = locate(v) if locate is not None else None
+            if where is not None:
+                first = first or where
+                v = Violation(
+                    v.condition,
+                    v.message,
+                    v.elements,
+                    v.clause,
+                    (*v.details, ("line", where[0]), ("column", where[1])),
+                )
+            violations.append(v)
         return self.error(
             f"rule {rt.name!r} is not a valid {what}: {exc.message}",
-            rt.line,
-            violations=exc.violations,
+            *(first or self.rule_at(rt)),
+            violations=violations,
         )
+
+    def snippet(self, line: int, col: int) -> str | None:
+        """Line ``line`` of the file with a caret under column ``col``."""
+        if not 1 <= line <= len(self.lines):
+            return None
+        text = self.lines[line - 1]
+        pad = "".join("\t" if ch == "\t" else " " for ch in text[: col - 1])
+        return f"  {text}\n  {pad}^"
 
     def term_error(
         self, exc: ParseError, line: int, col: int, *, first_line: bool = False
     ) -> FileFormatError:
-        """``exc``, raised on a term written at ``line:col``, re-anchored in the file."""
-        ln = line + exc.line - 1
-        cn = (col + exc.column - 1) if exc.line == 1 else exc.column
-        msg = str(exc).split(": ", 1)[1] if ": " in str(exc) else str(exc)
-        return self.error(msg.split("\n")[0] if first_line else msg, ln, cn)
+        """``exc``, raised on a term written at ``line:col`` of the file, with every
+        position it names moved into the file; the snippet shows the file's line
+        (``first_line``: no snippet)."""
+        moved = exc.relocated(line, col)
+        msg = moved.reason
+        snip = None if first_line else self.snippet(moved.line, moved.column)
+        return self.error(msg + (f"\n{snip}" if snip else ""), moved.line, moved.column)
 
 
 def _read_rule_file(path: str | Path) -> tuple[str, str]:
@@ -391,12 +541,20 @@ class _Side:
     nodes: list[str] = field(default_factory=list)
     links: list[tuple[str, str, int]] = field(default_factory=list)
     labels: dict[str, dict[str, tuple[str, int, int]]] = field(default_factory=dict)
+    node_at: dict[str, tuple[int, int]] = field(default_factory=dict)  # first mention
+    link_at: list[tuple[int, int]] = field(default_factory=list)  # of each link's label
+    key_at: dict[tuple[str, str], tuple[int, int]] = field(default_factory=dict)
 
 
 @dataclass
 class _RuleText(_RuleBlock):
     complete: bool = True
     lets: dict[str, tuple[str, int, int]] = field(default_factory=dict)
+
+
+#: a term as written in the file: the term, where each of its positions is written
+#: (``Term.positions()`` → ``(line, column)``) and where it starts
+_Located = tuple[Term, dict[Position, tuple[int, int]], tuple[int, int]]
 
 
 def _replace_lets(term: Term, lets: Mapping[str, Term]) -> Term:
@@ -406,6 +564,46 @@ def _replace_lets(term: Term, lets: Mapping[str, Term]) -> Term:
     if not kids:
         return term
     return term.with_children(tuple(_replace_lets(k, lets) for k in kids))
+
+
+def _read_term(
+    text: str, line: int, col: int, lets: Mapping[str, _Located], rt: _RuleText, lexer: _RuleLexer
+) -> _Located:
+    """The term ``text`` written at ``line:col``, its names defined by ``let`` replaced
+    (their subterms located at the ``let``)."""
+    try:
+        raw, at, start = _parse_located(text, params=rt.params)
+    except ParseError as exc:
+        raise lexer.term_error(exc, line, col) from None
+
+    def filed(ln: int, cn: int) -> tuple[int, int]:
+        return (line + ln - 1, col + cn - 1 if ln == 1 else cn)
+
+    where: dict[Position, tuple[int, int]] = {}
+
+    def walk(t: Term, p: Position) -> None:
+        if isinstance(t, App) and not t.args and t.name in lets:
+            _, let_at, _ = lets[t.name]
+            where.update({p + q: w for q, w in let_at.items()})
+            where.setdefault(p, filed(*at[p]))
+            return
+        if p in at:
+            where[p] = filed(*at[p])
+        for k, c in enumerate(t.children()):
+            walk(c, (*p, k))
+
+    walk(raw, ())
+    return _replace_lets(raw, {n: t for n, (t, _, _) in lets.items()}), where, filed(*start)
+
+
+def _term_at(located: _Located, sub: Term | None) -> tuple[int, int]:
+    """Where ``sub`` (its first occurrence; ``None``: the whole term) is written."""
+    term, where, start = located
+    if sub is not None:
+        for p in term.positions():
+            if p in where and term.at(p) == sub:
+                return where[p]
+    return start
 
 
 class _RulesLexer(_RuleLexer):
@@ -418,17 +616,27 @@ class _RulesLexer(_RuleLexer):
     def directive(
         self, rule: _RuleText, word: str, rest: str, body: str, line: int, col: int
     ) -> bool:
+        rest_col = col + body.index(rest, len(word)) if rest else col + len(body) + 1
         if word == "complete":
             if rest not in ("yes", "no"):
-                raise self.error("write 'complete yes' or 'complete no'", line, col)
+                raise self.error(
+                    f"write 'complete yes' or 'complete no', not {body!r}", line, rest_col
+                )
             rule.complete = rest == "yes"
         elif word == "let":
             m = re.fullmatch(rf"({_NAME})\s*=\s*(.+)", rest)
             if not m:
                 raise self.error(
-                    f"write a named term as 'let NAME = TERM', not {body!r}", line, col
+                    f"write a named term as 'let NAME = TERM', not {body!r}", line, rest_col
                 )
-            rule.lets[m.group(1)] = (m.group(2), line, col + body.index(m.group(2)))
+            if m.group(1) in rule.lets:
+                raise self.error(
+                    f"{m.group(1)!r} is defined twice by 'let' (first at line "
+                    f"{rule.lets[m.group(1)][1]}); give the second term another name",
+                    line,
+                    rest_col,
+                )
+            rule.lets[m.group(1)] = (m.group(2), line, rest_col + m.start(2))
         else:
             return False
         return True
@@ -437,11 +645,15 @@ class _RulesLexer(_RuleLexer):
         sd: _Side = rule.sides[side]
         links = self.links(body)
         if links is not None:
-            for u, v, i in links:
-                for x in (u, v):
+            # a chain reads NAME INT NAME INT NAME …: the columns of those words
+            spots = [col + w.start() for w in re.finditer(rf"{_NAME}|\d+", body)]
+            for k, (u, v, i) in enumerate(links):
+                for x, xcol in ((u, spots[2 * k]), (v, spots[2 * k + 2])):
                     if x not in sd.nodes:
                         sd.nodes.append(x)
+                    sd.node_at.setdefault(x, (line, xcol))
                 sd.links.append((u, v, i))
+                sd.link_at.append((line, spots[2 * k + 1]))
             return
         m = _NODES_RE.match(body)
         if not m:
@@ -450,12 +662,15 @@ class _RulesLexer(_RuleLexer):
                 line,
                 col,
             )
-        names = [n.strip() for n in m.group(1).split(",")]
-        for n in names:
+        names = []
+        for w in re.finditer(_NAME, m.group(1)):
+            n = w.group()
+            names.append(n)
             if n not in sd.nodes:
                 sd.nodes.append(n)
+            sd.node_at.setdefault(n, (line, col + w.start()))
         if m.group(3) is not None:
-            self.labels(sd, names, m.group(4), col + body.index("["), line)
+            self.labels(sd, names, m.group(4), col + body.index("["), line, keys=sd.key_at)
 
 
 def _build(
@@ -463,33 +678,72 @@ def _build(
     default_dim: int | None,
     default_embs: list[Embedding],
     algebra: Algebra,
-    lexer: _RuleLexer,
+    lexer: _RulesLexer,
 ) -> RuleScheme:
     err = lexer.error
     dim = lexer.dimension(rt, default_dim)
     embs = rt.embeddings or list(default_embs)
     lexer.require_sides(rt)
+    sig = algebra.signature
+    for p, sort in rt.params.items():
+        if not sig.has_sort(sort):
+            raise err(
+                f"parameter ${p} has the sort {sort!r}, which the algebra does not declare"
+                f"{_hint(sort, sig.sorts)}; use one of its sorts ({', '.join(sig.sorts)})",
+                *rt.at[("param sort", p)],
+            )
+    for e in embs:
+        if not sig.has_sort(e.sort):
+            raise err(
+                f"embedding {e} has the sort {e.sort!r}, which the algebra does not declare"
+                f"{_hint(e.sort, sig.sorts)}; use one of its sorts ({', '.join(sig.sorts)})",
+                *(lexer.embedding_at(rt, e.name) or lexer.rule_at(rt)),
+            )
 
-    def term(text: str, line: int, col: int, lets: Mapping[str, Term]) -> Term:
-        try:
-            t = parse_term(text, params=rt.params)
-        except ParseError as exc:
-            raise lexer.term_error(exc, line, col) from None
-        return _replace_lets(t, lets)
-
-    lets: dict[str, Term] = {}
+    lets: dict[str, _Located] = {}
     for name, (text, line, col) in rt.lets.items():
-        lets[name] = term(text, line, col, lets)
+        lets[name] = _read_term(text, line, col, lets, rt, lexer)
+    written: dict[tuple[str, str, str], _Located] = {}  # (side, node, embedding) -> term
     graphs = {}
     for s, sd in rt.sides.items():
-        labels = {
-            n: {k: term(t, ln, cn, lets) for k, (t, ln, cn) in kinds.items()}
-            for n, kinds in sd.labels.items()
-        }
+        for (u, v, i), where in zip(sd.links, sd.link_at):
+            if i > dim:
+                raise err(
+                    f"link {u} -{i}- {v} has label {i}; links of a {dim}-rule are labelled "
+                    f"0..{dim}",
+                    *where,
+                )
+        labels: dict[str, dict[str, Term]] = {}
+        for n, kinds in sd.labels.items():
+            for k, (t, ln, cn) in kinds.items():
+                written[(s, n, k)] = _read_term(t, ln, cn, lets, rt, lexer)
+                labels.setdefault(n, {})[k] = written[(s, n, k)][0]
         try:
             graphs[s] = scheme_graph(dim, sd.nodes, sd.links, labels, params=rt.params)
         except GmapRewriteError as exc:
-            raise err(f"rule {rt.name!r}, side {s}: {exc.message}", rt.line) from None
+            raise err(f"rule {rt.name!r}, side {s}: {exc.message}", *rt.at[("side", s)]) from None
+
+    def locate(v: Violation) -> tuple[int, int] | None:
+        d = dict(v.details)
+        side, emb, node = d.get("side"), d.get("embedding"), (v.elements or (None,))[0]
+        if v.condition == "hooks" and ("hook", node) in rt.at:
+            return rt.at[("hook", node)]
+        if emb is not None and side is None:
+            return lexer.embedding_at(rt, emb)
+        if emb is not None and isinstance(node, str):
+            if v.condition == "Def 7 labels" and (node, emb) in rt.sides[side].key_at:
+                return rt.sides[side].key_at[(node, emb)]
+            # a label of K left out of the file is the common label of L and R
+            for s in (side, "L", "R"):
+                if (s, node, emb) in written:
+                    return _term_at(written[(s, node, emb)], d.get("subterm"))
+        sides = [side] if side in rt.sides else list(rt.sides)
+        for s in sides:
+            for x in v.elements:
+                if isinstance(x, str) and x in rt.sides[s].node_at:
+                    return rt.sides[s].node_at[x]
+        return None
+
     try:
         if "K" in rt.sides:
             scheme = RuleScheme(
@@ -518,7 +772,12 @@ def _build(
             complete=rt.complete,
         )
     except GmapRewriteError as exc:
-        raise lexer.invalid(rt, "rule scheme", exc) from None
+        if not exc.violations and rt.hooks and "hook" in exc.message:
+            raise err(
+                f"rule {rt.name!r} is not a valid rule scheme: {exc.message}",
+                *rt.at[("hook", rt.hooks[0])],
+            ) from None
+        raise lexer.invalid(rt, "rule scheme", exc, locate) from None
 
 
 def load_rules(

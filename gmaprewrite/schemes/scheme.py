@@ -147,6 +147,7 @@ def _label_violations(
                         f"node {_fmt(v)} of {side} has a label for {kind!r}, which is not a "
                         f"declared embedding ({', '.join(embeddings) or 'none declared'})",
                         (v,),
+                        details=(("side", side), ("embedding", kind)),
                     )
                 )
                 continue
@@ -156,6 +157,7 @@ def _label_violations(
                         "Def 7 labels",
                         f"the {kind} label of node {_fmt(v)} in {side} is {term!r}, not a term",
                         (v,),
+                        details=(("side", side), ("embedding", kind)),
                     )
                 )
                 continue
@@ -170,11 +172,13 @@ def _label_violations(
                     expected=embeddings[kind].sort,
                 )
             except TypeCheckError as exc:
+                at = () if exc.subterm is None else (("subterm", exc.subterm),)
                 out.append(
                     Violation(
                         "Def 7 terms",
                         f"the {kind} term of node {_fmt(v)} in {side} is ill-typed: {exc.message}",
                         (v,),
+                        details=(("side", side), ("embedding", kind), *at),
                     )
                 )
     return out
@@ -211,11 +215,20 @@ def scheme_violations(
                 Violation(
                     "Def 5",
                     f"embedding {e} has an orbit beyond dimension {dimension}",
+                    details=(("embedding", e.name),),
                 )
             )
     for side, G in (("L", L), ("K", K), ("R", R)):
         for v in topological_violations(G, dimension):
-            out.append(Violation(v.condition, f"in {side}: {v.message}", v.elements, v.clause))
+            out.append(
+                Violation(
+                    v.condition,
+                    f"in {side}: {v.message}",
+                    v.elements,
+                    v.clause,
+                    (*v.details, ("side", side)),
+                )
+            )
     for side, G in (("L", L), ("R", R)):
         for v in G.nodes:
             if not (isinstance(v, str) and v.isidentifier()):

@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import difflib
 import re
-from collections.abc import Hashable, Iterable, Mapping
+from collections.abc import Hashable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
 
@@ -369,9 +369,10 @@ def _embedding_table(
     return table
 
 
-def _fail(term: Term, sub: Term, msg: str) -> TypeCheckError:
-    where = f"in {term}: " if sub == term else f"in {term}, at {sub}: "
-    return TypeCheckError(where + msg)
+def _fail(term: Term, sub: Term | None, msg: str) -> TypeCheckError:
+    """The error ``msg`` at ``sub`` of ``term`` (``None``: the term as a whole)."""
+    where = f"in {term}: " if sub is None or sub == term else f"in {term}, at {sub}: "
+    return TypeCheckError(where + msg, term=term, subterm=sub)
 
 
 def _hint(name: str, known: Iterable[str]) -> str:
@@ -547,17 +548,42 @@ def check_term(
             return s
         raise _fail(term, t, f"{type(t).__name__} is not a term of Ω_Map (Def 7)")
 
-    sort = sort_of(term, signature, other=other)
+    try:
+        sort = sort_of(term, signature, other=other)
+    except TypeCheckError as exc:
+        if exc.subterm is not None:
+            raise
+        # sort_of's own error (a function, a variable, a constant) names no subterm: the
+        # first subterm, children before parents, that fails alone is the one it met
+        culprit = next(
+            (s for s in _postorder(term) if s is not term and not _sorts(s, signature, other)),
+            term,
+        )
+        raise TypeCheckError(exc.message, term=term, subterm=culprit) from None
     if expected is not None:
         exp = NODE_SORT if expected == NODE_SORT else as_sort(expected)
         if sort != exp:
             raise _fail(
                 term,
-                term,
+                None,
                 f"the term has sort {sort}, but {exp} is expected here"
                 + ("; read a label of the node, e.g. .pos" if sort == NODE_SORT else ""),
             )
     return sort
+
+
+def _postorder(term: Term) -> Iterator[Term]:
+    for c in term.children():
+        yield from _postorder(c)
+    yield term
+
+
+def _sorts(term: Term, signature: Signature, other: Any) -> bool:
+    try:
+        sort_of(term, signature, other=other)
+    except TypeCheckError:
+        return False
+    return True
 
 
 # -- evaluation (Def 8) ----------------------------------------------------------------

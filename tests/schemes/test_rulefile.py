@@ -74,14 +74,20 @@ def located(text, **kw):
 
 
 def test_term_syntax_error_has_file_line_and_column():
+    # line 7 '    a [col = mix(a.col,]': the term starts at 14, 'mix(a.col,' is 14-23, and
+    # the text ends at the ']' (24)
     err = located(RULE.format(term="mix(a.col,"))
-    assert (err.path, err.line) == ("t.rules", 7)
-    assert err.column >= 15
+    assert (err.path, err.line, err.column) == ("t.rules", 7, 24)
+    # 'mix(a.col, a.col' is 14-29: it ends at 30, its arguments were opened at 17
+    err = located(RULE.format(term="mix(a.col, a.col"))
+    assert (err.line, err.column) == (7, 30) and "opened at 7:17" in str(err)
 
 
-def test_ill_typed_term_is_reported_with_the_rule_line():
+def test_ill_typed_term_is_reported_at_the_term():
+    # line 7 '    a [col = a.col + a.col]': the term starts at 14, its '+' is at 20
     err = located(RULE.format(term="a.col + a.col"))
-    assert err.line == 1 and "not a valid rule scheme" in str(err)
+    assert (err.line, err.column) == (7, 20) and "not a valid rule scheme" in str(err)
+    assert str(err).startswith("t.rules:7:20: ")
     assert any(v.condition == "Def 7 terms" for v in err.violations)
 
 
