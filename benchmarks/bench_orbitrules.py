@@ -13,7 +13,8 @@ Workloads (3-G-maps; the same darts, links and positions on both sides):
   then UnSewA3 of them; ours one application per pair (a single application on a small
   orbit takes the engine's local path, :mod:`gmaprewrite.orbitrules.local`) and one
   batch (:func:`gmaprewrite.orbitrules.apply_batch`).  A second table gives the cost
-  of one application (µs) of the one-by-one rows, side by side.
+  of one application (µs) of the one-by-one rows, side by side.  These rows take the
+  best of ``max(R, 3)`` runs on both sides (they last milliseconds: load noise).
 
 Columns: jerboapy seconds (from Python), ours with numpy expression evaluation
 (``vectorise="auto"``, the default), ours evaluating each orbit's expression in Python
@@ -308,24 +309,36 @@ def main() -> None:
     apply(LIB["unsew_a3_3d"], warm, pairs[0][0])
     apply_batch(LIB["sew_a3_3d"], warm, pairs[1:3])
     apply_batch(LIB["unsew_a3_3d"], warm, [x for x, _ in pairs[1:3]])
-    seq = M.copy()
-    t = time.perf_counter()
-    for x, y in pairs:
-        apply(LIB["sew_a3_3d"], seq, [x, y])
-    t_sew = time.perf_counter() - t
-    t = time.perf_counter()
-    for x, _y in pairs:
-        apply(LIB["unsew_a3_3d"], seq, x)
-    t_unsew = time.perf_counter() - t
-    bat = M.copy()
-    t = time.perf_counter()
-    apply_batch(LIB["sew_a3_3d"], bat, pairs)
-    b_sew = time.perf_counter() - t
-    t = time.perf_counter()
-    apply_batch(LIB["unsew_a3_3d"], bat, [x for x, _ in pairs])
-    b_unsew = time.perf_counter() - t
-    jb, why = peer.run("sew", k=k, pairs=[list(p) for p in pairs])
-    js, ju = (jb["sew"], jb["unsew"]) if jb else (None, None)
+    # the sewing rows are short: best of several runs on both sides (load noise)
+    reps = max(a.repeat, 3)
+    t_sew = t_unsew = float("inf")
+    for _ in range(reps):
+        seq = M.copy()
+        t = time.perf_counter()
+        for x, y in pairs:
+            apply(LIB["sew_a3_3d"], seq, [x, y])
+        t_sew = min(t_sew, time.perf_counter() - t)
+        t = time.perf_counter()
+        for x, _y in pairs:
+            apply(LIB["unsew_a3_3d"], seq, x)
+        t_unsew = min(t_unsew, time.perf_counter() - t)
+    b_sew = b_unsew = float("inf")
+    for _ in range(reps):
+        bat = M.copy()
+        t = time.perf_counter()
+        apply_batch(LIB["sew_a3_3d"], bat, pairs)
+        b_sew = min(b_sew, time.perf_counter() - t)
+        t = time.perf_counter()
+        apply_batch(LIB["unsew_a3_3d"], bat, [x for x, _ in pairs])
+        b_unsew = min(b_unsew, time.perf_counter() - t)
+    js = ju = None
+    why = ""
+    for _ in range(reps):
+        jb, why = peer.run("sew", k=k, pairs=[list(p) for p in pairs])
+        if not jb:
+            break
+        js = jb["sew"] if js is None else min(js, jb["sew"])
+        ju = jb["unsew"] if ju is None else min(ju, jb["unsew"])
     print(
         f"{f'SewA3 x{k - 1} (one by one)':32} {len(M):8d} {fmt(js)} {fmt(t_sew)} {ratio(js, t_sew)}"
     )

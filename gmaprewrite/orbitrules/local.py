@@ -285,15 +285,15 @@ class _Shape:
             ss = [ba + m for m in range(N)]
             links.append((i, ss, ss if a == b else [bb + m for m in range(N)]))
         self.links = links
+        # the α entries of preserved darts the relinks write, per dimension (the undo)
         pres = set(P.preserved_r)
-        seen_w: set[tuple[int, int]] = set()
-        undo: list[tuple[int, int]] = []
+        by_dim: dict[int, dict[int, None]] = {}
         for i, ss, ts in links:
+            got = by_dim.setdefault(i, {})
             for s in (*ss, *ts):
-                if s // N in pres and (i, s) not in seen_w:
-                    seen_w.add((i, s))
-                    undo.append((i, s))
-        self.undo_slots = undo
+                if s // N in pres:
+                    got[s] = None
+        self.undo_slots = [(i, list(got)) for i, got in by_dim.items() if got]
         self.embs: dict[tuple[str, frozenset[int]], _EmbShape] = {}
         self.by_name: dict[str, tuple[Any, _EmbRule, _EmbShape]] = {}
         self.orbit = P.orbit
@@ -334,21 +334,33 @@ class _Shape:
 
 
 # -- columns as memoryviews -------------------------------------------------------------------------
-_VIEWS: dict[int, tuple[Any, Any, list[memoryview], memoryview]] = {}
+_VIEWS: dict[int, tuple[Any, Any, list[memoryview], memoryview, Any]] = {}
 
 
-def _views(col: Any) -> tuple[list[memoryview], memoryview]:
-    """Memoryviews of a float column's rows and mask (cached while the arrays live)."""
+def _views(col: Any) -> tuple[list[memoryview], memoryview, Callable[[int], tuple[float, ...]]]:
+    """Memoryviews of a float column's rows and mask, and a reader of one dart's row
+    (cached while the arrays live)."""
     hit = _VIEWS.get(id(col))
     if hit is not None and hit[0] is col.data and hit[1] is col.mask:
-        return hit[2], hit[3]
+        return hit[2], hit[3], hit[4]
     if len(_VIEWS) >= 16:
         _VIEWS.clear()
     data, mask = col.data, col.mask
     mvs = [memoryview(data[j]) for j in range(data.shape[0])]
     mk = memoryview(mask)
-    _VIEWS[id(col)] = (data, mask, mvs, mk)
-    return mvs, mk
+    rd = _reader(mvs)
+    _VIEWS[id(col)] = (data, mask, mvs, mk, rd)
+    return mvs, mk, rd
+
+
+def _reader(mvs: list[memoryview]) -> Callable[[int], tuple[float, ...]]:
+    if len(mvs) == 3:
+        m0, m1, m2 = mvs
+        return lambda d: (m0[d], m1[d], m2[d])
+    if len(mvs) == 2:
+        m0, m1 = mvs
+        return lambda d: (m0[d], m1[d])
+    return lambda d: tuple([mv[d] for mv in mvs])
 
 
 # -- row evaluation of expressions ---------------------------------------------------------------------
@@ -359,12 +371,16 @@ class _Cols(dict):
         super().__init__()
         self.M = M
 
-    def __missing__(self, name: str) -> tuple[list[memoryview], memoryview, bool]:
+    def __missing__(self, name: str) -> tuple[Any, memoryview, bool]:
         col = self.M._cols.get(name)
         if col is None or col.codec is None or not col.codec.name.endswith("/float"):
             raise _Unsupported
-        mvs, mk = _views(col)
-        c = self[name] = (mvs, mk, col.codec.sort == "real")
+        mvs, mk, rd = _views(col)
+        scalar = col.codec.sort == "real"
+        if scalar:
+            m0 = mvs[0]
+            rd = m0.__getitem__
+        c = self[name] = (rd, mk, scalar)
         return c
 
 
@@ -459,6 +475,10 @@ def _g_vec(p: Any, q: Any) -> Any:
 
 
 def _g_half(p: Any, q: Any) -> Any:  # center (orbitrules.algebra) and mix (paper)
+    if len(p) == 3:
+        a0, a1, a2 = p
+        b0, b1, b2 = q
+        return ((a0 + b0) / 2, (a1 + b1) / 2, (a2 + b2) / 2)
     return tuple([(a + b) / 2 for a, b in zip(p, q)])
 
 
@@ -529,20 +549,20 @@ def _fast(
 
             def label0(ctx: _Ctx, m: int) -> Any:
                 d = ctx.D[root][m]
-                mvs, mk, scalar = ctx.cols[name]
+                rd, mk, _scalar = ctx.cols[name]
                 if d < 0 or not mk[d]:
                     raise _Unsupported
-                return mvs[0][d] if scalar else tuple([mv[d] for mv in mvs])
+                return rd(d)
 
             return label0, True
         dart = _dart_fn(root, path)
 
         def label(ctx: _Ctx, m: int) -> Any:
             d = dart(ctx, m)
-            mvs, mk, scalar = ctx.cols[name]
+            rd, mk, _scalar = ctx.cols[name]
             if d < 0 or not mk[d]:
                 raise _Unsupported
-            return mvs[0][d] if scalar else tuple([mv[d] for mv in mvs])
+            return rd(d)
 
         return label, True
     if isinstance(t, App) and t.name == "bary" and len(t.args) == 1:
@@ -558,21 +578,21 @@ def _fast(
             # from the traversal (the shape)
 
             def bary_hook(ctx: _Ctx, m: int) -> Any:
-                mvs, mk, scalar = ctx.cols[name]
+                rd, mk, scalar = ctx.cols[name]
                 if scalar:
                     raise _Unsupported
                 S = ctx.S
                 groups = S.groups(ctx.M._col(name).emb.orbit.dims)
-                return _g_bary(_hook_collect(ctx.D[root], groups, mvs, mk))
+                return _g_bary(_hook_collect(ctx.D[root], groups, rd, mk))
 
             return bary_hook, True
 
         def bary(ctx: _Ctx, m: int) -> Any:
             d = dart(ctx, m)
-            mvs, mk, scalar = ctx.cols[name]
+            rd, mk, scalar = ctx.cols[name]
             if d < 0 or scalar:
                 raise _Unsupported
-            return _g_bary(_raw_collect(ctx, d, outer, name, mvs, mk))
+            return _g_bary(_raw_collect(ctx, d, outer, name, rd, mk))
 
         return bary, True
     if isinstance(t, (Const, Param)) or (isinstance(t, App) and not _reads(t)):
@@ -611,9 +631,7 @@ def _converted(f: Callable[[_Ctx, int], Any]) -> Callable[[_Ctx, int], Any]:
     return lambda ctx, m: _as_floats(f(ctx, m))
 
 
-def _hook_collect(
-    darts: list[int], groups: list[list[int]], mvs: list[memoryview], mk: memoryview
-) -> _MS:
+def _hook_collect(darts: list[int], groups: list[list[int]], rd: Any, mk: memoryview) -> _MS:
     """:func:`_raw_collect` of a hook orbit, whose classes are *groups* (positions)."""
     out = _MS()
     for g in groups:
@@ -621,7 +639,7 @@ def _hook_collect(
         for m in g:
             y = darts[m]
             if mk[y]:
-                v = tuple([mv[y] for mv in mvs])
+                v = rd(y)
                 if val is None:
                     val = v
                 elif v != val:
@@ -634,7 +652,7 @@ def _hook_collect(
 
 
 def _raw_collect(
-    ctx: _Ctx, d: int, outer: tuple[int, ...], name: str, mvs: list[memoryview], mk: memoryview
+    ctx: _Ctx, d: int, outer: tuple[int, ...], name: str, rd: Any, mk: memoryview
 ) -> _MS:
     """``π⟨o′⟩(d)`` on float rows (:meth:`GMap.collect`), sorted, or :class:`_Unsupported`
     (an unlabelled class, two values in a class: the algebra path reports them)."""
@@ -675,7 +693,7 @@ def _raw_collect(
         val = None
         for y in cls:
             if mk[y]:
-                v = tuple([mv[y] for mv in mvs])
+                v = rd(y)
                 if val is None:
                     val = v
                 elif v != val:
@@ -698,7 +716,7 @@ class _Log:
 
     def __init__(self, M: GMap) -> None:
         self.M = M
-        self.alpha: list[tuple[memoryview, int, int]] = []
+        self.alpha: list[tuple[memoryview, list[int], list[int]]] = []
         self.objects: list[tuple[Any, int, bool, Any]] = []
         self.cols: list[tuple[Any, Any]] = []  # column snapshots (before a conversion)
         self.added: list[int] = []
@@ -709,8 +727,9 @@ class _Log:
             col.data[d] = old
         for col, snap in reversed(self.cols):
             col.codec, col.data, col.mask = snap.codec, snap.data, snap.mask
-        for row, d, old in reversed(self.alpha):
-            row[d] = old
+        for row, ds, olds in reversed(self.alpha):
+            for d, old in zip(ds, olds):
+                row[d] = old
         if self.added:
             self.M.delete_darts(self.added)
         self.M._touch()
@@ -886,7 +905,7 @@ def apply_local(
         # classes without an expression: the old value of their first preserved dart
         if len(ES.expressed) < len(vals):
             if rows_mode:
-                mvs, mk = _views(col)
+                _mvs, mk, rd = _views(col)
             for kk, s in enumerate(ES.eval_at):
                 if s >= 0:
                     continue
@@ -896,7 +915,7 @@ def apply_local(
                 r, m = divmod(sp, N)
                 d = D[R_nodes[r]][m]
                 if rows_mode:
-                    vals[kk] = tuple([mv[d] for mv in mvs]) if mk[d] else None
+                    vals[kk] = rd(d) if mk[d] else None
                 else:
                     vals[kk] = col.get(d) if col.mask[d] else None
         todo.append((name, col, E, ES, vals, rows_mode))
@@ -920,13 +939,13 @@ def apply_local(
         if deleted:
             # isolated until they are deleted at the end (the undo restores their links)
             for row in rows:
+                alog.append((row, deleted, [row[d] for d in deleted]))
                 for d in deleted:
-                    alog.append((row, d, row[d]))
                     row[d] = d
-        for i, s in S.undo_slots:
+        for i, ss in S.undo_slots:
             row = rows[i]
-            d = flat[s]
-            alog.append((row, d, row[d]))
+            ds = [flat[s] for s in ss]
+            alog.append((row, ds, [row[d] for d in ds]))
         for i, ss, ts in S.links:
             row = rows[i]
             for s, t in zip(ss, ts):
@@ -938,7 +957,7 @@ def apply_local(
         writes = []
         for name, col, E, ES, vals, rows_mode in todo:
             out_d: list[int] = []
-            out_k: list[int] = []
+            out_k: list[tuple[int, int, int]] = []  # (class, start, end) in out_d
             if ES.expressed and E.open_nodes:
                 walk = _spread_safe if P.safe else _spread_all
                 walk(P, M, name, col, E, ES, vals, rows_mode, flat, N, out_d, out_k)
@@ -1047,7 +1066,7 @@ def _spread_safe(
     flat: list[int],
     N: int,
     out_d: list[int],
-    out_k: list[int],
+    out_k: list[tuple[int, int, int]],
 ) -> None:
     """The darts outside the rule that the expressed open classes reach in the result,
     with their class (appended to *out_d*, *out_k*); a rule dart of another value
@@ -1106,7 +1125,7 @@ def _spread_safe(
                                          _show(col, vk, rows_mode), x, y)  # fmt: skip
                         entered[ky] = True
                         pend.append(ky)
-        out_k.extend([k] * (len(out_d) - start))
+        out_k.append((k, start, len(out_d)))
 
 
 def _spread_all(
@@ -1121,7 +1140,7 @@ def _spread_all(
     flat: list[int],
     N: int,
     out_d: list[int],
-    out_k: list[int],
+    out_k: list[tuple[int, int, int]],
 ) -> None:
     """:func:`_spread_safe` for rules with violations: every dart reached steps along
     every dimension of e (the relinks may not be what the classes assume)."""
@@ -1142,6 +1161,7 @@ def _spread_all(
             if d0 in assigned:
                 continue
             assigned[d0] = k
+            start = len(out_d)
             stack = [d0]
             while stack:
                 x = stack.pop()
@@ -1153,7 +1173,6 @@ def _spread_all(
                         if ka is None:
                             assigned[y] = k
                             out_d.append(y)
-                            out_k.append(k)
                             stack.append(y)
                             continue
                         assigned[y] = ka
@@ -1167,6 +1186,7 @@ def _spread_all(
                             x,
                             y,
                         )
+            out_k.append((k, start, len(out_d)))
 
 
 _NUMPY_WRITES = 128  # from this many darts, one numpy write is cheaper than memoryviews
@@ -1180,20 +1200,22 @@ def _write_objects(
     flat: list[int],
     fresh: list[int],
     out_d: list[int],
-    out_k: list[int],
+    out_k: list[tuple[int, int, int]],
 ) -> None:
     """Label the R darts and the outside darts reached with Python values (an object
     column, or a column that a value without an exact row turns into one), logged."""
     darts = flat + out_d
-    ks = ES.slot_k + out_k
+    ks = list(ES.slot_k)
+    for k, a, b in out_k:
+        ks += [k] * (b - a)
     if col.codec is not None:
         # col.set converts the column; the snapshot restores it
         log.cols.append((col, col.copy()))
         by_k: dict[int, list[int]] = {}
         for d, kk in zip(darts, ks):
             by_k.setdefault(kk, []).append(d)
-        for kk, ds in by_k.items():
-            col.set(np.asarray(ds, dtype=np.int64), vals[kk])
+        for kk in sorted(by_k):  # in class order, as the numpy path
+            col.set(np.asarray(by_k[kk], dtype=np.int64), vals[kk])
         return
     new = set(fresh)
     obj = log.objects
@@ -1211,40 +1233,39 @@ def _write_rows(
     vals: list[Any],
     flat: list[int],
     out_d: list[int],
-    out_k: list[int],
+    out_k: list[tuple[int, int, int]],
 ) -> None:
     """Label the R darts and the outside darts reached with rows (``None``: unlabelled)
     of a numeric column.  Nothing can fail here, so nothing is logged."""
-    darts = flat + out_d
-    ks = ES.slot_k + out_k
-    if None in vals:
-        mvs, mk = _views(col)
-        for d, kk in zip(darts, ks):
-            v = vals[kk]
-            if v is None:
-                mk[d] = False
-            else:
-                for mv, x in zip(mvs, v):
-                    mv[d] = x
-                mk[d] = True
-        return
-    if len(darts) >= _NUMPY_WRITES:
-        idx = np.asarray(darts, dtype=np.int64)
+    groups = [([flat[s] for s in c], vals[k]) for k, c in enumerate(ES.classes)]
+    groups += [(out_d[a:b], vals[k]) for k, a, b in out_k]
+    n = len(flat) + len(out_d)
+    if n >= _NUMPY_WRITES and None not in vals:
+        ks = list(ES.slot_k)
+        for k, a, b in out_k:
+            ks += [k] * (b - a)
+        idx = np.asarray(flat + out_d, dtype=np.int64)
         table = np.asarray(vals, dtype=np.float64).reshape(len(vals), -1)
         col.data[:, idx] = table[np.asarray(ks, dtype=np.int64)].T
         col.mask[idx] = True
         return
-    mvs, mk = _views(col)
-    if len(mvs) == 3:
+    mvs, mk, _rd = _views(col)
+    three = len(mvs) == 3
+    if three:
         m0, m1, m2 = mvs
-        for d, kk in zip(darts, ks):
-            v0, v1, v2 = vals[kk]
-            m0[d] = v0
-            m1[d] = v1
-            m2[d] = v2
-            mk[d] = True
-        return
-    for d, kk in zip(darts, ks):
-        for mv, x in zip(mvs, vals[kk]):
-            mv[d] = x
-        mk[d] = True
+    for ds, v in groups:
+        if v is None:
+            for d in ds:
+                mk[d] = False
+        elif three:
+            v0, v1, v2 = v
+            for d in ds:
+                m0[d] = v0
+                m1[d] = v1
+                m2[d] = v2
+                mk[d] = True
+        else:
+            for d in ds:
+                for mv, x in zip(mvs, v):
+                    mv[d] = x
+                mk[d] = True

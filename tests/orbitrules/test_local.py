@@ -379,3 +379,45 @@ def test_verify_evaluates_every_slot_and_changes_nothing_else(data):
     assert failed(plain) == failed(checked)
     if not failed(plain):
         assert plain == checked
+
+
+def _unsafe_sew():
+    """sew_a2 without L's 2-loop on n1: a rule with a violation (n1 gains dimension 2),
+    applied unsafely; the spread then steps along every dimension (``_spread_all``)."""
+    base = LIB["sew_a2"]
+    from gmaprewrite.orbitrules import OrbitRule, rule_violations
+
+    rule = OrbitRule(
+        "sew_a2_unsafe",
+        base.dimension,
+        base.orbit,
+        left=base.left,
+        right=base.right,
+        left_arcs=[a for a in base.left_arcs if a[0] != "n1"],
+        right_arcs=base.right_arcs,
+        hooks=base.hooks,
+        expressions=base.expressions,
+        embeddings=base.embeddings,
+    )
+    assert rule_violations(rule)
+    return rule
+
+
+@settings(max_examples=30)
+@given(st.data())
+def test_an_unsafe_rule_spreads_like_the_numpy_path(data):
+    rule = _unsafe_sew()
+    ks = data.draw(st.tuples(st.integers(1, 4), st.integers(1, 4)))
+    A = _jittered(polygon(ks[0]), data.draw(st.integers(0, 99)))
+    B = _jittered(polygon(ks[1]), data.draw(st.integers(0, 99)))
+    M = disjoint_union(A, B) if data.draw(st.booleans()) else A
+    ds = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(ds)), data.draw(st.sampled_from(ds))]
+    loc, after = run(rule, M, hooks, unsafe=True)
+    with numpy_path():
+        num, _ = run(rule, M, hooks, unsafe=True)
+    assert failed(loc) == failed(num), (hooks, loc, num)
+    if failed(loc):
+        assert after == M
+    else:
+        assert same_map(loc, num)
