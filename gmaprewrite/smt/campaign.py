@@ -55,7 +55,13 @@ class Job:
 @dataclass(frozen=True)
 class Row:
     """The outcome of a :class:`Job` (``verdict`` is ``proved``, ``counterexample``,
-    ``unknown`` or ``error``)."""
+    ``unknown`` or ``error``).
+
+    ``bound`` is the job's; a bound below the darts of the rule's L is raised to
+    ``|L|`` by the search (below it no map matches and nothing would be checked) and
+    ``detail`` then starts with ``N raised to …``.  A non-positive bound is an
+    ``error`` row.
+    """
 
     rule: str
     check: str
@@ -125,6 +131,10 @@ def run_job(job: Job) -> Row:
             detail = v.method + ("" if v.bound is not None else " (every size)")
         else:
             detail = v.reason[:60]
+        searched = getattr(v, "bound", None)
+        if searched is not None and searched != job.bound:
+            # the bound was below |L| (nothing would be checked): raised to |L|
+            detail = f"N raised to {searched} = |L|; {detail}"
         return Row(job.ref, job.check, job.bound, v.kind, time.perf_counter() - t0, detail)
     except Exception as exc:  # a campaign reports, it does not stop
         return Row(

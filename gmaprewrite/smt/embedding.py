@@ -47,9 +47,9 @@ from ..gmap.embedding import embedded_gmap_violations
 from ..gmap.orbit_type import Embedding
 from .encoding import BoundedGMap, Values
 from .model import Sym
-from .results import Counterexample, Proved, Unknown, Verdict
+from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import RuleShape
-from .solve import dart_namer, solve_bounded
+from .solve import check_bound, check_timeout, dart_namer, matchable_bound, solve_bounded
 from .topology import TopologyEncoding
 
 __all__ = ["EmbeddingEncoding", "Sym", "embedding_counterexample"]
@@ -236,6 +236,8 @@ def embedding_counterexample(
 ) -> Verdict:
     """Thm 2's conclusion for a π-embedded rule with concrete labels."""
     t0 = time.perf_counter()
+    max_darts = check_bound(max_darts)
+    timeout = check_timeout(timeout)
     embs = [_as_embedding(e) for e in embeddings]
     names = {e.name for e in embs}
     for G in (rule.L, rule.K, rule.R):
@@ -249,9 +251,8 @@ def embedding_counterexample(
                     )
     shape = RuleShape.of(rule.L, rule.K, rule.R, n)
     if shape.no_derivation:
-        return Proved(max_darts, time.perf_counter() - t0, "static", shape.no_derivation)
-    if max_darts < len(shape.order):
-        return Proved(max_darts, time.perf_counter() - t0, "static", "L is larger than the bound")
+        return Proved(None, time.perf_counter() - t0, "static", shape.no_derivation)
+    max_darts, raised = matchable_bound(max_darts, len(shape.order))
     values = Values()
 
     def attempt(budget: float | None) -> str:
@@ -284,18 +285,21 @@ def embedding_counterexample(
         minimise=minimise,
     )
     if out.status == "unknown":
-        return Unknown(f"solver: {out.reason}", time.perf_counter() - t0)
+        return with_note(Unknown(f"solver: {out.reason}", time.perf_counter() - t0), raised)
     if out.status == "unsat":
         from .search import UNBOUNDED_BUDGET
 
         if method == "auto" and not shape.static and attempt(UNBOUNDED_BUDGET) == "unsat":
-            return Proved(
-                None,
-                time.perf_counter() - t0,
-                "unbounded",
-                f"the bounded search up to {max_darts} darts agrees",
+            return with_note(
+                Proved(
+                    None,
+                    time.perf_counter() - t0,
+                    "unbounded",
+                    f"the bounded search up to {max_darts} darts agrees",
+                ),
+                raised,
             )
-        return Proved(max_darts, time.perf_counter() - t0, "bounded")
+        return with_note(Proved(max_darts, time.perf_counter() - t0, "bounded"), raised)
     labels = enc.decode_labels(out.model)
     namer = dart_namer(shape.order, list(rule.R.nodes) + list(rule.L.nodes))
     G = M.decode(out.model, keep=range(len(shape.order)), names=namer, labels=labels.__getitem__)
@@ -303,29 +307,42 @@ def embedding_counterexample(
         match = Morphism.infer(rule.L, G, {x: x for x in shape.order})
         der = derive(G, rule, match)
     except GmapRewriteError as exc:
-        return Unknown(
-            f"model not confirmed by the replay (no derivation: {exc.message}); encoding bug",
-            time.perf_counter() - t0,
+        return with_note(
+            Unknown(
+                f"model not confirmed by the replay (no derivation: {exc.message}); encoding bug",
+                time.perf_counter() - t0,
+            ),
+            raised,
         )
     if embedded_gmap_violations(G, n, embs):
-        return Unknown(
-            "model not confirmed: the decoded G is not an embedded G-map", time.perf_counter() - t0
+        return with_note(
+            Unknown(
+                "model not confirmed: the decoded G is not an embedded G-map",
+                time.perf_counter() - t0,
+            ),
+            raised,
         )
     viol = embedded_gmap_violations(der.H, n, embs)
     if not viol:
-        return Unknown(
-            "model not confirmed by the replay: H is an embedded G-map (encoding bug)",
-            time.perf_counter() - t0,
+        return with_note(
+            Unknown(
+                "model not confirmed by the replay: H is an embedded G-map (encoding bug)",
+                time.perf_counter() - t0,
+            ),
+            raised,
         )
-    return Counterexample(
-        G,
-        match,
-        der.H,
-        tuple(viol),
-        time.perf_counter() - t0,
-        rule=rule,
-        check="embedding",
-        dimension=n,
-        embeddings=tuple(embs),
-        bound=max_darts,
+    return with_note(
+        Counterexample(
+            G,
+            match,
+            der.H,
+            tuple(viol),
+            time.perf_counter() - t0,
+            rule=rule,
+            check="embedding",
+            dimension=n,
+            embeddings=tuple(embs),
+            bound=max_darts,
+        ),
+        raised,
     )

@@ -21,6 +21,7 @@ Proved for maps of every size (unbounded, 0.01 s)
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -29,7 +30,7 @@ from ..category.graph import Graph
 from ..category.morphism import Morphism
 from ..errors import Violation
 
-__all__ = ["Counterexample", "Proved", "Unknown", "Verdict"]
+__all__ = ["Counterexample", "Proved", "Unknown", "Verdict", "with_note"]
 
 
 @dataclass(frozen=True)
@@ -45,9 +46,13 @@ class Proved:
     seconds
         Wall-clock time of the whole check.
     method
-        ``"bounded"``, ``"unbounded"``, ``"static"`` (decided without the solver: e.g.
-        no map can match the rule), ``"exhaustive"`` (enumeration), possibly with a
-        qualifier such as ``"bounded (collect abstracted)"``.
+        ``"bounded"``, ``"unbounded"``, ``"static"`` (decided without the solver: no
+        direct derivation exists on any G-map, so ``bound`` is ``None``),
+        ``"exhaustive"`` (enumeration), possibly with a qualifier such as
+        ``"bounded (collect abstracted)"``.
+    note
+        Anything else the reader must know, e.g. that the bound was raised to the
+        darts of L (:func:`gmaprewrite.smt.solve.matchable_bound`).
     """
 
     bound: int | None
@@ -119,6 +124,8 @@ class Counterexample:
         Rule parameter values used by the replay.
     bound
         The dart bound of the search that found it.
+    note
+        E.g. that the bound was raised to the darts of L.
     stage
         ``"derivation"`` (H is not a G-map / embedded G-map) or ``"instantiation"``
         (the scheme could not be instantiated: Def 11 propagation or Def 1).
@@ -138,6 +145,7 @@ class Counterexample:
     bound: int | None = None
     stage: str = "derivation"
     method: str = "bounded"
+    note: str = ""
 
     proved = False
     kind = "counterexample"
@@ -156,13 +164,34 @@ class Counterexample:
             f"Counterexample to {name} ({self.check}): a {self.dimension}-G-map of "
             f"{self.darts} darts, match {_fmt_map(self.match.node_map)}"
         )
-        lines = [head, f"  G: {self.G}"]
+        lines = [head]
+        if self.note:
+            lines.append(f"  ({self.note})")
+        lines.append(f"  G: {self.G}")
         if self.H is not None:
             lines.append(f"  H: {self.H}")
         lines += [f"  - {v}" for v in self.violations[:8]]
         if len(self.violations) > 8:
             lines.append(f"  ... {len(self.violations) - 8} more")
         return "\n".join(lines)
+
+
+def with_note(verdict: Verdict, note: str) -> Verdict:
+    """*verdict* with *note* added (to ``note``, or to an :class:`Unknown`'s reason).
+
+    Examples
+    --------
+    >>> print(with_note(Proved(12, 0.5), "bound raised from 8 to 12 darts"))
+    Proved up to 12 darts (bounded, 0.50 s; bound raised from 8 to 12 darts)
+    >>> print(with_note(Unknown("solver: timeout", 1.0), "bound raised from 8 to 12 darts"))
+    Unknown (solver: timeout; bound raised from 8 to 12 darts; 1.00 s)
+    """
+    if not note:
+        return verdict
+    if isinstance(verdict, Unknown):
+        return dataclasses.replace(verdict, reason=f"{verdict.reason}; {note}")
+    both = f"{verdict.note}; {note}" if verdict.note else note
+    return dataclasses.replace(verdict, note=both)
 
 
 def _fmt_map(m: Mapping[Any, Any]) -> str:

@@ -66,9 +66,9 @@ from .encoding import (
     select,
 )
 from .laws import interpreted_sorts
-from .results import Counterexample, Proved, Unknown, Verdict
+from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import RuleShape
-from .solve import dart_namer, solve_bounded
+from .solve import check_bound, check_timeout, dart_namer, matchable_bound, solve_bounded
 from .terms import TermEncoder
 
 __all__ = ["SchemeEncoding", "nondegenerate", "scheme_counterexample"]
@@ -523,14 +523,15 @@ def scheme_counterexample(
     from ..schemes.scheme import complete_scheme
 
     t0 = time.perf_counter()
+    max_darts = check_bound(max_darts)
+    timeout = check_timeout(timeout)
     laws = list(laws)
     completed = complete_scheme(scheme, scheme.embeddings)
     n = scheme.dimension
     shape = RuleShape.of(completed.L, completed.K, completed.R, n)
     if shape.no_derivation:
-        return Proved(max_darts, time.perf_counter() - t0, "static", shape.no_derivation)
-    if max_darts < len(shape.order):
-        return Proved(max_darts, time.perf_counter() - t0, "static", "L is larger than the bound")
+        return Proved(None, time.perf_counter() - t0, "static", shape.no_derivation)
+    max_darts, raised = matchable_bound(max_darts, len(shape.order))
     from .topology import TopologyEncoding
 
     M = BoundedGMap(max_darts, n, extra=len(shape.added))
@@ -563,22 +564,28 @@ def scheme_counterexample(
             M, goal, fixed=len(shape.order), timeout=left, minimise=minimise, prefer=prefer
         )
         if out.status == "unknown":
-            return Unknown(f"solver: {out.reason}", time.perf_counter() - t0)
+            return with_note(Unknown(f"solver: {out.reason}", time.perf_counter() - t0), raised)
         if out.status == "unsat":
-            return Proved(max_darts, time.perf_counter() - t0, what)
+            return with_note(Proved(max_darts, time.perf_counter() - t0, what), raised)
         verdict, refine = _replay(
             scheme, completed, enc, M, shape, out.model, t0, max_darts, overlap
         )
         if verdict is not None:
-            return verdict
+            return with_note(verdict, raised)
         if not refine:
-            return Unknown(
-                "model not confirmed by the replay (encoding bug, please report)",
-                time.perf_counter() - t0,
+            return with_note(
+                Unknown(
+                    "model not confirmed by the replay (encoding bug, please report)",
+                    time.perf_counter() - t0,
+                ),
+                raised,
             )
         goal += refine
-    return Unknown(
-        "no confirmed model after refining the collect abstraction", time.perf_counter() - t0
+    return with_note(
+        Unknown(
+            "no confirmed model after refining the collect abstraction", time.perf_counter() - t0
+        ),
+        raised,
     )
 
 

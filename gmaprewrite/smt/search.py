@@ -38,6 +38,7 @@ Def 4 cycle
 
 from __future__ import annotations
 
+import numbers
 import time
 from collections.abc import Iterable
 from typing import Any
@@ -49,9 +50,9 @@ from ..errors import GmapRewriteError, SolverError
 from ..gmap.constraints import gmap_violations
 from ..gmap.orbit_type import Embedding
 from .encoding import BoundedGMap
-from .results import Counterexample, Proved, Unknown, Verdict
+from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import MARK, RuleShape, marker_rule
-from .solve import dart_namer, solve_bounded
+from .solve import check_bound, check_timeout, dart_namer, matchable_bound, solve_bounded
 from .topology import TopologyEncoding
 
 __all__ = ["UNBOUNDED_BUDGET", "find_counterexample", "topology_counterexample"]
@@ -94,10 +95,14 @@ def find_counterexample(
         embedding values, or ignored for ``check="topology"``) or a
         :class:`~gmaprewrite.schemes.RuleScheme`.
     max_darts
-        The bound N on the darts of G.  ``Proved(N)`` covers every map of at most N
-        darts (monotone bound).
+        The bound N ≥ 1 on the darts of G.  ``Proved(N)`` covers every map of at most N
+        darts (monotone bound).  A bound below the darts of L (a match is injective:
+        no smaller map matches, nothing would be checked) is raised to ``|L|`` and the
+        verdict's note says so.
     dim
-        n; defaults to the scheme's dimension, or 2.
+        n, for a :class:`~gmaprewrite.category.Rule` (default 2).  A scheme applies to
+        G-maps of its own dimension: ``dim`` may be omitted or equal to it; any other
+        value is refused.
     check
         ``"topology"``, ``"embedding"`` or ``"auto"`` (see the module docstring).
     embeddings
@@ -122,8 +127,29 @@ def find_counterexample(
     Returns
     -------
     Proved | Counterexample | Unknown
+
+    Raises
+    ------
+    SolverError
+        ``max_darts`` not a positive integer, ``timeout`` not positive (``None`` is no
+        limit), ``dim`` negative or, for a scheme, not its dimension.
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> find_counterexample(load_library()["remove_edge"], 8, dim=1)
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.SolverError: rule 'remove_edge' is a rule scheme of dimension 2 (it applies to 2-G-maps), not 1: pass dim=2 or omit dim
+    >>> v = find_counterexample(load_library()["flip_flap"], 8, check="topology", method="bounded")
+    >>> v.bound
+    12
+    >>> print(v.note)
+    bound raised from 8 to 12 darts: L has 12 darts and no smaller map can match the rule
     """
-    n = dim if dim is not None else getattr(rule, "dimension", 2)
+    max_darts = check_bound(max_darts)
+    timeout = check_timeout(timeout)
+    n = _dimension(rule, dim)
     if check == "auto":
         check = "embedding" if (_is_scheme(rule) or embeddings) else "topology"
     if check == "topology":
@@ -157,6 +183,23 @@ def find_counterexample(
     raise SolverError(f"unknown check {check!r}: use 'topology', 'embedding' or 'auto'")
 
 
+def _dimension(rule: Any, dim: int | None) -> int:
+    """The dimension to check *rule* in (see :func:`find_counterexample`'s ``dim``)."""
+    if dim is not None and (
+        isinstance(dim, bool) or not isinstance(dim, numbers.Integral) or dim < 0
+    ):
+        raise SolverError(f"dim={dim!r}: the dimension of the maps is an integer n ≥ 0")
+    if _is_scheme(rule):
+        if dim is not None and dim != rule.dimension:
+            d = rule.dimension
+            raise SolverError(
+                f"rule {rule.name!r} is a rule scheme of dimension {d} (it applies to "
+                f"{d}-G-maps), not {dim}: pass dim={d} or omit dim"
+            )
+        return int(rule.dimension)
+    return int(dim) if dim is not None else int(getattr(rule, "dimension", 2))
+
+
 def topology_counterexample(
     rule: Any,
     max_darts: int,
@@ -168,13 +211,32 @@ def topology_counterexample(
 ) -> Verdict:
     """Thm 1's conclusion for *rule* (a Rule or the topology of a scheme)."""
     t0 = time.perf_counter()
+    max_darts = check_bound(max_darts)
+    timeout = check_timeout(timeout)
     L, K, R = _graphs(rule)
     shape = RuleShape.of(L, K, R, n)
     if shape.no_derivation:
-        return Proved(max_darts, time.perf_counter() - t0, "static", shape.no_derivation)
-    if max_darts < len(L.nodes):
-        return Proved(max_darts, time.perf_counter() - t0, "static", f"L has {len(L.nodes)} nodes")
+        return Proved(None, time.perf_counter() - t0, "static", shape.no_derivation)
+    max_darts, raised = matchable_bound(max_darts, len(shape.order))
+    if method == "unbounded":
+        raised = ""  # the quantified attempt has no bound
+    return with_note(_topology(rule, shape, max_darts, n, t0, timeout, minimise, method), raised)
+
+
+def _topology(
+    rule: Any,
+    shape: RuleShape,
+    max_darts: int,
+    n: int,
+    t0: float,
+    timeout: float | None,
+    minimise: bool,
+    method: str,
+) -> Verdict:
     from .unbounded import unbounded_topology
+
+    R = shape.R
+    L = shape.L
 
     if method == "unbounded":
         r = unbounded_topology(shape, timeout=timeout)

@@ -8,15 +8,95 @@ minimises the number of darts with assumption literals "darts ≥ k are isolated
 
 from __future__ import annotations
 
+import numbers
 import time
 from collections.abc import Callable, Hashable, Iterable, Sequence
 from dataclasses import dataclass
 
 import z3
 
+from ..errors import SolverError
 from .encoding import BoundedGMap
 
-__all__ = ["Outcome", "dart_namer", "solve_bounded"]
+__all__ = [
+    "Outcome",
+    "check_bound",
+    "check_timeout",
+    "dart_namer",
+    "matchable_bound",
+    "solve_bounded",
+]
+
+
+def check_bound(max_darts: object) -> int:
+    """*max_darts* as a positive int, or :class:`~gmaprewrite.errors.SolverError`.
+
+    A bound of 0 or less would "prove" a property about no map at all.
+
+    Examples
+    --------
+    >>> check_bound(8)
+    8
+    >>> check_bound(0)
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.SolverError: max_darts=0: the bound on the darts of G must be a positive integer (at least the darts of the rule's L), e.g. max_darts=16
+    """
+    if (
+        isinstance(max_darts, bool)
+        or not isinstance(max_darts, numbers.Integral)
+        or int(max_darts) < 1
+    ):
+        raise SolverError(
+            f"max_darts={max_darts!r}: the bound on the darts of G must be a positive "
+            "integer (at least the darts of the rule's L), e.g. max_darts=16"
+        )
+    return int(max_darts)
+
+
+def check_timeout(timeout: object) -> float | None:
+    """*timeout* as positive seconds or ``None`` (no limit); else a
+    :class:`~gmaprewrite.errors.SolverError` (0 would leave the solver no time at all).
+
+    Examples
+    --------
+    >>> check_timeout(None), check_timeout(2)
+    (None, 2.0)
+    >>> check_timeout(0)
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.SolverError: timeout=0: give a positive number of seconds, or None for no limit
+    """
+    if timeout is None:
+        return None
+    if isinstance(timeout, bool) or not isinstance(timeout, numbers.Real) or not float(timeout) > 0:
+        raise SolverError(
+            f"timeout={timeout!r}: give a positive number of seconds, or None for no limit"
+        )
+    return float(timeout)
+
+
+def matchable_bound(max_darts: int, darts_of_L: int) -> tuple[int, str]:
+    """The bound actually searched, and a note when it differs from *max_darts*.
+
+    A match is injective, so no map of fewer darts than L has nodes can match the rule:
+    below ``|L|`` the search would check nothing and a "Proved" would be empty.  The
+    bound is then raised to ``|L|`` — the smallest bound at which something is checked —
+    and the verdict says so (its ``note``).
+
+    Examples
+    --------
+    >>> matchable_bound(16, 8)
+    (16, '')
+    >>> matchable_bound(8, 12)
+    (12, 'bound raised from 8 to 12 darts: L has 12 darts and no smaller map can match the rule')
+    """
+    if max_darts >= darts_of_L:
+        return max_darts, ""
+    return darts_of_L, (
+        f"bound raised from {max_darts} to {darts_of_L} darts: L has {darts_of_L} darts "
+        "and no smaller map can match the rule"
+    )
 
 
 @dataclass
