@@ -50,6 +50,7 @@ from __future__ import annotations
 import argparse
 import difflib
 import json
+import re
 import sys
 from collections.abc import Callable, Hashable, Mapping, Sequence
 from fractions import Fraction
@@ -191,6 +192,8 @@ def load_object(spec: str, *, check: bool = False) -> Any:
 
     ext = p.suffix.lower()
     if ext in (".gmap", ".jba"):
+        from .smt import model as _model  # noqa: F401  (reads counterexample values Sym(...))
+
         return gio.read(p, check=check)
     if ext in (".off", ".obj"):
         try:
@@ -276,6 +279,10 @@ def _params(scheme: Any, given: Sequence[str]) -> dict[str, Any]:
         name = name.strip().lstrip("$")
         if not eq or not name:
             raise CommandError(f"--param {item!r}: write NAME=VALUE, e.g. --param v=1,0")
+        if name in out:
+            raise CommandError(
+                f"--param {name} is given twice; give each parameter of {scheme.name!r} once"
+            )
         if name not in scheme.params:
             known = ", ".join(scheme.params) or "none"
             raise CommandError(
@@ -372,6 +379,8 @@ def _cmd_apply(args: argparse.Namespace) -> int:
     from .errors import DerivationError, InstantiationError, MatchError, UnsafeRuleError
     from .gmap.store import GMap
 
+    if args.output:
+        output_kind(Path(args.output))  # a bad -o is bad input: exit 2 before any work
     rules, where = load_rules_arg(args.rules)
     scheme = pick_rule(rules, args.rule, where)
     M = load_object(args.object)
@@ -394,9 +403,14 @@ def _cmd_apply(args: argparse.Namespace) -> int:
     except MatchError as exc:
         raise CommandError(f"{scheme.name} does not match there: {exc}") from None
     except (InstantiationError, DerivationError, UnsafeRuleError) as exc:
-        hint = "\n(use --unchecked to apply it anyway)" if isinstance(exc, UnsafeRuleError) else ""
+        text, hint = str(exc), ""
+        if isinstance(exc, UnsafeRuleError):
+            # the library's message names the Python keyword; on the command line only
+            # the option means anything
+            text = str(UnsafeRuleError(_API_HINT.sub("", exc.message), exc.violations))
+            hint = "\n(use --unchecked to apply it anyway)"
         print(
-            f"gmaprewrite: {scheme.name} cannot be applied at {_at(hooks)}: {exc}{hint}",
+            f"gmaprewrite: {scheme.name} cannot be applied at {_at(hooks)}: {text}{hint}",
             file=sys.stderr,
         )
         return EXIT_VIOLATION
@@ -425,7 +439,7 @@ def _cmd_apply(args: argparse.Namespace) -> int:
     print(f"{scheme.name} applied at {_at(hooks)}: " + ", ".join(parts))
     if args.output:
         out = Path(args.output)
-        if out.suffix.lower() in (".svg", ".png", ".pdf"):
+        if output_kind(out) == "picture":
             from . import draw
 
             draw.save(app.derivation if args.squares else H, out)
@@ -435,29 +449,114 @@ def _cmd_apply(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+_API_HINT = re.compile(r";?\s*pass unchecked=True to apply it anyway")
+
+
 def _at(hooks: Mapping[Hashable, Hashable]) -> str:
     if len(hooks) == 1:
         return str(next(iter(hooks.values())))
     return ", ".join(f"{k}={v}" for k, v in hooks.items())
 
 
+OBJECT_OUTPUTS = (".gmap", ".off", ".obj", ".jba")
+PICTURE_OUTPUTS = (".svg", ".png", ".pdf")
+
+
+def _mesh_outputs() -> tuple[str, ...]:
+    """The extensions meshio writes (none when meshio is not installed)."""
+    try:
+        import meshio
+    except ImportError:  # pragma: no cover - depends on the installation
+        return ()
+    ours = OBJECT_OUTPUTS + PICTURE_OUTPUTS  # written by gmaprewrite itself
+    return tuple(sorted(e for e in meshio.extension_to_filetypes if e not in ours))
+
+
+def output_kind(out: Path) -> str:
+    """``"picture"``, ``"object"`` or ``"mesh"`` for ``apply -o OUT``, from its extension;
+    a :class:`CommandError` listing the accepted formats otherwise (checked before any
+    work is done).
+
+    Examples
+    --------
+    >>> output_kind(Path("x.png")), output_kind(Path("x.gmap"))
+    ('picture', 'object')
+    >>> output_kind(Path("x.weird"))
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.cli.CommandError: -o x.weird: unknown output format '.weird'; accepted: .gmap .off .obj .jba (objects), .svg .png .pdf (pictures), ...
+    """
+    ext = out.suffix.lower()
+    if ext in PICTURE_OUTPUTS:
+        return "picture"
+    if ext in OBJECT_OUTPUTS:
+        return "object"
+    meshes = _mesh_outputs()
+    name = out.name.lower()
+    if ext and any(name.endswith(m) for m in meshes):
+        return "mesh"
+    mesh_text = (
+        f"{' '.join(meshes)} (meshes, via meshio)"
+        if meshes
+        else "other mesh formats with the 'mesh' extra (meshio)"
+    )
+    what = f"unknown output format {ext!r}" if ext else "no extension"
+    raise CommandError(
+        f"-o {out}: {what}; accepted: {' '.join(OBJECT_OUTPUTS)} (objects), "
+        f"{' '.join(PICTURE_OUTPUTS)} (pictures), {mesh_text}"
+    )
+
+
 def _write_object(M: Any, out: Path) -> None:
     from .gmap import io as gio
 
-    ext = out.suffix.lower()
-    if ext in (".off", ".obj", ".gmap", ".jba"):
+    if output_kind(out) == "object":
         gio.write(M, out)
         return
-    if not ext:
-        raise CommandError(f"-o {out}: give an extension (.gmap .off .obj .jba, .svg .png)")
     from .interop import write_mesh
 
     write_mesh(M, out)
 
 
 def _cmd_verify(args: argparse.Namespace) -> int:
+    if args.max_darts < 1:
+        raise CommandError(
+            f"--max-darts {args.max_darts}: the bound on the darts of the maps must be a "
+            "positive integer, e.g. --max-darts 16"
+        )
+    if args.timeout is not None and not args.timeout > 0:
+        raise CommandError(
+            f"--timeout {args.timeout:g}: give a positive number of seconds per rule "
+            "(omit --timeout for the default of 60 s)"
+        )
     rules, where = load_rules_arg(args.rules)
     chosen = [pick_rule(rules, args.rule, where)] if args.rule else list(rules.values())
+    if args.dim is not None:
+        # a rule scheme of dimension n applies to n-G-maps only: another --dim is bad input
+        wrong = [s for s in chosen if getattr(s, "dimension", args.dim) != args.dim]
+        if wrong:
+            by_dim: dict[int, list[str]] = {}
+            for s in wrong:
+                by_dim.setdefault(s.dimension, []).append(repr(s.name))
+            parts = []
+            for k, names in sorted(by_dim.items()):
+                shown = ", ".join(names[:5]) + (
+                    f" and {len(names) - 5} more" if len(names) > 5 else ""
+                )
+                word = "rule" if len(names) == 1 else "rules"
+                verb = "has" if len(names) == 1 else "have"
+                parts.append(f"{word} {shown} {verb} dimension {k}")
+            dims = {s.dimension for s in chosen}
+            fix = (
+                f"use --dim {dims.pop()} or omit --dim"
+                if len(dims) == 1
+                else "omit --dim: each rule is verified in its own dimension"
+            )
+            raise CommandError(
+                f"--dim {args.dim}: "
+                + "; ".join(parts)
+                + f" (a rule scheme applies to G-maps of its own dimension only); {fix}"
+            )
     from .smt import Counterexample, Unknown, find_counterexample
 
     out = Path(args.out)
@@ -481,24 +580,54 @@ def _cmd_verify(args: argparse.Namespace) -> int:
 
 def save_counterexample(result: Any, out: Path, name: str) -> list[Path]:
     """Write a :class:`~gmaprewrite.smt.Counterexample` into *out*: its map G as a
-    ``.gmap`` file and pictures of G and of the replayed result H (when the replay
-    produced one).
+    ``.gmap`` file, with its embeddings, and pictures of G and of the replayed result H
+    (when the replay produced one).
 
-    Values of the solver's uninterpreted sorts have no text form: the file then keeps
-    the topology only, which is what such a counterexample is about, and says so.
+    Values of the solver's uninterpreted sorts are written as
+    ``Sym(sort='color', index=0)`` (read back by gmaprewrite once
+    :mod:`gmaprewrite.smt` is imported, as the command line does), so the file keeps the
+    labels that make the counterexample — e.g. the two colours of Fig 35.  An embedding
+    with a value that has no text form is left out of the file, and a line on stderr
+    says which one and why.
     """
     from . import draw
+    from .category.labels import Labels
     from .errors import DataError, EmbeddingError
     from .gmap import io as gio
+    from .gmap.codecs import value_to_text
     from .gmap.store import GMap
 
     out.mkdir(parents=True, exist_ok=True)
     files: list[Path] = []
     p = out / f"{name}-counterexample.gmap"
-    try:
-        gio.write(GMap.from_graph(result.G, result.dimension, result.embeddings), p)
-    except (DataError, EmbeddingError):
-        gio.write(GMap.from_graph(result.G.unlabelled(), result.dimension), p)
+    G = result.G
+    kept, dropped = [], []
+    for e in result.embeddings:
+        try:
+            for _d, lab in G.node_items():
+                if isinstance(lab, Labels) and lab.get(e.name) is not None:
+                    value_to_text(lab[e.name])
+        except (DataError, EmbeddingError) as exc:
+            dropped.append((e, exc.message))
+        else:
+            kept.append(e)
+    if dropped:
+        names = [e.name for e, _ in dropped]
+        G = G.with_node_labels(
+            {d: lab.drop(*names) for d, lab in G.node_items() if isinstance(lab, Labels)}
+        )
+    gio.write(GMap.from_graph(G, result.dimension, kept), p)
+    rest = (
+        f"the file keeps {', '.join(e.name for e in kept)}"
+        if kept
+        else "the file keeps the topology only"
+    )
+    for e, why in dropped:
+        print(
+            f"gmaprewrite: {p}: the counterexample's {e.name} values cannot be written "
+            f"({why}); {rest}",
+            file=sys.stderr,
+        )
     files.append(p)
     for tag, graph in (("G", result.G), ("H", result.H)):
         if graph is None:
@@ -770,15 +899,29 @@ def build_parser() -> argparse.ArgumentParser:
     )
     verify.add_argument("rules", metavar="RULES_FILE")
     verify.add_argument("rule", metavar="RULE", nargs="?")
-    verify.add_argument("--max-darts", type=int, required=True, metavar="N")
+    verify.add_argument(
+        "--max-darts",
+        type=int,
+        required=True,
+        metavar="N",
+        help="the bound on the darts of the maps searched (N ≥ 1; a bound below the darts "
+        "of the rule's L is raised to that number, and the verdict says so)",
+    )
     verify.add_argument(
         "--dim",
         type=int,
         default=None,
         metavar="n",
-        help="dimension of the maps (default: the rule's)",
+        help="dimension of the maps; a rule scheme is verified in its own dimension only, "
+        "so --dim must be the rule's (or be omitted)",
     )
-    verify.add_argument("--timeout", type=float, default=None, metavar="SECONDS")
+    verify.add_argument(
+        "--timeout",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="seconds for each rule (positive; default 60); a time-out gives Unknown (exit 1)",
+    )
     verify.add_argument("--out", default="verify-out", help="folder for counterexamples")
     verify.set_defaults(func=_cmd_verify)
 

@@ -38,19 +38,38 @@ from ..data.algebra import Algebra
 from ..data.multiset import Multiset
 from ..data.signature import MultisetSort, Sort, as_sort
 from ..errors import EvaluationError
+from ..gmap.codecs import register_value_class
 
 __all__ = ["Converter", "Sym", "model_algebra"]
 
 
 @dataclass(frozen=True, order=True)
 class Sym:
-    """A value of an uninterpreted sort found by the solver (printed ``point2D#0``)."""
+    """A value of an uninterpreted sort found by the solver (printed ``point2D#0``).
+
+    Its ``repr`` is a value text of the ``.gmap`` format (the class is registered with
+    :func:`gmaprewrite.gmap.codecs.register_value_class` when this module is imported),
+    so counterexample maps are written with their labels and read back equal.
+
+    Examples
+    --------
+    >>> from gmaprewrite.gmap.codecs import text_to_value, value_to_text
+    >>> value_to_text(Sym("color", 1))
+    "Sym(sort='color', index=1)"
+    >>> text_to_value("Sym(sort='color', index=1)") == Sym("color", 1)
+    True
+    """
 
     sort: str
     index: int
 
     def __str__(self) -> str:
         return f"{self.sort}#{self.index}"
+
+
+# a counterexample's G carries Sym values: let the .gmap format write and read them back
+# (``Sym(sort='color', index=0)``; see gmaprewrite.gmap.codecs.register_value_class)
+register_value_class("Sym", Sym)
 
 
 class Converter:

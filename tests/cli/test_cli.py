@@ -190,13 +190,41 @@ def test_apply_refused_where_the_paper_refuses(run):
             ["face_stretch", "example:two_faces", "--at", "g", "--param", "v=1,0"],
             "one dart per hook",
         ),
-        (["red_face", "example:two_faces", "--at", "h", "-o", "out"], "give an extension"),
+        (["red_face", "example:two_faces", "--at", "h", "-o", "out"], "no extension; accepted"),
+        (
+            ["red_face", "example:two_faces", "--at", "h", "-o", "x.weird"],
+            "unknown output format '.weird'; accepted: .gmap .off .obj .jba (objects), "
+            ".svg .png .pdf (pictures)",
+        ),
+        (
+            [
+                "translate_vertex",
+                "example:two_faces",
+                "--at",
+                "e",
+                "--param",
+                "v=1,0",
+                "--param",
+                "v=2,0",
+            ],
+            "--param v is given twice",
+        ),
     ],
 )
 def test_apply_bad_input(run, argv, message):
-    code, _, err = run("apply", "paper.rules", *argv)
+    code, out, err = run("apply", "paper.rules", *argv)
     assert code == EXIT_BAD_INPUT, err
     assert message in err
+    assert "applied" not in out  # refused before any work
+
+
+def test_apply_mesh_formats_are_listed_when_meshio_is_there(run):
+    pytest.importorskip("meshio")
+    code, _, err = run(
+        "apply", "paper.rules", "red_face", "example:two_faces", "--at", "h", "-o", "x.weird"
+    )
+    assert code == EXIT_BAD_INPUT and ".vtu" in err and "(meshes, via meshio)" in err
+    assert "meshio cannot write" not in err  # not meshio's own error
 
 
 def test_apply_on_a_file_with_a_syntax_error(run, tmp_path):
@@ -328,6 +356,92 @@ def test_verify_bad_input(run):
     assert code == EXIT_BAD_INPUT and "no rule 'nope'" in err
 
 
+def test_verify_refuses_a_dimension_other_than_the_schemes(run):
+    # remove_edge is a scheme of dimension 2: "--dim 1" used to be dropped ("Proved")
+    code, out, err = run("verify", "paper.rules", "remove_edge", "--max-darts", "8", "--dim", "1")
+    assert code == EXIT_BAD_INPUT and "Proved" not in out
+    assert "rule 'remove_edge' has dimension 2" in err and "use --dim 2 or omit --dim" in err
+    # a whole file: every rule that does not fit is named, with the fix
+    code, out, err = run("verify", "springs3d", "--max-darts", "8", "--dim", "2")
+    assert code == EXIT_BAD_INPUT and out == ""
+    assert "'stretch_spring_3d'" in err and "dimension 3" in err and "--dim 3" in err
+    code, out, err = run("verify", "library", "--max-darts", "8", "--dim", "2")
+    assert code == EXIT_BAD_INPUT and "omit --dim" in err
+
+
+@pytest.mark.parametrize("bound", ["0", "-3"])
+def test_verify_refuses_a_non_positive_bound(run, bound):
+    code, out, err = run("verify", "paper.rules", "remove_edge", "--max-darts", bound)
+    assert code == EXIT_BAD_INPUT and "Proved" not in out
+    assert f"--max-darts {bound}" in err and "positive" in err
+
+
+@pytest.mark.parametrize("seconds", ["0", "-1"])
+def test_verify_refuses_a_non_positive_timeout(run, seconds):
+    code, out, err = run(
+        "verify", "paper.rules", "red_face", "--max-darts", "8", "--timeout", seconds
+    )
+    assert code == EXIT_BAD_INPUT and out == "" and "--timeout" in err and "positive" in err
+
+
+def test_verify_below_the_darts_of_L_raises_the_bound_and_says_so(run):
+    # flip_flap's L has 12 darts: at --max-darts 8 nothing would be checked
+    code, out, err = run("verify", "paper.rules", "flip_flap", "--max-darts", "8")
+    assert code == EXIT_OK, err
+    assert "Proved up to 12 darts" in out or "Proved for maps of every size" in out
+    assert "bound raised from 8 to 12 darts: L has 12 darts" in out
+    assert "Proved up to 8 darts" not in out
+
+
+def test_verify_counterexample_file_keeps_the_embeddings_and_the_clash(run, tmp_path):
+    code, out, err = run(
+        "verify", "paper.rules", "remove_edge_inconsistent", "--max-darts", "8", "--out", "cex"
+    )
+    assert code == EXIT_VIOLATION and "cannot be written" not in err
+    path = tmp_path / "cex" / "remove_edge_inconsistent-counterexample.gmap"
+    from gmaprewrite.gmap import io as gio
+
+    M = gio.read(path)
+    assert [e.name for e in M.embeddings] == ["col"]
+    G = M.to_graph()
+    cols = {d: lab["col"] for d, lab in G.node_items()}
+    assert len(cols) == 8 and None not in cols.values()
+    # Fig 35: the two faces beside the removed edge carry different colours, so the
+    # merged face would have two — and the file says so, re-applied
+    assert len(set(cols.values())) == 2
+    code, out, err = run("info", str(path))
+    assert code == EXIT_OK and "col: ⟨0 1⟩ → color (total, 2 distinct values" in out
+    assert "embeddings: none" not in out
+    code, _, err = run(
+        "apply", "paper.rules", "remove_edge_inconsistent", str(path), "--at", "c", "--unchecked"
+    )
+    assert code == EXIT_VIOLATION and "Def 11 propagation / col" in err
+
+
+def test_save_counterexample_says_which_values_cannot_be_written(tmp_path, capsys):
+    import dataclasses
+
+    from gmaprewrite.category import Labels
+    from gmaprewrite.schemes.library import load_library
+    from gmaprewrite.smt import find_counterexample
+
+    v = find_counterexample(load_library()["remove_edge_inconsistent"], 8)
+
+    class Opaque:  # a value with no text form
+        pass
+
+    odd = Opaque()
+    G = v.G.with_node_labels({d: Labels(col=odd) for d in v.G.nodes})
+    files = cli.save_counterexample(dataclasses.replace(v, G=G), tmp_path, "x")
+    err = capsys.readouterr().err
+    assert "the counterexample's col values cannot be written" in err
+    assert "the file keeps the topology only" in err
+    from gmaprewrite.gmap import io as gio
+
+    M = gio.read(files[0])
+    assert len(M) == 8 and not M.embeddings
+
+
 def test_examples_in_help_are_valid_commands(run):
     """The apply examples of ``apply --help`` run as written."""
     parser = cli.build_parser()
@@ -348,6 +462,9 @@ def test_apply_refuses_unsafe_rules_unless_unchecked(run):
         "apply", "paper.rules", "remove_edge_inconsistent", "example:two_faces", "--at", "c"
     )
     assert code == EXIT_VIOLATION and "Thm 4" in err and "--unchecked" in err
+    # the command line names its option, not the Python keyword of the library
+    assert "unchecked=True" not in err
+    assert err.rstrip().endswith("(use --unchecked to apply it anyway)")
     code, _, err = run(
         "apply",
         "paper.rules",
