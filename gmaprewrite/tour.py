@@ -41,6 +41,9 @@ __all__ = ["EXAMPLE_OBJECTS", "PAPER_APPLICATIONS", "TourReport", "run_tour"]
 OK = "ok"
 #: Seconds the tour may spend in Z3 searches altogether.
 SMT_BUDGET = 20.0
+#: Dart bound of the tour's overlap search (Fig 40's triangle has 6 darts; the
+#: preference for closed polygons needs room beside the 4 matched darts).
+OVERLAP_BOUND = 16
 
 
 # -- built-in objects ---------------------------------------------------------------------------------
@@ -681,7 +684,7 @@ def _library_section(doc: _Doc) -> dict[str, str]:
 def _smt_section(doc: _Doc, checks: Mapping[str, str]) -> None:
     from .cli import save_counterexample
     from .schemes.library import load_library
-    from .smt import Counterexample, find_counterexample
+    from .smt import Counterexample, find_counterexample, find_overlap
 
     report = doc.report
     doc.h(2, "5. Counterexamples and overlaps (Z3)")
@@ -695,14 +698,15 @@ def _smt_section(doc: _Doc, checks: Mapping[str, str]) -> None:
         "as many as the rule's L has nodes) and "
         "a match on which the application breaks; the model is replayed through the "
         "literal derivation and drawn. The face stretching scheme is searched for an "
-        "overlapping match (Lemma 2, Fig 40)."
+        f"overlapping match (Lemma 2, Fig 40) on maps of at most {OVERLAP_BOUND} darts, "
+        "preferring closed polygons: Z3 finds the triangle of Fig 40."
     )
-    jobs = [(n, {}) for n in unsafe] + [("face_stretch", {"overlap": True})]
+    jobs = [(n, False) for n in unsafe] + [("face_stretch", True)]
     t0 = time.perf_counter()
-    for name, extra in jobs:
-        title = f"{name}: overlap search (Lemma 2, Fig 40)" if extra else name
+    for name, overlap in jobs:
+        title = f"{name}: overlap search (Lemma 2, Fig 40)" if overlap else name
         doc.h(3, title)
-        key = f"smt {name}{' overlap' if extra else ''}"
+        key = f"smt {name}{' overlap' if overlap else ''}"
         if time.perf_counter() - t0 > SMT_BUDGET:
             doc.p(
                 f"Skipped: the tour's Z3 budget of {SMT_BUDGET:.0f} s is spent; run "
@@ -710,11 +714,15 @@ def _smt_section(doc: _Doc, checks: Mapping[str, str]) -> None:
             )
             report.verdicts[key] = "skipped (time budget)"
             continue
-        # at least as many darts as L has nodes: a smaller map cannot match the rule
-        bound = max(8, len(lib[name].L.nodes))
-        result = find_counterexample(
-            lib[name], max_darts=bound, timeout=10, method="bounded", **extra
-        )
+        if overlap:
+            # find_overlap prefers separate closed polygons: the Fig 40 triangle (6
+            # darts), not a degenerate digon that a plain overlap search may return
+            bound = OVERLAP_BOUND
+            result = find_overlap(lib[name], bound, timeout=10)
+        else:
+            # at least as many darts as L has nodes: a smaller map cannot match the rule
+            bound = max(8, len(lib[name].L.nodes))
+            result = find_counterexample(lib[name], max_darts=bound, timeout=10, method="bounded")
         doc.code(str(result))
         if isinstance(result, Counterexample):
             files = save_counterexample(result, report.folder / "pictures", _slug(key))
@@ -728,6 +736,21 @@ def _smt_section(doc: _Doc, checks: Mapping[str, str]) -> None:
                         f'<figure><img src="{rel}" alt="{cap}"><figcaption>{cap}</figcaption></figure>'
                     )
             report.verdicts[key] = "counterexample found, replayed"
+            if overlap:
+                from .gmap.topological import cell_counts
+
+                cells = cell_counts(result.G, result.dimension)
+                if (result.darts, cells) != (6, (3, 3, 1)):
+                    report.verdicts[key] = (
+                        f"UNEXPECTED: the overlap is found on a map of {result.darts} darts "
+                        f"with cells {cells}, not on the triangle of Fig 40 (6 darts, "
+                        "cells (3, 3, 1))"
+                    )
+                else:
+                    doc.p(
+                        "The map is the triangle of Fig 40: one face of three edges (6 "
+                        "darts), the two matched edges sharing its top vertex."
+                    )
         else:
             # every searched rule is unsafe on some small map: the paper's Fig 35 edge
             # removal, Fig 40's overlapping face stretching — not finding one is a bug

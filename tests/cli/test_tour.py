@@ -71,9 +71,34 @@ def test_every_picture_exists_and_is_a_valid_image(tour):
     for rel in links:
         p = folder / rel
         assert p.exists(), rel
-        head = p.read_bytes()[:8]
-        assert head == PNG or p.read_text(errors="ignore").lstrip().startswith("<?xml"), rel
+        _assert_decodes_as_a_picture(p)
     assert len(links) >= 25
+
+
+def _assert_decodes_as_a_picture(p: Path) -> None:
+    """The file decodes as an image of a non-trivial size, with something drawn on it."""
+    if p.read_bytes()[:8] == PNG:
+        import matplotlib.image
+        import numpy as np
+
+        img = matplotlib.image.imread(p)
+        h, w = img.shape[:2]
+        assert h >= 100 and w >= 100, (p.name, img.shape)
+        flat = img.reshape(h * w, -1)
+        assert len(np.unique(flat, axis=0)) > 2, f"{p.name}: a blank picture"
+        return
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(p).getroot()  # raises on a broken SVG
+    assert root.tag.endswith("svg"), (p.name, root.tag)
+
+    def size(attr: str) -> float:
+        text = root.get(attr, "0")
+        return float(re.sub(r"[a-z%]+$", "", text))
+
+    assert size("width") >= 100 and size("height") >= 100, (p.name, root.attrib)
+    drawn = [e for e in root.iter() if e.tag.rsplit("}", 1)[-1] in ("path", "line", "use")]
+    assert len(drawn) >= 5, f"{p.name}: an empty drawing"
 
 
 def test_the_paper_applications_happen_as_the_paper_says(tour):
@@ -106,6 +131,27 @@ def test_nothing_unexpected_and_z3_finds_the_paper_counterexamples(tour):
     }
     assert "counterexample found, replayed" in lines["remove_edge_inconsistent"]
     assert "counterexample found, replayed" in lines["face_stretch overlap"]
+
+
+def test_the_overlap_counterexample_is_the_fig40_triangle(tour):
+    """Lemma 2, Fig 40: face stretching matched on two edges of the triangle sharing its
+    top vertex — one face of three edges, 6 darts (not a degenerate 4-dart digon)."""
+    from gmaprewrite.gmap import io as gio
+    from gmaprewrite.gmap.topological import cell_counts
+
+    _, _, folder = tour
+    md = (folder / "report.md").read_text(encoding="utf-8")
+    part = md.split("### face_stretch: overlap search (Lemma 2, Fig 40)", 1)[1].split("\n## ", 1)[0]
+    assert "a 2-G-map of 6 darts" in part and "Lemma 2 non-overlap" in part
+    M = gio.read(folder / "pictures" / "smt-face_stretch-overlap-counterexample.gmap")
+    G = M.to_graph()
+    assert len(M) == 6 and cell_counts(G, 2) == (3, 3, 1)
+    assert M.is_orientable() and not M.is_closed()  # one triangle face, its border free
+    # the counterexample's positions are in the file: three vertices, three values
+    assert [e.name for e in M.embeddings] == ["pos"]
+    assert len({lab["pos"] for _, lab in G.node_items()}) == 3
+    png = folder / "pictures" / "smt-face_stretch-overlap-counterexample-G.png"
+    _assert_decodes_as_a_picture(png)
 
 
 def test_default_folder(tmp_path, monkeypatch, capsys):
