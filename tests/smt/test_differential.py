@@ -1,11 +1,17 @@
-"""Differential tests: on random (rule, map, match) triples, the solver's verdict and
-the project's concrete derivation agree.
+"""Differential tests: the solver's verdict and the project's concrete derivation agree.
 
-The map is fixed in the solver (its Bool matrix asserted), with the match's image as
-the first darts — exactly the situation the encodings quantify over.  For topology the
-two must agree exactly; for schemes the concrete run uses free generators per orbit
-and the free algebra, so the direction checked is the one proofs rely on: a concrete
-failure is always a model of the encoding (the encoding over-approximates).
+Per (rule, map, match) triple, the map is fixed in the solver (its Bool matrix
+asserted), with the match's image as the first darts — exactly the situation the
+encodings quantify over.  For topology the two must agree exactly; for schemes the
+concrete run uses free generators per orbit and the free algebra, so the direction
+checked there is the one proofs rely on: a concrete failure is always a model of the
+encoding (the encoding over-approximates).
+
+Per (rule, bound N), every map of at most N darts is enumerated
+(``proofs._common.completions``: one per isomorphism class fixing the match) and the
+rule run on it concretely; the whole bounded search (``find_counterexample``) must then
+say ``Proved`` at N exactly when no enumerated map fails, and otherwise find a
+counterexample no larger than the smallest concrete failure.
 """
 
 from __future__ import annotations
@@ -17,12 +23,13 @@ from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
 from gmaprewrite.category import Graph, Morphism, derive, find_matches
-from gmaprewrite.errors import DerivationError, GmapRewriteError, InstantiationError
+from gmaprewrite.errors import DerivationError, InstantiationError
 from gmaprewrite.examples.negative import NEGATIVE_EXAMPLES, lemma3_gap
 from gmaprewrite.gmap import GMapGraph, embedded_gmap_violations, is_gmap
 from gmaprewrite.schemes.instantiate import apply_scheme
 from gmaprewrite.schemes.library import load_library
 from gmaprewrite.schemes.scheme import complete_scheme
+from gmaprewrite.smt import Counterexample, Proved, find_counterexample
 from gmaprewrite.smt.encoding import BoundedGMap
 from gmaprewrite.smt.schemes import SchemeEncoding
 from gmaprewrite.smt.shape import MARK, RuleShape, marker_rule
@@ -99,6 +106,16 @@ def test_topology_solver_and_derivation_agree(rule, M0, data) -> None:
     assert (s.check() == z3.sat) == bad
 
 
+def _scheme_fails(free, G: GMapGraph, m: Morphism, params) -> bool:
+    """Does the scheme (in the free algebra) fail at this kernel match?  Not applicable
+    (Def 12 m*: the match of the instance does not exist) is not a failure."""
+    try:
+        app = apply_scheme(free, G, m.node_map, params)
+    except InstantiationError as exc:
+        return not any(v.condition == "Def 12 m*" for v in exc.violations)
+    return bool(embedded_gmap_violations(app.H, 2, tuple(G.embeddings)))
+
+
 def _nth_completion(L: Graph, extra: int, j: int) -> Graph | None:
     from itertools import islice
 
@@ -118,14 +135,8 @@ def test_scheme_concrete_failures_are_models(scheme, extra, j) -> None:
     from proofs._common import Free
 
     params = {k: Free(str(v), f"${k}") for k, v in scheme.params.items()}
-    failed = False
-    try:
-        app = apply_scheme(free, G, m.node_map, params)
-        failed = bool(embedded_gmap_violations(app.H, 2, embs))
-    except InstantiationError as exc:
-        failed = not any(v.condition == "Def 12 m*" for v in exc.violations)
-    except GmapRewriteError:
-        return
+    # no other error is expected: any other GmapRewriteError fails the test
+    failed = _scheme_fails(free, G, m, params)
     sc = complete_scheme(scheme, embs)
     shape = RuleShape.of(sc.L, sc.K, sc.R, 2)
     assume(shape.no_derivation is None)
@@ -145,3 +156,80 @@ def test_scheme_concrete_failures_are_models(scheme, extra, j) -> None:
     event("concrete failure" if failed else "concrete success")
     if failed:
         assert s.check() == z3.sat
+
+
+# -- the other direction: no concrete failure up to N ⇒ Proved at N ---------------------------
+#: the exhaustive enumeration stays small: at most this many darts, and two beyond L
+_MAX_N = 8
+
+
+def _topology_failures(rule, N: int) -> list[int]:
+    """The dart counts of the maps of at most N darts on which the rule's topology,
+    matched at the identity, derives an H that is not a 2-G-map."""
+    topo = marker_rule(rule.L.unlabelled(), rule.K.unlabelled(), rule.R.unlabelled())
+    out = []
+    for Gr in completions(rule.L.unlabelled(), 2, N):
+        G = _marked(Gr)
+        m = Morphism.infer(topo.L, G, {x: x for x in rule.L.nodes})
+        try:
+            H = derive(G, topo, m).H
+        except DerivationError:
+            continue  # no derivation there (dangling): nothing to break
+        if not is_gmap(H, 2):
+            out.append(len(G.nodes))
+    return out
+
+
+@settings(max_examples=40)
+@given(st.sampled_from(TOPO_RULES), st.integers(0, 2))
+def test_topology_search_proves_exactly_what_the_enumeration_finds_safe(rule, extra) -> None:
+    N = len(rule.L.nodes) + extra
+    assume(N <= _MAX_N)
+    v = find_counterexample(rule, N, 2, check="topology", method="bounded", timeout=60)
+    if RuleShape.of(rule.L, rule.K, rule.R, 2).no_derivation:
+        event("never derives")
+        assert isinstance(v, Proved) and v.method == "static" and v.bound is None
+        return
+    fails = _topology_failures(rule, N)
+    event("a concrete failure" if fails else "no concrete failure")
+    if fails:
+        assert isinstance(v, Counterexample), v
+        assert v.darts == min(fails)  # exact encoding, minimised: the smallest failure
+    else:
+        assert isinstance(v, Proved), v
+        assert v.bound == N and v.note == ""
+
+
+_SCHEME_CASES = [
+    (s, len(s.L.nodes) + extra)
+    for s in {id(s): s for s in SCHEMES}.values()
+    for extra in (0, 1, 2)
+    if len(s.L.nodes) + extra <= _MAX_N
+    # the 8-dart triangulations enumerate slowly (~1 s per map set); one bound each
+    and not (s.name.endswith("_4") and extra > 0)
+]
+
+
+@settings(max_examples=20)
+@given(st.sampled_from(_SCHEME_CASES))
+def test_scheme_search_proves_what_the_enumeration_finds_safe(case) -> None:
+    scheme, N = case
+    embs = tuple(scheme.embeddings)
+    free = dataclasses.replace(scheme, algebra=free_algebra(scheme.algebra.signature))
+    from proofs._common import Free
+
+    params = {k: Free(str(v), f"${k}") for k, v in scheme.params.items()}
+    fails = []
+    for Gr in completions(scheme.L.unlabelled(), 2, N):
+        G = GMapGraph(free_labels(Gr, embs), 2, embs)
+        m = Morphism.infer(scheme.L.unlabelled(), G.graph, {x: x for x in scheme.L.nodes})
+        if _scheme_fails(free, G, m, params):
+            fails.append(len(Gr.nodes))
+    v = find_counterexample(scheme, N, method="bounded", timeout=60)
+    event("a concrete failure" if fails else "no concrete failure")
+    if fails:
+        assert isinstance(v, Counterexample), v
+        assert v.darts <= min(fails)
+    else:
+        assert isinstance(v, Proved), v
+        assert v.bound == N and v.note == ""
