@@ -5,8 +5,8 @@
   in order, in a temporary folder (pictures a page writes land there);
 - ```` ```console ```` blocks: each ``$ gmaprewrite …`` line runs the command line in that
   folder; the exit code must be 0, or the one written as ``# exit N`` at the end;
-- a block whose first line is ``# requires: smt`` (or ``checks``) runs only when that
-  part of the library is available;
+- every block runs: nothing is skipped (the solver and the checkers are part of the
+  library, so a page cannot pass while they are broken);
 - notebooks: the code cells run in order in one namespace.
 
 ``GMAPREWRITE_UPDATE_DOC_PICTURES=1 python -m pytest tests/docs`` copies the pictures
