@@ -47,13 +47,13 @@ from typing import Any
 
 import numpy as np
 
-from ..data.terms import Term
+from ..data.terms import App, Term
 from ..errors import EmbeddingError, GmapRewriteError, MatchError, RuleError, Violation
 from ..gmap import _store_kernels as K
 from ..gmap.orbit_type import Embedding
 from ..gmap.store import GMap
 from ..schemes.terms import Collect, Param
-from .local import apply_local, plan_for
+from .local import apply_local, plan_for, uses_stock
 from .rule import OrbitRule
 from .terms import evaluate_expression
 from .unfold import hooks_of
@@ -695,6 +695,11 @@ def _vectorised(
     if col.codec is None or not col.codec.name.endswith("/float"):
         return None
     rule = C.rule
+    # the numpy versions are those of the stock functions: a rule algebra that
+    # implements one of them otherwise is evaluated per class
+    names = {x.name for t in texpr.values() for x in t.subterms() if isinstance(x, App) and x.args}
+    if not all(uses_stock(rule.algebra, n) for n in names):
+        return None
     width = col.codec.width
     out = np.empty((n_classes, width), dtype=np.float64)
     done = np.zeros(n_classes, dtype=bool)

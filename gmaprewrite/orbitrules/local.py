@@ -16,28 +16,34 @@ only on the rule and on the *shape* of the hook orbit:
   of the rooted orbit, :class:`_Shape`): the traversal of the other hooks, the L check
   tables, the relinks as slot pairs, and per embedding the classes of the unfolded R
   with the slot that values each (first expressed slot, else first preserved slot).
+  The last shape of a rule is *replayed* from the hook and checked (every step of its
+  table, the darts distinct) before a traversal is tried.
 
 Per application the work is proportional to the matched orbits and to the result orbits
-that leave the rule (which get the new values): a breadth-first traversal, the checks of
-the match (hook orbits isomorphic, L letters and arcs, injectivity) every time, one
-evaluation per class, the relinks, the label writes, the spread outside the rule with its
-clash check (Lemma 2).  Semantics are those of the numpy path (the module docstring of
-:mod:`.engine`), property-tested against the literal unfolding.
+that leave the rule (which get the new values): the traversal, the checks of the match
+(hook orbits isomorphic, L letters and arcs, injectivity) every time, one evaluation per
+class, the relinks, a walk of every open expressed orbit of the result with its clash
+check (Lemma 2), the label writes.  Semantics are those of the numpy path (the module
+docstring of :mod:`.engine`), property-tested against it and the literal unfolding.
 
 Values: ``vectorise=False`` or ``verify=True`` evaluate each class's expression with the
 rule's algebra (:func:`~gmaprewrite.orbitrules.terms.evaluate_expression`), as the
-literal application does.  Otherwise, on float columns, expressions built from labels,
-collects, numbers, parameters and the stock ``+ - * / vec center mix bary`` of
-:data:`~gmaprewrite.orbitrules.algebra.MODELLER_ALGEBRA` are evaluated on the stored
-float rows directly, each function mirroring the algebra's arithmetic step by step
-(same operations, same order — collects summed in the multiset's canonical order), so
-the values are the same floats; anything else (a user's function, a gather, an
-unlabelled read, a non-float result) falls back to the algebra for that embedding.
+literal application does.  Otherwise, on float columns, an expression built from labels,
+collects under ``bary``, constants, parameters and the stock ``+ - * / vec center mix``
+of :data:`~gmaprewrite.orbitrules.algebra.MODELLER_ALGEBRA` (checked to be the rule
+algebra's implementations) is computed on the stored floats with the float arithmetic
+those functions reduce to when an operand is a float (their exact branches and
+normalisations need non-floats; subterms without map reads are evaluated by the algebra
+and converted as Python's mixed arithmetic converts them; collects are summed from 0 in
+the multiset's canonical order): the same floats as the algebra.  Anything else (a
+user's function, a gather, an unlabelled read, a non-finite result) falls back to the
+algebra for that embedding.
 
-Transactional: everything that can fail on the match, the values, or a missing value
-(E4) fails before the map changes; a clash found while spreading values (after the
-relinks) undoes the α entries and labels written, restores a column converted to
-object storage, and deletes the created darts.
+Transactional: everything that can fail on the match, the values or a missing value
+(E4) fails before the map changes; then the relinks (their old α entries logged), then
+every walk — a clash undoes the relinks and deletes the created darts —, then the labels:
+objects (logged; a column that a value without an exact row converts is restored from a
+snapshot), then rows, which cannot fail.
 """
 
 from __future__ import annotations
@@ -55,7 +61,7 @@ from ..gmap.store import GMap
 from ..schemes.terms import Collect, LabelOf
 from .terms import dart_path, evaluate_expression
 
-__all__ = ["LIMIT", "Plan", "apply_local", "plan_for"]
+__all__ = ["LIMIT", "Plan", "apply_local", "plan_for", "uses_stock"]
 
 #: The local path is taken when (number of darts of the hook orbit) × (number of nodes
 #: of the larger side) is at most this; larger matches go to the numpy path.
@@ -498,7 +504,7 @@ _FLOAT_FUNCTIONS: dict[str, Callable[..., Any]] = {
 }
 
 
-def _stock(algebra: Any, name: str) -> bool:
+def uses_stock(algebra: Any, name: str) -> bool:
     """Every profile of *name* is implemented by the stock function of the modeller's
     algebra (whose float arithmetic the row functions are)."""
     from .algebra import MODELLER_ALGEBRA
@@ -567,7 +573,7 @@ def _fast(
         return label, True
     if isinstance(t, App) and t.name == "bary" and len(t.args) == 1:
         c = t.args[0]
-        if not isinstance(c, Collect) or not _stock(algebra, "bary"):
+        if not isinstance(c, Collect) or not uses_stock(algebra, "bary"):
             return None, True
         root, path = dart_path(c.node)
         dart = _dart_fn(root, path)
@@ -605,7 +611,7 @@ def _fast(
         return (lambda ctx, m: v), False
     if isinstance(t, App):
         g = _FLOAT_FUNCTIONS.get(t.name)
-        if g is None or not _stock(algebra, t.name):
+        if g is None or not uses_stock(algebra, t.name):
             return None, True
         parts = [_fast(a, algebra, hooks, orbit) for a in t.args]
         if any(f is None for f, _fl in parts):

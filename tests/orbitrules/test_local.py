@@ -337,6 +337,10 @@ def test_a_user_function_is_evaluated_by_its_algebra():
     assert got.label(a, "pos") == M.label(a, "pos")  # the first point, not the middle
     lit, _ = both(rule, M, [a, b])
     assert same_map(lit, got)
+    with numpy_path():  # the numpy versions are the stock functions' too
+        forced = M.copy()
+        apply(rule, forced, [a, b], vectorise=True)
+    assert same_map(forced, got)
 
 
 def test_plans_are_cached_per_rule_and_embeddings():
