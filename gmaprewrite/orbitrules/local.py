@@ -69,6 +69,10 @@ LIMIT = 1024
 
 _SHAPES_PER_RULE = 256
 
+#: From this many classes to value (the numpy path's "auto" threshold), an embedding
+#: without row evaluation sends the application to the numpy path.
+_VECTOR_CLASSES = 32
+
 
 class _Unsupported(Exception):
     """No row evaluation for this expression or these values (use the algebra)."""
@@ -391,7 +395,7 @@ class _Cols(dict):
 
 
 class _Ctx:
-    __slots__ = ("D", "M", "S", "algebra", "cols", "params", "rows")
+    __slots__ = ("D", "M", "S", "algebra", "cols", "memo", "params", "rows")
 
     def __init__(
         self,
@@ -408,6 +412,7 @@ class _Ctx:
         self.params = params
         self.algebra = algebra
         self.cols = _Cols(M)
+        self.memo: dict[Any, dict[int, Any]] = {}  # collect values per orbit, per dart
 
 
 class _MS(list):
@@ -593,12 +598,25 @@ def _fast(
 
             return bary_hook, True
 
+        key = (name, outer)
+
         def bary(ctx: _Ctx, m: int) -> Any:
             d = dart(ctx, m)
+            memo = ctx.memo.get(key)
+            if memo is None:
+                memo = ctx.memo[key] = {}
+            else:
+                v = memo.get(d)
+                if v is not None:
+                    return v  # the same orbit was collected for another class
             rd, mk, scalar = ctx.cols[name]
             if d < 0 or scalar:
                 raise _Unsupported
-            return _g_bary(_raw_collect(ctx, d, outer, name, rd, mk))
+            ms, order = _raw_collect(ctx, d, outer, name, rd, mk)
+            v = _g_bary(ms)
+            for x in order:
+                memo[x] = v
+            return v
 
         return bary, True
     if isinstance(t, (Const, Param)) or (isinstance(t, App) and not _reads(t)):
@@ -659,8 +677,9 @@ def _hook_collect(darts: list[int], groups: list[list[int]], rd: Any, mk: memory
 
 def _raw_collect(
     ctx: _Ctx, d: int, outer: tuple[int, ...], name: str, rd: Any, mk: memoryview
-) -> _MS:
-    """``π⟨o′⟩(d)`` on float rows (:meth:`GMap.collect`), sorted, or :class:`_Unsupported`
+) -> tuple[_MS, list[int]]:
+    """``π⟨o′⟩(d)`` on float rows (:meth:`GMap.collect`), sorted, with the darts of the
+    orbit; or :class:`_Unsupported`
     (an unlabelled class, two values in a class: the algebra path reports them)."""
     M = ctx.M
     rows = ctx.rows
@@ -708,7 +727,7 @@ def _raw_collect(
             raise _Unsupported
         out.append(val)
     out.sort()
-    return out
+    return out, order
 
 
 _isfinite = math.isfinite
@@ -900,6 +919,16 @@ def apply_local(
                 except (_Unsupported, ArithmeticError, TypeError, ValueError, GmapRewriteError):
                     pass
             if not done:
+                if (
+                    raw_allowed
+                    and not E.raw_ok
+                    and len(ES.expressed) >= _VECTOR_CLASSES
+                    and rows_mode
+                    and codec.name.endswith("/float")
+                ):
+                    # many classes and no row evaluation (gathers): the numpy path
+                    # evaluates them vectorised; nothing has changed yet
+                    return None
                 _algebra_values(P, M, D, N, E, ES, vals, pv, verify or not P.consistent, name)
                 if rows_mode:
                     enc = [codec.try_encode(vals[kk]) for kk in ES.expressed]
