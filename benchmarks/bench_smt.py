@@ -2,16 +2,28 @@
 
 Prints, for every library rule, the seconds to ``Proved`` of Thm 1's conclusion
 (topology) and of Thm 4's (the scheme, on non-overlapping kernel matches) at
-N = 8, 16, 32, 64 darts — bounded search only, warm caches (the shared G-map axioms of
-each N are built once per process; that one-off cost is printed separately) — then the
+N = 8, 16, 32, 64 darts — bounded search only, warm caches: the shared G-map axioms of
+each N and dimension are built once per process (0.6–1.7 s at N = 32 in 3D) and that
+one-off cost is printed separately and *excluded* from the table (a first ``verify``
+in a fresh process pays it; its printed seconds include it).  A bound below the darts
+of a rule's L is raised to ``|L|`` by the search itself (``Proved`` says so).  Then the
 seconds to find, minimise and replay each counterexample of the paper's negative
-examples at N = 8, 16, 32, and the largest N (doubling from 8) each check reaches
-within a budget (up to 512 darts; above 128 the axioms are rebuilt for each check and
-building them in Python dominates).
+examples at N = 8, 16, 32, and the largest N (doubling from 8, up to 512 darts) each
+check reaches within a budget.  Above 128 darts the axioms are rebuilt for each check
+and building them in Python dominates (about 7 s at 128 darts in 2D, 27 s at 256, four
+times more per doubling, outside the solver's time-out); so the doubling stops as soon
+as a step takes more than a quarter of the budget (the next one would not fit): each
+check costs at most about 1.3 × the budget, and the reported N is the largest reached
+that way.  Each section prints how long it took.
 
-    python benchmarks/bench_smt.py                 # everything (a few minutes)
+    python benchmarks/bench_smt.py --no-largest    # the tables only
+    python benchmarks/bench_smt.py                 # everything (about 20 minutes)
     python benchmarks/bench_smt.py --quick         # N = 8, 16 and a few rules
-    python benchmarks/bench_smt.py --budget 60     # "largest N in 60 s"
+    python benchmarks/bench_smt.py --budget 60     # "largest N in 60 s" (the default)
+
+Measured once (a machine shared with a parallel test run): 18.6 minutes in all — the
+proof table 7.5 min, the counterexamples 15 s, the largest-N section at the default
+budget of 60 s 11 min (5 rules × 2 checks; each reached N = 128 or 256).
 
 Targets (issue 6): every library rule proved up to 32 darts in under 2 s;
 counterexamples in under 1 s at N ≤ 32.
@@ -40,7 +52,11 @@ def cell(v, s: float) -> str:
 
 
 def largest(check, budget: float, start: int = 8, cap: int = 512) -> tuple[int, float]:
-    """The largest N (doubling) whose check finishes within *budget* seconds."""
+    """The largest N (doubling) whose check finishes within *budget* seconds.
+
+    Bounded: a step that takes more than a quarter of the budget is the last one (the
+    next doubling costs about four times as much — the axioms are quadratic in N — and
+    building them is not covered by the solver's time-out)."""
     best, t_best = 0, 0.0
     N = start
     while cap >= N:
@@ -48,6 +64,8 @@ def largest(check, budget: float, start: int = 8, cap: int = 512) -> tuple[int, 
         if v.kind == "unknown" or s > budget:
             break
         best, t_best = N, s
+        if 4 * s > budget:
+            break
         N *= 2
     return best, t_best
 
@@ -71,6 +89,7 @@ def main() -> int:
         if args.quick
         else list(lib)
     )
+    t_all = time.perf_counter()
     print("one-off construction of the shared G-map axioms (per process, per N and n):")
     for N in sizes:
         _, s2 = timed(lambda N=N: BoundedGMap(N, 2).axioms())
@@ -104,6 +123,8 @@ def main() -> int:
                 worst32 = max(worst32, t)
         print(row, flush=True)
     print(f"slowest proof at N ≤ 32: {worst32:.2f} s")
+    print(f"(section: {time.perf_counter() - t_all:.0f} s)")
+    t_section = time.perf_counter()
     print()
     print("seconds to a minimised, replayed counterexample")
     cases = []
@@ -138,9 +159,11 @@ def main() -> int:
                 darts = str(v.darts)
         print(row + f"  {darts:>5s}", flush=True)
     print(f"slowest counterexample at N ≤ {cex_sizes[-1]}: {worst:.2f} s")
+    print(f"(section: {time.perf_counter() - t_section:.0f} s)")
     if args.no_largest:
         return 0
     print()
+    t_section = time.perf_counter()
     print(f"largest N (doubling from 8) reached within {args.budget:.0f} s per check")
     print("rule".ljust(28) + "  topology          thm4")
     for nm in args.largest_rules if not args.quick else names[:2]:
@@ -161,6 +184,7 @@ def main() -> int:
             f"{nm.ljust(28)}  N={a[0]:<4d} ({a[1]:5.1f} s)  N={b[0]:<4d} ({b[1]:5.1f} s)",
             flush=True,
         )
+    print(f"(section: {time.perf_counter() - t_section:.0f} s)")
     return 0
 
 
