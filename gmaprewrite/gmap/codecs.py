@@ -293,6 +293,10 @@ def choose_codec(sort: str, values: Iterable[Any]) -> Codec | None:
 
 _CLASSES: dict[str, Callable[..., Any]] = {"Fraction": Fraction}
 
+#: Classes registered by upper layers, named here only to say what to import when a
+#: file uses one before it is registered (this layer never imports them itself).
+_PROVIDERS: dict[str, str] = {"Sym": "gmaprewrite.smt (the values of Z3 counterexamples)"}
+
 
 def register_value_class(name: str, constructor: Callable[..., Any]) -> None:
     """Allow ``name(...)`` calls in value text read by :func:`text_to_value`.
@@ -346,7 +350,13 @@ def _eval_node(node: ast.AST) -> Any:
     if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
         cls = _classes().get(node.func.id)
         if cls is None:
-            raise ValueError(f"unknown constructor {node.func.id}")
+            name = node.func.id
+            fix = (
+                f"import {_PROVIDERS[name]} before reading, which registers it"
+                if name in _PROVIDERS
+                else "register its class with gmaprewrite.gmap.codecs.register_value_class"
+            )
+            raise ValueError(f"unknown constructor {name}; {fix}")
         args = [_eval_node(a) for a in node.args]
         kwargs = {k.arg: _eval_node(k.value) for k in node.keywords if k.arg is not None}
         return cls(*args, **kwargs)
@@ -368,7 +378,7 @@ def text_to_value(text: str) -> Any:
     >>> text_to_value("__import__('os')")
     Traceback (most recent call last):
     ...
-    gmaprewrite.errors.DataError: cannot read value "__import__('os')": unknown constructor __import__
+    gmaprewrite.errors.DataError: cannot read value "__import__('os')": unknown constructor __import__; register its class with gmaprewrite.gmap.codecs.register_value_class
     """
     try:
         tree = ast.parse(text.strip(), mode="eval")

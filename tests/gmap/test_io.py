@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from gmaprewrite.data.meshes import SAMPLES, sample_path
 from gmaprewrite.data.paper import Color, Point
-from gmaprewrite.errors import FileFormatError, NotAGMapError
+from gmaprewrite.errors import DataError, FileFormatError, NotAGMapError
 from gmaprewrite.gmap import build
 from gmaprewrite.gmap.io import (
     read,
@@ -302,3 +302,12 @@ def test_jba_errors():
         P = GMap(1, 1)
         P.set_alpha(0, 0, -1)
         write_jba(P, io.StringIO())
+
+
+def test_a_value_class_of_an_upper_layer_names_the_module_to_import(monkeypatch):
+    from gmaprewrite.gmap import codecs
+
+    monkeypatch.delitem(codecs._CLASSES, "Sym", raising=False)
+    with pytest.raises(DataError) as e:
+        codecs.text_to_value("Sym(sort='color', index=1)")
+    assert "import gmaprewrite.smt" in str(e.value)
