@@ -192,6 +192,7 @@ def _one(
         except GmapRewriteError as exc:
             tally.hit("Def 10 (extension exists)", [exc.message], where)
             continue
+        tally.hit("Def 10 (extension exists)", [], where)
         er = ext.rule
         apart = [e for e in embs if not overlap_violations(sc, G, m, [e])]
         non_overlap = len(apart) == len(embs)

@@ -103,3 +103,9 @@ def test_the_command_line_refuses_a_bound_below_one(capsys) -> None:
         lemma1.main(["--max-darts", "0"])
     assert exc.value.code == 2
     assert "--max-darts must be at least 1" in capsys.readouterr().err
+
+
+def test_every_case_counts_for_the_extension_existing() -> None:
+    rep = lemma1.run(4, limit=3, names=("fold_edge",))
+    line = next(x for x in rep.lines if x.subject == "Def 10 (extension exists)")
+    assert line.detail.startswith("3 cases in 1 schemes")
