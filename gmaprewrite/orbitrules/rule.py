@@ -190,6 +190,7 @@ class OrbitRule:
                             f"node {v!r} of {side} must be an identifier without '__' "
                             "(reserved for unfolded names)",
                             (v,),
+                            details=(("side", side),),
                         )
                     )
                 if len(w) != len(o):
@@ -201,6 +202,7 @@ class OrbitRule:
                             f"type {format_word(o)} ({len(o)})",
                             (v,),
                             clause="length",
+                            details=(("side", side),),
                         )
                     )
                 letters = [x for x in w if x is not None]
@@ -212,6 +214,7 @@ class OrbitRule:
                             f"dimensions 0..{dimension} or _",
                             (v,),
                             clause="range",
+                            details=(("side", side),),
                         )
                     )
                 if len(set(letters)) != len(letters):
@@ -222,6 +225,7 @@ class OrbitRule:
                             "appears twice (each copy would have two arcs of that dimension)",
                             (v,),
                             clause="distinct",
+                            details=(("side", side),),
                         )
                     )
             for u, v, i in arcs:
@@ -232,12 +236,16 @@ class OrbitRule:
                                 "arcs",
                                 f"arc {u}–{i}–{v} of {side}: {x} is not a node of {side}",
                                 (u, v),
+                                details=(("side", side), ("arc", (u, v, i))),
                             )
                         )
                 if not isinstance(i, int) or isinstance(i, bool) or not 0 <= i <= dimension:
                     problems.append(
                         Violation(
-                            "arcs", f"arc {u}–{i}–{v} of {side}: labels are 0..{dimension}", (u, v)
+                            "arcs",
+                            f"arc {u}–{i}–{v} of {side}: labels are 0..{dimension}",
+                            (u, v),
+                            details=(("side", side), ("arc", (u, v, i))),
                         )
                     )
         if not L:
@@ -302,6 +310,7 @@ class OrbitRule:
                             f"node {v} has an expression for {k!r}, which is not a declared "
                             f"embedding ({', '.join(emb_names) or 'none'})",
                             (v,),
+                            details=(("side", "R"), ("embedding", k)),
                         )
                     )
                     continue
@@ -323,6 +332,11 @@ class OrbitRule:
                             f"the {k} expression of {v} is not a well-typed term over the L "
                             f"nodes: {exc.message}",
                             (v,),
+                            details=(
+                                ("side", "R"),
+                                ("embedding", k),
+                                ("subterm", getattr(exc, "subterm", None)),
+                            ),
                         )
                     )
                     continue

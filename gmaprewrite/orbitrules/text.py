@@ -31,9 +31,14 @@ Grammar (one item per line)::
     label     := NAME "=" EXPRESSION        (R only; parse_expression, with gathers)
 
 A node is declared once per side with its word; a later item without a word adds
-labels.  Expressions belong to R.  Errors are
-:class:`~gmaprewrite.errors.FileFormatError` with file, line and column; a rule that
-parses but is malformed is reported with its ``rule`` line and every violation.
+labels (one per embedding).  Expressions belong to R.  Errors are
+:class:`~gmaprewrite.errors.FileFormatError` at the file, line and column of the
+culprit: the letter of a word or of the orbit type, the node of an arc, the label of an
+arc, the hook, the embedding name of a label; a term's syntax error at its file column
+(gathers are parsed in place, so columns after and inside them are the file's).  A rule
+that parses but is malformed (:class:`~.rule.OrbitRule` refuses it) is reported with
+every violation, each located at its culprit (``line`` and ``column`` in its
+``details``; an ill-typed expression at the offending subterm, as in ``.rules``).
 
 Examples
 --------
@@ -73,12 +78,23 @@ from pathlib import Path
 from typing import Any
 
 from ..data.algebra import Algebra
-from ..errors import GmapRewriteError, ParseError, RuleError
-from ..gmap.orbit_type import Embedding
-from ..schemes.rulefile import _NAME, _read_rule_file, _RuleBlock, _RuleLexer, _text_head
+from ..data.terms import App, Position, Term
+from ..errors import GmapRewriteError, ParseError, RuleError, Violation
+from ..gmap.orbit_type import Embedding, OrbitType
+from ..schemes.parser import _parse_located
+from ..schemes.rulefile import (
+    _NAME,
+    _Located,
+    _read_rule_file,
+    _RuleBlock,
+    _RuleLexer,
+    _term_at,
+    _text_head,
+)
+from ..schemes.terms import NodeVar, Param, _hint
 from .rule import OrbitRule
-from .terms import parse_expression
-from .words import format_word, parse_word
+from .terms import Gather
+from .words import Word, format_word
 
 __all__ = ["dump_orules", "load_orules", "load_orules_file", "rule_to_text"]
 
@@ -87,16 +103,58 @@ _ITEM_RE = re.compile(
 )
 
 
+#: the letters of a word as written: ``(letter, (line, column))`` (``None`` for ``_``)
+_Letters = list[tuple[int | None, tuple[int, int]]]
+
+
 @dataclass
 class _Side:
-    nodes: dict[str, str] = field(default_factory=dict)
+    nodes: dict[str, Word] = field(default_factory=dict)
     links: list[tuple[str, str, int]] = field(default_factory=list)
     labels: dict[str, dict[str, tuple[str, int, int]]] = field(default_factory=dict)
+    node_at: dict[str, tuple[int, int]] = field(default_factory=dict)  # the declaration
+    #: where each node's word is written: its brackets and its letters
+    word_at: dict[str, tuple[tuple[int, int], tuple[int, int], _Letters]] = field(
+        default_factory=dict
+    )
+    link_at: list[tuple[int, int]] = field(default_factory=list)  # of each arc's label
+    key_at: dict[tuple[str, str], tuple[int, int]] = field(default_factory=dict)
 
 
 @dataclass
 class _RuleText(_RuleBlock):
-    orbit: str | None = None
+    orbit: Word | None = None
+    #: where the orbit type is written: its start and its letters
+    orbit_at: tuple[tuple[int, int], _Letters] | None = None
+
+
+def _read_word(
+    text: str, line: int, col: int, lexer: _RuleLexer, what: str
+) -> tuple[Word, tuple[int, int], _Letters]:
+    """The word ``text`` written at ``line:col`` (as :func:`~.words.parse_word` reads it),
+    where its closing bracket is (after its last letter when it has none) and where each
+    letter is; an unreadable letter is an error at that letter."""
+    inner, start = text, 0
+    stripped = text.strip()
+    lead = len(text) - len(text.lstrip())
+    if stripped[:1] in "<⟨" and stripped[-1:] in ">⟩":
+        inner, start = stripped[1:-1], lead + 1
+    letters: _Letters = []
+    for m in re.finditer(r"[^\s,]+", inner):
+        at = (line, col + start + m.start())
+        p = m.group()
+        if p in ("_", "-1"):
+            letters.append((None, at))
+        elif p.isdigit():
+            letters.append((int(p), at))
+        else:
+            raise lexer.error(
+                f"cannot read {p!r} in the {what} {stripped}: its letters are dimensions or "
+                "'_' (e.g. <0 _ 2>)",
+                *at,
+            )
+    close = (line, col + len(text.rstrip()) - 1)
+    return tuple(x for x, _ in letters), close, letters
 
 
 class _ORulesLexer(_RuleLexer):
@@ -114,7 +172,26 @@ class _ORulesLexer(_RuleLexer):
     ) -> bool:
         if word != "orbit":
             return False
-        rule.orbit = rest
+        rest_col = col + body.index(rest, len(word)) if rest else col + len(body) + 1
+        if rule.orbit_at is not None:
+            raise self.error(
+                f"rule {rule.name!r} has two orbit types (first at line "
+                f"{rule.orbit_at[0][0]}); keep one 'orbit' line",
+                line,
+                rest_col,
+            )
+        if not rest:
+            raise self.error("write the orbit type of the hooks, e.g. 'orbit <0 1>'", line, col)
+        word_, _, letters = _read_word(rest, line, rest_col, self, "orbit type")
+        for x, at in letters:
+            if x is None:
+                raise self.error(
+                    f"the orbit type {rest} may not contain '_' (it is the orbit of the hooks); "
+                    "write the dimensions it spans, e.g. 'orbit <0 1>'",
+                    *at,
+                )
+        rule.orbit = word_
+        rule.orbit_at = ((line, rest_col), letters)
         return True
 
     def item(self, rule: _RuleText, side: str, body: str, line: int, col: int) -> None:
@@ -122,48 +199,183 @@ class _ORulesLexer(_RuleLexer):
         sd: _Side = rule.sides[side]
         links = self.links(body)
         if links is not None:
-            for u, v, i in links:
-                for x in (u, v):
+            # a chain reads NAME INT NAME INT NAME …: the columns of those words
+            spots = [col + w.start() for w in re.finditer(rf"{_NAME}|\d+", body)]
+            for k, (u, v, i) in enumerate(links):
+                for x, xcol in ((u, spots[2 * k]), (v, spots[2 * k + 2])):
                     if x not in sd.nodes:
                         raise err(
                             f"arc {u} -{i}- {v}: node {x} is not declared in {side}; declare "
-                            "it first with its word, e.g. 'n1 <0 _>'",
+                            f"it first with its word, e.g. '{x} <0 _>'",
                             line,
-                            col,
+                            xcol,
                         )
                 sd.links.append((u, v, i))
+                sd.link_at.append((line, spots[2 * k + 1]))
             return
         m = _ITEM_RE.match(body)
         if not m:
+            opened = re.search(r"[<⟨]", body)
+            if opened and not re.search(r"[>⟩]", body[opened.start() :]):
+                raise err(
+                    f"the orbit word opened here is not closed; end it with "
+                    f"{'>' if opened.group() == '<' else '⟩'}",
+                    line,
+                    col + opened.start(),
+                )
             raise err(
                 f"cannot read {body!r}: write a node 'n0 <0 _ 2> [pos = term]' or arcs 'a -0- b'",
                 line,
                 col,
             )
-        names = [n.strip() for n in m.group("names").split(",")]
+        names = [(w.group(), col + w.start()) for w in re.finditer(_NAME, m.group("names"))]
         w = m.group("word")
-        for n in names:
+        if w is not None:
+            wcol = col + m.start("word")
+            word_, close, letters = _read_word(w, line, wcol, self, "orbit word")
+        for n, ncol in names:
             if w is not None:
                 if n in sd.nodes:
-                    raise err(f"node {n} is declared twice in {side}", line, col)
-                sd.nodes[n] = w
+                    raise err(
+                        f"node {n} is declared twice in {side} (first at line "
+                        f"{sd.node_at[n][0]}); declare it once with its word (a later item "
+                        f"without a word adds labels: '{n} [pos = term]')",
+                        line,
+                        ncol,
+                    )
+                sd.nodes[n] = word_
+                sd.node_at[n] = (line, ncol)
+                sd.word_at[n] = ((line, wcol), close, letters)
             elif n not in sd.nodes:
                 raise err(
                     f"node {n} of {side} has no orbit word; write it after the name, e.g. "
                     f"'{n} <0 _>'",
                     line,
-                    col,
+                    ncol,
                 )
         if m.group("labels") is None:
             return
-        start = col + body.index("[")
+        start = col + m.start("labels")
         if side != "R":
             raise err(
                 f"expressions label R nodes (the result); move {m.group('labels')} to R",
                 line,
                 start,
             )
-        self.labels(sd, names, m.group("inner"), start, line, what="expression", nested=True)
+        self.labels(
+            sd,
+            [n for n, _ in names],
+            m.group("inner"),
+            start,
+            line,
+            what="expression",
+            nested=True,
+            keys=sd.key_at,
+        )
+
+
+def _expression_located(
+    text: str, params: Mapping[str, str] | None = None, offset: int = 0
+) -> _Located:
+    """:func:`~.terms.parse_expression` of ``text``, with where each position of the term
+    is written (``(1, column)``; ``text`` starts at column ``offset + 1``) and where it
+    starts.  A gather is parsed in place: it is replaced by a parameter of its own length
+    (so the columns of what follows it stay right), its node and its template are parsed
+    at their own columns; a ``ParseError`` names columns of ``text`` (plus ``offset``)."""
+
+    def fail(msg: str, k: int) -> ParseError:
+        return ParseError(msg, line=1, column=offset + k + 1)
+
+    def moved(exc: ParseError, k: int) -> ParseError:
+        return exc.relocated(1, offset + k + 1)
+
+    found: dict[str, tuple[Gather, dict[Position, tuple[int, int]], int]] = {}
+    out = list(text)
+    n = len(text)
+    k = 0
+    while k < n:
+        if text.startswith("gather", k) and (
+            k == 0 or not (text[k - 1].isalnum() or text[k - 1] in "_$")
+        ):
+            j = k + len("gather")
+            while j < n and text[j].isspace():
+                j += 1
+            if j < n and text[j] in "<⟨":
+                close = j + 1
+                while close < n and text[close] not in ">⟩":
+                    close += 1
+                if close >= n:
+                    raise fail("the orbit of a gather is not closed; end it with '>'", j)
+                inner = text[j + 1 : close]
+                if "|" not in inner:
+                    raise fail(
+                        "write a gather as gather<o | s>(node, term): the orbit, '|', the classes",
+                        j,
+                    )
+                o_txt, s_txt = inner.split("|", 1)
+                p = close + 1
+                while p < n and text[p].isspace():
+                    p += 1
+                if p >= n or text[p] != "(":
+                    raise fail("expected '(' after the orbit of a gather", p)
+                depth, comma, q = 0, None, p
+                while q < n:
+                    ch = text[q]
+                    if ch == "(":
+                        depth += 1
+                    elif ch == ")":
+                        depth -= 1
+                        if depth == 0:
+                            break
+                    elif ch == "," and depth == 1 and comma is None:
+                        comma = q
+                    q += 1
+                if q >= n or comma is None:
+                    raise fail("a gather takes two arguments, gather<o | s>(node, term)", p)
+                try:
+                    node, node_at, _ = _parse_located(text[p + 1 : comma], params=params)
+                except ParseError as exc:
+                    raise moved(exc, p + 1) from None
+                if isinstance(node, App) and not node.args:
+                    node = NodeVar(node.name)
+                template, t_at, _ = _expression_located(
+                    text[comma + 1 : q], params, offset + comma + 1
+                )
+                try:
+                    g = Gather(OrbitType.parse(o_txt), OrbitType.parse(s_txt), node, template)
+                except GmapRewriteError as exc:
+                    raise fail(f"{exc.message}", j) from None
+                where = {(0, *pp): (1, offset + p + 1 + c) for pp, (_, c) in node_at.items()}
+                where.update({(1, *pp): at for pp, at in t_at.items()})
+                name = (f"__gather{len(found)}" + "_" * n)[: q - k]
+                found[name] = (g, where, offset + k + 1)
+                out[k : q + 1] = [f"${name}"] + [""] * (q - k)
+                k = q + 1
+                continue
+        k += 1
+    try:
+        raw, at, start = _parse_located("".join(out), params=params)
+    except ParseError as exc:
+        raise moved(exc, 0) from None
+    where = {pp: (1, offset + c) for pp, (_, c) in at.items()}
+    term: Term = raw
+    if found:
+        for pp in raw.positions():
+            sub = raw.at(pp)
+            if isinstance(sub, Param) and sub.name in found:
+                g, g_at, g_col = found[sub.name]
+                where[pp] = (1, g_col)
+                where.update({(*pp, *qq): w for qq, w in g_at.items()})
+        term = raw.substitute({Param(name): g for name, (g, _, _) in found.items()})
+    return term, where, (1, offset + start[1])
+
+
+def _gathers(t: Term) -> list[Gather]:
+    """The gathers of ``t`` in the order :func:`~.terms.check_expression` names them
+    (``$__g0``, ``$__g1`` …: a gather's template before the gather)."""
+    if isinstance(t, Gather):
+        return [*_gathers(t.template), t]
+    return [g for c in t.children() for g in _gathers(c)]
 
 
 def _build(
@@ -176,33 +388,122 @@ def _build(
     err = lexer.error
     dim = lexer.dimension(rt, default_dim)
     if rt.orbit is None:
-        raise err(f"rule {rt.name!r} has no orbit type; write e.g. 'orbit <0 1>'", rt.line)
+        raise err(
+            f"rule {rt.name!r} has no orbit type; write e.g. 'orbit <0 1>' (the orbit of its "
+            "hooks) before its sides",
+            *lexer.rule_at(rt),
+        )
     lexer.require_sides(rt)
+    if algebra is None:
+        from .algebra import MODELLER_ALGEBRA
+
+        algebra = MODELLER_ALGEBRA
+    sig = algebra.signature
+    for p, sort in rt.params.items():
+        if not sig.has_sort(sort):
+            raise err(
+                f"parameter ${p} has the sort {sort!r}, which the algebra does not declare"
+                f"{_hint(sort, sig.sorts)}; use one of its sorts ({', '.join(sig.sorts)})",
+                *rt.at[("param sort", p)],
+            )
+    embs = rt.embeddings or list(default_embs)
+    for e in embs:
+        if not sig.has_sort(e.sort):
+            raise err(
+                f"embedding {e} has the sort {e.sort!r}, which the algebra does not declare"
+                f"{_hint(e.sort, sig.sorts)}; use one of its sorts ({', '.join(sig.sorts)})",
+                *(lexer.embedding_at(rt, e.name) or lexer.rule_at(rt)),
+            )
     exprs: dict[str, dict[str, Any]] = {}
+    written: dict[tuple[str, str], _Located] = {}  # (R node, embedding) -> term
     for n, kinds in rt.sides["R"].labels.items():
         for k, (t, ln, cn) in kinds.items():
             try:
-                exprs.setdefault(n, {})[k] = parse_expression(t, params=rt.params)
+                term, at, start = _expression_located(t, rt.params)
             except ParseError as exc:
-                raise lexer.term_error(exc, ln, cn, first_line=True) from None
+                raise lexer.term_error(exc, ln, cn) from None
+
+            def filed(p: tuple[int, int], ln: int = ln, cn: int = cn) -> tuple[int, int]:
+                return (ln, cn + p[1] - 1)
+
+            written[(n, k)] = (term, {q: filed(w) for q, w in at.items()}, filed(start))
+            exprs.setdefault(n, {})[k] = term
+
+    def letter(side: str, node: str, clause: str | None) -> tuple[int, int] | None:
+        """The letter of ``node``'s word that breaks ``clause``."""
+        sd = rt.sides[side]
+        if node not in sd.word_at:
+            return sd.node_at.get(node)
+        opened, close, letters = sd.word_at[node]
+        k = len(rt.orbit or ())
+        if clause == "length":
+            return letters[k][1] if len(letters) > k else close
+        if clause == "range":
+            return next((at for x, at in letters if x is not None and x > dim), opened)
+        if clause == "distinct":
+            seen: set[int] = set()
+            for x, at in letters:
+                if x is not None and x in seen:
+                    return at
+                if x is not None:
+                    seen.add(x)
+        return opened
+
+    def locate(v: Violation) -> tuple[int, int] | None:
+        d = dict(v.details)
+        side = d.get("side")
+        node = (v.elements or (None,))[0]
+        if v.condition == "orbit type" and rt.orbit_at is not None:
+            seen: set[int] = set()
+            for x, at in rt.orbit_at[1]:
+                if x is not None and (x > dim or x in seen):
+                    return at
+                seen.add(x)  # type: ignore[arg-type]
+            return rt.orbit_at[0]
+        if v.condition == "orbit words" and side in rt.sides:
+            return letter(side, node, v.clause)
+        if v.condition == "arcs" and side in rt.sides and d.get("arc") in rt.sides[side].links:
+            return rt.sides[side].link_at[rt.sides[side].links.index(d["arc"])]
+        if v.condition == "hooks":
+            if len(v.elements) == 2 and ("hook", v.elements[1]) in rt.at:
+                return rt.at[("hook", v.elements[1])]  # the second hook of a component
+            if ("hook", node) in rt.at:
+                return rt.at[("hook", node)]
+            if node is None:
+                return rt.at.get(("side", "L"))
+        if v.condition == "expressions" and "embedding" in d:
+            emb = d["embedding"]
+            if (node, emb) not in written or "subterm" not in d:  # an undeclared embedding
+                return rt.sides["R"].key_at.get((node, emb))
+            sub = d.get("subterm")
+            if isinstance(sub, Term):  # the checker wrote gathers as $__g0, $__g1 …
+                gathers = _gathers(written[(node, emb)][0])
+                sub = sub.substitute({Param(f"__g{i}"): g for i, g in enumerate(gathers)})
+            return _term_at(written[(node, emb)], sub)
+        for s in [side] if side in rt.sides else list(rt.sides):
+            for x in v.elements:
+                if isinstance(x, str) and x in rt.sides[s].node_at:
+                    return rt.sides[s].node_at[x]
+        return None
+
     try:
         return OrbitRule(
             rt.name,
             dim,
-            parse_word(rt.orbit),
-            left={n: w for n, w in rt.sides["L"].nodes.items()},
-            right={n: w for n, w in rt.sides["R"].nodes.items()},
+            rt.orbit,
+            left=dict(rt.sides["L"].nodes),
+            right=dict(rt.sides["R"].nodes),
             left_arcs=rt.sides["L"].links,
             right_arcs=rt.sides["R"].links,
             hooks=rt.hooks,
             expressions=exprs,
-            embeddings=rt.embeddings or list(default_embs),
+            embeddings=embs,
             algebra=algebra,
             params=rt.params,
             doc=rt.doc,
         )
     except (RuleError, GmapRewriteError) as exc:
-        raise lexer.invalid(rt, "orbit rule", exc) from None
+        raise lexer.invalid(rt, "orbit rule", exc, locate) from None
 
 
 def load_orules(
