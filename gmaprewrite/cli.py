@@ -20,7 +20,10 @@ Commands
     report and embeddings of an object.
 
 ``RULES_FILE`` is a ``.rules`` file or the name of a library file (``paper.rules``,
-``triangulation.rules``, ``springs.rules``, ``springs3d.rules``; ``library`` for all).
+``triangulation.rules``, ``springs.rules``, ``springs3d.rules``; ``library`` for all),
+or an orbit-rule file: a ``.orules`` file or a file of the orbit-rule library
+(``modeller2d.orules``, ``modeller3d.orules``, ``menger.orules``; ``orbit-library`` for
+all). ``check``, ``apply``, ``verify`` and ``draw`` dispatch on the kind.
 ``OBJECT_FILE`` is an ``.off``, ``.obj``, ``.gmap`` or ``.jba`` file, any format meshio
 reads (with the ``mesh`` extra), or a built-in object ``example:two_faces``,
 ``example:four_faces``, ``example:two_triangles``, ``example:springs``.
@@ -78,6 +81,8 @@ EXIT_BAD_INPUT = 2
 EXIT_INTERNAL = 3
 
 RULE_SUFFIX = ".rules"
+ORULE_SUFFIX = ".orules"
+ORBIT_LIBRARY = "orbit-library"
 
 
 class CommandError(Exception):
@@ -128,9 +133,71 @@ def load_rules_arg(spec: str) -> tuple[dict[str, Any], str]:
         if name in files:
             return load_library_file(name), f"library {name}"
     known = ", ".join(files)
+    from .orbitrules.library import library_files as orbit_files
+
     raise CommandError(
-        f"{spec}: no such rule file (nor a library file: {known}, or 'library' for all)"
+        f"{spec}: no such rule file (nor a library file: {known}, or 'library' for all; "
+        f"orbit-rule files: {', '.join(orbit_files())}, or '{ORBIT_LIBRARY}' for all)"
     )
+
+
+def is_orules_arg(spec: str) -> bool:
+    """True when *spec* names an orbit-rule file: a ``.orules`` path, a file of the
+    orbit-rule library (suffix optional) or ``orbit-library``.
+
+    Examples
+    --------
+    >>> is_orules_arg("modeller2d"), is_orules_arg("x.orules"), is_orules_arg("paper.rules")
+    (True, True, False)
+    """
+    if spec.endswith(ORULE_SUFFIX) or spec == ORBIT_LIBRARY:
+        return True
+    if Path(spec).exists():
+        return False
+    from .orbitrules.library import library_files
+
+    files = library_files()
+    return spec in files or spec + ORULE_SUFFIX in files
+
+
+def load_orules_arg(spec: str) -> tuple[dict[str, Any], str]:
+    """The orbit rules of a ``.orules`` path or of an orbit-library file name, and its label.
+
+    Examples
+    --------
+    >>> rules, label = load_orules_arg("modeller2d")
+    >>> label, list(rules)[:2]
+    ('library modeller2d.orules', ['triangulate', 'triangulate_color'])
+    >>> len(load_orules_arg("orbit-library")[0])
+    33
+    """
+    from .orbitrules.library import library_files, load_orbit_library, load_orbit_library_file
+    from .orbitrules.text import load_orules_file
+
+    p = Path(spec)
+    if p.exists():
+        if p.is_dir():
+            raise CommandError(f"{spec}: is a folder, not a rule file")
+        return load_orules_file(p), str(p)
+    if spec == ORBIT_LIBRARY:
+        return dict(load_orbit_library()), ORBIT_LIBRARY
+    files = library_files()
+    for name in (spec, spec + ORULE_SUFFIX):
+        if name in files:
+            return dict(load_orbit_library_file(name)), f"library {name}"
+    raise CommandError(
+        f"{spec}: no such orbit-rule file (nor a library file: {', '.join(files)}, "
+        f"or '{ORBIT_LIBRARY}' for all)"
+    )
+
+
+def load_any_rules_arg(spec: str) -> tuple[dict[str, Any], str, bool]:
+    """``(rules, label, orbit)``: the rules of *spec*, dispatching on its kind —
+    :func:`load_orules_arg` for orbit-rule files (``orbit`` is True), else
+    :func:`load_rules_arg`."""
+    if is_orules_arg(spec):
+        return (*load_orules_arg(spec), True)
+    return (*load_rules_arg(spec), False)
 
 
 def pick_rule(rules: Mapping[str, Any], name: str | None, where: str) -> Any:
@@ -311,7 +378,15 @@ def _dart(G: Any, text: str) -> Hashable:
     raise CommandError(f"--at {text}: the object has no dart {text!r} (its darts: {sample}, …)")
 
 
-def _hooks(scheme: Any, G: Any, given: Sequence[str]) -> dict[Hashable, Hashable]:
+def _hooks(
+    scheme: Any,
+    G: Any,
+    given: Sequence[str],
+    is_node: Callable[[str], bool] | None = None,
+) -> dict[Hashable, Hashable]:
+    """The hook darts of ``--at`` (*G* the literal graph of the object); *is_node* tells
+    the nodes of L (default: ``scheme.L.has_node``)."""
+    is_node = is_node or scheme.L.has_node
     hooks = list(scheme.hooks)
     named: dict[Hashable, Hashable] = {}
     plain: list[str] = []
@@ -322,7 +397,7 @@ def _hooks(scheme: Any, G: Any, given: Sequence[str]) -> dict[Hashable, Hashable
                 continue
             node, eq, dart = piece.partition("=")
             if eq:
-                if not scheme.L.has_node(node):
+                if not is_node(node):
                     raise CommandError(
                         f"--at {piece}: {node!r} is not a node of L of {scheme.name!r}"
                     )
@@ -365,11 +440,51 @@ def check_rules_report(rules: Mapping[str, Any]) -> Any:
     return check_rules(rules)
 
 
+def check_orules_report(rules: Mapping[str, Any]) -> Any:
+    """The :class:`gmaprewrite.checks.Report` on these orbit rules: per rule, the
+    orbit-variable conditions implying Theorem 1 (the published conditions, decided by
+    symbolic walks), the expression-consistency conditions E1–E4 per embedding, and a
+    warning for explicit L arcs that only special orbits match.
+
+    Examples
+    --------
+    >>> rep = check_orules_report(load_orules_arg("modeller2d")[0])
+    >>> rep.safe, str(rep["triangulate"]).splitlines()[:3]
+    (True, ['triangulate: safe (dimension 2; pos, col)', '  Thm 1 orbit words     pass', '  E1-E4 pos             pass'])
+    """
+    from .checks.report import Report, RuleReport, Verdict
+    from .orbitrules.conditions import matching_violations, topological_violations
+    from .orbitrules.consistency import embedding_violations
+
+    out = []
+    for name, rule in rules.items():
+        top = tuple(topological_violations(rule))
+        verdicts = [Verdict("Thm 1 orbit words", None, "fail" if top else "pass", top)]
+        emb = embedding_violations(rule)
+        names = [e.name for e in rule.embeddings]
+        for e in names:
+            mine = tuple(v for v in emb if dict(v.details).get("embedding") == e)
+            verdicts.append(Verdict("E1-E4", e, "fail" if mine else "pass", mine))
+        rest = tuple(v for v in emb if dict(v.details).get("embedding") not in names)
+        if rest:
+            verdicts.append(Verdict("E1-E4", None, "fail", rest))
+        if not names:
+            verdicts.append(Verdict("E1-E4", None, "skip", note="no embedding"))
+        match = tuple(matching_violations(rule))
+        if match:
+            verdicts.append(
+                Verdict("L matching", None, "warn", match, note="L matches special orbits only")
+            )
+        out.append(RuleReport(name, "orbit rule", rule.dimension, tuple(names), tuple(verdicts)))
+    return Report(tuple(out))
+
+
 def _cmd_check(args: argparse.Namespace) -> int:
-    rules, where = load_rules_arg(args.rules)  # file errors first: exit 2 with file:line:col
+    # file errors first: exit 2 with file:line:col
+    rules, where, orbit = load_any_rules_arg(args.rules)
     if args.rule:
         rules = {name: pick_rule(rules, name, where) for name in args.rule}
-    report = check_rules_report(rules)
+    report = check_orules_report(rules) if orbit else check_rules_report(rules)
     print(report.to_json() if args.json else str(report))
     return EXIT_OK if report.safe else EXIT_VIOLATION
 
@@ -381,8 +496,10 @@ def _cmd_apply(args: argparse.Namespace) -> int:
 
     if args.output:
         output_kind(Path(args.output))  # a bad -o is bad input: exit 2 before any work
-    rules, where = load_rules_arg(args.rules)
+    rules, where, orbit = load_any_rules_arg(args.rules)
     scheme = pick_rule(rules, args.rule, where)
+    if orbit:
+        return _apply_orbit_rule(args, scheme)
     M = load_object(args.object)
     try:
         G = literal_map(M)
@@ -422,6 +539,23 @@ def _cmd_apply(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return EXIT_VIOLATION
+    _report_application(args, scheme.name, hooks, G, H, lambda: app.derivation)
+    if args.output and output_kind(Path(args.output)) != "picture":
+        _write_object(GMap.from_graph(H.graph, H.dimension, H.embeddings), Path(args.output))
+        print(f"written to {args.output}")
+    return EXIT_OK
+
+
+def _report_application(
+    args: argparse.Namespace,
+    name: str,
+    hooks: Mapping[Hashable, Hashable],
+    G: Any,
+    H: Any,
+    derivation: Callable[[], Any],
+) -> None:
+    """Print what an application of *name* changed from *G* to *H* (literal G-maps) and,
+    with a picture ``-o``, draw H (or the DPO squares: ``derivation()``)."""
     from .gmap.topological import cell_counts
 
     old = G.graph
@@ -436,16 +570,75 @@ def _cmd_apply(args: argparse.Namespace) -> int:
     if removed:
         parts.append(f"{removed} removed")
     parts.append(f"{changed} darts relabelled")
-    print(f"{scheme.name} applied at {_at(hooks)}: " + ", ".join(parts))
+    print(f"{name} applied at {_at(hooks)}: " + ", ".join(parts))
     if args.output:
         out = Path(args.output)
         if output_kind(out) == "picture":
             from . import draw
 
-            draw.save(app.derivation if args.squares else H, out)
-        else:
-            _write_object(GMap.from_graph(H.graph, H.dimension, H.embeddings), out)
-        print(f"written to {out}")
+            draw.save(derivation() if args.squares else H, out)
+            print(f"written to {out}")
+
+
+_ORBIT_API_HINT = re.compile(r"\s*\(pass unsafe=True[^)]*\)")
+
+
+def _apply_orbit_rule(args: argparse.Namespace, rule: Any) -> int:
+    """``apply`` for an orbit rule: one application by :func:`gmaprewrite.orbitrules.apply`
+    on the fast store (which undoes its writes when it fails)."""
+    from .errors import MatchError, RuleError
+    from .orbitrules import apply, for_map
+
+    M = load_object(args.object)
+    try:
+        G = literal_map(M)
+    except GmapRewriteError as exc:
+        raise CommandError(f"{args.object}: not a valid embedded G-map: {exc}") from None
+    typed = for_map(rule, M.embeddings)  # parameters in the map's sorts (point3D on 3D maps)
+    params = _params(typed, args.param)
+    hooks = _hooks(rule, G.graph, args.at, is_node=rule.left.__contains__)
+    if rule.dimension != M.n:
+        raise CommandError(
+            f"rule {rule.name!r} has dimension {rule.dimension}, {args.object} is a "
+            f"{M.n}-G-map: an orbit rule applies to maps of its own dimension"
+        )
+    try:
+        app = apply(
+            rule, M, {h: M.dart(d) for h, d in hooks.items()}, params, unsafe=args.unchecked
+        )
+    except MatchError as exc:
+        raise CommandError(f"{rule.name} does not match there: {exc}") from None
+    except GmapRewriteError as exc:
+        text, hint = str(exc), ""
+        if isinstance(exc, RuleError) and exc.violations:
+            msg = _ORBIT_API_HINT.sub("", exc.message).replace("; the engine refuses it", "")
+            text = str(RuleError(msg, exc.violations))
+            hint = "\n(use --unchecked to apply it anyway)"
+        print(
+            f"gmaprewrite: {rule.name} cannot be applied at {_at(hooks)}: {text}{hint}",
+            file=sys.stderr,
+        )
+        return EXIT_VIOLATION
+    del app
+    broken = M.validate()
+    if broken:
+        print(
+            f"gmaprewrite: unchecked application of {rule.name} broke the map:\n"
+            + "\n".join(f"  - {v}" for v in broken[:50]),
+            file=sys.stderr,
+        )
+        return EXIT_VIOLATION
+    H = literal_map(M)
+
+    def squares() -> Any:
+        from .orbitrules import apply_unfolded
+
+        return apply_unfolded(rule, G, hooks, params).derivation
+
+    _report_application(args, rule.name, hooks, G, H, squares)
+    if args.output and output_kind(Path(args.output)) != "picture":
+        _write_object(M, Path(args.output))
+        print(f"written to {args.output}")
     return EXIT_OK
 
 
@@ -529,8 +722,18 @@ def _cmd_verify(args: argparse.Namespace) -> int:
             f"--timeout {args.timeout:g}: give a positive number of seconds per rule "
             "(omit --timeout for the default of 60 s)"
         )
-    rules, where = load_rules_arg(args.rules)
+    rules, where, orbit = load_any_rules_arg(args.rules)
     chosen = [pick_rule(rules, args.rule, where)] if args.rule else list(rules.values())
+    if args.max_orbit is not None and not orbit:
+        raise CommandError(
+            f"--max-orbit {args.max_orbit}: only for orbit-rule files (.orules); a rule scheme "
+            "has a fixed pattern, bounded by --max-darts alone"
+        )
+    if args.max_orbit is not None and args.max_orbit < 1:
+        raise CommandError(
+            f"--max-orbit {args.max_orbit}: the bound on the hook orbit must be a positive "
+            "integer, e.g. --max-orbit 4"
+        )
     if args.dim is not None:
         # a rule scheme of dimension n applies to n-G-maps only: another --dim is bad input
         wrong = [s for s in chosen if getattr(s, "dimension", args.dim) != args.dim]
@@ -557,6 +760,8 @@ def _cmd_verify(args: argparse.Namespace) -> int:
                 + "; ".join(parts)
                 + f" (a rule scheme applies to G-maps of its own dimension only); {fix}"
             )
+    if orbit:
+        return _verify_orbit_rules(args, chosen)
     from .smt import Counterexample, Unknown, find_counterexample
 
     out = Path(args.out)
@@ -575,6 +780,48 @@ def _cmd_verify(args: argparse.Namespace) -> int:
                 print(f"  written {f}")
         elif isinstance(result, Unknown) and worst == EXIT_OK:
             worst = EXIT_VIOLATION  # inconclusive is never a pass
+    return worst
+
+
+def _verify_orbit_rules(args: argparse.Namespace, chosen: Sequence[Any]) -> int:
+    """``verify`` for orbit rules: :func:`gmaprewrite.orbitrules.bounded.bounded_check`
+    (Theorem 1 on the unfolding of every hook-orbit shape up to ``--max-orbit`` darts,
+    and Z3 on maps of at most ``--max-darts`` darts); a counterexample is replayed
+    literally and written as for rule schemes, with the picture of its derivation."""
+    from types import SimpleNamespace
+
+    from .orbitrules.bounded import bounded_check
+
+    out = Path(args.out)
+    worst = EXIT_OK
+    k = args.max_orbit if args.max_orbit is not None else 4
+    for rule in chosen:
+        kw: dict[str, Any] = {"max_darts": args.max_darts}
+        if args.timeout is not None:
+            kw["timeout"] = args.timeout
+        rep = bounded_check(rule, k, smt=True, **kw)
+        unknown = [r for r in rep.results if getattr(r.verdict, "kind", "") == "unknown"]
+        print(str(rep))
+        if unknown and rep.ok:
+            print(f"  {len(unknown)} shape(s) undecided by Z3 (time-out): not proved")
+        cex = rep.counterexample
+        if not rep.ok:
+            worst = EXIT_VIOLATION
+        elif unknown and worst == EXIT_OK:
+            worst = EXIT_VIOLATION  # inconclusive is never a pass
+        if cex is not None:
+            G = cex.G
+            flat = SimpleNamespace(G=G.graph, embeddings=G.embeddings, dimension=G.dimension)
+            flat.H = cex.H.graph if hasattr(cex.H, "graph") else cex.H
+            files = save_counterexample(flat, out, rule.name)
+            hooks = out / f"{rule.name}-counterexample-hooks.txt"
+            hooks.write_text(
+                "".join(f"{h} {d!r}\n" for h, d in cex.hooks.items()), encoding="utf-8"
+            )
+            files.append(hooks)
+            files.append(cex.draw(out / f"{rule.name}-counterexample-derivation.png"))
+            for f in files:
+                print(f"  written {f}")
     return worst
 
 
@@ -648,7 +895,28 @@ def _cmd_draw(args: argparse.Namespace) -> int:
         not Path(target).exists() and not target.startswith("example:")
     )
     opts: dict[str, Any] = {}
-    if is_rules:
+    if (args.on or args.at) and not is_orules_arg(target):
+        raise CommandError("--on and --at only go with an orbit-rule file (.orules)")
+    if is_orules_arg(target):
+        rules, where = load_orules_arg(target)
+        rule = pick_rule(rules, args.rule, where)
+        if not args.on:
+            raise CommandError(
+                f"{rule.name!r} is an orbit rule: its nodes stand for whole orbits, so it is "
+                "drawn through its unfolding at a match — add --on OBJECT_FILE --at DART "
+                f"(e.g. draw {target} {rule.name} --on example:two_faces --at a -o x.svg); "
+                "objects and rule schemes (.rules) are drawn as they are"
+            )
+        from .orbitrules import unfold
+
+        M = load_object(args.on)
+        try:
+            G = literal_map(M)
+        except GmapRewriteError as exc:
+            raise CommandError(f"{args.on}: not a valid embedded G-map: {exc}") from None
+        hooks = _hooks(rule, G.graph, args.at, is_node=rule.left.__contains__)
+        fig = draw.draw_rule(unfold(rule, G, hooks).scheme, names=not args.no_names)
+    elif is_rules:
         rules, where = load_rules_arg(target)
         scheme = pick_rule(rules, args.rule, where)
         fig = draw.draw_rule(scheme, names=not args.no_names)
@@ -783,6 +1051,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="examples:\n"
         "  gmaprewrite tour\n"
         "  gmaprewrite check paper.rules\n"
+        "  gmaprewrite check modeller2d.orules\n"
         "  gmaprewrite apply paper.rules translate_vertex example:two_faces --at e "
         "--param v=1,0 -o moved.gmap\n"
         "  gmaprewrite draw example:two_faces -o two_faces.svg\n"
@@ -822,6 +1091,7 @@ def build_parser() -> argparse.ArgumentParser:
             "gmaprewrite check paper.rules",
             "gmaprewrite check my.rules --json",
             "gmaprewrite check paper.rules --rule face_stretch",
+            "gmaprewrite check modeller2d.orules   # orbit rules: Thm 1 conditions, E1-E4",
         ],
     )
     check.add_argument("rules", metavar="RULES_FILE", help="a .rules file or a library file name")
@@ -848,6 +1118,7 @@ def build_parser() -> argparse.ArgumentParser:
             "gmaprewrite apply paper.rules remove_edge example:two_faces --at c -o merged.gmap",
             "gmaprewrite apply paper.rules face_stretch example:two_faces --at o=g --at q=m "
             "--param v=1,0 -o stretched.png",
+            "gmaprewrite apply modeller2d.orules triangulate example:two_faces --at a -o tri.gmap",
         ],
     )
     apply.add_argument("rules", metavar="RULES_FILE")
@@ -895,6 +1166,7 @@ def build_parser() -> argparse.ArgumentParser:
         [
             "gmaprewrite verify paper.rules remove_edge --max-darts 16",
             "gmaprewrite verify my.rules --max-darts 8 --dim 2 --out cex",
+            "gmaprewrite verify modeller2d.orules sew_a2 --max-darts 8 --max-orbit 4",
         ],
     )
     verify.add_argument("rules", metavar="RULES_FILE")
@@ -922,6 +1194,14 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="SECONDS",
         help="seconds for each rule (positive; default 60); a time-out gives Unknown (exit 1)",
     )
+    verify.add_argument(
+        "--max-orbit",
+        type=int,
+        default=None,
+        metavar="K",
+        help="orbit rules (.orules) only: check every hook-orbit shape of at most K darts "
+        "(default 4); --max-darts bounds the maps Z3 searches around each unfolding",
+    )
     verify.add_argument("--out", default="verify-out", help="folder for counterexamples")
     verify.set_defaults(func=_cmd_verify)
 
@@ -935,11 +1215,25 @@ def build_parser() -> argparse.ArgumentParser:
             "gmaprewrite draw example:two_faces -o two_faces.svg",
             "gmaprewrite draw paper.rules remove_edge -o remove_edge.png",
             "gmaprewrite draw example:two_faces --quotient pos -o vertices.png",
+            "gmaprewrite draw modeller2d.orules triangulate --on example:two_faces --at a "
+            "-o tri.svg",
         ],
     )
     drw.add_argument("file", metavar="OBJECT_FILE|RULES_FILE")
     drw.add_argument("rule", metavar="RULE", nargs="?")
     drw.add_argument("-o", "--output", required=True, metavar="FILE.svg|png")
+    drw.add_argument(
+        "--on",
+        metavar="OBJECT_FILE",
+        help="orbit rules: draw the rule unfolded at a match on this object (with --at)",
+    )
+    drw.add_argument(
+        "--at",
+        action="append",
+        default=[],
+        metavar="DART",
+        help="with --on: the hook dart(s), as for apply",
+    )
     drw.add_argument("--no-names", action="store_true", help="do not write dart names")
     drw.add_argument("--quotient", metavar="EMBEDDING", help="draw G and G/π for this embedding")
     drw.add_argument(

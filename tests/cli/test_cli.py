@@ -448,7 +448,7 @@ def test_examples_in_help_are_valid_commands(run):
     sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
     epilog = sub.choices["apply"].epilog
     lines = [ln.strip() for ln in epilog.splitlines() if ln.strip().startswith("gmaprewrite apply")]
-    assert len(lines) == 3
+    assert len(lines) == 4  # three rule schemes, one orbit rule
     import shlex
 
     for line in lines:
