@@ -311,3 +311,15 @@ def test_a_value_class_of_an_upper_layer_names_the_module_to_import(monkeypatch)
     with pytest.raises(DataError) as e:
         codecs.text_to_value("Sym(sort='color', index=1)")
     assert "import gmaprewrite.smt" in str(e.value)
+
+
+def test_a_partly_named_map_keeps_every_name_it_has():
+    M = GMap(1, names=["a", "3", 7])
+    M.add_darts(2)  # darts 3 and 4, unnamed; "3" is taken by dart 1
+    buf = io.StringIO()
+    write_gmap(M, buf)
+    back = read_gmap(io.StringIO(buf.getvalue()))
+    names = [back.name(d) for d in range(len(back))]
+    assert names[:3] == ["a", "3", "7"]
+    assert names[3] != "3" and len(set(names)) == 5
+    assert names[4] == "4"

@@ -96,11 +96,33 @@ def _dart_token(name: Hashable) -> str:
     return json.dumps(s, ensure_ascii=False)
 
 
+def _dart_names(C: GMap, N: int) -> list[str]:
+    """Distinct texts for the darts of a compacted named map (see :func:`write_gmap`)."""
+    given = [C.name(d) for d in range(N)]
+    taken = {str(x) for x in given if x is not None}
+    out: list[str] = []
+    seen: set[str] = set()
+    for d, x in enumerate(given):
+        t = str(x) if x is not None else str(d)
+        if t in seen or (x is None and t in taken):
+            k = d
+            t = f"#{k}"
+            while t in seen or t in taken:
+                k += N
+                t = f"#{k}"
+        seen.add(t)
+        out.append(t)
+    return out
+
+
 def write_gmap(M: GMap, dest: PathLike | Any) -> None:
     """Write *M* in the native format (see module).
 
-    Darts are written in index order; string names are kept (``named``), other names
-    are dropped and the darts numbered 0, 1, ….
+    Darts are written in index order.  A map with names is written ``named``: string
+    names as they are, other names (ints, tuples) as their text, and darts without a name
+    (e.g. created by a rule) as their index, ``"#k"`` when that text is already taken —
+    so a partly named map keeps every name it has.  A map without names is numbered
+    0, 1, ….
 
     Examples
     --------
@@ -114,8 +136,8 @@ def write_gmap(M: GMap, dest: PathLike | Any) -> None:
     """
     C, _ = M.compacted()
     N = len(C)
-    named = M.named and all(isinstance(C.name(d), str) for d in range(N))
-    tok = [_dart_token(C.name(d)) if named else str(d) for d in range(N)]
+    named = M.named
+    tok = [_dart_token(t) for t in _dart_names(C, N)] if named else [str(d) for d in range(N)]
     out = ["# gmaprewrite native G-map (see gmaprewrite.gmap.io.native)", "", f"gmap {C.n}"]
     for e in C.embeddings:
         out.append(f"embedding {e.name}: {e.orbit.ascii()} -> {e.sort}")
