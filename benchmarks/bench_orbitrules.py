@@ -14,7 +14,10 @@ Workloads (3-G-maps; the same darts, links and positions on both sides):
   orbit takes the engine's local path, :mod:`gmaprewrite.orbitrules.local`) and one
   batch (:func:`gmaprewrite.orbitrules.apply_batch`).  A second table gives the cost
   of one application (µs) of the one-by-one rows, side by side.  These rows take the
-  best of ``max(R, 3)`` runs on both sides (they last milliseconds: load noise).
+  best of ``max(R, 3)`` runs on both sides (they last milliseconds: load noise);
+- **single applications** (ours only) — triangulate, cone, insert a vertex on every
+  face of a grid one after another; extrude, cone, triangulate, insert a vertex on one
+  face of each cube of a row: µs per application, best of ``max(R, 3)`` runs.
 
 Columns: jerboapy seconds (from Python), ours with numpy expression evaluation
 (``vectorise="auto"``, the default), ours evaluating each orbit's expression in Python
@@ -253,6 +256,44 @@ def cubes_row(k):
     return disjoint_union(*parts)
 
 
+def single_applications(w: int, k: int, reps: int) -> None:
+    """Other single applications (ours only), one after another on one map: every face
+    of a w × w grid (its bottom edge for insert_vertex), one face of each of k cubes;
+    µs per application, the best of *reps* runs (each on a fresh copy, the rule's
+    caches warm)."""
+    from gmaprewrite.data.paper import Vector
+    from gmaprewrite.gmap.build import grid_quads
+
+    grid, row = grid_quads(w, w), cubes_row(k)
+    faces, cubes = [8 * f for f in range(w * w)], [48 * c for c in range(k)]
+    v2, v3 = {"v": Vector(0.5, 0.5)}, {"v": Vector(0.5, 0.5, 0.25)}
+    work = [
+        ("triangulate a quad", "triangulate", grid, faces, None),
+        ("cone a quad", "cone_face", grid, faces, v2),
+        ("insert a vertex (2D edge)", "insert_vertex", grid, faces, None),
+        ("extrude a cube face", "extrude_3d", row, cubes, v3),
+        ("cone a cube face", "cone_3d", row, cubes, v3),
+        ("triangulate a cube face", "triangulate_3d", row, cubes, None),
+        ("insert a vertex (3D edge)", "insert_vertex_3d", row, cubes, None),
+    ]
+    head = f"{'one application (µs), ours':32} {'darts':>8} {'count':>8} {'ours':>9}"
+    print(head)
+    print("-" * len(head))
+    for label, name, base, hooks, params in work:
+        for _ in range(2):  # warm: plans, shapes and generated code of these matches
+            apply(LIB[name], base.copy(), hooks[0], params)
+            apply(LIB[name], base.copy(), hooks[-1], params)
+        best_t = float("inf")
+        for _ in range(max(reps, 3)):
+            M = base.copy()
+            M.reserve(4 * len(M))
+            t = time.perf_counter()
+            for h in hooks:
+                apply(LIB[name], M, h, params)
+            best_t = min(best_t, time.perf_counter() - t)
+        print(f"{label:32} {len(base):8d} {len(hooks):8d} {best_t / len(hooks) * 1e6:9.1f}")
+
+
 def fmt(x):
     return "—" if x is None else f"{x:9.4f}"
 
@@ -364,6 +405,8 @@ def main() -> None:
             f"{label + f' (one of {n}, one by one)':32} {len(M):8d} "
             f"{'—' if jus is None else f'{jus:10.1f}'} {o / n * 1e6:9.1f} {ratio(jus, o / n * 1e6)}"
         )
+    print()
+    single_applications(8 if a.quick else 16, 20 if a.quick else 60, reps)
     print()
     print("ratio = jerboapy seconds / ours (> 1: ours faster).  jerboapy's DooSabin3D collects")
     print("positions over the whole volume <0 1 2> for each vertex (quadratic); ours reads the")

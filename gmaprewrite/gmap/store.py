@@ -76,6 +76,10 @@ from .orbit_type import Embedding, OrbitType, _as_embedding
 
 __all__ = ["GMap", "is_isomorphic"]
 
+#: Up to this many darts without names, :meth:`GMap.add_darts` writes dart by dart
+#: (memoryviews) instead of with numpy temporaries, whose fixed cost dominates there.
+_SMALL_ADD = 64
+
 OrbitLike = OrbitType | Iterable[int] | str
 
 
@@ -1623,6 +1627,8 @@ class GMap:
         k = int(k)
         if k < 0:
             raise InvalidGraphError("cannot add a negative number of darts")
+        if k <= _SMALL_ADD and names is None:
+            return np.array(self._add_darts_list(k), dtype=np.int32)
         take = min(k, len(self._free))
         reused = self._free[len(self._free) - take :] if take else []
         if take:
@@ -1646,6 +1652,65 @@ class GMap:
                 raise InvalidGraphError(f"{len(nl)} names for {k} new darts")
             for d, nm in zip(ds.tolist(), nl):
                 self.set_name(d, nm)
+        return ds
+
+    def _add_darts_list(self, k: int) -> list[int]:
+        """:meth:`add_darts` without names, for a small *k* (no numpy temporaries): the
+        same darts in the same order, as a list of ints.
+
+        Examples
+        --------
+        >>> M = GMap(2, 3)
+        >>> M.delete_darts([1])
+        >>> M._add_darts_list(2), len(M)
+        ([1, 3], 4)
+        """
+        free = self._free
+        take = min(k, len(free))
+        if take:
+            cut = len(free) - take
+            ds = free[cut:]
+            del free[cut:]
+        else:
+            ds = []
+        fresh = k - take
+        a = self._size
+        b = a + fresh
+        if b > self._alpha.shape[1]:
+            self._grow(b)
+        self._size = b
+        rows = self._rows_mv()
+        few = fresh <= 8
+        if few:
+            ds += range(a, b)
+        else:  # many fresh slots: one slice per array
+            loops = np.arange(a, b, dtype=self._alpha.dtype)
+            for row in rows:
+                row[a:b] = loops
+            self._alive[a:b] = True
+            for c in self._cols.values():
+                c.mask[a:b] = False
+                if c.codec is None:
+                    c.data[a:b] = None
+        if ds:  # reused slots (and a few fresh ones), dart by dart
+            for row in rows:
+                for d in ds:
+                    row[d] = d
+            alive = memoryview(self._alive)
+            for d in ds:
+                alive[d] = True
+            for c in self._cols.values():
+                mask = memoryview(c.mask)
+                for d in ds:
+                    mask[d] = False
+                if c.codec is None:
+                    data = c.data
+                    for d in ds:
+                        data[d] = None
+        if not few:
+            ds += range(a, b)
+        self._count += k
+        self._touch()
         return ds
 
     def add_dart(self, name: Hashable | None = None) -> int:

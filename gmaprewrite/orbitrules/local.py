@@ -191,9 +191,16 @@ class _EmbShape:
         "eval_rm",
         "exits",
         "expressed",
+        "kept",
+        "made",
         "open_slots",
         "pres_at",
         "slot_k",
+        "uses",
+        "values",
+        "walk_fns",
+        "walk_sig",
+        "walks",
     )
 
     def __init__(self, P: Plan, S: _Shape, E: _EmbRule, dims: frozenset[int]) -> None:
@@ -244,11 +251,26 @@ class _EmbShape:
         self.eval_at = [next((s for s in c if s // N in exprs), -1) for c in classes]
         self.pres_at = [next((s for s in c if s // N in pres), -1) for c in classes]
         self.expressed = [k for k, s in enumerate(self.eval_at) if s >= 0]
+        # the classes without an expression: (class, node, position) of their first
+        # preserved slot (node None: there is none, E4)
+        self.kept: list[tuple[int, str | None, int]] = [
+            (k, P.R_nodes[sp // N], sp % N) if sp >= 0 else (k, None, 0)
+            for k, (s, sp) in enumerate(zip(self.eval_at, self.pres_at))
+            if s < 0
+        ]
         self.eval_rm = [(k, *divmod(self.eval_at[k], N)) for k in self.expressed]
         opened = set(E.open_nodes)
         self.open_slots = [[s for s in c if s // N in opened] for c in classes]
         # per class: (slot, dimension) of the steps that may leave the rule
         self.exits = [[(s, i) for s in os for i in E.open_dims[s // N]] for os in self.open_slots]
+        # the replayed walks (:func:`_walk_safe`)
+        self.walks: list[Callable[..., Any]] = []
+        self.walk_fns: dict[str, Callable[..., Any]] = {}
+        self.walk_sig: Any = None
+        self.made = 0
+        # the generated row evaluation (_values_source), from the second evaluation
+        self.values: tuple[int, Callable[..., Any]] | None = None  # (width, function)
+        self.uses = 0
 
 
 class _Shape:
@@ -260,11 +282,13 @@ class _Shape:
         "by_name",
         "checks",
         "embs",
+        "fast",
         "links",
         "orbit",
         "parent",
         "steps",
         "undo_slots",
+        "uses",
     )
 
     def __init__(self, P: Plan, steps: tuple[tuple[int, ...], ...]) -> None:
@@ -308,6 +332,8 @@ class _Shape:
         self.by_name: dict[str, tuple[Any, _EmbRule, _EmbShape]] = {}
         self.orbit = P.orbit
         self._groups: dict[Any, list[list[int]]] = {}
+        self.uses = 0  # applications with this shape as the last one
+        self.fast: Callable[..., Any] | None = None  # the generated match (_match_source)
 
     def groups(self, e: Any) -> list[list[int]]:
         """The positions of the hook orbit grouped by ⟨orbit ∩ e⟩-classes, in the order
@@ -808,7 +834,18 @@ def apply_local(
     if cap <= 0:
         return None
     S = P.last
-    darts = _replay(S, rs, d0) if S is not None and cap >= S.N else None
+    D: dict[str, list[int]] | None = None  # the match, when the generated one holds
+    darts: list[int] | None = None
+    if S is not None and cap >= S.N:
+        # the last shape again: its generated match (from its second use), else replayed
+        fast = S.fast
+        if fast is None:
+            S.uses += 1
+            if S.uses == 2 and S.N * len(P.L_nodes) <= _MATCH_DARTS:
+                fast = S.fast = _compiled(_match_source(P, S), "match", P.rule.name)
+        if fast is not None:
+            D = fast(rows, hs)
+        darts = D[P.first] if D is not None else _replay(S, rs, d0)
     if darts is None:
         # the traversal itself (the shape differs from the last one's)
         darts = [d0]
@@ -838,7 +875,240 @@ def apply_local(
             S = P.shapes[key] = _Shape(P, key)
         P.last = S
     N = S.N
-    # -- the match ------------------------------------------------------------------------
+    if D is None:
+        D = _match(P, S, M, hs, rows, rs, darts)
+    pv = params or {}
+    if P.params:
+        missing = [p for p in P.params if p not in pv]
+        if missing:
+            raise GmapRewriteError(
+                f"rule {rule.name!r} needs the parameter(s) {', '.join('$' + p for p in missing)}"
+            )
+    # -- the values, read before any change -------------------------------------------------
+    R_nodes = P.R_nodes
+    todo = []
+    ctx: _Ctx | None = None
+    raw_allowed = vectorise is not False and not verify and P.consistent
+    for name, col in M._cols.items():
+        dims = col.emb.orbit.dims
+        ent = S.by_name.get(name)
+        if ent is None or ent[0] != dims:
+            fd = frozenset(dims)
+            E = P.emb(name, fd)
+            ent = S.by_name[name] = (dims, E, S.emb(P, name, fd))
+        _dims, E, ES = ent
+        codec = col.codec
+        vals: list[Any] = [None] * len(ES.classes)
+        rows_mode = codec is not None  # values are the column's rows (else objects)
+        if ES.expressed:
+            done = False
+            if raw_allowed and E.raw_ok and rows_mode and codec.name.endswith("/float"):
+                if ctx is None:
+                    ctx = _Ctx(M, D, pv, rule.algebra, S)
+                raw = E.raw
+                width = codec.width
+                fv = ES.values
+                if fv is None:
+                    # from the second evaluation, straight-line code (_values_source)
+                    ES.uses += 1
+                    if ES.uses == 2 and 1 <= width <= 4:
+                        got = _values_source(P, E, ES, width)
+                        if got is not None:
+                            src, ns = got
+                            exec(compile(src, f"<local values {rule.name}>", "exec"), ns)
+                            ES.values = (width, ns["values"])
+                            fv = ES.values
+                try:
+                    if fv is not None and fv[0] == width:
+                        fv[1](ctx, vals)
+                    else:
+                        for kk, r, m in ES.eval_rm:
+                            v = raw[r](ctx, m)  # type: ignore[misc]
+                            if type(v) is not tuple:
+                                v = (v,)
+                            if len(v) != width or not all(map(_isfinite, v)):
+                                raise _Unsupported
+                            vals[kk] = v
+                    done = True
+                except (_Unsupported, ArithmeticError, TypeError, ValueError, GmapRewriteError):
+                    pass
+            if not done:
+                if (
+                    raw_allowed
+                    and not E.raw_ok
+                    and len(ES.expressed) >= _VECTOR_CLASSES
+                    and rows_mode
+                    and codec.name.endswith("/float")
+                ):
+                    # many classes and no row evaluation (gathers): the numpy path
+                    # evaluates them vectorised; nothing has changed yet
+                    return None
+                _algebra_values(P, M, D, N, E, ES, vals, pv, verify or not P.consistent, name)
+                if rows_mode:
+                    enc = [codec.try_encode(vals[kk]) for kk in ES.expressed]
+                    if all(e is not None for e in enc):
+                        for kk, e in zip(ES.expressed, enc):
+                            vals[kk] = e
+                    else:
+                        rows_mode = False  # the column will turn to objects (col.set)
+        # classes without an expression: the old value of their first preserved dart
+        if ES.kept:
+            if rows_mode:
+                _mvs, mk, rd = _views(col)
+            for kk, a, m in ES.kept:
+                if a is None:
+                    raise _e4(rule, name)
+                d = D[a][m]
+                if rows_mode:
+                    vals[kk] = rd(d) if mk[d] else None
+                else:
+                    vals[kk] = col.get(d) if col.mask[d] else None
+        todo.append((name, col, E, ES, vals, rows_mode))
+    # -- the change -------------------------------------------------------------------------
+    log = _Log(M)
+    deleted: list[int] = []
+    try:
+        DR: dict[str, list[int]] = {a: D[a] for a in R_nodes if a in D}
+        if P.added:
+            new = M._add_darts_list(N * len(P.added))
+            log.added = new
+            for j, a in enumerate(P.added):
+                DR[a] = new[j * N : (j + 1) * N]
+            rows = M._rows_mv()
+        flat: list[int] = []
+        for a in R_nodes:
+            flat += DR[a]
+        alog = log.alpha
+        for a in P.deleted:
+            deleted += D[a]
+        if deleted:
+            # isolated until they are deleted at the end (the undo restores their links)
+            for row in rows:
+                alog.append((row, deleted, [row[d] for d in deleted]))
+                for d in deleted:
+                    row[d] = d
+        for i, ss in S.undo_slots:
+            row = rows[i]
+            ds = [flat[s] for s in ss]
+            alog.append((row, ds, [row[d] for d in ds]))
+        for i, ss, ts in S.links:
+            row = rows[i]
+            for s, t in zip(ss, ts):
+                row[flat[s]] = flat[t]
+            if ss is not ts:
+                for s, t in zip(ss, ts):
+                    row[flat[t]] = flat[s]
+        # every walk (and its clash check) before any label is written
+        writes = []
+        for name, col, E, ES, vals, rows_mode in todo:
+            out_d: list[int] = []
+            out_k: list[tuple[int, int, int]] = []  # (class, start, end) in out_d
+            if ES.expressed and E.open_nodes:
+                if P.safe:
+                    out_d, out_k = _walk_safe(P, M, name, col, E, ES, vals, rows_mode, flat)
+                else:
+                    _spread_all(P, M, name, col, E, ES, vals, rows_mode, flat, N, out_d, out_k)
+            writes.append((col, ES, vals, rows_mode, out_d, out_k))
+        touched = 0
+        # columns turning into objects first (logged); then rows, which cannot fail
+        for col, ES, vals, rows_mode, out_d, out_k in writes:
+            if not rows_mode:
+                _write_objects(log, col, ES, vals, flat, log.added, out_d, out_k)
+                touched += len(out_d)
+    except BaseException:
+        log.rollback()
+        raise
+    for col, ES, vals, rows_mode, out_d, out_k in writes:
+        if rows_mode:
+            _write_rows(col, ES, vals, flat, out_d, out_k)
+            touched += len(out_d)
+    if deleted:
+        M.delete_darts(deleted)
+    M._touch()
+    return DR, log.added, deleted, touched
+
+
+#: The largest match (hook-orbit darts × L nodes) whose checks are generated.
+_MATCH_DARTS = 256
+
+
+def _compiled(src: str, fname: str, rule_name: str) -> Callable[..., Any]:
+    """The function *fname* defined by the generated *src*."""
+    ns: dict[str, Any] = {}
+    exec(compile(src, f"<local {fname} {rule_name}>", "exec"), ns)
+    return ns[fname]
+
+
+def _match_source(P: Plan, S: _Shape) -> str:
+    """The source of ``match(rows, hs)``: :func:`_replay` of the first hook and
+    :func:`_match` in straight-line code for the shape *S* — the same reads and
+    comparisons, the darts per L node (the same dict) when all hold, else ``None`` (the
+    caller then runs :func:`_replay` / the traversal and :func:`_match`, which raise the
+    precise error)."""
+    N = S.N
+    orbit = P.orbit
+    nodes = {a: k for k, a in enumerate(P.L_nodes)}
+
+    def v(a: str, m: int) -> str:
+        return f"v{nodes[a]}_{m}"
+
+    dims = set(orbit) | {i for _b, _a, i in P.L_order}
+    dims |= {x for _a, _p, x, _st in S.checks} | {i for _a, _b, i in P.L_arcs}
+    body = [f"    r{i} = rows[{i}]" for i in sorted(dims)]
+    checks: list[str] = []
+
+    def flush() -> None:
+        for c in range(0, len(checks), 8):
+            body.append(f"    if {' or '.join(checks[c : c + 8])}:")
+            body.append("        return None")
+        checks.clear()
+
+    order: list[str] = []
+    for h in P.hooks:
+        order.append(h)
+        body.append(f"    {v(h, 0)} = int(hs[{h!r}])")
+        for j, (pm, p) in enumerate(S.parent, start=1):
+            body.append(f"    {v(h, j)} = r{orbit[p]}[{v(h, pm)}]")
+            if h == P.first:
+                checks.append(f"{v(h, j)} < 0")
+        for p, st in enumerate(S.steps):
+            checks += [f"r{orbit[p]}[{v(h, m)}] != {v(h, st[m])}" for m in range(N)]
+        if h == P.first:
+            every = ", ".join(v(h, m) for m in range(N))
+            checks.append(f"len({{{every}}}) != {N}")
+        flush()
+    for b, a, i in P.L_order:
+        order.append(b)
+        body += [f"    {v(b, m)} = r{i}[{v(a, m)}]" for m in range(N)]
+    for a, _p, x, st in S.checks:
+        checks += [f"r{x}[{v(a, m)}] != {v(a, st[m])}" for m in range(N)]
+    for a, b, i in P.L_arcs:
+        checks += [f"r{i}[{v(a, m)}] != {v(b, m)}" for m in range(N)]
+        if a != b:
+            checks += [f"r{i}[{v(b, m)}] != {v(a, m)}" for m in range(N)]
+    if len(P.L_nodes) > 1:
+        every = ", ".join(v(a, m) for a in (P.first, *P.L_nodes[1:]) for m in range(N))
+        checks.append(f"len({{{every}}}) != {N * len(P.L_nodes)}")
+    flush()
+    out = ", ".join(f"{a!r}: [{', '.join(v(a, m) for m in range(N))}]" for a in order)
+    body.append(f"    return {{{out}}}")
+    return "def match(rows, hs):\n" + "\n".join(body) + "\n"
+
+
+def _match(
+    P: Plan,
+    S: _Shape,
+    M: GMap,
+    hs: Mapping[str, int],
+    rows: list[memoryview],
+    rs: list[memoryview],
+    darts: list[int],
+) -> dict[str, list[int]]:
+    """The darts of every L node at the hooks (the first hook's orbit is *darts*, of
+    shape *S*), checked: the other hooks' orbits have the same shape, L's letters and
+    arcs hold, the match is injective; else :class:`MatchError`."""
+    rule = P.rule
+    N = S.N
     D: dict[str, list[int]] = {P.first: darts}
     for h in P.hooks[1:]:
         Dh = [int(hs[h])]
@@ -877,143 +1147,7 @@ def apply_local(
                 f"{rule.name!r} does not match injectively at these hooks: two rule darts would "
                 "be one dart of the map (matches are injective)"
             )
-    pv = params or {}
-    if P.params:
-        missing = [p for p in P.params if p not in pv]
-        if missing:
-            raise GmapRewriteError(
-                f"rule {rule.name!r} needs the parameter(s) {', '.join('$' + p for p in missing)}"
-            )
-    # -- the values, read before any change -------------------------------------------------
-    R_nodes = P.R_nodes
-    todo = []
-    ctx: _Ctx | None = None
-    raw_allowed = vectorise is not False and not verify and P.consistent
-    for name, col in M._cols.items():
-        dims = col.emb.orbit.dims
-        ent = S.by_name.get(name)
-        if ent is None or ent[0] != dims:
-            fd = frozenset(dims)
-            E = P.emb(name, fd)
-            ent = S.by_name[name] = (dims, E, S.emb(P, name, fd))
-        _dims, E, ES = ent
-        codec = col.codec
-        vals: list[Any] = [None] * len(ES.classes)
-        rows_mode = codec is not None  # values are the column's rows (else objects)
-        if ES.expressed:
-            done = False
-            if raw_allowed and E.raw_ok and rows_mode and codec.name.endswith("/float"):
-                if ctx is None:
-                    ctx = _Ctx(M, D, pv, rule.algebra, S)
-                raw = E.raw
-                width = codec.width
-                try:
-                    for kk, r, m in ES.eval_rm:
-                        v = raw[r](ctx, m)  # type: ignore[misc]
-                        if type(v) is not tuple:
-                            v = (v,)
-                        if len(v) != width or not all(map(_isfinite, v)):
-                            raise _Unsupported
-                        vals[kk] = v
-                    done = True
-                except (_Unsupported, ArithmeticError, TypeError, ValueError, GmapRewriteError):
-                    pass
-            if not done:
-                if (
-                    raw_allowed
-                    and not E.raw_ok
-                    and len(ES.expressed) >= _VECTOR_CLASSES
-                    and rows_mode
-                    and codec.name.endswith("/float")
-                ):
-                    # many classes and no row evaluation (gathers): the numpy path
-                    # evaluates them vectorised; nothing has changed yet
-                    return None
-                _algebra_values(P, M, D, N, E, ES, vals, pv, verify or not P.consistent, name)
-                if rows_mode:
-                    enc = [codec.try_encode(vals[kk]) for kk in ES.expressed]
-                    if all(e is not None for e in enc):
-                        for kk, e in zip(ES.expressed, enc):
-                            vals[kk] = e
-                    else:
-                        rows_mode = False  # the column will turn to objects (col.set)
-        # classes without an expression: the old value of their first preserved dart
-        if len(ES.expressed) < len(vals):
-            if rows_mode:
-                _mvs, mk, rd = _views(col)
-            for kk, s in enumerate(ES.eval_at):
-                if s >= 0:
-                    continue
-                sp = ES.pres_at[kk]
-                if sp < 0:
-                    raise _e4(rule, name)
-                r, m = divmod(sp, N)
-                d = D[R_nodes[r]][m]
-                if rows_mode:
-                    vals[kk] = rd(d) if mk[d] else None
-                else:
-                    vals[kk] = col.get(d) if col.mask[d] else None
-        todo.append((name, col, E, ES, vals, rows_mode))
-    # -- the change -------------------------------------------------------------------------
-    log = _Log(M)
-    deleted: list[int] = []
-    try:
-        DR: dict[str, list[int]] = {a: D[a] for a in R_nodes if a in D}
-        if P.added:
-            new = M.add_darts(N * len(P.added)).tolist()
-            log.added = new
-            for j, a in enumerate(P.added):
-                DR[a] = new[j * N : (j + 1) * N]
-            rows = M._rows_mv()
-        flat: list[int] = []
-        for a in R_nodes:
-            flat += DR[a]
-        alog = log.alpha
-        for a in P.deleted:
-            deleted += D[a]
-        if deleted:
-            # isolated until they are deleted at the end (the undo restores their links)
-            for row in rows:
-                alog.append((row, deleted, [row[d] for d in deleted]))
-                for d in deleted:
-                    row[d] = d
-        for i, ss in S.undo_slots:
-            row = rows[i]
-            ds = [flat[s] for s in ss]
-            alog.append((row, ds, [row[d] for d in ds]))
-        for i, ss, ts in S.links:
-            row = rows[i]
-            for s, t in zip(ss, ts):
-                row[flat[s]] = flat[t]
-            if ss is not ts:
-                for s, t in zip(ss, ts):
-                    row[flat[t]] = flat[s]
-        # every walk (and its clash check) before any label is written
-        writes = []
-        for name, col, E, ES, vals, rows_mode in todo:
-            out_d: list[int] = []
-            out_k: list[tuple[int, int, int]] = []  # (class, start, end) in out_d
-            if ES.expressed and E.open_nodes:
-                walk = _spread_safe if P.safe else _spread_all
-                walk(P, M, name, col, E, ES, vals, rows_mode, flat, N, out_d, out_k)
-            writes.append((col, ES, vals, rows_mode, out_d, out_k))
-        touched = 0
-        # columns turning into objects first (logged); then rows, which cannot fail
-        for col, ES, vals, rows_mode, out_d, out_k in writes:
-            if not rows_mode:
-                _write_objects(log, col, ES, vals, flat, log.added, out_d, out_k)
-                touched += len(out_d)
-    except BaseException:
-        log.rollback()
-        raise
-    for col, ES, vals, rows_mode, out_d, out_k in writes:
-        if rows_mode:
-            _write_rows(col, ES, vals, flat, out_d, out_k)
-            touched += len(out_d)
-    if deleted:
-        M.delete_darts(deleted)
-    M._touch()
-    return DR, log.added, deleted, touched
+    return D
 
 
 def _replay(S: _Shape, rs: list[memoryview], d0: int) -> list[int] | None:
@@ -1032,6 +1166,94 @@ def _replay(S: _Shape, rs: list[memoryview], d0: int) -> list[int] | None:
     if len(set(darts)) != len(darts):
         return None
     return darts
+
+
+def _values_source(
+    P: Plan, E: _EmbRule, ES: _EmbShape, width: int
+) -> tuple[str, dict[str, Any]] | None:
+    """The source of ``values(ctx, vals)``: the row evaluation of every expressed
+    class (the loop over ``ES.eval_rm`` in :func:`apply_local`) in straight-line code —
+    label reads inlined (the reads of :func:`_fast`'s ``label`` functions: the same darts,
+    masks and row readers), the stock functions called with the same arguments, every
+    other subterm by its :func:`_fast` function —, with its namespace; ``None`` when a
+    term has no row evaluation."""
+    rule = P.rule
+    orbit = frozenset(P.orbit)
+    ns: dict[str, Any] = {
+        "_U": _Unsupported,
+        "_isfinite": _isfinite,
+        "_as_floats": _as_floats,
+        **{f"_g_{k}": g for k, g in enumerate(_FLOAT_FUNCTIONS.values())},
+    }
+    g_name = {name: f"_g_{k}" for k, name in enumerate(_FLOAT_FUNCTIONS)}
+    head: list[str] = ["    D = ctx.D", "    rows = ctx.rows", "    cols = ctx.cols"]
+    seen: dict[str, str] = {}  # hoisted names (node darts, rows, columns)
+    body: list[str] = []
+    n = [0]
+
+    def fresh() -> str:
+        n[0] += 1
+        return f"t{n[0]}"
+
+    def hoist(key: str, line: str) -> str:
+        if key not in seen:
+            seen[key] = f"h{len(seen)}"
+            head.append(line.format(seen[key]))
+        return seen[key]
+
+    def emit(t: Term, m: int) -> tuple[str, bool] | None:
+        if isinstance(t, LabelOf):
+            root, path = dart_path(t.node)
+            dr = hoist(f"D {root}", f"    {{}} = D[{root!r}]")
+            cr = hoist(f"col {t.embedding}", f"    {{}} = cols[{t.embedding!r}]")
+            body.append(f"    d = {dr}[{m}]")
+            for i in path:
+                ri = hoist(f"row {i}", f"    {{}} = rows[{i}]")
+                body.append("    if d < 0:\n        raise _U")
+                body.append(f"    d = {ri}[d]")
+            x = fresh()
+            body.append(f"    if d < 0 or not {cr}[1][d]:\n        raise _U")
+            body.append(f"    {x} = {cr}[0](d)")
+            return x, True
+        generic = (isinstance(t, App) and t.name == "bary" and len(t.args) == 1) or (
+            isinstance(t, Const) or not isinstance(t, App) or not _reads(t)
+        )
+        g = None if generic else _FLOAT_FUNCTIONS.get(t.name)  # type: ignore[union-attr]
+        if g is not None and uses_stock(rule.algebra, t.name) and len(t.args) in (1, 2):  # type: ignore[union-attr]
+            parts = []
+            for a in t.args:  # type: ignore[union-attr]
+                got = emit(a, m)
+                if got is None:
+                    return None
+                x, fl = got
+                parts.append(x if fl else f"_as_floats({x})")
+            x = fresh()
+            body.append(f"    {x} = {g_name[t.name]}({', '.join(parts)})")  # type: ignore[union-attr]
+            return x, True
+        if g is not None:
+            return None
+        f, fl = _fast(t, rule.algebra, P.hooks, orbit)
+        if f is None:
+            return None
+        fn = f"F{len(ns)}"
+        ns[fn] = f
+        x = fresh()
+        body.append(f"    {x} = {fn}(ctx, {m})")
+        return x, fl
+
+    for kk, r, m in ES.eval_rm:
+        got = emit(E.exprs[r], m)
+        if got is None or not got[1]:
+            return None
+        x = got[0]
+        body.append(f"    v = {x}")
+        body.append("    if type(v) is not tuple:\n        v = (v,)")
+        # the check of the loop (len(v) == width and every coordinate finite), unrolled
+        # for the width of the column at generation (the caller passes the same width)
+        fin = " and ".join(f"_isfinite(v[{j}])" for j in range(width))
+        body.append(f"    if len(v) != {width} or not ({fin}):\n        raise _U")
+        body.append(f"    vals[{kk}] = v")
+    return "def values(ctx, vals):\n" + "\n".join(head + body) + "\n", ns
 
 
 def _algebra_values(
@@ -1099,13 +1321,14 @@ def _spread_safe(
     vals: list[Any],
     rows_mode: bool,
     flat: list[int],
-    N: int,
     out_d: list[int],
     out_k: list[tuple[int, int, int]],
+    entries: list[tuple[int, int]],
 ) -> None:
     """The darts outside the rule that the expressed open classes reach in the result,
     with their class (appended to *out_d*, *out_k*); a rule dart of another value
-    reached is the clash of Lemma 2.
+    reached is the clash of Lemma 2.  The classes entered from the walk of another
+    (whose values were compared) are appended to *entries* as (walk, entered).
 
     Each result ⟨e⟩-orbit holding an expressed class is walked once: a class is entered
     at its darts of open nodes, which step along their open dimensions only (their other
@@ -1114,11 +1337,11 @@ def _spread_safe(
     its class, whose value must be the walk's."""
     rows = M._rows_mv()
     erows = [rows[i] for i in E.dims]
-    rule_k = dict(zip(flat, ES.slot_k))
-    get = rule_k.get
+    # rule darts → their class; outside darts reached → -1
+    mark = dict(zip(flat, ES.slot_k))
+    get = mark.get
     exits = ES.exits
     entered = [False] * len(vals)
-    seen: set[int] = set()  # the outside darts reached
     for k in ES.expressed:
         if entered[k] or not exits[k]:
             continue
@@ -1130,17 +1353,16 @@ def _spread_safe(
             for s, i in exits[pend.pop()]:
                 x = flat[s]
                 y = rows[i][x]
-                if y in seen:
-                    continue
                 ky = get(y)
                 if ky is None:
-                    seen.add(y)
+                    mark[y] = -1
                     out_d.append(y)
-                elif not entered[ky]:
+                elif ky >= 0 and not entered[ky]:
                     if vals[ky] != vk:
                         raise _clash(P.rule, name, _show(col, vals[ky], rows_mode),
                                      _show(col, vk, rows_mode), x, y)  # fmt: skip
                     entered[ky] = True
+                    entries.append((k, ky))
                     pend.append(ky)
             # the outside darts found so far, breadth-first (out_d is the queue)
             while j < len(out_d):
@@ -1148,19 +1370,137 @@ def _spread_safe(
                 j += 1
                 for row in erows:
                     y = row[x]
-                    if y in seen:
-                        continue
                     ky = get(y)
                     if ky is None:
-                        seen.add(y)
+                        mark[y] = -1
                         out_d.append(y)
-                    elif not entered[ky]:
+                    elif ky >= 0 and not entered[ky]:
                         if vals[ky] != vk:
                             raise _clash(P.rule, name, _show(col, vals[ky], rows_mode),
                                          _show(col, vk, rows_mode), x, y)  # fmt: skip
                         entered[ky] = True
+                        entries.append((k, ky))
                         pend.append(ky)
         out_k.append((k, start, len(out_d)))
+
+
+#: Per (shape, embedding): replayed walks kept (most recent first), walks generated,
+#: and the largest walk generated (rule and outside darts).
+_WALKS_KEPT = 4
+_WALKS_MADE = 16
+_WALK_DARTS = 256
+
+
+def _walk_safe(
+    P: Plan,
+    M: GMap,
+    name: str,
+    col: Any,
+    E: _EmbRule,
+    ES: _EmbShape,
+    vals: list[Any],
+    rows_mode: bool,
+    flat: list[int],
+) -> tuple[list[int], list[tuple[int, int, int]]]:
+    """:func:`_spread_safe`, first by replaying a recent walk of this shape and
+    embedding (:func:`_walk_source`): straight-line code that reads every α entry the
+    walk would read and declines (``None``) unless each is what it was then, the darts
+    reached are distinct and outside the rule, and the compared classes have equal
+    values — then the walk would reach the same darts in the same order, with the same
+    comparisons, and not clash.  Otherwise the walk runs (and raises a clash); a walk
+    met twice in a row (by its counts) is generated for the next applications."""
+    rows = M._rows_mv()
+    walks = ES.walks
+    for n, fn in enumerate(walks):
+        got = fn(rows, flat, vals)
+        if got is not None:
+            if n:
+                walks.insert(0, walks.pop(n))
+            return got
+    out_d: list[int] = []
+    out_k: list[tuple[int, int, int]] = []
+    entries: list[tuple[int, int]] = []
+    _spread_safe(P, M, name, col, E, ES, vals, rows_mode, flat, out_d, out_k, entries)
+    if ES.made < _WALKS_MADE and len(flat) + len(out_d) <= _WALK_DARTS:
+        sig = (len(out_d), tuple(out_k))
+        if sig == ES.walk_sig:
+            src = _walk_source(ES, E, rows, flat, out_d, out_k, entries)
+            fn = ES.walk_fns.get(src)
+            if fn is None:
+                fn = ES.walk_fns[src] = _compiled(src, "walk", P.rule.name)
+                ES.made += 1
+            walks.insert(0, fn)
+            del walks[_WALKS_KEPT:]
+            ES.walk_sig = None
+        else:
+            ES.walk_sig = sig
+    return out_d, out_k
+
+
+def _walk_source(
+    ES: _EmbShape,
+    E: _EmbRule,
+    rows: list[memoryview],
+    flat: list[int],
+    out_d: list[int],
+    out_k: list[tuple[int, int, int]],
+    entries: list[tuple[int, int]],
+) -> str:
+    """The source of a replay of the walk that gave *out_d* (see :func:`_walk_safe`):
+    ``walk(rows, flat, vals)`` returns ``(out_d, out_k)`` or ``None``.
+
+    The reads are those of :func:`_spread_safe`: the exits of every class it walked
+    (the expressed classes with exits that it started from and those it entered) and
+    every dimension of e at every outside dart.  A read whose dart was not reached
+    before names it (``o<j> = …``); every other read is compared with the dart the walk
+    found there."""
+    nf = len(flat)
+    pos = {d: q for q, d in enumerate(flat)}
+    for j, d in enumerate(out_d):
+        pos[d] = nf + j
+    names = [f"f{q}" for q in range(nf)] + [f"o{j}" for j in range(len(out_d))]
+    walked = {k for k, _a, _b in out_k} | {ky for _k, ky in entries}
+    reads: list[tuple[int, int, int]] = []  # (dimension, source index, target index)
+    for k in sorted(walked):
+        for s, i in ES.exits[k]:
+            reads.append((i, s, pos[rows[i][flat[s]]]))
+    body: list[str] = []
+    defined = set(range(nf))
+    used_dims = sorted({i for i, _s, _t in reads} | set(E.dims))
+    body += [f"    r{i} = rows[{i}]" for i in used_dims]
+    body.append(f"    {', '.join(names[:nf])}, = flat")
+    checks: list[str] = []
+
+    def emit(i: int, q: int, t: int) -> None:
+        if t in defined:
+            checks.append(f"r{i}[{names[q]}] != {names[t]}")
+        else:
+            defined.add(t)
+            body.append(f"    {names[t]} = r{i}[{names[q]}]")
+
+    def flush() -> None:
+        for c in range(0, len(checks), 8):
+            body.append(f"    if {' or '.join(checks[c : c + 8])}:")
+            body.append("        return None")
+        checks.clear()
+
+    for i, s, t in reads:
+        emit(i, s, t)
+    flush()
+    for j, d in enumerate(out_d):
+        for i in E.dims:
+            emit(i, nf + j, pos[rows[i][d]])
+        flush()
+    outs = names[nf:]
+    if outs:
+        every = ", ".join(names)
+        body.append(f"    if len({{{every}}}) != {len(names)}:")
+        body.append("        return None")
+    for k, ky in entries:
+        body.append(f"    if vals[{ky}] != vals[{k}]:")
+        body.append("        return None")
+    body.append(f"    return [{', '.join(outs)}], {list(out_k)!r}")
+    return "def walk(rows, flat, vals):\n" + "\n".join(body) + "\n"
 
 
 def _spread_all(

@@ -19,7 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gmaprewrite.data.paper import Point, Vector
-from gmaprewrite.errors import EmbeddingError, GmapRewriteError
+from gmaprewrite.errors import EmbeddingError, GmapRewriteError, MatchError
 from gmaprewrite.gmap.build import cube, disjoint_union, grid_quads, polygon
 from gmaprewrite.orbitrules import apply, engine, load_orbit_library, load_orules
 from gmaprewrite.orbitrules import local as local_path
@@ -425,3 +425,110 @@ def test_an_unsafe_rule_spreads_like_the_numpy_path(data):
         assert after == M
     else:
         assert same_map(loc, num)
+
+
+# -- replayed walks (generated straight-line code, local._walk_safe) --------------------------------
+@contextlib.contextmanager
+def walks_only():
+    """The breadth-first walk at every application (no replayed walk)."""
+    real = local_path._walk_safe
+
+    def walk(P, M, name, col, E, ES, vals, rows_mode, flat):
+        out_d, out_k = [], []
+        local_path._spread_safe(P, M, name, col, E, ES, vals, rows_mode, flat, out_d, out_k, [])
+        return out_d, out_k
+
+    local_path._walk_safe = walk
+    try:
+        yield
+    finally:
+        local_path._walk_safe = real
+
+
+def _counting_walks(monkeypatch):
+    calls = []
+    real = local_path._spread_safe
+    monkeypatch.setattr(local_path, "_spread_safe", lambda *a: calls.append(1) or real(*a))
+    return calls
+
+
+def test_a_repeated_walk_is_replayed(monkeypatch):
+    """Sewing a row of cubes: every sewing walks the same outside darts (by their
+    positions around the rule), so after two walks the generated replay does it."""
+    calls = _counting_walks(monkeypatch)
+    M = _row(6)
+    ref = M.copy()
+    for a, b in _pairs(M, 6):
+        apply(LIB["sew_a3_3d"], M, [a, b])
+        with numpy_path():
+            apply(LIB["sew_a3_3d"], ref, [a, b])
+        assert ref == M
+    assert len(calls) <= 2
+
+
+def test_a_replayed_walk_declines_on_other_values(monkeypatch):
+    """sew_a2 of two edges of one square sharing a vertex, every vertex at one point:
+    the two merged vertices meet outside the rule with one value (no clash), twice, so
+    the walk is replayed next; with distinct points the same darts are reached but the
+    values differ: the replay declines and the walk raises the clash, undone."""
+    calls = _counting_walks(monkeypatch)
+    for _ in range(3):
+        M = polygon(4, pos=[Point(0, 0)] * 4)
+        apply(LIB["sew_a2"], M, [0, 2])
+        assert not M.validate()
+    n = len(calls)
+    M = polygon(4)
+    before = M.copy()
+    with pytest.raises(EmbeddingError, match="Lemma 2"):
+        apply(LIB["sew_a2"], M, [0, 2])
+    assert before == M
+    assert len(calls) == n + 1  # the replay declined, the walk ran
+
+
+@settings(max_examples=40)
+@given(st.data())
+def test_replayed_walks_give_the_walks_results(data):
+    """Sequences of applications on one map, with replayed walks and with the walk
+    only: the same maps and the same failures (a failure leaves the map equal)."""
+    M = _jittered(data.draw(surfaces(max_size=3)), data.draw(st.integers(0, 99)))
+    rule = LIB[data.draw(st.sampled_from(LOCAL_2D))]
+    dim = M.embedding("pos").sort[-2:]
+    params = params_for(rule, dim, exact=False)
+    ref = M.copy()
+    for _ in range(6):
+        ds = M.darts().tolist()
+        hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+        before = M.copy()
+        got = want = None
+        try:
+            apply(rule, M, hooks, params)
+        except GmapRewriteError as exc:
+            got = type(exc)
+            assert before == M
+        with walks_only():
+            try:
+                apply(rule, ref, hooks, params)
+            except GmapRewriteError as exc:
+                want = type(exc)
+        assert got == want
+        assert ref == M
+
+
+def test_the_generated_match_declines_and_the_errors_stay_precise():
+    """From the second application with one hook-orbit shape the match runs as generated
+    code; a hook pair that does not match still gets the generic path's error."""
+    M = _row(3)
+    (a, b), (c, _d) = _pairs(M, 3)
+    for _ in range(3):
+        apply(LIB["sew_a3_3d"], M.copy(), [a, b])
+    P = local_path.plan_for(engine._prepare(LIB["sew_a3_3d"], M, False))
+    assert P.last is not None and P.last.fast is not None
+    before = M.copy()
+    with pytest.raises(MatchError, match="injectively"):
+        apply(LIB["sew_a3_3d"], M, [a, M.alpha(a, 0)])  # one face twice
+    assert before == M
+    apply(LIB["sew_a3_3d"], M, [a, b])
+    after = M.copy()
+    with pytest.raises(MatchError, match="L arc n0–3–n0 has no image"):  # a is 3-sewn now
+        apply(LIB["sew_a3_3d"], M, [a, c])
+    assert after == M
