@@ -822,7 +822,36 @@ def _verify_orbit_rules(args: argparse.Namespace, chosen: Sequence[Any]) -> int:
             files.append(cex.draw(out / f"{rule.name}-counterexample-derivation.png"))
             for f in files:
                 print(f"  written {f}")
+        if rule.embeddings:
+            worst = max(worst, _verify_orbit_consistency(args, rule, k, out))
     return worst
+
+
+def _verify_orbit_consistency(args: argparse.Namespace, rule: Any, k: int, out: Path) -> int:
+    """The embedding half of ``verify`` for an orbit rule:
+    :func:`gmaprewrite.orbitrules.bounded.verify_consistency` with Z3 on the unfolding of
+    every hook-orbit shape; shapes that cannot be unfolded without a match (gathers) and
+    time-outs are reported as not proved (exit 1), never as a pass."""
+    from .orbitrules.bounded import verify_consistency
+
+    kw: dict[str, Any] = {"max_darts": args.max_darts}
+    if args.timeout is not None:
+        kw["timeout"] = args.timeout
+    rep = verify_consistency(rule, k, smt=True, **kw)
+    print(str(rep))
+    code = EXIT_OK if rep.ok else EXIT_VIOLATION
+    open_ = [r for r in rep.results if getattr(r.verdict, "kind", "") == "unknown"]
+    if open_:
+        reasons = sorted({str(getattr(r.verdict, "reason", "")) for r in open_})
+        print(f"  {len(open_)} shape(s) not proved: " + "; ".join(reasons)[:300])
+        code = EXIT_VIOLATION
+    for r in rep.results:
+        if getattr(r.verdict, "kind", "") == "counterexample":
+            print("  " + str(r.verdict).replace("\n", "\n  "))
+            for f in save_counterexample(r.verdict, out, f"{rule.name}-embedding-{r.size}"):
+                print(f"  written {f}")
+            break
+    return code
 
 
 def save_counterexample(result: Any, out: Path, name: str) -> list[Path]:

@@ -199,7 +199,8 @@ class BoundedReport:
         )
         lines = [head]
         for r in bad[:3]:
-            lines.append(f"  orbit of {r.size} darts: " + "; ".join(str(v) for v in r.theorem[:2]))
+            why = "; ".join(str(v) for v in r.theorem[:2]) or "Z3 found a counterexample"
+            lines.append(f"  orbit of {r.size} darts: {why}")
         if self.counterexample is not None:
             lines.append("  " + str(self.counterexample).replace("\n", "\n  "))
         return "\n".join(lines)

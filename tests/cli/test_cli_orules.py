@@ -148,10 +148,30 @@ def test_apply_orbit_rule_bad_inputs(run):
 
 
 # -- verify -----------------------------------------------------------------------------------------
-def test_verify_orbit_rule_ok(run):
+def test_verify_orbit_rule_topology_then_consistency(run):
     code, out, err = run("verify", "modeller2d", "sew_a2", "--max-darts", "8", "--max-orbit", "2")
-    assert code == EXIT_OK, err
     assert "sew_a2: topology on 2 hook orbit(s) of at most 2 darts — ok" in out
+    # sewing two edges of one vertex overlaps (Lemma 2): Z3 says so, as for sew_edges.rules
+    assert "sew_a2: embedding consistency on 2 hook orbit(s) of at most 2 darts — 1 failing" in out
+    assert "[Lemma 2 non-overlap / pos]" in out and code == EXIT_VIOLATION
+    code, out, err = run(
+        "verify", "modeller2d", "triangulate", "--max-darts", "8", "--max-orbit", "2"
+    )
+    assert code == EXIT_OK, out + err
+    assert "triangulate: embedding consistency on 4 hook orbit(s) of at most 2 darts — ok" in out
+
+
+def test_verify_orbit_rule_embedding_counterexample_written(run, broken):
+    code, out, _ = run(
+        "verify", broken, "bad_tri", "--max-darts", "8", "--max-orbit", "3", "--out", "cex"
+    )
+    assert code == EXIT_VIOLATION
+    assert "bad_tri: topology on" in out and "— ok" in out.split("\n")[0]
+    assert "bad_tri: embedding consistency on" in out and "failing" in out
+    assert "[Def 11 propagation / pos]" in out
+    (gm,) = Path("cex").glob("bad_tri-embedding-*-counterexample.gmap")
+    code, info, _ = run("info", gm)
+    assert "pos" in info and "embeddings: none" not in info
 
 
 def test_verify_orbit_rule_counterexample_written(run, broken):
