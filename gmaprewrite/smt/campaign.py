@@ -13,14 +13,15 @@ Checks: ``"topology"`` (Thm 1's conclusion), ``"embedding"`` (Thm 2's / Thm 4's)
 ``"nonoverlap"`` (Thm 4's, on non-overlapping kernel matches only), ``"overlap"``
 (:func:`~gmaprewrite.smt.overlap.find_overlap`).
 
-Progress is printed to stderr, one line per finished job (no dependency).  Run from
+From the command line progress goes to stderr, one line per finished job (the library
+function takes a ``progress`` callable and prints nothing itself).  Run from
 the command line::
 
     python -m gmaprewrite.smt.campaign --bounds 8 16 32 --checks topology embedding
 
 Examples
 --------
->>> rows = run_campaign([Job("lib:red_face", "topology", 8)], processes=1, progress=False)
+>>> rows = run_campaign([Job("lib:red_face", "topology", 8)], processes=1)
 >>> rows[0].verdict
 'proved'
 >>> print(summary_table(rows).splitlines()[0])
@@ -34,7 +35,7 @@ import importlib
 import multiprocessing
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -148,21 +149,25 @@ def run_job(job: Job) -> Row:
 
 
 def run_campaign(
-    jobs: Sequence[Job], *, processes: int | None = None, progress: bool = True
+    jobs: Sequence[Job],
+    *,
+    processes: int | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> list[Row]:
-    """Run *jobs* in parallel processes (default: one per core); rows in job order."""
+    """Run *jobs* in parallel processes (default: one per core); rows in job order.
+
+    *progress*, if given, receives one line per finished job (the command line passes a
+    printer to stderr; the library itself prints nothing)."""
     jobs = list(jobs)
     n = processes or multiprocessing.cpu_count() or 1
     rows: list[Row | None] = [None] * len(jobs)
     t0 = time.perf_counter()
 
     def report(k: int, row: Row, done: int) -> None:
-        if progress:
-            print(
+        if progress is not None:
+            progress(
                 f"[{done}/{len(jobs)} {time.perf_counter() - t0:6.1f} s] {row.rule} "
-                f"{row.check} N={row.bound}: {row.verdict} ({row.seconds:.2f} s)",
-                file=sys.stderr,
-                flush=True,
+                f"{row.check} N={row.bound}: {row.verdict} ({row.seconds:.2f} s)"
             )
 
     if n <= 1 or len(jobs) <= 1:
@@ -236,7 +241,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         for fig in [*NEGATIVE_EXAMPLES, "gap"]:
             check = "overlap" if fig == "40" else "auto"
             jobs += [Job(f"neg:{fig}", check, b, args.timeout) for b in args.bounds]
-    rows = run_campaign(jobs, processes=args.processes)
+    rows = run_campaign(
+        jobs,
+        processes=args.processes,
+        progress=lambda line: print(line, file=sys.stderr, flush=True),
+    )
     print(summary_table(rows))
     bad = [r for r in rows if r.verdict in ("unknown", "error")]
     return 1 if bad else 0
