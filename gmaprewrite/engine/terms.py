@@ -55,6 +55,7 @@ from ..data.multiset import Multiset
 from ..data.paper import PAPER_ALGEBRA, Color, Point, Vector
 from ..data.terms import App, Const, Term, Var
 from ..errors import DataError, EmbeddingError, EvaluationError, GmapRewriteError, Violation
+from ..gmap.classes import class_values
 from ..gmap.store import GMap
 from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar, Param, check_term
 
@@ -818,34 +819,24 @@ class TermCompiler:
                         seen.add(y)
                         darts.append(y)
             mask, rows = R.raw[emb]
-            done: set[int] = set()
+
+            def clash(y: int, val: Any, v: Any) -> None:
+                raise EmbeddingError(
+                    f"the {emb} class of dart {R.M.name(y)!r} inside "
+                    f"{t.orbit}({R.M.name(d0)!r}) carries two values: the "
+                    "quotient does not exist (Def 6)"
+                )
+
+            if scalar:
+                r0 = rows[0]
+                read = r0.__getitem__
+            else:
+
+                def read(y: int) -> tuple[Any, ...]:
+                    return tuple(r[y] for r in rows)
+
             out = []
-            for x in darts:
-                if x in done:
-                    continue
-                cls = [x]
-                done.add(x)
-                j = 0
-                while j < len(cls):
-                    y = cls[j]
-                    j += 1
-                    for r in rows_i:
-                        z = r[y]
-                        if z >= 0 and z not in done:
-                            done.add(z)
-                            cls.append(z)
-                val = None
-                for y in cls:
-                    if mask[y]:
-                        v = rows[0][y] if scalar else tuple(r[y] for r in rows)
-                        if val is None:
-                            val = v
-                        elif v != val:
-                            raise EmbeddingError(
-                                f"the {emb} class of dart {R.M.name(y)!r} inside "
-                                f"{t.orbit}({R.M.name(d0)!r}) carries two values: the "
-                                "quotient does not exist (Def 6)"
-                            )
+            for x, val in class_values(darts, rows_i, mask, read, clash):
                 if val is None:
                     raise EmbeddingError(
                         f"cannot collect {t}: the {emb}-orbit of {R.M.name(x)!r} inside it "

@@ -71,6 +71,7 @@ from ..category.labels import Labels
 from ..category.notation import fmt_element as _fmt
 from ..errors import EmbeddingError, InvalidGraphError, NotAGMapError, SewingError, Violation
 from . import _store_kernels as K
+from .classes import class_values
 from .codecs import Codec, choose_codec
 from .orbit_type import Embedding, OrbitType, _as_embedding
 
@@ -1321,34 +1322,16 @@ class GMap:
         darts = self.orbit(d, outer).tolist()
         mv = self._rows_mv()
         rows = [mv[i] for i in inner]
-        seen: set[int] = set()
+
+        def clash(y: int, val: Any, v: Any) -> None:
+            raise EmbeddingError(
+                f"the {col.emb.name} class of dart {self._label_of_dart(y)} inside "
+                f"⟨{' '.join(map(str, outer))}⟩({self._label_of_dart(d)}) carries "
+                f"{val!r} and {v!r}: the quotient does not exist (Def 6)"
+            )
+
         values = []
-        for x in darts:
-            if x in seen:
-                continue
-            cls = [x]
-            seen.add(x)
-            k = 0
-            while k < len(cls):
-                y = cls[k]
-                k += 1
-                for r in rows:
-                    z = r[y]
-                    if z >= 0 and z not in seen:
-                        seen.add(z)
-                        cls.append(z)
-            val = None
-            for y in cls:
-                if col.mask[y]:
-                    v = col.get(y)
-                    if val is None:
-                        val = v
-                    elif v != val:
-                        raise EmbeddingError(
-                            f"the {col.emb.name} class of dart {self._label_of_dart(y)} inside "
-                            f"⟨{' '.join(map(str, outer))}⟩({self._label_of_dart(d)}) carries "
-                            f"{val!r} and {v!r}: the quotient does not exist (Def 6)"
-                        )
+        for x, val in class_values(darts, rows, col.mask, col.get, clash):
             if val is not None:
                 values.append(val)
             elif not partial:

@@ -57,6 +57,7 @@ import numpy as np
 
 from ..data.terms import App, Const, Term
 from ..errors import EmbeddingError, GmapRewriteError, MatchError, Violation
+from ..gmap.classes import class_values
 from ..gmap.store import GMap
 from ..schemes.terms import Collect, LabelOf
 from .terms import dart_path, evaluate_expression
@@ -701,6 +702,10 @@ def _hook_collect(darts: list[int], groups: list[list[int]], rd: Any, mk: memory
     return out
 
 
+def _raise_unsupported(*_: Any) -> None:
+    raise _Unsupported
+
+
 def _raw_collect(
     ctx: _Ctx, d: int, outer: tuple[int, ...], name: str, rd: Any, mk: memoryview
 ) -> tuple[_MS, list[int]]:
@@ -725,30 +730,8 @@ def _raw_collect(
                     raise _Unsupported
                 seen.add(y)
                 order.append(y)
-    done: set[int] = set()
     out = _MS()
-    for x in order:
-        if x in done:
-            continue
-        cls = [x]
-        done.add(x)
-        j = 0
-        while j < len(cls):
-            y = cls[j]
-            j += 1
-            for r in irows:
-                z = r[y]
-                if z >= 0 and z not in done:
-                    done.add(z)
-                    cls.append(z)
-        val = None
-        for y in cls:
-            if mk[y]:
-                v = rd(y)
-                if val is None:
-                    val = v
-                elif v != val:
-                    raise _Unsupported
+    for _x, val in class_values(order, irows, mk, rd, _raise_unsupported):
         if val is None:
             raise _Unsupported
         out.append(val)
