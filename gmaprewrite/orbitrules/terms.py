@@ -63,6 +63,7 @@ from .words import coset_word, reduce_word
 
 __all__ = [
     "Gather",
+    "GatherSpan",
     "NotExpressible",
     "build_dart",
     "canonical",
@@ -74,6 +75,7 @@ __all__ = [
     "move",
     "parse_expression",
     "rename_expression",
+    "scan_gather",
 ]
 
 
@@ -140,68 +142,102 @@ class NotExpressible(TermError):
 
 
 # -- parsing -----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class GatherSpan:
+    """Where a ``gather<o | s>(node, term)`` is written in a text (0-based indices):
+    the ``<``, the orbit and class texts, the ``(``, the comma and the closing ``)``."""
+
+    orbit_at: int
+    orbit: str
+    classes: str
+    open: int
+    comma: int
+    close: int
+
+
+def scan_gather(
+    text: str, k: int, fail: Callable[[str, int], Exception] | None = None
+) -> GatherSpan | None:
+    """The gather written at index *k* of *text*, or ``None`` when none starts there.
+
+    A malformed gather raises ``fail(message, index)`` (default: a :class:`ParseError`
+    at column ``index + 1`` of line 1); the shared scanner of :func:`parse_expression`
+    and of the ``.orules`` reader, which locates errors in the file.
+
+    Examples
+    --------
+    >>> text = "1 + gather<1 2 | 1>(n0, n0.pos)"
+    >>> g = scan_gather(text, 4)
+    >>> g.orbit_at, g.orbit, g.classes, g.open, g.comma, g.close
+    (10, '1 2 ', ' 1', 19, 22, 30)
+    >>> scan_gather(text, 0) is None
+    True
+    """
+    if fail is None:
+
+        def fail(msg: str, i: int) -> Exception:
+            return ParseError(msg, line=1, column=i + 1)
+
+    n = len(text)
+    if not text.startswith("gather", k) or (
+        k > 0 and (text[k - 1].isalnum() or text[k - 1] in "_$")
+    ):
+        return None
+    j = k + len("gather")
+    while j < n and text[j].isspace():
+        j += 1
+    if j >= n or text[j] not in "<⟨":
+        return None
+    close = j + 1
+    while close < n and text[close] not in ">⟩":
+        close += 1
+    if close >= n:
+        raise fail("the orbit of a gather is not closed; end it with '>'", j)
+    inner = text[j + 1 : close]
+    if "|" not in inner:
+        raise fail("write a gather as gather<o | s>(node, term): the orbit, '|', the classes", j)
+    o_txt, s_txt = inner.split("|", 1)
+    p = close + 1
+    while p < n and text[p].isspace():
+        p += 1
+    if p >= n or text[p] != "(":
+        raise fail("expected '(' after the orbit of a gather", p)
+    depth, comma, q = 0, None, p
+    while q < n:
+        ch = text[q]
+        if ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+            if depth == 0:
+                break
+        elif ch == "," and depth == 1 and comma is None:
+            comma = q
+        q += 1
+    if q >= n or comma is None:
+        raise fail("a gather takes two arguments, gather<o | s>(node, term)", p)
+    return GatherSpan(j, o_txt, s_txt, p, comma, q)
+
+
 def _split_gathers(text: str, params: Mapping[str, str] | None) -> Term:
     found: dict[str, Gather] = {}
     out = []
     k = 0
     n = len(text)
     while k < n:
-        if text.startswith("gather", k) and (
-            k == 0 or not (text[k - 1].isalnum() or text[k - 1] in "_$")
-        ):
-            j = k + len("gather")
-            while j < n and text[j].isspace():
-                j += 1
-            if j < n and text[j] in "<⟨":
-                close = j + 1
-                while close < n and text[close] not in ">⟩":
-                    close += 1
-                if close >= n:
-                    raise ParseError("the orbit of a gather is not closed", line=1, column=j + 1)
-                inner = text[j + 1 : close]
-                if "|" not in inner:
-                    raise ParseError(
-                        "write a gather as gather<o | s>(node, term): the orbit, '|', the classes",
-                        line=1,
-                        column=j + 1,
-                    )
-                o_txt, s_txt = inner.split("|", 1)
-                p = close + 1
-                while p < n and text[p].isspace():
-                    p += 1
-                if p >= n or text[p] != "(":
-                    raise ParseError(
-                        "expected '(' after the orbit of a gather", line=1, column=p + 1
-                    )
-                depth = 0
-                comma = None
-                q = p
-                while q < n:
-                    ch = text[q]
-                    if ch == "(":
-                        depth += 1
-                    elif ch == ")":
-                        depth -= 1
-                        if depth == 0:
-                            break
-                    elif ch == "," and depth == 1 and comma is None:
-                        comma = q
-                    q += 1
-                if q >= n or comma is None:
-                    raise ParseError(
-                        "a gather takes two arguments, gather<o | s>(node, term)",
-                        line=1,
-                        column=p + 1,
-                    )
-                node = parse_term(text[p + 1 : comma], params=params)
-                if isinstance(node, App) and not node.args:
-                    node = NodeVar(node.name)
-                template = _split_gathers(text[comma + 1 : q], params)
-                name = f"__gather{len(found)}_{id(found) % 997}"
-                found[name] = Gather(OrbitType.parse(o_txt), OrbitType.parse(s_txt), node, template)
-                out.append(f"${name}")
-                k = q + 1
-                continue
+        g = scan_gather(text, k)
+        if g is not None:
+            node = parse_term(text[g.open + 1 : g.comma], params=params)
+            if isinstance(node, App) and not node.args:
+                node = NodeVar(node.name)
+            template = _split_gathers(text[g.comma + 1 : g.close], params)
+            name = f"__gather{len(found)}_{id(found) % 997}"
+            found[name] = Gather(
+                OrbitType.parse(g.orbit), OrbitType.parse(g.classes), node, template
+            )
+            out.append(f"${name}")
+            k = g.close + 1
+            continue
         out.append(text[k])
         k += 1
     term = parse_term("".join(out), params=params)

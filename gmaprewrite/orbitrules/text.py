@@ -93,7 +93,7 @@ from ..schemes.rulefile import (
 )
 from ..schemes.terms import NodeVar, Param, _hint
 from .rule import OrbitRule
-from .terms import Gather
+from .terms import Gather, scan_gather
 from .words import Word, format_word
 
 __all__ = ["dump_orules", "load_orules", "load_orules_file", "rule_to_text"]
@@ -294,64 +294,28 @@ def _expression_located(
     n = len(text)
     k = 0
     while k < n:
-        if text.startswith("gather", k) and (
-            k == 0 or not (text[k - 1].isalnum() or text[k - 1] in "_$")
-        ):
-            j = k + len("gather")
-            while j < n and text[j].isspace():
-                j += 1
-            if j < n and text[j] in "<⟨":
-                close = j + 1
-                while close < n and text[close] not in ">⟩":
-                    close += 1
-                if close >= n:
-                    raise fail("the orbit of a gather is not closed; end it with '>'", j)
-                inner = text[j + 1 : close]
-                if "|" not in inner:
-                    raise fail(
-                        "write a gather as gather<o | s>(node, term): the orbit, '|', the classes",
-                        j,
-                    )
-                o_txt, s_txt = inner.split("|", 1)
-                p = close + 1
-                while p < n and text[p].isspace():
-                    p += 1
-                if p >= n or text[p] != "(":
-                    raise fail("expected '(' after the orbit of a gather", p)
-                depth, comma, q = 0, None, p
-                while q < n:
-                    ch = text[q]
-                    if ch == "(":
-                        depth += 1
-                    elif ch == ")":
-                        depth -= 1
-                        if depth == 0:
-                            break
-                    elif ch == "," and depth == 1 and comma is None:
-                        comma = q
-                    q += 1
-                if q >= n or comma is None:
-                    raise fail("a gather takes two arguments, gather<o | s>(node, term)", p)
-                try:
-                    node, node_at, _ = _parse_located(text[p + 1 : comma], params=params)
-                except ParseError as exc:
-                    raise moved(exc, p + 1) from None
-                if isinstance(node, App) and not node.args:
-                    node = NodeVar(node.name)
-                template, t_at, _ = _expression_located(
-                    text[comma + 1 : q], params, offset + comma + 1
-                )
-                try:
-                    g = Gather(OrbitType.parse(o_txt), OrbitType.parse(s_txt), node, template)
-                except GmapRewriteError as exc:
-                    raise fail(f"{exc.message}", j) from None
-                where = {(0, *pp): (1, offset + p + 1 + c) for pp, (_, c) in node_at.items()}
-                where.update({(1, *pp): at for pp, at in t_at.items()})
-                name = (f"__gather{len(found)}" + "_" * n)[: q - k]
-                found[name] = (g, where, offset + k + 1)
-                out[k : q + 1] = [f"${name}"] + [""] * (q - k)
-                k = q + 1
-                continue
+        span = scan_gather(text, k, fail)
+        if span is not None:
+            j, o_txt, s_txt = span.orbit_at, span.orbit, span.classes
+            p, comma, q = span.open, span.comma, span.close
+            try:
+                node, node_at, _ = _parse_located(text[p + 1 : comma], params=params)
+            except ParseError as exc:
+                raise moved(exc, p + 1) from None
+            if isinstance(node, App) and not node.args:
+                node = NodeVar(node.name)
+            template, t_at, _ = _expression_located(text[comma + 1 : q], params, offset + comma + 1)
+            try:
+                g = Gather(OrbitType.parse(o_txt), OrbitType.parse(s_txt), node, template)
+            except GmapRewriteError as exc:
+                raise fail(f"{exc.message}", j) from None
+            where = {(0, *pp): (1, offset + p + 1 + c) for pp, (_, c) in node_at.items()}
+            where.update({(1, *pp): at for pp, at in t_at.items()})
+            name = (f"__gather{len(found)}" + "_" * n)[: q - k]
+            found[name] = (g, where, offset + k + 1)
+            out[k : q + 1] = [f"${name}"] + [""] * (q - k)
+            k = q + 1
+            continue
         k += 1
     try:
         raw, at, start = _parse_located("".join(out), params=params)
