@@ -37,6 +37,7 @@ center(a.pos, b.pos)
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Hashable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -443,22 +444,40 @@ def check_expression(
             name = f"__g{counter[0]}"
             counter[0] += 1
             pars[name] = MultisetSort(s)
+            placeholders[f"${name}"] = str(t)
             return Param(name)
         kids = t.children()
         if not kids:
             return t
         return t.with_children(tuple(strip(c) for c in kids))
 
+    placeholders: dict[str, str] = {}
     flat = strip(term)
-    return check_term(
-        flat,
-        signature=algebra.signature,
-        embeddings=embs,
-        dimension=dimension,
-        nodes=node_set,
-        params=pars,
-        expected=expected,
-    )
+    try:
+        return check_term(
+            flat,
+            signature=algebra.signature,
+            embeddings=embs,
+            dimension=dimension,
+            nodes=node_set,
+            params=pars,
+            expected=expected,
+        )
+    except TypeCheckError as exc:
+        if not placeholders:
+            raise
+
+        def text(m: str) -> str:  # the gathers as written, not their placeholders
+            for ph in sorted(placeholders, key=len, reverse=True):
+                m = m.replace(ph, placeholders[ph])
+            return m
+
+        raise TypeCheckError(
+            text(exc.message),
+            [dataclasses.replace(v, message=text(v.message)) for v in exc.violations],
+            term=exc.term,
+            subterm=exc.subterm,
+        ) from None
 
 
 # -- evaluation --------------------------------------------------------------------------------

@@ -304,3 +304,25 @@ def test_every_violation_keeps_its_own_position():
     }
     assert where == {("orbit words", 9, 11), ("arcs", 11, 16)}
     assert_at(err, 9, 11)
+
+
+def test_a_type_error_around_a_gather_shows_the_gather_not_its_placeholder():
+    src = """dimension 2
+embedding pos: <1 2> -> point2D
+
+rule t
+  orbit <0 1>
+  L:
+    n0 <0 1>
+  R:
+    n0 <0 _>
+    n1 <_ 2>
+    n2 <1 2> [pos = n0.pos + gather<0 1 | 1>(n0, n0.pos)]
+    n0 -1- n1 -0- n2
+end
+"""
+    with pytest.raises(FileFormatError) as e:
+        load_orules(src)
+    text = str(e.value)
+    assert "$__g" not in text
+    assert "gather⟨0 1 | 1⟩(n0, n0.pos)" in text
