@@ -66,27 +66,6 @@ rule sew_half_labelled
     a -2- c
     b -2- d
 end
-
-rule remove_edge_swapped
-  doc "Edge removal with mix(e.col, g.col) on c, d and mix(g.col, e.col) on i, j."
-  embedding col: <0 1> -> color
-  L:
-    c, d, e, f [col = e.col]
-    g, h, i, j [col = g.col]
-    c -1- e
-    d -1- f
-    e -0- f
-    e -2- g
-    f -2- h
-    g -0- h
-    g -1- i
-    h -1- j
-  R:
-    c, d [col = mix(e.col, g.col)]
-    i, j [col = mix(g.col, e.col)]
-    c -1- i
-    d -1- j
-end
 """
 
 
@@ -109,7 +88,7 @@ def run(
         f"Theorem 4 — embedding consistency preservation of instantiation (N = {max_darts})"
     )
     lib = load_library()
-    from gmaprewrite.examples.negative import fig35, lemma3_gap
+    from gmaprewrite.examples.negative import fig35, lemma3_gap, swapped_mix
 
     subjects = [(f"lib:{k}", s) for k, s in lib.items() if names is None or k in names]
     subjects.append(("gap:split_colours", lemma3_gap().rule))
@@ -180,7 +159,7 @@ def run(
         tri,
         time.perf_counter() - t,
     )
-    sw = extra["remove_edge_swapped"]
+    sw = swapped_mix()
     syntactic = bool(theorem4_violations(sw, refine=False, extension=False))
     t = time.perf_counter()
     v = find_counterexample(sw, max_darts, laws=[commutative("mix")], timeout=timeout)

@@ -75,6 +75,7 @@ __all__ = [
     "fig40",
     "fig40_square",
     "lemma3_gap",
+    "swapped_mix",
 ]
 
 #: The one flat node label of the topological examples ("a dart, nothing more").
@@ -583,6 +584,52 @@ def lemma3_gap() -> NegativeExample:
 
 
 #: Every negative example by figure.
+_SWAPPED_MIX = """
+rule remove_edge_swapped
+  doc "Edge removal with mix(e.col, g.col) on c, d and mix(g.col, e.col) on i, j."
+  dimension 2
+  embedding col: <0 1> -> color
+  L:
+    c, d, e, f [col = e.col]
+    g, h, i, j [col = g.col]
+    c -1- e
+    d -1- f
+    e -0- f
+    e -2- g
+    f -2- h
+    g -0- h
+    g -1- i
+    h -1- j
+  R:
+    c, d [col = mix(e.col, g.col)]
+    i, j [col = mix(g.col, e.col)]
+    c -1- i
+    d -1- j
+end
+"""
+
+
+def swapped_mix() -> Any:
+    """Not a negative example of the paper: the edge removal of Fig 31 whose new face is
+    labelled ``mix(e.col, g.col)`` on c, d and ``mix(g.col, e.col)`` on i, j.
+
+    Theorem 4's syntactic term equality rejects it (two terms in one R-orbit), though it
+    is safe as soon as ``mix`` is commutative — the case of the paper's remark that the
+    condition is sufficient, not necessary (decided semantically by
+    :func:`gmaprewrite.smt.find_counterexample` with ``laws=[commutative("mix")]``).
+
+    Examples
+    --------
+    >>> from gmaprewrite.checks import theorem4_violations
+    >>> r = swapped_mix()
+    >>> r.name, bool(theorem4_violations(r, refine=False, extension=False))
+    ('remove_edge_swapped', True)
+    """
+    from ..schemes.rulefile import load_rules
+
+    return load_rules(_SWAPPED_MIX)["remove_edge_swapped"]
+
+
 NEGATIVE_EXAMPLES: dict[str, Callable[[], NegativeExample]] = {
     "15a": fig15a,
     "15b": fig15b,

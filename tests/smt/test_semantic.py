@@ -6,8 +6,8 @@ import pytest
 
 from gmaprewrite.checks import theorem4_violations
 from gmaprewrite.data import PAPER_ALGEBRA
+from gmaprewrite.examples.negative import swapped_mix
 from gmaprewrite.schemes import parse_term
-from gmaprewrite.schemes.rulefile import load_rules
 from gmaprewrite.smt import (
     Counterexample,
     arithmetic,
@@ -21,33 +21,11 @@ from gmaprewrite.smt import (
 
 SIG = PAPER_ALGEBRA.signature
 COL = ["col: <0 1> -> color"]
-SWAPPED = """
-dimension 2
-embedding col: <0 1> -> color
-rule remove_edge_swapped
-  L:
-    c, d, e, f [col = e.col]
-    g, h, i, j [col = g.col]
-    c -1- e
-    d -1- f
-    e -0- f
-    e -2- g
-    f -2- h
-    g -0- h
-    g -1- i
-    h -1- j
-  R:
-    c, d [col = mix(e.col, g.col)]
-    i, j [col = mix(g.col, e.col)]
-    c -1- i
-    d -1- j
-end
-"""
 
 
 @pytest.fixture(scope="module")
 def swapped():
-    return load_rules(SWAPPED)["remove_edge_swapped"]
+    return swapped_mix()
 
 
 def test_syntactic_check_rejects_swapped_mix(swapped) -> None:
