@@ -6,10 +6,39 @@ from typing import Any
 
 import numpy as np
 
+from gmaprewrite.data.paper import Vector
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap import GMapGraph
 from gmaprewrite.gmap.store import GMap, is_isomorphic
-from gmaprewrite.orbitrules import apply, apply_unfolded
+from gmaprewrite.orbitrules import apply, apply_unfolded, load_orbit_library
+
+LIB = load_orbit_library()
+#: Library rules applied at one hook orbit (2D), and rules on a whole component.
+LOCAL_2D = [
+    "triangulate",
+    "triangulate_color",
+    "cone_face",
+    "extrude_face",
+    "insert_vertex",
+    "collapse_edge",
+    "sew_a0",
+    "sew_a1",
+    "sew_a2",
+    "unsew_a0",
+    "unsew_a1",
+    "unsew_a2",
+]
+WHOLE_2D = ["catmull_clark", "doo_sabin", "loop_subdivision", "dual", "duplicate"]
+EMB = ["pos: <1 2> -> point2D", "col: <0 1> -> color"]
+
+
+def params_for(rule: Any, dim: str = "2D", exact: bool = True) -> dict[str, Any] | None:
+    """The rule's vector parameter (exact integers, or floats that exercise rounding)."""
+    if not rule.params:
+        return None
+    if exact:
+        return {"v": Vector(1, 2) if dim == "2D" else Vector(1, 2, 3)}
+    return {"v": Vector(0.25, -1.5) if dim == "2D" else Vector(0.25, -1.5, 0.1)}
 
 
 def literal(M: GMap) -> GMapGraph:

@@ -18,41 +18,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gmaprewrite.data.paper import Point, Vector
+from gmaprewrite.data.paper import Point
 from gmaprewrite.errors import EmbeddingError, GmapRewriteError, MatchError
 from gmaprewrite.gmap.build import cube, disjoint_union, grid_quads, polygon
-from gmaprewrite.orbitrules import apply, engine, load_orbit_library, load_orules
+from gmaprewrite.orbitrules import apply, engine, load_orules
 from gmaprewrite.orbitrules import local as local_path
 from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
 
-from ._kit import both, same_map
+from ._kit import EMB, LIB, LOCAL_2D, WHOLE_2D, both, params_for, same_map
 
-LIB = load_orbit_library()
-LOCAL_2D = [
-    "triangulate",
-    "triangulate_color",
-    "cone_face",
-    "extrude_face",
-    "insert_vertex",
-    "collapse_edge",
-    "sew_a0",
-    "sew_a1",
-    "sew_a2",
-    "unsew_a0",
-    "unsew_a1",
-    "unsew_a2",
-]
-WHOLE_2D = ["catmull_clark", "doo_sabin", "loop_subdivision", "dual", "duplicate"]
-EMB = ["pos: <1 2> -> point2D", "col: <0 1> -> color"]
 LOCAL_3D = ["extrude_3d", "cone_3d", "insert_vertex_3d", "triangulate_3d", "unsew_a3_3d"]
-
-
-def params_for(rule, dim="2D", exact=True):
-    if not rule.params:
-        return None
-    if exact:
-        return {"v": Vector(1, 2) if dim == "2D" else Vector(1, 2, 3)}
-    return {"v": Vector(0.25, -1.5) if dim == "2D" else Vector(0.25, -1.5, 0.1)}
 
 
 @contextlib.contextmanager

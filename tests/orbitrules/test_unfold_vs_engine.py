@@ -9,37 +9,12 @@ directly on the store.  Both fail, or both succeed with isomorphic embedded resu
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gmaprewrite.data.paper import Vector
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.build import cube, grid_quads, grid_triangles, polygon
-from gmaprewrite.orbitrules import apply, apply_batch, apply_everywhere, load_orbit_library
+from gmaprewrite.orbitrules import apply, apply_batch, apply_everywhere
 from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
 
-from ._kit import both, same_map
-
-LIB = load_orbit_library()
-LOCAL_2D = [
-    "triangulate",
-    "triangulate_color",
-    "cone_face",
-    "extrude_face",
-    "insert_vertex",
-    "collapse_edge",
-    "sew_a0",
-    "sew_a1",
-    "sew_a2",
-    "unsew_a0",
-    "unsew_a1",
-    "unsew_a2",
-]
-WHOLE_2D = ["catmull_clark", "doo_sabin", "loop_subdivision", "dual", "duplicate"]
-EMB = ["pos: <1 2> -> point2D", "col: <0 1> -> color"]
-
-
-def params_for(rule, dim="2D"):
-    if not rule.params:
-        return None
-    return {"v": Vector(1, 2) if dim == "2D" else Vector(1, 2, 3)}
+from ._kit import EMB, LIB, LOCAL_2D, WHOLE_2D, both, params_for, same_map
 
 
 def agree(rule, M, hooks, dim="2D"):
