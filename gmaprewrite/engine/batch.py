@@ -204,12 +204,6 @@ def apply_batch(
     return res
 
 
-def _undo(engine: Engine, journal: Journal) -> None:
-    """Revert what *journal* recorded on the engine's map (its reader is then stale)."""
-    journal.undo(engine.M)
-    engine._reader = type(engine._reader)(engine.M)
-
-
 @contextmanager
 def _all_or_nothing(engine: Engine, name: str) -> Iterator[Journal]:
     """A journal for many applications: one entry of the undo history when the block
@@ -218,7 +212,7 @@ def _all_or_nothing(engine: Engine, name: str) -> Iterator[Journal]:
     try:
         yield journal
     except BaseException:
-        _undo(engine, journal)
+        engine._rollback(journal)
         raise
     engine._record(journal)
 
@@ -344,7 +338,7 @@ def _vectorised(engine, b, rows, P, mode, skip, res, journal, progress) -> str |
         if len(journal.entries) > n0:  # pragma: no cover - every check precedes the writes
             part = Journal()
             part.entries = journal.entries[n0:]
-            _undo(engine, part)
+            engine._rollback(part)
             del journal.entries[n0:]
         res.applied = res.created = res.deleted = 0
         res.skipped.clear()

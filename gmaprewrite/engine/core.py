@@ -683,8 +683,7 @@ class Engine:
             except BaseException:
                 journal = Journal(plan.name)
                 journal.entries = entries
-                journal.undo(self.M)
-                self._reader = Reader(self.M)
+                self._rollback(journal)
                 raise
             if app is not None:
                 if self._keep:
@@ -698,12 +697,16 @@ class Engine:
         try:
             app = self.commit(prep, journal, R)
         except BaseException:
-            journal.undo(self.M)
-            self._reader = Reader(self.M)
+            self._rollback(journal)
             raise
         if self._keep:
             self._history.append(journal)
         return app
+
+    def _rollback(self, journal: Journal) -> None:
+        """Revert what *journal* recorded on the map (the arrays' reader is rebuilt)."""
+        journal.undo(self.M)
+        self._reader = Reader(self.M)
 
     def can_apply(
         self, rule: RuleScheme | CompiledRule, hooks: Any, params: Mapping[str, Any] | None = None
@@ -1246,22 +1249,11 @@ class Engine:
     def _allocate(self, k: int, journal: Journal, R: Reader) -> tuple[list[int], Reader]:
         """Create *k* darts like :meth:`GMap.add_darts` (free slots first; journalled)."""
         M = self.M
-        free = M._free
-        take = min(k, len(free))
-        popped = free[len(free) - take :] if take else []
-        fresh = k - take
+        fresh = k - min(k, len(M._free))
         if M._size + fresh > M.capacity:
             M._grow(M._size + fresh)
             R = self._reader = Reader(M)
-        ds = popped + list(range(M._size, M._size + fresh))
-        if popped:
-            journal.entries.append(("sslots", Journal.small_state(M, R, popped)))
-        if fresh:
-            journal.entries.append(("fresh", M._size, M._size + fresh))
-        if take:
-            del free[len(free) - take :]
-        journal.entries.append(("free_pop", popped, M._size))
-        M._size += fresh
+        ds = _alloc(M, R, k, journal.entries)
         A = R.A
         alive = R.alive
         for d in ds:
@@ -1278,8 +1270,9 @@ class Engine:
 
 
 def _alloc(M: GMap, R: Reader, k: int, E: list) -> list[int]:
-    """The slots of :meth:`Engine._allocate` (free slots first; journalled in *E*), without
-    growing the arrays and without initialising the slots (the generated appliers do)."""
+    """Take *k* dart slots, free ones first, journalled in *E*; the arrays are not grown
+    and the slots not initialised (:meth:`Engine._allocate` and the generated appliers
+    do both)."""
     free = M._free
     take = min(k, len(free))
     popped = free[len(free) - take :] if take else []
@@ -1300,8 +1293,6 @@ _FAST_HELPERS = {
     "_App": Application,
     "_alloc": _alloc,
     "_orbit": Engine._orbit,
-    "_orbit2": _orbit2,
-    "_orbit2_ov": _orbit2_ov,
 }
 
 

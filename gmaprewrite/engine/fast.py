@@ -716,8 +716,8 @@ def build_fast(b: Any, M: Any, helpers: dict[str, Any]) -> Callable | None:
     """The factory ``factory(reader, M) → fast`` of bound rule *b*, or ``None`` when the
     rule is not one the generator handles (the generic path then always runs).
 
-    *helpers* supplies the engine's ``_App`` (Application), ``_alloc``, ``_orbit``,
-    ``_orbit2``, ``_orbit2_ov``.
+    *helpers* supplies the engine's ``_App`` (Application), ``_alloc`` and ``_orbit``
+    (the two-involution walks ``_orbit2``/``_orbit2_ov`` are written out inline).
     """
     plan = b.plan
     if plan.safe or plan.dangling:
