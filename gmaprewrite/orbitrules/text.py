@@ -197,12 +197,10 @@ class _ORulesLexer(_RuleLexer):
     def item(self, rule: _RuleText, side: str, body: str, line: int, col: int) -> None:
         err = self.error
         sd: _Side = rule.sides[side]
-        links = self.links(body)
+        links = self.located_links(body, col)
         if links is not None:
-            # a chain reads NAME INT NAME INT NAME …: the columns of those words
-            spots = [col + w.start() for w in re.finditer(rf"{_NAME}|\d+", body)]
-            for k, (u, v, i) in enumerate(links):
-                for x, xcol in ((u, spots[2 * k]), (v, spots[2 * k + 2])):
+            for u, v, i, ucol, icol, vcol in links:
+                for x, xcol in ((u, ucol), (v, vcol)):
                     if x not in sd.nodes:
                         raise err(
                             f"arc {u} -{i}- {v}: node {x} is not declared in {side}; declare "
@@ -211,7 +209,7 @@ class _ORulesLexer(_RuleLexer):
                             xcol,
                         )
                 sd.links.append((u, v, i))
-                sd.link_at.append((line, spots[2 * k + 1]))
+                sd.link_at.append((line, icol))
             return
         m = _ITEM_RE.match(body)
         if not m:

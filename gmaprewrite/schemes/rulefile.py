@@ -382,6 +382,20 @@ class _RuleLexer:
         parts = re.split(r"\s*-\s*(\d+)\s*-\s*", body)
         return [(parts[k], parts[k + 2], int(parts[k + 1])) for k in range(0, len(parts) - 2, 2)]
 
+    @classmethod
+    def located_links(cls, body: str, col: int) -> list[tuple[str, str, int, int, int, int]] | None:
+        """:meth:`links` with the columns of each link's ``u``, label and ``v`` (``body``
+        starts at column ``col``)."""
+        links = cls.links(body)
+        if links is None:
+            return None
+        # a chain reads NAME INT NAME INT NAME …: the columns of those words
+        spots = [col + w.start() for w in re.finditer(rf"{_NAME}|\d+", body)]
+        return [
+            (u, v, i, spots[2 * k], spots[2 * k + 1], spots[2 * k + 2])
+            for k, (u, v, i) in enumerate(links)
+        ]
+
     def labels(
         self,
         side: Any,
@@ -643,17 +657,15 @@ class _RulesLexer(_RuleLexer):
 
     def item(self, rule: _RuleText, side: str, body: str, line: int, col: int) -> None:
         sd: _Side = rule.sides[side]
-        links = self.links(body)
+        links = self.located_links(body, col)
         if links is not None:
-            # a chain reads NAME INT NAME INT NAME …: the columns of those words
-            spots = [col + w.start() for w in re.finditer(rf"{_NAME}|\d+", body)]
-            for k, (u, v, i) in enumerate(links):
-                for x, xcol in ((u, spots[2 * k]), (v, spots[2 * k + 2])):
+            for u, v, i, ucol, icol, vcol in links:
+                for x, xcol in ((u, ucol), (v, vcol)):
                     if x not in sd.nodes:
                         sd.nodes.append(x)
                     sd.node_at.setdefault(x, (line, xcol))
                 sd.links.append((u, v, i))
-                sd.link_at.append((line, spots[2 * k + 1]))
+                sd.link_at.append((line, icol))
             return
         m = _NODES_RE.match(body)
         if not m:
