@@ -263,8 +263,8 @@ def adjacent_arcs_violations(rule: Any, n: int) -> list[Violation]:
             out.append(
                 Violation(
                     "Thm 1 adjacent arcs",
-                    f"{verb} node {fmt(v)} has {' and '.join(parts)} in {side}; a {verb} node "
-                    f"must be the source of exactly one arc of each label 0..{n}: {fix}",
+                    f"{verb} node {fmt(v)} has {' and '.join(parts)} in {side}; "
+                    f"{'an' if verb[0] in 'aeiou' else 'a'} {verb} node must be the source of exactly one arc of each label 0..{n}: {fix}",
                     (v,),
                     clause=clause,
                     details=(

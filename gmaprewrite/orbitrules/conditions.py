@@ -171,8 +171,8 @@ def topological_violations(rule: OrbitRule) -> list[Violation]:
                 out.append(
                     Violation(
                         "Thm 1 adjacent arcs",
-                        f"{what} node {v} has the dimensions {_dims_text(ds)} in {side}; an {what} "
-                        f"dart must be the source of one arc of every dimension 0..{n} (missing: "
+                        f"{what} node {v} has the dimensions {_dims_text(ds)} in {side}; "
+                        f"{'an' if what[0] in 'aeiou' else 'a'} {what} dart must be the source of one arc of every dimension 0..{n} (missing: "
                         f"{_dims_text(full - ds)}) — add explicit arcs or letters to its word",
                         (v,),
                         clause=f"{what} node full",

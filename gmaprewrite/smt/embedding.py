@@ -51,6 +51,7 @@ from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import RuleShape
 from .solve import check_bound, check_timeout, dart_namer, matchable_bound, solve_bounded
 from .topology import TopologyEncoding
+from .unlabelled import ArcLabelling, LabelledRule, arc_labellings, lift_match, over_labellings
 
 __all__ = ["EmbeddingEncoding", "Sym", "embedding_counterexample"]
 
@@ -249,6 +250,9 @@ def embedding_counterexample(
                         f"the rule labels nodes with {', '.join(sorted(extra))}, which are not "
                         f"among the embeddings {', '.join(sorted(names))}"
                     )
+    labellings = arc_labellings(rule.L, rule.K, rule.R, n)
+    if len(labellings) != 1 or labellings[0].labels:
+        return _over_labellings(rule, labellings, max_darts, n, embs, t0, timeout, minimise, method)
     shape = RuleShape.of(rule.L, rule.K, rule.R, n)
     if shape.no_derivation:
         return Proved(None, time.perf_counter() - t0, "static", shape.no_derivation)
@@ -345,4 +349,52 @@ def embedding_counterexample(
             bound=max_darts,
         ),
         raised,
+    )
+
+
+def _over_labellings(
+    rule: Any,
+    labellings: list[ArcLabelling],
+    max_darts: int,
+    n: int,
+    embs: list[Embedding],
+    t0: float,
+    timeout: float | None,
+    minimise: bool,
+    method: str,
+) -> Verdict:
+    """:func:`embedding_counterexample` of a rule with unlabelled L arcs: each arc
+    labelling (:mod:`gmaprewrite.smt.unlabelled`), a counterexample replayed through
+    the rule itself."""
+    import dataclasses
+
+    def run(lab: ArcLabelling, bound: int, left: float | None) -> Verdict:
+        return embedding_counterexample(
+            LabelledRule(rule, lab), bound, n, embs, timeout=left, minimise=minimise, method=method
+        )
+
+    def lift(cex: Counterexample, lab: ArcLabelling) -> Verdict:
+        note = f"L's unlabelled arcs matched as {lab.describe()}"
+        try:
+            m = lift_match(rule.L, cex.match)
+            der = derive(cex.G, rule, m)
+        except GmapRewriteError as exc:
+            return Unknown(
+                f"model not confirmed by the replay on the rule itself ({note}; "
+                f"{exc.message}); encoding bug",
+                time.perf_counter() - t0,
+            )
+        viol = embedded_gmap_violations(der.H, n, embs)
+        if not viol:
+            return Unknown(
+                f"model not confirmed by the replay on the rule itself ({note}): H is an "
+                "embedded G-map (encoding bug)",
+                time.perf_counter() - t0,
+            )
+        return with_note(
+            dataclasses.replace(cex, match=m, H=der.H, violations=tuple(viol), rule=rule), note
+        )
+
+    return over_labellings(
+        labellings, max_darts, len(rule.L.nodes), t0, timeout, minimise, run, lift
     )

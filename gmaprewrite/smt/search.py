@@ -54,6 +54,7 @@ from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import MARK, RuleShape, marker_rule
 from .solve import check_bound, check_timeout, dart_namer, matchable_bound, solve_bounded
 from .topology import TopologyEncoding
+from .unlabelled import ArcLabelling, LabelledRule, arc_labellings, lift_match, over_labellings
 
 __all__ = ["UNBOUNDED_BUDGET", "find_counterexample", "topology_counterexample"]
 
@@ -209,11 +210,40 @@ def topology_counterexample(
     minimise: bool = True,
     method: str = "auto",
 ) -> Verdict:
-    """Thm 1's conclusion for *rule* (a Rule or the topology of a scheme)."""
+    """Thm 1's conclusion for *rule* (a Rule or the topology of a scheme).
+
+    An unlabelled arc of L matches a G-arc of any dimension: the rule is checked as
+    each of its arc labellings (:mod:`gmaprewrite.smt.unlabelled`), a counterexample
+    replayed through the rule itself.
+
+    Examples
+    --------
+    >>> from gmaprewrite.category import Graph, Rule
+    >>> arcs = {"ab": ("a", "b"), "ba": ("b", "a")}            # unlabelled
+    >>> L = Graph(["a", "b"], arcs, node_labels={"a": 1, "b": 1})
+    >>> R = Graph(["a", "b"], {**arcs, "l": ("a", "a")}, {"a": 1, "b": 1}, {"l": 1})
+    >>> cex = topology_counterexample(Rule(L, L, R), 6, 2)
+    >>> cex.darts, cex.violations[0].condition
+    (2, 'Def 4 adjacent arcs')
+    """
     t0 = time.perf_counter()
     max_darts = check_bound(max_darts)
     timeout = check_timeout(timeout)
     L, K, R = _graphs(rule)
+    labellings = arc_labellings(L, K, R, n)
+    if len(labellings) != 1 or labellings[0].labels:
+
+        def run(lab: ArcLabelling, bound: int, left: float | None) -> Verdict:
+            return topology_counterexample(
+                LabelledRule(rule, lab), bound, n, timeout=left, minimise=minimise, method=method
+            )
+
+        def lift(cex: Counterexample, lab: ArcLabelling) -> Verdict:
+            return _lift_topology(rule, cex, lab, n, t0)
+
+        return over_labellings(
+            labellings, max_darts, len(L.nodes), t0, timeout, minimise, run, lift
+        )
     shape = RuleShape.of(L, K, R, n)
     if shape.no_derivation:
         return Proved(None, time.perf_counter() - t0, "static", shape.no_derivation)
@@ -269,6 +299,40 @@ def _topology(
     names = dart_namer(shape.order, list(R.nodes) + list(L.nodes))
     G = M.decode(out.model, keep=range(len(shape.order)), names=names, labels=lambda u: MARK)
     return replay_topology(rule, shape, G, n, t0, max_darts)
+
+
+def _lift_topology(rule: Any, cex: Counterexample, lab: ArcLabelling, n: int, t0: float) -> Verdict:
+    """Replay a counterexample of one arc labelling through the original rule."""
+    import dataclasses
+
+    L, K, R = _graphs(rule)
+    note = f"L's unlabelled arcs matched as {lab.describe()}"
+    try:
+        topo = marker_rule(
+            L.unlabelled(), K.unlabelled(), R.unlabelled(), getattr(rule, "name", None)
+        )
+    except GmapRewriteError:
+        # not a Def 1 rule (a structural TopologicalRule): the labelled replay stands
+        return with_note(dataclasses.replace(cex, rule=rule), note)
+    try:
+        m = lift_match(topo.L, cex.match)
+        der = derive(cex.G, topo, m)
+    except GmapRewriteError as exc:
+        return Unknown(
+            f"model not confirmed by the replay on the rule itself ({note}; no derivation: "
+            f"{exc.message}); this is an encoding bug, please report it",
+            time.perf_counter() - t0,
+        )
+    viol = gmap_violations(der.H, n)
+    if not viol:
+        return Unknown(
+            f"model not confirmed by the replay on the rule itself ({note}): H is a G-map "
+            "(encoding bug, please report)",
+            time.perf_counter() - t0,
+        )
+    return with_note(
+        dataclasses.replace(cex, match=m, H=der.H, violations=tuple(viol), rule=rule), note
+    )
 
 
 def replay_topology(

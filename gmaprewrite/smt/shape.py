@@ -97,11 +97,14 @@ class RuleShape:
         no_derivation: str | None = None
         L_out: dict[tuple[Node, int], Node] = {}
         for e, s, t, lab in L.arc_items():
+            if lab is None:
+                raise SolverError(
+                    f"L arc {e!r} is unlabelled: it matches a G-arc of any dimension; "
+                    "check each of its labellings (gmaprewrite.smt.unlabelled.arc_labellings)"
+                )
             i = _dim(lab)
             if i is None or not 0 <= i <= n:
-                no_derivation = (
-                    f"L arc {e!r} is labelled {lab!r}: no arc of an {n}-G-map matches it"
-                )
+                no_derivation = f"L arc {e!r} is labelled {lab!r}: no arc of a {n}-G-map matches it"
                 continue
             if (s, i) in L_out:
                 no_derivation = (
