@@ -12,7 +12,7 @@ and checks the theorems themselves mechanically (``proofs/`` at the top of the r
   instantiation fail (Fig 38 gives the triangle of Fig 40) (:mod:`.overlap`);
 - :func:`terms_equal`, :func:`semantic_consistency_violations` — term equality under
   user laws (:mod:`.laws`: :func:`commutative`, :func:`associative`, …) (:mod:`.semantic`);
-- :func:`run_campaign` — many rules × bounds in parallel processes (:mod:`.campaign`).
+- :func:`run_campaign` — many rules × bounds on Dask, resumable from a results store (:mod:`.campaign`, :mod:`.store`).
 
 Verdicts are values (:mod:`.results`): :class:`Proved`, :class:`Counterexample`
 (replayed through the project's literal derivation and checkers), :class:`Unknown`

@@ -1,4 +1,4 @@
-"""Campaigns: many rules × checks × bounds, in parallel processes, with a summary table.
+"""Campaigns: many rules × checks × bounds on Dask, resumable, with a summary table.
 
 A :class:`Job` names its rule by a *reference* string, resolved in the worker process
 (rules hold algebras of Python callables, which need not pickle):
@@ -11,17 +11,36 @@ A :class:`Job` names its rule by a *reference* string, resolved in the worker pr
 
 Checks: ``"topology"`` (Thm 1's conclusion), ``"embedding"`` (Thm 2's / Thm 4's),
 ``"nonoverlap"`` (Thm 4's, on non-overlapping kernel matches only), ``"overlap"``
-(:func:`~gmaprewrite.smt.overlap.find_overlap`).
+(:func:`~gmaprewrite.smt.overlap.find_overlap`), and ``"call"``: the reference
+``"py:<module>:<function>"`` is called with the job's options as keyword arguments
+and returns a mapping with ``verdict``, ``detail`` and ``payload`` (any JSON value) —
+how the census (:mod:`proofs.census`) runs batches of rules as jobs.
 
-From the command line progress goes to stderr, one line per finished job (the library
-function takes a ``progress`` callable and prints nothing itself).  Run from
-the command line::
+Where the jobs run (``scheduler`` of :func:`run_campaign`):
 
-    python -m gmaprewrite.smt.campaign --bounds 8 16 32 --checks topology embedding
+- ``None`` or ``"processes"`` — a Dask ``LocalCluster`` of one single-threaded worker
+  process per core (``workers=`` to choose);
+- ``"threads"`` — a ``LocalCluster`` of workers in this process (one thread each);
+- ``"serial"`` — no Dask, one job after the other in this process;
+- an address such as ``"tcp://host:8786"`` — an existing Dask cluster (``dask
+  scheduler`` / ``dask worker``, or any deployment of ``dask.distributed``); its
+  workers need gmaprewrite installed;
+- a ``distributed.Client`` — used as it is.
+
+With ``store=`` (a path or a :class:`~gmaprewrite.smt.store.ResultStore`) each finished
+job is appended at once, the starts of jobs on workers are recorded (a worker that
+dies under a job leaves two starts; Dask reruns the job on another worker), and a
+restarted campaign skips what the store has.  Progress goes to a ``progress``
+callable, one line per finished job (a :class:`Tick`, a ``str`` that also carries
+``done``, ``total`` and the ``row``); the library prints nothing.  From the command
+line progress is a bar on a terminal (:mod:`gmaprewrite.smt.progress`)::
+
+    python -m gmaprewrite.smt.campaign --bounds 8 16 32 --checks topology embedding \\
+        --workers 2 --store campaign.sqlite
 
 Examples
 --------
->>> rows = run_campaign([Job("lib:red_face", "topology", 8)], processes=1)
+>>> rows = run_campaign([Job("lib:red_face", "topology", 8)], scheduler="serial")
 >>> rows[0].verdict
 'proved'
 >>> print(summary_table(rows).splitlines()[0])
@@ -31,20 +50,40 @@ rule      check     bound  verdict  seconds  detail
 from __future__ import annotations
 
 import argparse
+import hashlib
 import importlib
-import multiprocessing
-import sys
+import json
+import os
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
-__all__ = ["Job", "Row", "library_jobs", "main", "resolve", "run_campaign", "summary_table"]
+from .store import ResultStore, StoredRow, job_key
+
+__all__ = [
+    "Job",
+    "Row",
+    "Tick",
+    "library_jobs",
+    "main",
+    "resolve",
+    "run_campaign",
+    "run_job",
+    "summary_table",
+]
+
+#: the Dask event topic of job starts
+START_TOPIC = "gmaprewrite-campaign-start"
 
 
 @dataclass(frozen=True)
 class Job:
-    """One check of one rule at one bound."""
+    """One check of one rule at one bound.
+
+    ``timeout`` is the solver's budget; the campaign gives the task as a whole
+    ``2 × timeout + 30`` seconds before it records it as timed out."""
 
     ref: str
     check: str = "topology"
@@ -52,16 +91,23 @@ class Job:
     timeout: float = 120.0
     options: tuple[tuple[str, Any], ...] = field(default=())
 
+    @property
+    def key(self) -> str:
+        """Its identity in a results store (:func:`~gmaprewrite.smt.store.job_key`)."""
+        return job_key(self.ref, self.check, self.bound, self.options)
+
 
 @dataclass(frozen=True)
 class Row:
     """The outcome of a :class:`Job` (``verdict`` is ``proved``, ``counterexample``,
-    ``unknown`` or ``error``).
+    ``unknown``, ``error``, or ``lost`` when every worker that ran it died).
 
     ``bound`` is the job's; a bound below the darts of the rule's L is raised to
     ``|L|`` by the search (below it no map matches and nothing would be checked) and
     ``detail`` then starts with ``N raised to …``.  A non-positive bound is an
-    ``error`` row.
+    ``error`` row.  ``worker`` and ``attempt`` say where it finished and how many starts
+    it took; ``counterexample`` is the path of the written counterexample (campaigns
+    with a store); ``payload`` the JSON text of a ``"call"`` job's payload.
     """
 
     rule: str
@@ -70,6 +116,32 @@ class Row:
     verdict: str
     seconds: float
     detail: str = ""
+    rule_hash: str = ""
+    counterexample: str = ""
+    worker: str = ""
+    attempt: int = 1
+    payload: str = ""
+
+    def outcome(self) -> tuple[str, str, int, str, str, str]:
+        """What two runs of the same job must agree on (not times, not workers)."""
+        return (self.rule, self.check, self.bound, self.verdict, self.detail, self.payload)
+
+    def data(self) -> Any:
+        """The decoded payload (``None`` if empty)."""
+        return json.loads(self.payload) if self.payload else None
+
+
+class Tick(str):
+    """A progress line that also carries ``done``, ``total`` and the finished ``row``."""
+
+    done: int
+    total: int
+    row: Row | None
+
+    def __new__(cls, text: str, done: int, total: int, row: Row | None = None) -> Tick:
+        t = super().__new__(cls, text)
+        t.done, t.total, t.row = done, total, row
+        return t
 
 
 def resolve(ref: str) -> tuple[Any, int | None, tuple[Any, ...]]:
@@ -86,21 +158,50 @@ def resolve(ref: str) -> tuple[Any, int | None, tuple[Any, ...]]:
         ex = negative.lemma3_gap() if rest == "gap" else negative.NEGATIVE_EXAMPLES[rest]()
         return ex.rule, ex.dimension, tuple(ex.embeddings)
     if kind == "py":
-        mod, _, fn = rest.rpartition(":")
-        obj = getattr(importlib.import_module(mod), fn)()
+        obj = _function(rest)()
         if hasattr(obj, "rule") and hasattr(obj, "dimension"):
             return obj.rule, obj.dimension, tuple(obj.embeddings)
         return obj, getattr(obj, "dimension", None), tuple(getattr(obj, "embeddings", ()))
     raise ValueError(f"unknown rule reference {ref!r}: use lib:, neg: or py:")
 
 
-def run_job(job: Job) -> Row:
-    """Run one job (in the current process)."""
+def _function(rest: str) -> Callable[..., Any]:
+    mod, _, fn = rest.rpartition(":")
+    return getattr(importlib.import_module(mod), fn)
+
+
+def _rule_hash(rule: Any) -> str:
+    try:
+        text = repr(getattr(rule, "rule", rule))
+    except Exception:  # a rule without a usable repr: hash its type
+        text = type(rule).__qualname__
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def run_job(job: Job, cex_dir: str | Path | None = None) -> Row:
+    """Run one job (in the current process); a counterexample is written to
+    ``cex_dir/<key>.txt`` if *cex_dir* is given."""
     from .overlap import find_overlap
     from .search import find_counterexample
 
     t0 = time.perf_counter()
     try:
+        if job.check == "call":
+            kind, _, rest = job.ref.partition(":")
+            if kind != "py":
+                raise ValueError(
+                    f"a 'call' job needs a py:<module>:<function> reference, not {job.ref!r}"
+                )
+            out = _function(rest)(**dict(job.options))
+            return Row(
+                job.ref,
+                job.check,
+                job.bound,
+                str(out["verdict"]),
+                time.perf_counter() - t0,
+                str(out.get("detail", "")),
+                payload=json.dumps(out.get("payload"), sort_keys=True),
+            )
         rule, dim, embs = resolve(job.ref)
         opts = dict(job.options)
         if job.check == "overlap":
@@ -126,8 +227,11 @@ def run_job(job: Job) -> Row:
                 **opts,
             )
         detail = ""
+        path = ""
         if v.kind == "counterexample":
             detail = f"{v.darts} darts; {v.violations[0].condition}" if v.violations else ""
+            if cex_dir is not None:
+                path = _write_counterexample(Path(cex_dir) / f"{job.key}.txt", job, v)
         elif v.kind == "proved":
             detail = v.method + ("" if v.bound is not None else " (every size)")
         else:
@@ -136,7 +240,16 @@ def run_job(job: Job) -> Row:
         if searched is not None and searched != job.bound:
             # the bound was below |L| (nothing would be checked): raised to |L|
             detail = f"N raised to {searched} = |L|; {detail}"
-        return Row(job.ref, job.check, job.bound, v.kind, time.perf_counter() - t0, detail)
+        return Row(
+            job.ref,
+            job.check,
+            job.bound,
+            v.kind,
+            time.perf_counter() - t0,
+            detail,
+            rule_hash=_rule_hash(rule),
+            counterexample=path,
+        )
     except Exception as exc:  # a campaign reports, it does not stop
         return Row(
             job.ref,
@@ -148,45 +261,286 @@ def run_job(job: Job) -> Row:
         )
 
 
+def _write_counterexample(path: Path, job: Job, v: Any) -> str:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    lines = [
+        f"# counterexample: {job.ref} {job.check} N={job.bound}",
+        *(f"# {x}" for x in v.violations),
+        f"G = {v.G!r}",
+        f"match = {dict(v.match.node_map) if hasattr(v.match, 'node_map') else v.match!r}",
+    ]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return str(path)
+
+
+def _task(job: Job, run: int, cex_dir: str | None) -> Row:
+    """A job as a Dask task: its start is logged on the scheduler (so a retry after a
+    worker died is visible), its row says which worker finished it."""
+    from distributed import get_worker
+
+    w = get_worker()
+    w.log_event(START_TOPIC, {"key": job.key, "run": run, "worker": w.address, "t": time.time()})
+    row = run_job(job, cex_dir)
+    return _with(row, worker=w.address)
+
+
+def _with(row: Row, **kw: Any) -> Row:
+    from dataclasses import replace
+
+    return replace(row, **kw)
+
+
+def _stored(job: Job, row: Row, run: int) -> StoredRow:
+    return StoredRow(
+        job.key,
+        row.rule,
+        row.rule_hash,
+        row.check,
+        row.bound,
+        row.verdict,
+        row.seconds,
+        row.detail,
+        row.counterexample,
+        row.worker,
+        row.attempt,
+        run,
+        0.0,
+        row.payload,
+    )
+
+
+def _row(s: StoredRow) -> Row:
+    return Row(
+        s.rule,
+        s.check,
+        s.bound,
+        s.verdict,
+        s.seconds,
+        s.detail,
+        s.rule_hash,
+        s.counterexample,
+        s.worker,
+        s.attempt,
+        s.payload,
+    )
+
+
 def run_campaign(
     jobs: Sequence[Job],
     *,
-    processes: int | None = None,
+    scheduler: Any = None,
+    workers: int | None = None,
+    store: str | Path | ResultStore | None = None,
     progress: Callable[[str], None] | None = None,
+    processes: int | None = None,
 ) -> list[Row]:
-    """Run *jobs* in parallel processes (default: one per core); rows in job order.
+    """Run *jobs* (module docstring: where, how the store and progress work); rows in
+    job order, those the store already had included.
 
-    *progress*, if given, receives one line per finished job (the command line passes a
-    printer to stderr; the library itself prints nothing)."""
+    ``processes=1`` is the old spelling of ``scheduler="serial"`` (``processes=k``
+    of ``workers=k``).  A job whose workers all died is a ``lost`` row, not stored (the
+    next run redoes it); a task past its time (``2 × timeout + 30`` s from its start)
+    is an ``unknown`` row, stored.
+    """
     jobs = list(jobs)
-    n = processes or multiprocessing.cpu_count() or 1
-    rows: list[Row | None] = [None] * len(jobs)
-    t0 = time.perf_counter()
+    if processes is not None:
+        if processes <= 1 and scheduler is None:
+            scheduler = "serial"
+        workers = workers or processes
+    st = store if isinstance(store, ResultStore) or store is None else ResultStore(store)
+    own_store = st is not None and not isinstance(store, ResultStore)
+    try:
+        return _run(jobs, scheduler, workers, st, progress)
+    finally:
+        if own_store and st is not None:
+            st.close()
 
-    def report(k: int, row: Row, done: int) -> None:
+
+def _run(
+    jobs: list[Job],
+    scheduler: Any,
+    workers: int | None,
+    st: ResultStore | None,
+    progress: Callable[[str], None] | None,
+) -> list[Row]:
+    rows: list[Row | None] = [None] * len(jobs)
+    index: dict[str, list[int]] = {}
+    for k, job in enumerate(jobs):
+        index.setdefault(job.key, []).append(k)
+    done_before: dict[str, StoredRow] = {}
+    if st is not None:
+        done_before = {r.key: r for r in st.rows() if r.key in index}
+    todo = [key for key in index if key not in done_before]
+    for key, s in done_before.items():
+        for k in index[key]:
+            rows[k] = _row(s)
+    run = st.begin_run(jobs=len(index), skipped=len(done_before)) if st is not None else 0
+    cex_dir = None if st is None or st.path == ":memory:" else st.path + ".counterexamples"
+    t0 = time.perf_counter()
+    done = [len(done_before)]
+    total = len(index)
+
+    def finish(key: str, row: Row, *, keep: bool = True) -> None:
+        job = jobs[index[key][0]]
+        if st is not None and keep:
+            st.record(_stored(job, row, run))
+        for k in index[key]:
+            rows[k] = row
+        done[0] += 1
         if progress is not None:
             progress(
-                f"[{done}/{len(jobs)} {time.perf_counter() - t0:6.1f} s] {row.rule} "
-                f"{row.check} N={row.bound}: {row.verdict} ({row.seconds:.2f} s)"
+                Tick(
+                    f"[{done[0]}/{total} {time.perf_counter() - t0:6.1f} s] {row.rule} "
+                    f"{row.check} N={row.bound}: {row.verdict} ({row.seconds:.2f} s)",
+                    done[0],
+                    total,
+                    row,
+                )
             )
 
-    if n <= 1 or len(jobs) <= 1:
-        for k, job in enumerate(jobs):
-            rows[k] = run_job(job)
-            report(k, rows[k], k + 1)  # type: ignore[arg-type]
+    if not todo:
         return rows  # type: ignore[return-value]
-    ctx = multiprocessing.get_context("spawn" if sys.platform == "darwin" else "fork")
-    with ctx.Pool(n) as pool:
-        results = pool.imap_unordered(_indexed, list(enumerate(jobs)))
-        for done, (k, row) in enumerate(results, start=1):
-            rows[k] = row
-            report(k, row, done)
+    if scheduler == "serial":
+        for key in todo:
+            job = jobs[index[key][0]]
+            if st is not None:
+                st.record_start(key, "serial", run, time.time())
+            finish(key, _with(run_job(job, cex_dir), worker="serial"))
+        return rows  # type: ignore[return-value]
+    _run_dask(
+        [(key, jobs[index[key][0]]) for key in todo], scheduler, workers, st, run, cex_dir, finish
+    )
     return rows  # type: ignore[return-value]
 
 
-def _indexed(item: tuple[int, Job]) -> tuple[int, Row]:
-    k, job = item
-    return k, run_job(job)
+def _client(scheduler: Any, workers: int | None) -> tuple[Any, Callable[[], None]]:
+    """A Dask client for *scheduler* and how to close what was opened for it."""
+    from distributed import Client, LocalCluster
+
+    if isinstance(scheduler, Client):
+        return scheduler, lambda: None
+    if scheduler in (None, "processes", "threads"):
+        n = workers or os.cpu_count() or 1
+        cluster = LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=scheduler != "threads",
+            dashboard_address=None,
+            silence_logs=50,
+        )
+        client = Client(cluster)
+
+        def close() -> None:
+            client.close()
+            cluster.close()
+
+        return client, close
+    if isinstance(scheduler, str) and "://" in scheduler:
+        client = Client(scheduler)
+        return client, client.close
+    raise ValueError(
+        f"unknown scheduler {scheduler!r}: use None, 'processes', 'threads', 'serial', "
+        "an address such as 'tcp://host:8786', or a distributed.Client"
+    )
+
+
+def _run_dask(
+    todo: list[tuple[str, Job]],
+    scheduler: Any,
+    workers: int | None,
+    st: ResultStore | None,
+    run: int,
+    cex_dir: str | None,
+    finish: Callable[..., None],
+) -> None:
+    from distributed import wait
+
+    client, close = _client(scheduler, workers)
+    seen_events = [0]
+    starts: dict[str, list[tuple[str, float]]] = {}
+
+    def poll_starts() -> None:
+        evs = client.get_events(START_TOPIC)
+        for _t, msg in list(evs)[seen_events[0] :]:
+            if msg.get("run") != run or msg["key"] not in keyed:
+                continue
+            starts.setdefault(msg["key"], []).append((msg["worker"], msg["t"]))
+            if st is not None:
+                st.record_start(msg["key"], msg["worker"], run, msg["t"])
+        seen_events[0] = len(evs)
+
+    try:
+        keyed = {key: job for key, job in todo}
+        futures = {
+            client.submit(_task, job, run, cex_dir, key=f"campaign-{run}-{key}", pure=False): key
+            for key, job in todo
+        }
+        pending = set(futures)
+        last_poll = 0.0
+        while pending:
+            try:
+                finished, pending = wait(pending, timeout=1.0, return_when="FIRST_COMPLETED")
+            except TimeoutError:  # nothing finished within the tick
+                finished = set()
+            now = time.time()
+            if finished or now - last_poll > 1.0:
+                poll_starts()
+                last_poll = now
+            for fut in finished:
+                key = futures[fut]
+                job = keyed[key]
+                attempt = max(1, len(starts.get(key, ())))
+                if fut.status == "finished":
+                    finish(key, _with(fut.result(), attempt=attempt))
+                else:
+                    exc = fut.exception()
+                    if type(exc).__name__ == "KilledWorker":
+                        lost = Row(
+                            job.ref,
+                            job.check,
+                            job.bound,
+                            "lost",
+                            0.0,
+                            f"every worker that ran it died ({attempt} starts)",
+                            attempt=attempt,
+                        )
+                        finish(key, lost, keep=False)
+                    else:
+                        finish(
+                            key,
+                            Row(
+                                job.ref,
+                                job.check,
+                                job.bound,
+                                "error",
+                                0.0,
+                                f"{type(exc).__name__}: {exc}"[:80],
+                                attempt=attempt,
+                            ),
+                        )
+            for fut in list(pending):
+                key = futures[fut]
+                job = keyed[key]
+                if key in starts and now - starts[key][-1][1] > 2 * job.timeout + 30:
+                    pending.discard(fut)
+                    fut.cancel()
+                    worker = starts[key][-1][0]
+                    finish(
+                        key,
+                        Row(
+                            job.ref,
+                            job.check,
+                            job.bound,
+                            "unknown",
+                            now - starts[key][-1][1],
+                            f"task time-out: over {2 * job.timeout + 30:g} s on {worker}",
+                            worker=worker,
+                            attempt=len(starts[key]),
+                        ),
+                    )
+        poll_starts()
+    finally:
+        close()
 
 
 def summary_table(rows: Iterable[Row]) -> str:
@@ -218,7 +572,25 @@ def library_jobs(
     return [Job(f"lib:{nm}", c, b, timeout) for nm in names for c in checks for b in bounds]
 
 
+def add_runner_arguments(ap: argparse.ArgumentParser) -> None:
+    """``--workers N``, ``--scheduler ADDR`` and ``--store PATH`` (shared by the
+    campaign, the proofs modules and the census)."""
+    ap.add_argument(
+        "--workers", type=int, default=None, help="local Dask workers (default: one per core)"
+    )
+    ap.add_argument(
+        "--scheduler",
+        default=None,
+        help="'serial', 'threads', 'processes' or the address of a Dask cluster (tcp://host:8786)",
+    )
+    ap.add_argument(
+        "--store", default=None, help="SQLite results store: a rerun skips what is done"
+    )
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    from .progress import progress_printer
+
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bounds", type=int, nargs="+", default=[16])
     ap.add_argument("--checks", nargs="+", default=["topology", "embedding"])
@@ -226,8 +598,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--rules", nargs="*", default=None, help="library rule names, or references lib:/neg:/py:"
     )
     ap.add_argument("--negatives", action="store_true", help="add the paper's negative examples")
-    ap.add_argument("--processes", type=int, default=None)
+    ap.add_argument("--processes", type=int, default=None, help="old spelling of --workers")
     ap.add_argument("--timeout", type=float, default=120.0)
+    add_runner_arguments(ap)
     args = ap.parse_args(argv)
     if args.rules and any(":" in r for r in args.rules):
         jobs = [
@@ -241,13 +614,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         for fig in [*NEGATIVE_EXAMPLES, "gap"]:
             check = "overlap" if fig == "40" else "auto"
             jobs += [Job(f"neg:{fig}", check, b, args.timeout) for b in args.bounds]
-    rows = run_campaign(
-        jobs,
-        processes=args.processes,
-        progress=lambda line: print(line, file=sys.stderr, flush=True),
-    )
+    with progress_printer("campaign") as bar:
+        rows = run_campaign(
+            jobs,
+            scheduler=args.scheduler,
+            workers=args.workers or args.processes,
+            store=args.store,
+            progress=bar,
+        )
     print(summary_table(rows))
-    bad = [r for r in rows if r.verdict in ("unknown", "error")]
+    bad = [r for r in rows if r.verdict in ("unknown", "error", "lost")]
     return 1 if bad else 0
 
 

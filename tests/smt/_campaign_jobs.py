@@ -1,0 +1,27 @@
+"""Jobs for the campaign tests (``check="call"`` references; importable by workers)."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+
+def slow(k: int, sleep: float, log: str = "") -> dict:
+    """Sleep, note the execution in *log* (one line per run of job k), return k."""
+    time.sleep(sleep)
+    if log:
+        with open(log, "a", encoding="utf-8") as f:
+            f.write(f"{k}\n")
+    return {"verdict": "proved", "detail": f"job {k}", "payload": {"k": k, "square": k * k}}
+
+
+def die_once(marker: str) -> dict:
+    """Kill the worker process running it the first time (the marker file says), then
+    succeed: the retry must be recorded."""
+    p = Path(marker)
+    if not p.exists():
+        p.write_text(str(os.getpid()), encoding="utf-8")
+        time.sleep(1.0)  # the start event reaches the scheduler first
+        os._exit(1)
+    return {"verdict": "proved", "detail": "second start", "payload": {"pid": p.read_text()}}

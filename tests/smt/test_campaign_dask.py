@@ -1,0 +1,62 @@
+"""Campaigns on a local Dask cluster: the rows equal the serial run's, and a worker
+killed under a job is retried on another worker and recorded."""
+
+from __future__ import annotations
+
+import distributed
+import pytest
+
+from gmaprewrite.smt.campaign import Job, library_jobs, run_campaign
+from gmaprewrite.smt.store import ResultStore
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=50
+    )
+    c = distributed.Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+def _jobs() -> list[Job]:
+    opts = (("method", "bounded"),)  # no time-dependent unbounded attempt
+    jobs = [Job(j.ref, j.check, j.bound, 30.0, opts) for j in library_jobs(("topology",), (6,))]
+    jobs += [Job(f"neg:{f}", "topology", 8, 30.0, opts) for f in ("15a", "16a", "16b")]
+    jobs.append(Job("lib:no_such_rule", "topology", 6))  # an error row, the same in both
+    return jobs
+
+
+def test_local_cluster_campaign_equals_the_serial_run(client, tmp_path):
+    jobs = _jobs()
+    serial = run_campaign(jobs, scheduler="serial")
+    ticks: list[str] = []
+    dask = run_campaign(jobs, scheduler=client, store=tmp_path / "c.sqlite", progress=ticks.append)
+    assert [r.outcome() for r in dask] == [r.outcome() for r in serial]
+    assert {r.verdict for r in serial} >= {"proved", "counterexample", "error"}
+    assert all(r.worker.startswith("tcp://") for r in dask)
+    assert len(ticks) == len(jobs) and ticks[-1].done == ticks[-1].total == len(jobs)
+    with ResultStore(tmp_path / "c.sqlite") as st:
+        assert len(st.rows()) == len(jobs)
+        assert len(st.attempts()) == len(jobs)  # one start each: nothing died
+
+
+def test_a_worker_killed_mid_job_is_retried_and_recorded(client, tmp_path):
+    marker = tmp_path / "died"
+    job = Job("py:tests.smt._campaign_jobs:die_once", "call", 0, 10.0, (("marker", str(marker)),))
+    others = [
+        Job("py:tests.smt._campaign_jobs:slow", "call", 0, 10.0, (("k", k), ("sleep", 0.2)))
+        for k in range(4)
+    ]
+    db = tmp_path / "c.sqlite"
+    rows = run_campaign([job, *others], scheduler=client, store=db)
+    assert marker.exists()  # the first start did kill its worker
+    assert [r.verdict for r in rows] == ["proved"] * 5  # no gap
+    assert rows[0].attempt == 2 and rows[0].detail == "second start"
+    with ResultStore(db) as st:
+        starts = st.attempts(job.key)
+        assert len(starts) == 2 and starts[0][1] != starts[1][1]  # two workers
+        assert {r.key: r for r in st.rows()}[job.key].attempt == 2
+    client.wait_for_workers(2, timeout=60)  # the nanny restarted it

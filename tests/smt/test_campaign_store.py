@@ -1,0 +1,98 @@
+"""The results store: rows appended at once, a killed campaign resumes without losing a
+row or redoing a finished job."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+from gmaprewrite.smt.campaign import Job, run_campaign
+from gmaprewrite.smt.store import ResultStore
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _jobs(n: int, sleep: float, log: str) -> list[Job]:
+    return [
+        Job(
+            "py:tests.smt._campaign_jobs:slow",
+            "call",
+            0,
+            10.0,
+            (("k", k), ("sleep", sleep), ("log", log)),
+        )
+        for k in range(n)
+    ]
+
+
+def test_serial_campaign_stores_each_row_and_a_rerun_skips_them(tmp_path):
+    db = tmp_path / "c.sqlite"
+    log = tmp_path / "log"
+    jobs = _jobs(4, 0.0, str(log))
+    first = run_campaign(jobs, scheduler="serial", store=db)
+    assert [r.data()["k"] for r in first] == [0, 1, 2, 3]
+    again = run_campaign(jobs, scheduler="serial", store=db)
+    assert [r.outcome() for r in again] == [r.outcome() for r in first]
+    assert log.read_text().split() == ["0", "1", "2", "3"]  # nothing ran twice
+    with ResultStore(db) as st:
+        assert len(st.rows()) == 4 and [r[3] for r in st.runs()] == [0, 4]
+        assert {r.worker for r in st.rows()} == {"serial"}
+
+
+def test_a_topology_counterexample_is_written_beside_the_store(tmp_path):
+    db = tmp_path / "c.sqlite"
+    (row,) = run_campaign([Job("neg:15a", "topology", 8)], scheduler="serial", store=db)
+    assert row.verdict == "counterexample"
+    text = Path(row.counterexample).read_text()
+    assert text.startswith("# counterexample: neg:15a") and "G = " in text
+    with ResultStore(db) as st:
+        assert st.rows()[0].counterexample == row.counterexample
+
+
+_SCRIPT = """
+import sys
+from tests.smt.test_campaign_store import _jobs
+from gmaprewrite.smt.campaign import run_campaign
+run_campaign(_jobs(20, 0.15, sys.argv[2]), scheduler="serial", store=sys.argv[1])
+"""
+
+
+def _rows(db: Path) -> int:
+    try:
+        with sqlite3.connect(db) as c:
+            return c.execute("SELECT count(*) FROM rows").fetchone()[0]
+    except sqlite3.OperationalError:  # not created yet
+        return 0
+
+
+def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(tmp_path):
+    db = tmp_path / "c.sqlite"
+    log = tmp_path / "log"
+    cmd = [sys.executable, "-c", _SCRIPT, str(db), str(log)]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    p = subprocess.Popen(cmd, cwd=ROOT, env=env)
+    deadline = time.time() + 120
+    while _rows(db) < 10 and time.time() < deadline and p.poll() is None:
+        time.sleep(0.05)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    before = {r.key: r for r in ResultStore(db).rows()}
+    assert 10 <= len(before) < 20, "the campaign was not killed half-way"
+    subprocess.run(cmd, cwd=ROOT, env=env, check=True, timeout=120)
+    with ResultStore(db) as st:
+        after = {r.key: r for r in st.rows()}
+        assert len(after) == 20  # no row lost
+        assert all(after[k] == r for k, r in before.items())  # finished rows untouched
+        run2 = st.runs()[-1][0]
+        redone = {k for k, _w, run, _t in st.attempts() if run == run2}
+    assert not redone & set(before)  # no finished job started again
+    runs = Counter(log.read_text().split())
+    assert set(runs) == {str(k) for k in range(20)}
+    # only the job running at the kill (if any) ran twice
+    assert sum(c - 1 for c in runs.values()) <= 1
