@@ -3,11 +3,17 @@ killed under a job is retried on another worker and recorded."""
 
 from __future__ import annotations
 
-import distributed
+import os
+
 import pytest
 
 from gmaprewrite.smt.campaign import Job, library_jobs, run_campaign
 from gmaprewrite.smt.store import ResultStore
+
+if os.environ.get("CI"):  # CI installs the test extra: dask must be there
+    import distributed
+else:  # a development venv made before dask joined the test extra
+    distributed = pytest.importorskip("distributed", reason="pip install -e '.[test]'")
 
 
 @pytest.fixture(scope="module")
