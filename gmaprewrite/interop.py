@@ -198,7 +198,12 @@ def write_mesh(
     for k, fs in sorted(by_size.items()):
         kind = {3: "triangle", 4: "quad"}.get(k, "polygon")
         cells.append((kind, np.array(fs, dtype=np.int64)))
+    from ._files import atomic_path
+
     try:
-        meshio.write_points_cells(str(path), P, cells, file_format=file_format)
+        with atomic_path(path) as tmp:
+            meshio.write_points_cells(str(tmp), P, cells, file_format=file_format)
+    except GmapRewriteError:
+        raise
     except (Exception, SystemExit) as exc:
         raise FileFormatError(f"meshio cannot write this mesh: {exc}", path=str(path)) from None

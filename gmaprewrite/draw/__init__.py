@@ -34,9 +34,13 @@ Examples
 '<?xml'
 """
 
+import sys
+import types
+from typing import Any
+
 from ._common import ALPHA_STYLES, DrawError
 from .derivation import draw_derivation
-from .display import figure, repr_png, repr_svg, save, to_png, to_svg
+from .display import figure, picture, repr_png, repr_svg, save, to_png, to_svg
 from .geometry import DartGeometry, FaceGeometry, MapGeometry, map_geometry
 from .gmap import draw_gmap
 from .graph import draw_graph, graph_layout
@@ -57,9 +61,21 @@ __all__ = [
     "figure",
     "graph_layout",
     "map_geometry",
+    "picture",
     "repr_png",
     "repr_svg",
     "save",
     "to_png",
     "to_svg",
 ]
+
+
+class _DrawModule(types.ModuleType):
+    """``gmaprewrite.draw`` is also the front door's verb: ``gr.draw(obj, path)`` is
+    :func:`picture` (the package's functions stay its attributes)."""
+
+    def __call__(self, obj: Any, path: Any = None, **options: Any) -> Any:
+        return picture(obj, path, **options)
+
+
+sys.modules[__name__].__class__ = _DrawModule

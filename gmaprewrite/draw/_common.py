@@ -246,7 +246,13 @@ def save_figure(
         metadata = {"Date": None} if fmt in ("svg", "pdf") else {}
         if fmt == "png":
             metadata = {"Software": None}
-        fig.savefig(dest, format=fmt, dpi=dpi, metadata=metadata, bbox_inches="tight")
+        if hasattr(dest, "write"):
+            fig.savefig(dest, format=fmt, dpi=dpi, metadata=metadata, bbox_inches="tight")
+            return
+        from .._files import atomic_path
+
+        with atomic_path(dest) as tmp:  # the previous picture survives any failure
+            fig.savefig(tmp, format=fmt, dpi=dpi, metadata=metadata, bbox_inches="tight")
 
 
 def figure_bytes(fig: Figure, fmt: str, dpi: int = 100) -> bytes:

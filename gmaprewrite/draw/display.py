@@ -25,7 +25,7 @@ from typing import Any
 from ..category.graph import Graph
 from ._common import DrawError, as_topological, figure_bytes, picture_format, save_figure
 
-__all__ = ["figure", "repr_png", "repr_svg", "save", "to_png", "to_svg"]
+__all__ = ["figure", "picture", "repr_png", "repr_svg", "save", "to_png", "to_svg"]
 
 
 def _is_gmap_like(G: Graph) -> bool:
@@ -161,3 +161,61 @@ def repr_png(obj: Any) -> bytes | None:
         return to_png(obj)
     except Exception:
         return None
+
+
+def picture(
+    obj: Any,
+    path: str | Path | None = None,
+    *,
+    on: Any = None,
+    at: Any = None,
+    **options: Any,
+) -> Any:
+    """What ``gmaprewrite.draw(obj, path)`` does (the front door's ``draw``): the picture
+    of a G-map, of an application (its result), of a rule scheme (L ← K → R), or of an
+    orbit rule unfolded at the hook dart(s) *at* of the map *on*; saved to *path*
+    (``.svg .png .pdf``, atomically) and the path returned, or the Figure.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import gmaprewrite as gr
+    >>> M = gr.example("two_faces")
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     gr.draw(M, os.path.join(tmp, "m.svg")).read_text()[:5]
+    '<?xml'
+    >>> tri = gr.load_rules("modeller2d")["triangulate"]
+    >>> [ax.get_title() for ax in gr.draw(tri, on=M, at="a").axes]
+    ['L', 'K', 'R']
+    >>> gr.draw(tri)
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.draw._common.DrawError: 'triangulate' is an orbit rule: its nodes stand for whole orbits, so it is drawn unfolded at a match: pass on=MAP and at=DART
+    """
+    if type(obj).__name__ == "Application" and hasattr(obj, "result"):
+        obj = obj.result
+    if type(obj).__name__ == "OrbitRule":
+        if on is None or at is None:
+            raise DrawError(
+                f"{obj.name!r} is an orbit rule: its nodes stand for whole orbits, so it is "
+                "drawn unfolded at a match: pass on=MAP and at=DART"
+            )
+        from ..gmap import GMapGraph
+        from ..orbitrules import unfold
+
+        def name(d: Any) -> Any:
+            return on.name(int(d)) if isinstance(d, int) and not isinstance(d, bool) else d
+
+        if isinstance(at, dict):
+            hooks: Any = {h: name(d) for h, d in at.items()}
+        elif isinstance(at, (list, tuple)):
+            hooks = [name(d) for d in at]
+        else:
+            hooks = name(at)
+        G = GMapGraph(on.to_graph(), on.n, on.embeddings)
+        obj = unfold(obj, G, hooks).scheme
+    elif on is not None or at is not None:
+        raise DrawError("on= and at= only go with an orbit rule")
+    if path is None:
+        return figure(obj, **options)
+    return save(obj, path, **options)

@@ -447,7 +447,18 @@ class OrbitRule:
         return hash(self._key)
 
     def __repr__(self) -> str:
-        return f"<OrbitRule {self.name} dim={self.dimension} orbit={format_word(self.orbit)}>"
+        """``load_orules(<.orules text>)[name]``: evaluates back to an equal rule with
+        ``from gmaprewrite.orbitrules import load_orules`` in scope (rules over the
+        modeller's algebra, the default of :func:`~gmaprewrite.orbitrules.load_orules`).
+
+        Examples
+        --------
+        >>> from gmaprewrite.orbitrules import load_orbit_library, load_orules
+        >>> r = load_orbit_library()["triangulate"]
+        >>> eval(repr(r)) == r, repr(r)[:29]
+        (True, "load_orules('rule triangulate")
+        """
+        return f"load_orules({self.to_text()!r})[{self.name!r}]"
 
     def __str__(self) -> str:
         head = f"rule {self.name} (dimension {self.dimension}, orbit {format_word(self.orbit)}"

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from ..._files import write_text_atomic
 from ...errors import EmbeddingError, FileFormatError, NotAGMapError
 from .. import _store_kernels as K
 from ..orbit_type import OrbitType
@@ -33,10 +34,12 @@ def read_text(source: PathLike | Any) -> tuple[str, str]:
 
 
 def write_text(dest: PathLike | Any, text: str) -> None:
+    """Write *text* to a stream, or to a path atomically (:mod:`gmaprewrite._files`:
+    the previous file survives any failure)."""
     if hasattr(dest, "write"):
         dest.write(text)
     else:
-        Path(dest).write_text(text, encoding="utf-8")
+        write_text_atomic(dest, text)
 
 
 def lines(text: str, comment: str = "#") -> Iterator[tuple[int, list[tuple[str, int]]]]:
@@ -128,8 +131,13 @@ def mesh_to_gmap(
     """Build the 2-G-map of a polygon mesh; mesh errors become FileFormatError with lines."""
     from ..build import from_faces
 
-    if pos_sort not in ("point2D", "point3D"):
-        raise EmbeddingError(f"pos_sort must be 'point2D' or 'point3D', not {pos_sort!r}")
+    if pos_sort not in ("point2D", "point3D", "auto"):
+        raise EmbeddingError(
+            f"pos_sort must be 'point2D', 'point3D' or 'auto', not {pos_sort!r}"
+        )
+    if pos_sort == "auto":  # 2D when every z is 0: one parse, whatever the file
+        flat = positions.shape[1] < 3 or not bool(np.any(positions[:, 2] != 0))
+        pos_sort = "point2D" if flat else "point3D"
     if pos_sort == "point2D":
         if positions.shape[1] > 2 and positions.shape[0]:
             bad = np.flatnonzero(positions[:, 2] != 0)

@@ -1,0 +1,90 @@
+"""Atomic output files (private, bottom layer: imports nothing of gmaprewrite but errors).
+
+Every file gmaprewrite writes by path — objects (``.gmap .off .obj .jba``), meshes through
+meshio, pictures, counterexamples — is written to a temporary file in the target's
+folder and renamed over the target with :func:`os.replace` only once it is complete.  A
+full disk, a file-size limit (``ulimit -f``), an interrupt or a bug half-way leaves the
+previous file as it was, and no temporary file behind.
+
+Examples
+--------
+>>> import os, tempfile
+>>> with tempfile.TemporaryDirectory() as tmp:
+...     p = os.path.join(tmp, "a.txt")
+...     write_text_atomic(p, "first\\n")
+...     try:
+...         with atomic_path(p) as t:
+...             _ = t.write_text("half")
+...             raise KeyboardInterrupt
+...     except KeyboardInterrupt:
+...         pass
+...     open(p).read(), sorted(os.listdir(tmp))
+('first\\n', ['a.txt'])
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+from .errors import GmapRewriteError
+
+__all__ = ["atomic_path", "check_output_path", "write_bytes_atomic", "write_text_atomic"]
+
+
+def check_output_path(path: str | os.PathLike[str]) -> Path:
+    """*path* as a :class:`~pathlib.Path`, refusing the empty name and folders.
+
+    Examples
+    --------
+    >>> check_output_path("")
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.GmapRewriteError: the output file name is empty
+    """
+    if not str(path).strip():
+        raise GmapRewriteError("the output file name is empty")
+    p = Path(path)
+    if p.is_dir():
+        raise GmapRewriteError(f"{p}: is a folder, not a file to write")
+    return p
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
+    """A temporary path in *path*'s folder; renamed over *path* when the block ends
+    normally, removed when anything (any :class:`BaseException`) escapes it."""
+    p = check_output_path(path)
+    folder = p.parent if str(p.parent) else Path(".")
+    # the temporary name keeps the extension: writers that choose the format by it
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=f".part{p.suffix}", dir=folder)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        if p.exists():
+            with contextlib.suppress(OSError):  # keep the target's permissions
+                os.chmod(tmp, p.stat().st_mode & 0o7777)
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, p)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
+    """Write *text* (UTF-8) to *path* atomically (see the module)."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+
+
+def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> None:
+    """Write *data* to *path* atomically (see the module)."""
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(data)
