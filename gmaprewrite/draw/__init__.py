@@ -17,6 +17,10 @@ function                    picture
 :func:`draw_rule`           a rule or rule scheme: L ← K → R
 :func:`draw_derivation`     a direct derivation: the two DPO squares
 :func:`draw_quotient`       G and its quotient G/π
+:func:`draw_construction`   a morphism, span, cospan, square, pushout, pullback, pushout
+                            complement, universal property (:func:`universal`) or failure
+                            (:func:`complement`, :func:`try_pushout`)
+:func:`text_violations`     why a picture is not legible (overlapping or cut texts)
 :func:`figure`              whichever of the above fits the object
 :func:`save`                write ``.svg`` / ``.png`` / ``.pdf``
 :func:`to_svg`, :func:`to_png`  the picture as text / bytes
@@ -39,20 +43,40 @@ import types
 from typing import Any
 
 from ._common import ALPHA_STYLES, DrawError
+from .constructions import (
+    ComplementFailure,
+    Cospan,
+    Mediation,
+    PushoutFailure,
+    Span,
+    complement,
+    draw_construction,
+    try_pushout,
+    universal,
+)
 from .derivation import draw_derivation
 from .display import figure, picture, repr_png, repr_svg, save, to_png, to_svg
 from .geometry import DartGeometry, FaceGeometry, MapGeometry, map_geometry
 from .gmap import draw_gmap
 from .graph import draw_graph, graph_layout
+from .legible import declutter, text_violations
 from .quotient import draw_quotient
 from .rule import draw_rule
 
 __all__ = [
     "ALPHA_STYLES",
+    "ComplementFailure",
+    "Cospan",
     "DartGeometry",
     "DrawError",
     "FaceGeometry",
     "MapGeometry",
+    "Mediation",
+    "PushoutFailure",
+    "Span",
+    "complement",
+    "declutter",
+    "draw_construction",
     "draw_derivation",
     "draw_gmap",
     "draw_graph",
@@ -65,8 +89,11 @@ __all__ = [
     "repr_png",
     "repr_svg",
     "save",
+    "text_violations",
     "to_png",
     "to_svg",
+    "try_pushout",
+    "universal",
 ]
 
 

@@ -96,7 +96,16 @@ def point_of(label: Any, kind: str = "pos") -> tuple[float, float] | None:
 
 
 def colour_of(label: Any, kind: str = "col") -> tuple[float, float, float] | None:
-    """The RGB triple of a node label's colour (a Color, or an (r, g, b) in [0, 1])."""
+    """The RGB triple of a node label's colour (a Color, or an (r, g, b) in [0, 1]);
+    a solver's uninterpreted colour ``color#k`` gets the k-th of :data:`SYMBOLIC_COLOURS`.
+
+    Examples
+    --------
+    >>> from gmaprewrite.data import YELLOW
+    >>> from gmaprewrite.smt.model import Sym
+    >>> colour_of(YELLOW), colour_of(Sym("color", 1)) == SYMBOLIC_COLOURS[1], colour_of(3)
+    ((1.0, 1.0, 0.0), True, None)
+    """
     value = _kind(label, kind) if isinstance(label, Labels) else label
     if value is None:
         return None
@@ -105,7 +114,23 @@ def colour_of(label: Any, kind: str = "col") -> tuple[float, float, float] | Non
             return (_num(value.r), _num(value.g), _num(value.b))
         except (TypeError, ValueError):
             return None
+    index = getattr(value, "index", None)
+    if "col" in str(getattr(value, "sort", "")) and isinstance(index, int):
+        # a solver's uninterpreted colour (``color#k``): the k-th colour of a palette,
+        # so that a counterexample shows the colours that make it one
+        return SYMBOLIC_COLOURS[index % len(SYMBOLIC_COLOURS)]
     return None
+
+
+#: Colours given to the solver's uninterpreted colour values ``color#0``, ``color#1``...
+SYMBOLIC_COLOURS: tuple[tuple[float, float, float], ...] = (
+    (0.95, 0.55, 0.15),
+    (0.25, 0.55, 0.85),
+    (0.35, 0.7, 0.3),
+    (0.8, 0.3, 0.55),
+    (0.6, 0.45, 0.8),
+    (0.55, 0.55, 0.55),
+)
 
 
 def fmt_node(v: Any) -> str:
@@ -118,8 +143,9 @@ def fmt_node(v: Any) -> str:
 
 
 def fmt_value(x: Any) -> str:
-    s = str(x)
-    return s if len(s) <= 40 else s[:37] + "…"
+    """A value as text, never shortened (long labels are wrapped or listed by the
+    pictures, not cut)."""
+    return str(x)
 
 
 def fmt_label(label: Any) -> str:
@@ -150,6 +176,22 @@ def as_topological(G: Graph) -> int | None:
     if 0 not in labels or max(labels) > 3:
         return None
     return max(labels)
+
+
+def picture_topological(graphs: Iterable[Graph]) -> bool:
+    """Whether the graphs of one picture are drawn with α-link arcs: their arc labels,
+    all together, look like those of an n-topological graph (so that one picture never
+    mixes the two arc styles, e.g. a graph whose arcs are all 1-arcs beside G-maps).
+
+    Examples
+    --------
+    >>> ones = Graph.undirected("ab", [("a", "b", 1)])
+    >>> zeros = Graph.undirected("ab", [("a", "b", 0)])
+    >>> as_topological(ones), picture_topological([ones, zeros]), picture_topological([ones])
+    (None, True, False)
+    """
+    labels = {lab for G in graphs for _e, _s, _t, lab in G.arc_items()}
+    return bool(labels) and all(is_dim_label(x) for x in labels) and 0 in labels and max(labels) <= 3
 
 
 def as_graph(obj: Any) -> tuple[Graph, int | None]:
@@ -206,9 +248,27 @@ def scale_of(points: Mapping[Any, tuple[float, float]]) -> float:
 
 
 # -- figures -----------------------------------------------------------------------------------------
+class Picture(Figure):
+    """A matplotlib Figure that shows itself in Jupyter (``_repr_png_``, ``_repr_svg_``)
+    without pyplot: ``draw.figure(x)`` as the last line of a cell displays the picture.
+
+    Examples
+    --------
+    >>> fig = new_figure(2, 1)
+    >>> fig._repr_png_()[1:4], fig._repr_svg_().lstrip()[:5]
+    (b'PNG', '<?xml')
+    """
+
+    def _repr_png_(self) -> bytes:
+        return figure_bytes(self, "png", 100)
+
+    def _repr_svg_(self) -> str:
+        return figure_bytes(self, "svg").decode("utf-8")
+
+
 def new_figure(width: float, height: float) -> Figure:
-    """A Figure with an Agg canvas (no pyplot, no screen)."""
-    fig = Figure(figsize=(width, height))
+    """A :class:`Picture` (a Figure) with an Agg canvas (no pyplot, no screen)."""
+    fig = Picture(figsize=(width, height))
     FigureCanvasAgg(fig)
     return fig
 
@@ -241,6 +301,10 @@ def save_figure(
     if fmt is None:
         fmt = picture_format(dest)
     import matplotlib
+
+    from .legible import declutter
+
+    declutter(fig)
 
     with matplotlib.rc_context({"svg.hashsalt": "gmaprewrite", "svg.fonttype": "path"}):
         metadata = {"Date": None} if fmt in ("svg", "pdf") else {}

@@ -31,6 +31,7 @@ from ._common import (
     as_topological,
     finish_axes,
     new_figure,
+    picture_topological,
     positions_from_labels,
     scale_of,
 )
@@ -256,7 +257,7 @@ def _draw_graphs(axes: list[Any], der: Any, names: bool, labels: bool | None) ->
     r = 0.2 * scale
     if labels is None:
         labels = len(G.nodes) <= 20
-    topo = any(as_topological(X) is not None for X in graphs)
+    topo = picture_topological(graphs)
     pts: list[Point] = []
     for ax, X, pos in zip(axes, graphs, positions):
         pts += graph_axes(

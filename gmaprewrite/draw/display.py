@@ -54,15 +54,26 @@ def figure(obj: Any, **options: Any) -> Any:
     >>> figure(42)
     Traceback (most recent call last):
     ...
-    gmaprewrite.draw._common.DrawError: no picture for a int: draw graphs, G-maps, rules, rule schemes, derivations, scheme applications or quotients
+    gmaprewrite.draw._common.DrawError: no picture for a int: draw graphs, G-maps, rules, rule schemes, derivations, scheme applications, quotients, morphisms, spans, squares, pushouts, pullbacks, pushout complements and their failures
     """
+    from .legible import declutter
+
+    fig = _figure(obj, **options)
+    declutter(fig)
+    return fig
+
+
+def _figure(obj: Any, **options: Any) -> Any:
     from ..gmap.quotient import Quotient
+    from .constructions import draw_construction, is_construction
     from .derivation import draw_derivation
     from .gmap import draw_gmap
     from .graph import draw_graph
     from .quotient import draw_quotient
     from .rule import draw_rule
 
+    if is_construction(obj):
+        return draw_construction(obj, **options)
     if hasattr(obj, "comatch") or (hasattr(obj, "derivation") and hasattr(obj, "instantiation")):
         return draw_derivation(obj, **options)
     if isinstance(obj, Quotient):
@@ -79,7 +90,8 @@ def figure(obj: Any, **options: Any) -> Any:
         return draw_gmap(obj, **options)
     raise DrawError(
         f"no picture for a {type(obj).__name__}: draw graphs, G-maps, rules, rule schemes, "
-        "derivations, scheme applications or quotients"
+        "derivations, scheme applications, quotients, morphisms, spans, squares, pushouts, "
+        "pullbacks, pushout complements and their failures"
     )
 
 

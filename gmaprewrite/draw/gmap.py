@@ -32,6 +32,7 @@ from ._common import (
     new_figure,
 )
 from .geometry import MapGeometry, loop_centre, map_geometry
+from .legible import movable
 
 __all__ = ["draw_gmap", "draw_link", "draw_path", "gmap_axes"]
 
@@ -241,15 +242,17 @@ def gmap_axes(
         pts += [g.start, g.end]
         if names:
             p = g.label_point
-            ax.text(
-                p[0],
-                p[1],
-                fmt_node(d),
-                fontsize=fontsize,
-                ha="center",
-                va="center",
-                zorder=4,
-                color="#111111",
+            movable(
+                ax.text(
+                    p[0],
+                    p[1],
+                    fmt_node(d),
+                    fontsize=fontsize,
+                    ha="center",
+                    va="center",
+                    zorder=4,
+                    color="#111111",
+                )
             )
     return pts
 

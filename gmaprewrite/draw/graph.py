@@ -38,11 +38,15 @@ from ._common import (
     scale_of,
 )
 from .geometry import layout_nodes, map_geometry
+from .legible import movable
 
 __all__ = ["draw_graph", "graph_axes", "graph_layout"]
 
 Node = Hashable
 Point = tuple[float, float]
+
+#: The colour of highlighted nodes and arcs (a match, the arcs that dangle).
+HIGHLIGHT = "#ff7f0e"
 
 
 def graph_layout(
@@ -141,6 +145,7 @@ def graph_axes(
     labels: bool = True,
     arc_labels: bool | None = None,
     highlight: Iterable[Node] = (),
+    highlight_arcs: Iterable[Any] = (),
     col: str = "col",
     radius: float | None = None,
     fontsize: float = 8,
@@ -166,6 +171,8 @@ def graph_axes(
     scale = scale_of({v: positions[v] for v in G.nodes}) if len(G.nodes) > 1 else 1.0
     r = radius if radius is not None else 0.2 * scale
     hl = set(highlight)
+    hl_arcs = {(G.source(e), G.target(e), G.arc_label(e)) for e in highlight_arcs if e in G.arcs}
+    hl_arcs |= {(t, s, lab) for s, t, lab in hl_arcs}
     pts: list[Point] = []
     # group arcs: undirected pairs, directed leftovers, loops
     groups: dict[frozenset, dict[tuple[Node, Node, Any], int]] = {}
@@ -205,6 +212,10 @@ def graph_axes(
                     positions[v][1] + 1.55 * r * math.sin(ang),
                 )
                 rl = 0.62 * r
+                if (v, v, lab) in hl_arcs:
+                    ax.add_patch(
+                        Circle(c, rl, fill=False, edgecolor=HIGHLIGHT, linewidth=6, alpha=0.7, zorder=0.9)
+                    )
                 st = (
                     alpha_style(lab)
                     if topo
@@ -232,15 +243,17 @@ def graph_axes(
                 text = _arc_text(lab, k, arc_labels)
                 if text:
                     tp = (c[0] + 1.25 * rl * math.cos(ang), c[1] + 1.25 * rl * math.sin(ang))
-                    ax.text(
-                        tp[0],
-                        tp[1],
-                        text,
-                        fontsize=fontsize - 1,
-                        ha="center",
-                        va="center",
-                        zorder=5,
-                        color="#333333",
+                    movable(
+                        ax.text(
+                            tp[0],
+                            tp[1],
+                            text,
+                            fontsize=fontsize - 1,
+                            ha="center",
+                            va="center",
+                            zorder=5,
+                            color="#333333",
+                        )
                     )
                 pts.append((c[0] + rl * 2 * math.cos(ang), c[1] + rl * 2 * math.sin(ang)))
             continue
@@ -248,23 +261,42 @@ def graph_axes(
         rads = [0.0] if m == 1 else [0.35 * (j - (m - 1) / 2) for j in range(m)]
         for (s, t, lab, directed, k), rad in zip(strokes, rads):
             p, q = positions[s], positions[t]
+            if (s, t, lab) in hl_arcs:
+                P, Q = _trim(p, q, r)
+                ax.add_patch(
+                    FancyArrowPatch(
+                        P,
+                        Q,
+                        connectionstyle=f"arc3,rad={rad}",
+                        arrowstyle="-",
+                        color=HIGHLIGHT,
+                        linewidth=6,
+                        alpha=0.7,
+                        zorder=0.9,
+                    )
+                )
             _stroke(ax, p, q, rad, lab, topo, directed, r, zorder=1)
             text = _arc_text(lab, k, arc_labels)
             if text:
                 dx, dy = q[0] - p[0], q[1] - p[1]
                 mx = (p[0] + q[0]) / 2 + 0.5 * rad * dy
                 my = (p[1] + q[1]) / 2 - 0.5 * rad * dx
-                ax.text(
-                    mx,
-                    my,
-                    text,
-                    fontsize=fontsize - 1,
-                    ha="center",
-                    va="center",
-                    zorder=5,
-                    bbox=dict(
-                        boxstyle="round,pad=0.15", facecolor="white", edgecolor="none", alpha=0.85
-                    ),
+                movable(
+                    ax.text(
+                        mx,
+                        my,
+                        text,
+                        fontsize=fontsize - 1,
+                        ha="center",
+                        va="center",
+                        zorder=5,
+                        bbox=dict(
+                            boxstyle="round,pad=0.15",
+                            facecolor="white",
+                            edgecolor="none",
+                            alpha=0.85,
+                        ),
+                    )
                 )
     for v, lab in G.node_items():
         p = positions[v]
@@ -274,35 +306,42 @@ def graph_axes(
                 p,
                 r,
                 facecolor=colour if colour is not None else "white",
-                edgecolor="#ff7f0e" if v in hl else "#222222",
+                edgecolor=HIGHLIGHT if v in hl else "#222222",
                 linewidth=2.2 if v in hl else 1.0,
                 zorder=3,
             )
         )
         if names:
             dark = colour is not None and sum(colour) < 1.2
+            name = fmt_node(v)
             ax.text(
                 p[0],
                 p[1],
-                fmt_node(v),
+                name,
                 fontsize=fontsize,
                 ha="center",
                 va="center",
                 zorder=4,
                 color="white" if dark else "black",
+                # a name wider than its node stays readable over the arcs
+                bbox=None
+                if len(name) <= 2
+                else dict(boxstyle="round,pad=0.12", facecolor=colour or "white", edgecolor="none", alpha=0.85),
             )
         if labels:
             text = _label_text(lab, col)
-            ax.text(
-                p[0],
-                p[1] - 1.25 * r,
-                text,
-                fontsize=fontsize - 1,
-                ha="center",
-                va="top",
-                zorder=4,
-                color="#777777" if lab is None else "#1a1a1a",
-                style="italic" if lab is None else "normal",
+            movable(
+                ax.text(
+                    p[0],
+                    p[1] - 1.25 * r,
+                    text,
+                    fontsize=fontsize - 1,
+                    ha="center",
+                    va="top",
+                    zorder=4,
+                    color="#777777" if lab is None else "#1a1a1a",
+                    style="italic" if lab is None else "normal",
+                )
             )
         pts += [(p[0] - r, p[1] - 2.2 * r), (p[0] + r, p[1] + r)]
     return pts

@@ -20,7 +20,15 @@ from collections.abc import Hashable, Mapping
 from typing import Any
 
 from ..category.graph import Graph
-from ._common import DrawError, as_topological, finish_axes, new_figure, scale_of
+from ._common import (
+    DrawError,
+    finish_axes,
+    fmt_label,
+    fmt_node,
+    new_figure,
+    picture_topological,
+    scale_of,
+)
 from .geometry import layout_nodes
 from .graph import graph_axes
 
@@ -84,7 +92,7 @@ def draw_rule(
     names: bool = True,
     labels: bool = True,
     title: str | None = None,
-    size: float = 3.6,
+    size: float | None = None,
 ) -> Any:
     """The Figure of a rule: three panels L, K, R with the inclusions ``L ← K → R``.
 
@@ -104,31 +112,89 @@ def draw_rule(
     """
     L, K, R = rule_sides(rule)
     pos = rule_layout(rule, positions)
-    fig = new_figure(3 * size, size * 0.95)
+    n_nodes = len(pos)
+    if size is None:
+        size = max(3.6, 0.95 * n_nodes**0.5)
+    listed = labels and _long_labels((L, K, R))
+    legends = [_legend(G) for G in (L, K, R)] if listed else []
+    lines = max((len(x.splitlines()) for x in legends), default=0)
+    if title is None:
+        name = getattr(rule, "name", None) or ""
+        doc = getattr(rule, "doc", "") or ""
+        title = name + (f" — {doc}" if doc else "")
+    title_text = _wrap(title, int(3 * size * 14)) if title else ""
+    title_lines = len(title_text.splitlines())
+    top_in = 0.45 + 0.2 * title_lines
+    bottom_in = 0.1 + (0.125 * lines + 0.15 if lines else 0.0)
+    height = size * 0.95 + top_in + bottom_in
+    fig = new_figure(3 * size, height)
     axes = [fig.add_subplot(1, 3, k + 1) for k in range(3)]
     everything = {v: pos[v] for v in pos}
     scale = scale_of(everything) if len(everything) > 1 else 1.0
     r = 0.2 * scale
     all_pts: list[Point] = []
-    topo = any(as_topological(G) is not None for G in (L, K, R))
+    topo = picture_topological((L, K, R))
     for ax, G, name in zip(axes, (L, K, R), "LKR"):
         pts = graph_axes(
-            ax, G, pos, names=names, labels=labels, arc_labels=not topo, radius=r, topological=topo
+            ax,
+            G,
+            pos,
+            names=names,
+            labels=labels and not listed,
+            arc_labels=not topo,
+            radius=r,
+            topological=topo,
         )
         all_pts += pts
         ax.set_title(name, fontsize=11)
     for ax in axes:
         finish_axes(ax, all_pts or [(0.0, 0.0)], 0.3 * scale)
-    fig.subplots_adjust(left=0.02, right=0.98, wspace=0.25, top=0.82, bottom=0.04)
+    fig.subplots_adjust(
+        left=0.02, right=0.98, wspace=0.25, top=1 - top_in / height, bottom=bottom_in / height
+    )
+    mid = 1 - (top_in + 0.5 * size * 0.95) / height
     for x, arrow in ((0.345, "←"), (0.655, "→")):
-        fig.text(x, 0.47, arrow, fontsize=22, ha="center", va="center", color="#444444")
-    if title is None:
-        name = getattr(rule, "name", None) or ""
-        doc = getattr(rule, "doc", "") or ""
-        title = name + (f" — {doc}" if doc else "")
-    if title:
-        fig.suptitle(_wrap(title, 110), fontsize=10)
+        fig.text(x, mid, arrow, fontsize=22, ha="center", va="center", color="#444444")
+    for ax, text in zip(axes, legends):
+        ax.text(
+            0.0,
+            -0.1 / (size * 0.95),
+            text,
+            transform=ax.transAxes,
+            ha="left",
+            va="top",
+            fontsize=7,
+            family="monospace",
+            color="#1a1a1a",
+            linespacing=1.25,
+        )
+    if title_text:
+        fig.suptitle(title_text, fontsize=10, y=1 - 0.12 / height, va="top")
     return fig
+
+
+#: Labels longer than this are listed under their graph instead of under their node.
+LONG_LABEL = 16
+
+
+def _long_labels(graphs: tuple[Graph, ...]) -> bool:
+    return any(len(fmt_label(lab)) > LONG_LABEL for G in graphs for _v, lab in G.node_items())
+
+
+def _legend(G: Graph, width: int = 46) -> str:
+    """The node labels of *G* as lines ``a, b: label`` (one per distinct label, wrapped)."""
+    import textwrap
+
+    groups: dict[str, list[str]] = {}
+    for v, lab in G.node_items():
+        groups.setdefault(fmt_label(lab), []).append(fmt_node(v))
+    out = []
+    for text, nodes in groups.items():
+        head = ", ".join(nodes) + ": "
+        out += textwrap.wrap(
+            head + text, width, subsequent_indent="    ", break_on_hyphens=False
+        ) or [head]
+    return "\n".join(out) or "(no nodes)"
 
 
 def _wrap(text: str, width: int) -> str:

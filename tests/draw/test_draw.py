@@ -139,7 +139,8 @@ def test_rule_panels_and_scheme_labels():
     fig = draw.draw_rule(LIB["remove_edge"])
     assert [ax.get_title() for ax in fig.axes] == ["L", "K", "R"]
     texts = [t.get_text() for ax in fig.axes for t in ax.texts]
-    assert "col = mix(e.col, g.col)" in texts
+    # long labels are listed under their graph (``nodes: label``), never cut short
+    assert any("col = mix(e.col, g.col)" in t for t in texts)
     assert "remove_edge" in fig._suptitle.get_text()
     fig10 = draw.draw_rule(teaching.fig10().scheme)
     assert len(fig10.axes) == 3
