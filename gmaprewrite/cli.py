@@ -501,6 +501,7 @@ def _cmd_apply(args: argparse.Namespace) -> int:
     if orbit:
         return _apply_orbit_rule(args, scheme)
     M = load_object(args.object)
+    _same_dimension(args, scheme, M.n, "rule")
     try:
         G = literal_map(M)
     except GmapRewriteError as exc:
@@ -580,6 +581,16 @@ def _report_application(
             print(f"written to {out}")
 
 
+def _same_dimension(args: argparse.Namespace, rule: Any, n: int, kind: str) -> None:
+    """``apply`` refuses a rule of another dimension than the object's, first."""
+    from .errors import DimensionError, check_dimension
+
+    try:
+        check_dimension(rule.name, rule.dimension, n, kind=kind)
+    except DimensionError as exc:
+        raise CommandError(f"{args.object}: {exc.message}") from None
+
+
 _ORBIT_API_HINT = re.compile(r"\s*\(pass unsafe=True[^)]*\)")
 
 
@@ -590,6 +601,7 @@ def _apply_orbit_rule(args: argparse.Namespace, rule: Any) -> int:
     from .orbitrules import apply, for_map
 
     M = load_object(args.object)
+    _same_dimension(args, rule, M.n, "orbit rule")
     try:
         G = literal_map(M)
     except GmapRewriteError as exc:
@@ -597,11 +609,6 @@ def _apply_orbit_rule(args: argparse.Namespace, rule: Any) -> int:
     typed = for_map(rule, M.embeddings)  # parameters in the map's sorts (point3D on 3D maps)
     params = _params(typed, args.param)
     hooks = _hooks(rule, G.graph, args.at, is_node=rule.left.__contains__)
-    if rule.dimension != M.n:
-        raise CommandError(
-            f"rule {rule.name!r} has dimension {rule.dimension}, {args.object} is a "
-            f"{M.n}-G-map: an orbit rule applies to maps of its own dimension"
-        )
     try:
         app = apply(
             rule, M, {h: M.dart(d) for h, d in hooks.items()}, params, unsafe=args.unchecked

@@ -25,6 +25,7 @@ __all__ = [
     "ApplicationError",
     "DataError",
     "DerivationError",
+    "DimensionError",
     "EmbeddingError",
     "EvaluationError",
     "FileFormatError",
@@ -46,6 +47,7 @@ __all__ = [
     "UnknownNameError",
     "UnsafeRuleError",
     "Violation",
+    "check_dimension",
 ]
 
 
@@ -318,6 +320,51 @@ class InstantiationError(GmapRewriteError):
 
 class ApplicationError(GmapRewriteError):
     """A rule (scheme) cannot be applied; the map is left untouched."""
+
+
+class DimensionError(ApplicationError, ValueError):
+    """A rule of dimension n was given a map of another dimension; nothing was done.
+
+    Every application path (literal, engine, orbit rules, command line) compares the
+    two dimensions first (:func:`check_dimension`).
+
+    Examples
+    --------
+    >>> err = DimensionError("red_face", 2, 3)
+    >>> print(err)
+    rule 'red_face' has dimension 2 (it applies to 2-G-maps) but the map is a 3-G-map (dimension 3): a rule applies only to maps of its own dimension
+    >>> err.rule_dimension, err.map_dimension
+    (2, 3)
+    """
+
+    def __init__(
+        self, rule: object, rule_dimension: int, map_dimension: int, *, kind: str = "rule"
+    ):
+        r, m = int(rule_dimension), int(map_dimension)
+        super().__init__(
+            f"{kind} {rule!r} has dimension {r} (it applies to {r}-G-maps) but the map is "
+            f"a {m}-G-map (dimension {m}): a rule applies only to maps of its own dimension"
+        )
+        self.rule = rule
+        self.rule_dimension = r
+        self.map_dimension = m
+
+
+def check_dimension(
+    rule: object, rule_dimension: int, map_dimension: int, *, kind: str = "rule"
+) -> None:
+    """Raise :class:`DimensionError` unless the two dimensions are equal.
+
+    Examples
+    --------
+    >>> check_dimension("sew", 2, 2)
+    >>> check_dimension("sew", 3, 2, kind="orbit rule")
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.DimensionError: orbit rule 'sew' has dimension 3 (it applies to 3-G-maps) but the map is a 2-G-map (dimension 2): a rule applies only to maps of its own dimension
+    """
+    if int(rule_dimension) != int(map_dimension):
+        raise DimensionError(rule, rule_dimension, map_dimension, kind=kind)
 
 
 class UnsafeRuleError(GmapRewriteError):

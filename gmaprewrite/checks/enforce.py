@@ -46,7 +46,7 @@ from typing import Any
 
 from ..category.graph import Graph
 from ..category.morphism import Morphism
-from ..errors import GmapRewriteError, UnsafeRuleError, Violation
+from ..errors import GmapRewriteError, UnsafeRuleError, Violation, check_dimension
 from ..gmap.constraints import GMapGraph, gmap_violations
 from ..gmap.embedding import embedded_gmap_violations, embedding_violations
 from ..schemes.instantiate import SchemeApplication, apply_scheme
@@ -252,6 +252,7 @@ def apply_checked(
     >>> ca.checked, ca.ok, str(ca.result().graph.node_label("f")["col"])
     (True, True, 'red')
     """
+    check_dimension(scheme.name, scheme.dimension, G.dimension)
     report = rule_report_for(scheme, G)
     m = as_kernel_match(scheme, G, match)
     mv = tuple(match_violations(scheme, G, m))

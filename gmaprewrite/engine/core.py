@@ -51,7 +51,13 @@ from typing import Any
 import numpy as np
 
 from ..category.notation import fmt_element as _fmt
-from ..errors import EvaluationError, GmapRewriteError, InstantiationError, Violation
+from ..errors import (
+    EvaluationError,
+    GmapRewriteError,
+    InstantiationError,
+    Violation,
+    check_dimension,
+)
 from ..gmap.store import GMap
 from ..schemes.scheme import RuleScheme
 from ..schemes.terms import LabelOf, NodeVar
@@ -602,15 +608,13 @@ class Engine:
         (['pos', 'col'], True)
         """
         if isinstance(rule, CompiledRule):
+            check_dimension(rule.name, rule.n, self.M.n)
             return rule
         hit = self._plans.get(id(rule))
         if hit is not None and hit[0] is rule:
             return hit[1]
+        check_dimension(rule.name, rule.dimension, self.M.n)
         plan = compile_rule(rule, self.M.embeddings, checks=self.checks)
-        if plan.n != self.M.n:
-            raise InstantiationError(
-                f"rule {plan.name!r} is a {plan.n}-rule; this map is a {self.M.n}-G-map"
-            )
         missing = [e.name for e in plan.embeddings if e.name not in self.M._cols]
         if missing:
             raise InstantiationError(

@@ -48,7 +48,14 @@ from typing import Any
 import numpy as np
 
 from ..data.terms import App, Term
-from ..errors import EmbeddingError, GmapRewriteError, MatchError, RuleError, Violation
+from ..errors import (
+    EmbeddingError,
+    GmapRewriteError,
+    MatchError,
+    RuleError,
+    Violation,
+    check_dimension,
+)
 from ..gmap import _store_kernels as K
 from ..gmap.orbit_type import Embedding
 from ..gmap.store import GMap
@@ -1036,6 +1043,7 @@ def _propagate(
 def _prepare(rule: OrbitRule, M: GMap, unsafe: bool) -> Compiled:
     """The compiled rule for the map's embeddings, cached on the rule object (the
     rule-level checks run once per rule and embeddings)."""
+    check_dimension(rule.name, rule.dimension, M.n, kind="orbit rule")
     embs = M.embeddings
     cache = rule._engine
     C = cache.get(embs)
@@ -1043,8 +1051,6 @@ def _prepare(rule: OrbitRule, M: GMap, unsafe: bool) -> Compiled:
         if len(cache) >= 16:
             cache.clear()
         C = cache[embs] = compile_rule(for_map(rule, embs))
-    if C.rule.dimension != M.n:
-        raise RuleError(f"rule {rule.name!r} has dimension {rule.dimension}, the map {M.n}")
     if C.violations and not unsafe:
         raise RuleError(
             f"orbit rule {rule.name!r} breaks the conditions of Theorem 1 for orbit variables; "

@@ -48,7 +48,7 @@ from typing import Any
 from ..category.graph import Graph
 from ..category.unionfind import UnionFind
 from ..data.terms import App, Term
-from ..errors import MatchError
+from ..errors import MatchError, check_dimension
 from ..gmap.constraints import GMapGraph
 from ..gmap.orbit_type import Embedding
 from ..schemes.instantiate import SchemeApplication, apply_scheme, instantiate
@@ -312,6 +312,7 @@ def unfold(
     """
     from .engine import for_map
 
+    check_dimension(rule.name, rule.dimension, G.dimension, kind="orbit rule")
     rule = for_map(rule, G.embeddings)
     hk = hooks_of(rule, hooks)
     for h, d in hk.items():

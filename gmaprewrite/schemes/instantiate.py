@@ -57,6 +57,7 @@ from ..errors import (
     MatchError,
     RuleError,
     Violation,
+    check_dimension,
 )
 from ..gmap.constraints import GMapGraph
 from ..gmap.embedding import embedding_violations
@@ -667,6 +668,8 @@ def instantiate(
 
     Raises
     ------
+    DimensionError
+        The scheme's dimension is not the map's (checked first).
     MatchError, InstantiationError
         With the reason: no kernel match, missing parameter, propagation impossible
         (which orbit, which labels).
@@ -685,6 +688,7 @@ def instantiate(
     ...
     gmaprewrite.errors.InstantiationError: rule 'translate_vertex' needs the parameter(s) $v; pass params={...}
     """
+    check_dimension(scheme.name, scheme.dimension, G.dimension)
     if complete:
         try:
             scheme = with_map_embeddings(scheme, G.embeddings)

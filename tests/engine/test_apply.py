@@ -5,7 +5,7 @@ import pytest
 
 from gmaprewrite.data import BLUE, YELLOW, Point, Vector, mix
 from gmaprewrite.engine import Engine, NoMatchError, apply_rule, compile_rule
-from gmaprewrite.errors import InstantiationError, UnsafeRuleError
+from gmaprewrite.errors import DimensionError, InstantiationError, UnsafeRuleError
 from gmaprewrite.examples.objects import COL, POS, two_faces
 from gmaprewrite.gmap.build import grid_quads, polygon
 from gmaprewrite.gmap.store import GMap
@@ -126,7 +126,7 @@ def test_compile_refuses_rules_failing_theorem_1_and_maps_without_their_embeddin
     assert compile_rule(lib["remove_edge_inconsistent"], [COL], checks=False).safe
     with pytest.raises(InstantiationError, match="does not declare"):
         Engine(polygon(3)).apply(lib["remove_edge"], 0)  # no col on a bare polygon
-    with pytest.raises(InstantiationError, match="2-rule"):
+    with pytest.raises(DimensionError, match=r"has dimension 2 .* 3-G-map"):
         from gmaprewrite.gmap.build import cube
 
         Engine(cube()).apply(lib["translate_vertex"], 0, {"v": Vector(1, 0)})
