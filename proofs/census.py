@@ -1,0 +1,679 @@
+"""The census: Theorem 1's conditions against the solver on *every* small topological rule.
+
+Claim checked: the conditions of Theorem 1 (:func:`gmaprewrite.checks.theorem1_violations`)
+are sufficient — no rule they accept transforms a 2-G-map into a non-G-map — and the
+census measures how far from necessary they are: every rule where the conditions and
+the actual behaviour differ is listed.
+
+**The rules.**  Every topological rule ``L ← K → R`` of dimension 2 (node labels play no
+role) with at most ``M`` nodes in L and in R (``M = 3`` by default), up to isomorphism:
+
+- K, L and R are undirected (the symmetry clause holds by construction) and each node
+  has at most one arc of each label 0, 1, 2 in L and in R — each label is a *partial
+  involution* (no arc, a loop, or a link to another node).  Left out: a node with two
+  i-arcs in L never matches (a G-map dart has one i-arc; matches are injective), and a
+  node with two i-arcs in R leaves two i-arcs at its image whenever the rule applies;
+- a family ``(k, a, b)`` has k preserved nodes (K), a removed (L − K), b added (R − K),
+  ``k + a ≤ M``, ``k + b ≤ M``; L's arcs are any partial involutions on its k + a nodes,
+  R's on its k + b nodes, independently;
+- K has the links L and R have in common between preserved nodes (a link in L and in R
+  but not in K is deleted and added again: the same derivations, and the checker
+  compares arc ends, so the same verdict — :func:`k_variants_agree` checks that on
+  the small census);
+- one rule per isomorphism class (renaming preserved, removed and added nodes).
+
+**The verdicts.**  The checker's (conditions hold or which clauses fail) and the
+bounded solver's (:func:`gmaprewrite.smt.find_counterexample`, ``check="topology"``,
+``method="bounded"``: every injective match into every 2-G-map of at most N darts,
+N = 8): ``proved`` (consistent up to N), ``counterexample`` (replayed through the
+literal derivation), or ``unknown`` (time-out; counted apart, never a pass).  The
+solver is used rather than enumerating the maps: one Z3 call covers every map of at
+most 8 darts in a few milliseconds, where the enumeration of every 2-G-map of at most
+8 darts around a 3-node pattern takes seconds per rule (the test suite's brute force
+does that at small bounds, :func:`brute_force_consistent`).
+
+**Running.**  One job per (family, L up to isomorphism), all the R of that L in the job,
+run by :func:`gmaprewrite.smt.campaign.run_campaign` (Dask, a results store: a killed
+census resumes)::
+
+    python -m proofs.census --workers 2 --store census.sqlite
+    python -m proofs.census --store census.sqlite --table docs/census.md --plot docs/pictures/census.png
+
+``--max-nodes M``, ``--max-darts N``, ``--families k,a,b;…`` choose the part run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import time
+from collections import Counter
+from collections.abc import Iterable, Iterator, Sequence
+from functools import cache
+from typing import Any
+
+__all__ = [
+    "brute_force_consistent",
+    "census_jobs",
+    "census_rows",
+    "check_family_l",
+    "decode",
+    "describe",
+    "families",
+    "involutions",
+    "k_variants_agree",
+    "main",
+    "rule_of",
+    "summarise",
+]
+
+LABELS = (0, 1, 2)
+Struct = tuple[tuple[int, ...], ...]  # per label, partner of each node (-1: no arc)
+
+
+# -- enumeration ----------------------------------------------------------------------------
+@cache
+def involutions(m: int) -> tuple[tuple[int, ...], ...]:
+    """Every partial involution of ``0..m-1``: ``p[x]`` is x's partner, ``x`` for a
+    loop, ``-1`` for no arc.
+
+    Examples
+    --------
+    >>> [len(involutions(m)) for m in range(4)]
+    [1, 2, 5, 14]
+    """
+    out: list[tuple[int, ...]] = []
+
+    def go(p: list[int], x: int) -> None:
+        if x == m:
+            out.append(tuple(p))
+            return
+        if p[x] != -2:
+            go(p, x + 1)
+            return
+        for choice in (-1, x):
+            p[x] = choice
+            go(p, x + 1)
+        for y in range(x + 1, m):
+            if p[y] == -2:
+                p[x], p[y] = y, x
+                go(p, x + 1)
+                p[y] = -2
+        p[x] = -2
+
+    go([-2] * m, 0)
+    return tuple(out)
+
+
+@cache
+def structures(m: int) -> tuple[Struct, ...]:
+    """Every arc structure of an m-node graph of dimension 2 (one partial involution
+    per label)."""
+    inv = involutions(m)
+    return tuple(itertools.product(inv, repeat=len(LABELS)))
+
+
+def families(max_nodes: int) -> list[tuple[int, int, int]]:
+    """``(k, a, b)``: k preserved, a removed, b added nodes, L and R of at most
+    *max_nodes* nodes.
+
+    Examples
+    --------
+    >>> len(families(2)), families(1)
+    (14, [(0, 0, 0), (0, 0, 1), (0, 1, 0), (0, 1, 1), (1, 0, 0)])
+    """
+    return [
+        (k, a, b)
+        for k in range(max_nodes + 1)
+        for a in range(max_nodes - k + 1)
+        for b in range(max_nodes - k + 1)
+    ]
+
+
+def _apply(s: Struct, perm: Sequence[int]) -> Struct:
+    out = []
+    for p in s:
+        q = [-1] * len(p)
+        for x, y in enumerate(p):
+            if y >= 0:
+                q[perm[x]] = perm[y]
+        out.append(tuple(q))
+    return tuple(out)
+
+
+def _perms(k: int, m: int) -> list[tuple[int, ...]]:
+    """Permutations of ``0..k+m-1`` that map ``0..k-1`` and ``k..k+m-1`` to themselves."""
+    return [
+        (*sk, *(k + x for x in sm))
+        for sk in itertools.permutations(range(k))
+        for sm in itertools.permutations(range(m))
+    ]
+
+
+@cache
+def l_orbits(k: int, a: int) -> tuple[tuple[Struct, tuple[tuple[int, ...], ...]], ...]:
+    """One L per isomorphism class (renaming preserved and removed nodes), with the
+    K-parts of its stabiliser (the renamings of K that some automorphism of L induces)."""
+    perms = _perms(k, a)
+    out = []
+    for s in structures(k + a):
+        images = [_apply(s, p) for p in perms]
+        if s == min(images):
+            stab = sorted({p[:k] for p, im in zip(perms, images) if im == s})
+            out.append((s, tuple(stab)))
+    return tuple(out)
+
+
+def _r_canonical(k: int, b: int, stab_k: Sequence[tuple[int, ...]]) -> Iterator[Struct]:
+    """The R of one L, one per orbit of (stabiliser of L on K) × (renamings of added)."""
+    perms = [
+        (*sk, *(k + x for x in sb)) for sk in stab_k for sb in itertools.permutations(range(b))
+    ]
+    for s in structures(k + b):
+        if all(s <= _apply(s, p) for p in perms):
+            yield s
+
+
+def _swap(s: Struct) -> Struct:
+    """Labels 0 and 2 exchanged (a symmetry of 2-G-maps: α0α2 is an involution iff α2α0 is)."""
+    return (s[2], s[1], s[0])
+
+
+def canonical(k: int, a: int, b: int, L: Struct, R: Struct) -> tuple[Struct, Struct]:
+    """The representative of a rule's isomorphism class that the census enumerates."""
+    perms_l = _perms(k, a)
+    images = [(_apply(L, p), p) for p in perms_l]
+    best = min(im for im, _p in images)
+    cands = []
+    for im, p in images:
+        if im == best:
+            for sb in itertools.permutations(range(b)):
+                cands.append(_apply(R, (*p[:k], *(k + x for x in sb))))
+    return best, min(cands)
+
+
+@cache
+def mirrors(k: int, a: int) -> tuple[int, ...]:
+    """For each L of :func:`l_orbits`, the index of its 0↔2 mirror."""
+    orbits = l_orbits(k, a)
+    where = {L: i for i, (L, _s) in enumerate(orbits)}
+    perms = _perms(k, a)
+    return tuple(where[min(_apply(_swap(L), p) for p in perms)] for L, _s in orbits)
+
+
+def mirror_code(code: str) -> str:
+    """The census code of a rule's 0↔2 mirror."""
+    k, a, b, L, R = decode(code)
+    return encode(k, a, b, *canonical(k, a, b, _swap(L), _swap(R)))
+
+
+def applicable_l(k: int, a: int, L: Struct) -> bool:
+    """Whether every removed node has an arc of each label in L (otherwise the dangling
+    condition fails on every G-map: the rule never applies, and the removed-node clause
+    of Thm 1 fails)."""
+    return all(p[x] >= 0 for p in L for x in range(k, k + a))
+
+
+def encode(k: int, a: int, b: int, L: Struct, R: Struct) -> str:
+    """A rule's code: ``k,a,b|L|R`` with each side's partners per label."""
+
+    def side(s: Struct) -> str:
+        return ";".join(",".join(map(str, p)) for p in s)
+
+    return f"{k},{a},{b}|{side(L)}|{side(R)}"
+
+
+def decode(code: str) -> tuple[int, int, int, Struct, Struct]:
+    """The inverse of :func:`encode`."""
+    head, ls, rs = code.split("|")
+    k, a, b = map(int, head.split(","))
+
+    def side(text: str, m: int) -> Struct:
+        if m == 0:
+            return tuple(() for _ in LABELS)
+        return tuple(tuple(int(x) for x in part.split(",")) for part in text.split(";"))
+
+    return k, a, b, side(ls, k + a), side(rs, k + b)
+
+
+def _names(k: int, m: int, extra: str) -> list[str]:
+    return [f"k{x}" for x in range(k)] + [f"{extra}{x}" for x in range(m)]
+
+
+def _edges(s: Struct, names: Sequence[str]) -> list[tuple[str, str, int]]:
+    return [
+        (names[x], names[y], i) for i, p in zip(LABELS, s) for x, y in enumerate(p) if 0 <= x <= y
+    ]
+
+
+def rule_of(code: str) -> Any:
+    """The :class:`~gmaprewrite.checks.topological.TopologicalRule` of a code.
+
+    Examples
+    --------
+    >>> r = rule_of("1,0,0|-1;0;-1|-1;-1;-1")       # K = L = {k0} with a 1-loop; R drops it
+    >>> sorted(r.L.arcs), sorted(r.R.arcs)
+    ([('k0', 1, 'k0')], [])
+    """
+    from gmaprewrite.category import Graph
+    from gmaprewrite.checks.topological import TopologicalRule
+
+    k, a, b, Ls, Rs = decode(code)
+    ln, rn = _names(k, a, "d"), _names(k, b, "n")
+    le, re_ = _edges(Ls, ln), _edges(Rs, rn)
+    common = [e for e in le if e in re_ and e[0] in rn[:k] and e[1] in rn[:k]]
+    L = Graph.undirected(ln, le)
+    R = Graph.undirected(rn, re_)
+    K = Graph.undirected(rn[:k], common)
+    return TopologicalRule(L, K, R, code)
+
+
+def k_variants_agree(code: str) -> bool:
+    """Whether the checker gives every variant of a rule's K the same verdict: each
+    link L and R share between preserved nodes kept in K or left out (deleted and
+    added again — the same derivations).
+
+    Examples
+    --------
+    >>> k_variants_agree("2,0,0|1,0;-1,-1;-1,-1|1,0;-1,-1;-1,-1")   # k0–0–k1 kept or re-added
+    True
+    """
+    from gmaprewrite.category import Graph
+    from gmaprewrite.checks import theorem1_violations
+    from gmaprewrite.checks.topological import TopologicalRule
+
+    rule = rule_of(code)
+    K = rule.K
+    links = [(s, t, lab) for _e, s, t, lab in K.arc_items() if str(s) <= str(t)]
+    verdicts = set()
+    for keep in itertools.product((False, True), repeat=len(links)):
+        Kv = Graph.undirected(list(K.nodes), [e for e, x in zip(links, keep) if x])
+        verdicts.add(not theorem1_violations(TopologicalRule(rule.L, Kv, rule.R), 2))
+    return len(verdicts) == 1
+
+
+def describe(code: str) -> str:
+    """A rule in words: ``K {k0} | L: k0–0–d0, … | R: …``.
+
+    Examples
+    --------
+    >>> describe("1,0,0|-1;0;-1|-1;-1;-1")
+    'K {k0}; L: k0 1-loop; R: no arc'
+    """
+    k, a, b, Ls, Rs = decode(code)
+    ln, rn = _names(k, a, "d"), _names(k, b, "n")
+
+    def arcs(s: Struct, names: Sequence[str]) -> str:
+        parts = [f"{u} {i}-loop" if u == v else f"{u}–{i}–{v}" for u, v, i in _edges(s, names)]
+        return ", ".join(parts) if parts else "no arc"
+
+    head = [f"K {{{', '.join(ln[:k])}}}" if k else "K ∅"]
+    if a:
+        head.append(f"removed {{{', '.join(ln[k:])}}}")
+    if b:
+        head.append(f"added {{{', '.join(rn[k:])}}}")
+    return f"{' '.join(head)}; L: {arcs(Ls, ln)}; R: {arcs(Rs, rn)}"
+
+
+# -- one job: a family and one L ------------------------------------------------------------
+def _clauses(vs: Iterable[Any]) -> str:
+    return " + ".join(
+        sorted({f"{v.condition.removeprefix('Thm 1 ')}/{v.clause or '-'}" for v in vs})
+    )
+
+
+def check_rule(code: str, max_darts: int, timeout: float) -> tuple[bool, str, str, str]:
+    """``(accepted, failed clauses, solver verdict, solver method)`` of one rule."""
+    from gmaprewrite.checks import theorem1_violations
+    from gmaprewrite.smt import find_counterexample
+
+    rule = rule_of(code)
+    vs = theorem1_violations(rule, 2)
+    v = find_counterexample(
+        rule, max_darts, 2, check="topology", method="bounded", minimise=False, timeout=timeout
+    )
+    return (not vs, _clauses(vs), v.kind, getattr(v, "method", ""))
+
+
+#: the group of rules counted, not run, when ``shortcut`` is on
+NEVER = "never applicable: a removed node lacks an arc label in L (counted, not run)"
+
+
+def check_family_l(
+    k: int,
+    a: int,
+    b: int,
+    index: int,
+    max_darts: int = 8,
+    timeout: float = 60.0,
+    shortcut: bool = True,
+    weight: int = 1,
+) -> dict:
+    """The census job of family ``(k, a, b)`` and the *index*-th L of
+    :func:`l_orbits`: every R, checker against solver.  Returns the campaign's
+    ``call`` mapping (``verdict``, ``detail``, ``payload``).
+
+    With *shortcut*, an L with a removed node lacking an arc label is not run: each of
+    its rules is counted rejected (the removed-node clause reads exactly that) and
+    consistent (never applicable: the solver's static analysis says the same); the
+    small census runs both ways and compares.  *weight* 2 says the job stands for its
+    0↔2 mirror L too (counted twice)."""
+    L, stab = l_orbits(k, a)[index]
+    counts: Counter[str] = Counter()
+    unsound: list[str] = []
+    unknown: list[str] = []
+    stricter: dict[str, list[str]] = {}
+    counted: dict[str, int] = {}
+    if shortcut and not applicable_l(k, a, L):
+        n = sum(1 for _R in _r_canonical(k, b, stab))
+        counts.update(rules=n, accepted=0, consistent=n, unknown=0)
+        counted[NEVER] = n
+        return {
+            "verdict": "proved",
+            "detail": f"{n} rules, never applicable (counted)",
+            "payload": {
+                "family": [k, a, b],
+                "counts": dict(counts),
+                "unsound": [],
+                "unknown": [],
+                "stricter": {},
+                "counted": counted,
+                "weight": weight,
+            },
+        }
+    for R in _r_canonical(k, b, stab):
+        code = encode(k, a, b, L, R)
+        ok, clauses, verdict, method = check_rule(code, max_darts, timeout)
+        counts["rules"] += 1
+        counts["accepted"] += ok
+        counts["consistent"] += verdict == "proved"
+        counts["unknown"] += verdict == "unknown"
+        if verdict == "unknown":
+            unknown.append(code)
+        elif ok and verdict == "counterexample":
+            unsound.append(code)
+        elif not ok and verdict == "proved":
+            why = "never applicable" if method == "static" else "applicable"
+            stricter.setdefault(f"{why}: {clauses}", []).append(code)
+    verdict = "counterexample" if unsound else ("unknown" if unknown else "proved")
+    return {
+        "verdict": verdict,
+        "detail": f"{counts['rules']} rules, {counts['accepted']} accepted, {counts['consistent']} consistent",
+        "payload": {
+            "family": [k, a, b],
+            "counts": dict(counts),
+            "unsound": unsound,
+            "unknown": unknown,
+            "stricter": stricter,
+            "counted": counted,
+            "weight": weight,
+        },
+    }
+
+
+def census_jobs(
+    max_nodes: int = 3,
+    max_darts: int = 8,
+    *,
+    fams: Iterable[tuple[int, int, int]] | None = None,
+    timeout: float = 60.0,
+    shortcut: bool = True,
+    mirror: bool = True,
+) -> list[Any]:
+    """The campaign jobs of the census (smallest families first).
+
+    With *mirror*, one job per pair {L, its 0↔2 mirror}: exchanging labels 0 and 2 maps
+    2-G-maps to 2-G-maps, derivations to derivations and Thm 1's conditions to
+    themselves (the 0202 cycle read backwards is the 2020 cycle), so a rule and its
+    mirror have the same two verdicts; the small census checks it by running both."""
+    from gmaprewrite.smt.campaign import Job
+
+    chosen = list(fams) if fams is not None else families(max_nodes)
+    chosen.sort(key=lambda f: (max(f[0] + f[1], f[0] + f[2]), f[0] + f[1] + f[2], f))
+    jobs = []
+    for k, a, b in chosen:
+        for i, m in enumerate(mirrors(k, a)):
+            if mirror and m < i:
+                continue  # its mirror's job counts it
+            w = 2 if mirror and m > i else 1
+            opts = (("k", k), ("a", a), ("b", b), ("index", i), ("max_darts", max_darts))
+            opts += (("timeout", timeout), ("shortcut", shortcut), ("weight", w))
+            jobs.append(
+                Job("py:proofs.census:check_family_l", "call", max_darts, timeout * 100, opts)
+            )
+    return jobs
+
+
+# -- tables ---------------------------------------------------------------------------------
+def census_rows(rows: Iterable[Any]) -> dict[tuple[int, int, int], dict]:
+    """Per family, the merged payloads of finished census rows."""
+    out: dict[tuple[int, int, int], dict] = {}
+    for r in rows:
+        data = r.data() if hasattr(r, "data") else json.loads(r.payload)
+        if not data or "family" not in data:
+            continue
+        fam = tuple(data["family"])
+        acc = out.setdefault(
+            fam,
+            {
+                "counts": Counter(),
+                "unsound": [],
+                "unknown": [],
+                "stricter": {},
+                "counted": Counter(),
+                "jobs": 0,
+            },
+        )
+        w = int(data.get("weight", 1))
+        acc["jobs"] += 1
+        acc["counts"].update({c: w * n for c, n in data["counts"].items()})
+        acc["counted"].update({c: w * n for c, n in data.get("counted", {}).items()})
+
+        def both(codes: list[str], w: int = w) -> list[str]:
+            return codes if w == 1 else [*codes, *map(mirror_code, codes)]
+
+        acc["unsound"] += both(data["unsound"])
+        acc["unknown"] += both(data["unknown"])
+        for why, codes in data["stricter"].items():
+            acc["stricter"].setdefault(why, []).extend(both(codes))
+    return out
+
+
+def summarise(
+    per_family: dict[tuple[int, int, int], dict],
+    expected_jobs: dict[tuple[int, int, int], int] | None = None,
+) -> str:
+    """The census table (Markdown): per family and in all, rules, accepted by the
+    conditions, consistent up to the bound, and the differences."""
+    head = "| family (k, a, b) | jobs | rules | accepted | consistent | accepted but inconsistent | consistent but rejected (never applicable / applicable) | unknown |"
+    lines = [head, "|" + "---|" * 8]
+    tot: Counter[str] = Counter()
+    for fam in sorted(per_family):
+        acc = per_family[fam]
+        c = acc["counts"]
+        never = sum(len(v) for k, v in acc["stricter"].items() if k.startswith("never"))
+        never += sum(acc["counted"].values())
+        appl = sum(len(v) for k, v in acc["stricter"].items() if k.startswith("applicable"))
+        jobs = f"{acc['jobs']}" + (f"/{expected_jobs[fam]}" if expected_jobs else "")
+        lines.append(
+            f"| {fam} | {jobs} | {c['rules']} | {c['accepted']} | {c['consistent']} | {len(acc['unsound'])} | {never} / {appl} | {c['unknown']} |"
+        )
+        tot.update(c)
+        tot["never"] += never
+        tot["appl"] += appl
+        tot["unsound"] += len(acc["unsound"])
+    lines.append(
+        f"| **all** | | **{tot['rules']}** | **{tot['accepted']}** | **{tot['consistent']}** | **{tot['unsound']}** | **{tot['never']} / {tot['appl']}** | **{tot['unknown']}** |"
+    )
+    return "\n".join(lines)
+
+
+def differences(per_family: dict[tuple[int, int, int], dict], *, listed: int | None = None) -> str:
+    """The rules where the conditions and the solver differ, grouped by the clauses
+    that reject them (Markdown); ``listed`` caps the examples per group."""
+    groups: dict[str, list[str]] = {}
+    unsound: list[str] = []
+    counted: Counter[str] = Counter()
+    for acc in per_family.values():
+        counted.update(acc["counted"])
+        unsound += acc["unsound"]
+        for why, codes in acc["stricter"].items():
+            groups.setdefault(why, []).extend(codes)
+    out = []
+    if unsound:
+        out.append(f"### Accepted by the conditions but inconsistent: {len(unsound)}\n")
+        out += [f"- `{c}` — {describe(c)}" for c in sorted(unsound)]
+    else:
+        out.append("### Accepted by the conditions but inconsistent: none\n")
+    out.append("")
+    for why, n in counted.items():
+        out.append(f"### Consistent but rejected — {why}: {n}\n")
+        out.append(
+            "- every rule with a removed node that has no arc of some label in L: the "
+            "dangling condition fails on every G-map, and the removed-node clause rejects it"
+        )
+        out.append("")
+    for why in sorted(groups, key=lambda w: (not w.startswith("applicable"), -len(groups[w]), w)):
+        codes = sorted(groups[why])
+        out.append(f"### Consistent but rejected — {why}: {len(codes)}\n")
+        shown = codes if listed is None else codes[:listed]
+        out += [f"- `{c}` — {describe(c)}" for c in shown]
+        if len(shown) < len(codes):
+            out.append(f"- … {len(codes) - len(shown)} more (every one is in the results store)")
+        out.append("")
+    return "\n".join(out)
+
+
+def plot(per_family: dict[tuple[int, int, int], dict], path: str) -> None:
+    """A bar chart per family: rules, consistent, accepted (log scale)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fams = sorted(per_family)
+    xs = range(len(fams))
+    series = [
+        ("rules", [per_family[f]["counts"]["rules"] for f in fams]),
+        ("consistent up to N darts", [per_family[f]["counts"]["consistent"] for f in fams]),
+        ("accepted by Thm 1's conditions", [per_family[f]["counts"]["accepted"] for f in fams]),
+    ]
+    fig, ax = plt.subplots(figsize=(max(6, 0.45 * len(fams)), 4))
+    w = 0.28
+    for j, (label, ys) in enumerate(series):
+        ax.bar([x + (j - 1) * w for x in xs], [max(y, 0.8) for y in ys], w, label=label)
+    ax.set_yscale("log")
+    ax.set_xticks(list(xs))
+    ax.set_xticklabels([f"{k},{a},{b}" for k, a, b in fams], rotation=70, fontsize=7)
+    ax.set_xlabel("family (preserved, removed, added nodes)")
+    ax.set_ylabel("rules (log)")
+    ax.set_title("Census of 2D topological rules: Theorem 1's conditions vs the solver")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, metadata={"Software": None})
+    plt.close(fig)
+
+
+# -- the independent brute force (test suite, small bounds) --------------------------------
+def brute_force_consistent(code: str, max_darts: int) -> bool:
+    """Consistency of a census rule by enumeration, without the solver: every 2-G-map
+    of at most *max_darts* darts (every component meeting the match, up to
+    isomorphism fixing it — :func:`proofs._common.completions`), every injective match
+    at the identity, the rule applied by hand (delete, then add; dangling checked) and
+    the result checked with :func:`gmaprewrite.gmap.constraints.is_gmap`."""
+    from gmaprewrite.category import Graph
+    from gmaprewrite.gmap.constraints import is_gmap
+
+    from ._common import completions
+
+    rule = rule_of(code)
+    L, K, R = rule.L, rule.K, rule.R
+    # a node of L with two arcs of one label never matches (not possible here: involutions)
+    for G in completions(L, 2, max(max_darts, len(L.nodes))):
+        removed = [x for x in L.nodes if not K.has_node(x)]
+        # dangling: every G-arc at a removed node must be an L-arc
+        l_arcs = {(s, lab, t) for _e, s, t, lab in L.arc_items()}
+        g_arcs = [(s, lab, t) for _e, s, t, lab in G.arc_items()]
+        if any(
+            (s in removed or t in removed) and (s, lab, t) not in l_arcs for s, lab, t in g_arcs
+        ):
+            continue
+        deleted = l_arcs - {(s, lab, t) for _e, s, t, lab in K.arc_items()}
+        kept = [
+            (s, t, lab)
+            for s, lab, t in g_arcs
+            if (s, lab, t) not in deleted and s not in removed and t not in removed
+        ]
+        added_arcs = {(s, t, lab) for _e, s, t, lab in R.arc_items()} - {
+            (s, t, lab) for _e, s, t, lab in K.arc_items()
+        }
+        nodes = [x for x in G.nodes if x not in removed] + [x for x in R.nodes if not K.has_node(x)]
+        arcs = {}
+        for n, (s, t, lab) in enumerate([*kept, *sorted(added_arcs)]):
+            arcs[(s, lab, t, n)] = (s, t)
+        labels = {e: e[1] for e in arcs}
+        H = Graph(nodes, arcs, None, labels)
+        if not is_gmap(H, 2):
+            return False
+    return True
+
+
+# -- command line ---------------------------------------------------------------------------
+def _parse_families(text: str) -> list[tuple[int, int, int]]:
+    return [tuple(int(x) for x in part.split(",")) for part in text.split(";") if part.strip()]  # type: ignore[misc]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    from gmaprewrite.smt.campaign import add_runner_arguments, run_campaign
+    from gmaprewrite.smt.progress import progress_printer
+    from gmaprewrite.smt.store import ResultStore
+
+    ap = argparse.ArgumentParser(
+        description=(__doc__ or "").splitlines()[0],
+        epilog=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    ap.add_argument("--max-nodes", type=int, default=3, help="nodes of L and of R (default 3)")
+    ap.add_argument("--max-darts", type=int, default=8, help="bound of the solver (default 8)")
+    ap.add_argument("--timeout", type=float, default=60.0, help="seconds per solver call")
+    ap.add_argument("--families", default=None, help="'k,a,b;k,a,b' (default: every family)")
+    ap.add_argument("--table", default=None, help="write the Markdown table and differences here")
+    ap.add_argument("--plot", default=None, help="write the plot (PNG) here")
+    ap.add_argument("--report-only", action="store_true", help="read the store, run nothing")
+    add_runner_arguments(ap)
+    args = ap.parse_args(argv)
+    fams = _parse_families(args.families) if args.families else None
+    jobs = census_jobs(args.max_nodes, args.max_darts, fams=fams, timeout=args.timeout)
+    t0 = time.perf_counter()
+    if args.report_only:
+        if not args.store:
+            ap.error("--report-only reads a --store")
+        keys = {j.key for j in jobs}
+        with ResultStore(args.store) as st:
+            rows = [r for r in st.rows() if r.key in keys]
+    else:
+        with progress_printer("census") as bar:
+            rows = run_campaign(
+                jobs, scheduler=args.scheduler, workers=args.workers, store=args.store, progress=bar
+            )
+    expected = Counter(
+        (dict(j.options)["k"], dict(j.options)["a"], dict(j.options)["b"]) for j in jobs
+    )
+    per = census_rows(r for r in rows if r.verdict != "lost")
+    table = summarise(per, dict(expected))
+    missing = len(jobs) - sum(acc["jobs"] for acc in per.values())
+    print(table)
+    print(f"\n{len(jobs) - missing}/{len(jobs)} jobs done ({time.perf_counter() - t0:.1f} s)")
+    if args.table:
+        with open(args.table, "w", encoding="utf-8") as f:
+            f.write(table + "\n\n" + differences(per) + "\n")
+    if args.plot and per:
+        plot(per, args.plot)
+    unsound = sum(len(acc["unsound"]) for acc in per.values())
+    unknown = sum(acc["counts"]["unknown"] for acc in per.values())
+    return 1 if unsound or unknown or missing else 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

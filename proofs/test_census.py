@@ -1,0 +1,90 @@
+"""The census at small bounds: the solver's verdicts against an independent brute force,
+the reductions (counted never-applicable rules, 0↔2 mirrors, K variants) against the
+unreduced run, and the store-backed command line."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from gmaprewrite.smt.campaign import run_campaign
+
+from . import census as c
+
+
+def _rules(fams):
+    for k, a, b in fams:
+        for L, stab in c.l_orbits(k, a):
+            for R in c._r_canonical(k, b, stab):
+                yield c.encode(k, a, b, L, R)
+
+
+def test_counts_of_the_enumeration():
+    assert [sum(1 for _ in _rules([f])) for f in c.families(1)] == [1, 8, 8, 64, 64]
+    # one rule per isomorphism class: the classes of every labelled (L, R), counted apart
+    for k, a, b in [(2, 0, 0), (1, 1, 1), (0, 2, 1)]:
+        classes = {
+            c.canonical(k, a, b, L, R) for L in c.structures(k + a) for R in c.structures(k + b)
+        }
+        listed = [c.decode(code)[3:] for code in _rules([(k, a, b)])]
+        assert len(listed) == len(set(listed)) == len(classes)
+        assert set(listed) == classes
+
+
+def test_solver_verdicts_equal_an_independent_brute_force():
+    verdicts = Counter()
+    sample = [*_rules(c.families(1)), *list(_rules([(2, 0, 0), (1, 1, 0)]))[::40]]
+    for code in sample:
+        accepted, _clauses, verdict, _m = c.check_rule(code, 4, 30.0)
+        brute = c.brute_force_consistent(code, 4)
+        assert (verdict == "proved") == brute, code
+        assert brute or not accepted, f"Thm 1 accepts the inconsistent {code}"
+        verdicts[verdict, accepted] += 1
+    # every kind occurs: the comparison can fail
+    assert verdicts["counterexample", False] and verdicts["proved", True]
+    assert verdicts["proved", False]
+
+
+def _per_family(fams, **kw):
+    jobs = c.census_jobs(2, 4, fams=fams, **kw)
+    rows = run_campaign(jobs, scheduler="serial")
+    return {
+        f: (
+            dict(acc["counts"]),
+            sum(acc["counted"].values()) + sum(map(len, acc["stricter"].values())),
+        )
+        for f, acc in c.census_rows(rows).items()
+    }
+
+
+def test_the_reductions_change_no_count():
+    fams = [(0, 1, 1), (1, 1, 0), (0, 2, 0)]
+    assert _per_family(fams) == _per_family(fams, shortcut=False, mirror=False)
+
+
+def test_mirrors_have_the_same_verdicts_and_k_variants_the_same_checker_verdict():
+    for code in list(_rules([(2, 0, 0), (1, 1, 1)]))[::97]:
+        m = c.mirror_code(code)
+        assert c.check_rule(code, 6, 30.0)[::2] == c.check_rule(m, 6, 30.0)[::2], code
+        assert c.k_variants_agree(code), code
+    assert c.mirror_code(c.mirror_code("2,0,0|1,0;-1,1;-1,1|0,1;-1,1;-1,1")) == (
+        "2,0,0|1,0;-1,1;-1,1|0,1;-1,1;-1,1"
+    )
+
+
+def test_the_command_line_resumes_from_its_store_and_writes_table_and_plot(tmp_path, capsys):
+    db, md, png = tmp_path / "c.sqlite", tmp_path / "census.md", tmp_path / "census.png"
+    args = ["--max-nodes", "1", "--max-darts", "6", "--scheduler", "serial", "--store", str(db)]
+    assert c.main([*args, "--table", str(md), "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "| **all** | | **145** |" in out and "jobs done" in out
+    assert (
+        png.stat().st_size > 1000
+        and "Accepted by the conditions but inconsistent: none" in md.read_text()
+    )
+    from gmaprewrite.smt.store import ResultStore
+
+    with ResultStore(db) as st:
+        n = len(st.rows())
+        assert c.main([*args, "--report-only"]) == 0
+        assert c.main(args) == 0  # nothing left to run
+        assert len(st.rows()) == n and st.runs()[-1][3] == n
