@@ -103,7 +103,10 @@ def main_for(
     Options offered are those *run* accepts: ``--max-darts N`` always; ``--timeout S``
     (per solver call), ``--budget S`` (wall-clock budget of an exhaustive enumeration; a
     run that reaches it fails, it is not exhaustive), ``--limit K`` (maps per scheme: a
-    sample, not a proof), ``--names A,B`` (schemes to run).  Progress goes to stderr.
+    sample, not a proof), ``--names A,B`` (schemes to run); ``--workers N``,
+    ``--scheduler ADDR``, ``--store PATH`` (the exhaustive modules: one Dask job per
+    scheme, :func:`gmaprewrite.smt.campaign.run_campaign`, resumable from the store).
+    Progress is a bar on a terminal (:mod:`gmaprewrite.smt.progress`), nothing otherwise.
     """
     params = inspect.signature(run).parameters
     accepted = set(params)
@@ -142,6 +145,10 @@ def main_for(
             )
         if "names" in accepted:
             ap.add_argument("--names", default=None, help="comma-separated scheme names")
+        if "runner" in accepted:
+            from gmaprewrite.smt.campaign import add_runner_arguments
+
+            add_runner_arguments(ap)
         args = ap.parse_args(argv)
         if args.max_darts < 1:
             ap.error(f"--max-darts must be at least 1, not {args.max_darts}")
@@ -151,10 +158,19 @@ def main_for(
                 kw[opt] = getattr(args, opt)
         if "names" in accepted and args.names:
             kw["names"] = tuple(x.strip() for x in args.names.split(",") if x.strip())
-        if "progress" in accepted:
-            kw["progress"] = lambda msg: print(msg, file=sys.stderr, flush=True)
+        if "runner" in accepted and (args.workers or args.scheduler or args.store):
+            kw["runner"] = {
+                "scheduler": args.scheduler,
+                "workers": args.workers,
+                "store": args.store,
+            }
         t0 = time.perf_counter()
-        rep = run(args.max_darts, **kw)
+        from gmaprewrite.smt.progress import progress_printer
+
+        with progress_printer(doc.strip().split("(")[0][:30].strip() or "proof") as bar:
+            if "progress" in accepted:
+                kw["progress"] = bar
+            rep = run(args.max_darts, **kw)
         print(rep.table())
         print(f"({time.perf_counter() - t0:.1f} s)")
         return 0 if rep.ok else 1

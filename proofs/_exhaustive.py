@@ -50,7 +50,7 @@ from gmaprewrite.schemes.scheme import complete_scheme
 
 from ._common import Free, completions, free_algebra, free_labels
 
-__all__ = ["Tally", "enumerate_lemmas", "schemes_for_lemmas"]
+__all__ = ["Tally", "enumerate_lemmas", "schemes_for_lemmas", "tally_job"]
 
 
 @dataclass
@@ -109,16 +109,76 @@ def enumerate_lemmas(
     *,
     budget: float | None = None,
     progress: Callable[[str], None] | None = None,
+    runner: dict[str, Any] | None = None,
 ) -> tuple[Tally, ...]:
     """Run every scheme on every kernel match into every small map (module docstring).
 
     *budget* is a wall-clock allowance in seconds for the whole enumeration: the schemes
     not finished when it runs out are marked ``stopped="budget"`` (the report then fails:
     a run that did not finish is not a proof).  *progress* receives one line per scheme.
-    Runs without budget or progress are cached (several proof modules share one run)."""
+    Runs without budget or progress are cached (several proof modules share one run).
+
+    *runner* (``scheduler``, ``workers``, ``store``: the arguments of
+    :func:`gmaprewrite.smt.campaign.run_campaign`) runs one job per scheme on Dask,
+    resumable from the store; *budget* then becomes each scheme's allowance."""
+    if runner is not None:
+        return _enumerate_jobs(max_darts, limit, names, budget, progress, runner)
     if budget is None and progress is None:
         return _enumerate_cached(max_darts, limit, names)
     return _enumerate(max_darts, limit, names, budget, progress)
+
+
+def tally_job(
+    name: str, max_darts: int, limit: int | None = None, budget: float | None = None
+) -> dict[str, Any]:
+    """One scheme's enumeration as a campaign ``call`` job (payload: its :class:`Tally`)."""
+    scheme = schemes_for_lemmas()[name]
+    deadline = None if budget is None else time.perf_counter() + budget
+    tally = _one(name, scheme, max_darts, limit, deadline)
+    return {
+        "verdict": "proved" if not tally.failures else "counterexample",
+        "detail": f"{tally.maps} maps" + (f", stopped: {tally.stopped}" if tally.stopped else ""),
+        "payload": dataclasses.asdict(tally),
+    }
+
+
+def _enumerate_jobs(
+    max_darts: int,
+    limit: int | None,
+    names: tuple[str, ...] | None,
+    budget: float | None,
+    progress: Callable[[str], None] | None,
+    runner: dict[str, Any],
+) -> tuple[Tally, ...]:
+    from gmaprewrite.smt.campaign import Job, run_campaign
+
+    known = schemes_for_lemmas()
+    chosen = list(known) if names is None else list(names)
+    unknown = sorted(set(chosen) - set(known))
+    if unknown:
+        raise UnknownNameError(
+            f"unknown scheme(s) {', '.join(unknown)} for the exhaustive enumeration; "
+            f"known: {', '.join(known)}"
+        )
+    jobs = [
+        Job(
+            "py:proofs._exhaustive:tally_job",
+            "call",
+            max_darts,
+            budget or 3600.0,
+            (("name", nm), ("max_darts", max_darts), ("limit", limit), ("budget", budget)),
+        )
+        for nm in chosen
+    ]
+    rows = run_campaign(jobs, progress=progress, **runner)
+    out = []
+    for nm, row in zip(chosen, rows):
+        data = row.data()
+        if not data:  # lost or failed: not a proof
+            out.append(Tally(nm, stopped=f"job {row.verdict}: {row.detail}", limited=True))
+            continue
+        out.append(Tally(**data))
+    return tuple(out)
 
 
 @lru_cache(maxsize=8)
@@ -250,6 +310,7 @@ def exhaustive_report(
     names: tuple[str, ...] | None = None,
     budget: float | None = None,
     progress: Callable[[str], None] | None = None,
+    runner: dict[str, Any] | None = None,
 ):
     """A report over :func:`enumerate_lemmas`: for each result, ``"holds"`` (no failure
     wherever the hypotheses held) or ``"fails"`` (a failure is expected: a finding).
@@ -258,7 +319,9 @@ def exhaustive_report(
     *budget* fails with a line saying which schemes were not finished."""
     from ._common import Report
 
-    tallies = enumerate_lemmas(max_darts, limit, names, budget=budget, progress=progress)
+    tallies = enumerate_lemmas(
+        max_darts, limit, names, budget=budget, progress=progress, runner=runner
+    )
     sampled = any(t.stopped == "limit" for t in tallies)
     kind = f"a sample of at most {limit} maps per scheme" if sampled else "exhaustive"
     rep = Report(f"{title} (maps of at most max(N, |L|+2) darts, N = {max_darts}; {kind})")
@@ -275,7 +338,7 @@ def exhaustive_report(
     limited = [t.scheme for t in tallies if t.stopped == "limit"]
     if limited:
         rep.notes.append(f"map limit {limit} reached for: {', '.join(limited)}")
-    unfinished = [t.scheme for t in tallies if t.stopped == "budget"]
+    unfinished = [t.scheme for t in tallies if t.stopped and t.stopped != "limit"]
     if unfinished:
         rep.add(
             "enumeration",
@@ -305,9 +368,17 @@ def exhaustive_proof(
         limit: int | None = None,
         names: tuple[str, ...] | None = None,
         progress: Callable[[str], None] | None = None,
+        runner: dict[str, Any] | None = None,
     ) -> Report:
         return exhaustive_report(
-            title, results, max_darts, limit=limit, names=names, budget=budget, progress=progress
+            title,
+            results,
+            max_darts,
+            limit=limit,
+            names=names,
+            budget=budget,
+            progress=progress,
+            runner=runner,
         )
 
     return run, main_for(run, doc, default)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from typing import Any
 
 from gmaprewrite.gmap.topological import cell_counts
 from gmaprewrite.schemes.library import load_library
@@ -40,6 +41,7 @@ def run(
     solver_names: tuple[str, ...] | None = None,
     budget: float | None = None,
     progress: Callable[[str], None] | None = None,
+    runner: dict[str, Any] | None = None,
 ) -> Report:
     rep = exhaustive_report(
         "Lemma 2",
@@ -53,6 +55,7 @@ def run(
         names=names,
         budget=budget,
         progress=progress,
+        runner=runner,
     )
     bound = solver_bound or max(12, max_darts)
     lib = load_library()

@@ -109,3 +109,27 @@ def test_every_case_counts_for_the_extension_existing() -> None:
     rep = lemma1.run(4, limit=3, names=("fold_edge",))
     line = next(x for x in rep.lines if x.subject == "Def 10 (extension exists)")
     assert line.detail.startswith("3 cases in 1 schemes")
+
+
+def test_an_exhaustive_module_on_the_campaign_runner_equals_the_plain_run(tmp_path) -> None:
+    from gmaprewrite.smt.store import ResultStore
+
+    names = ("translate_vertex", "gap:split_colours")
+    plain = lemma3.run(4, limit=20, names=names)
+    runner = {"scheduler": "serial", "store": tmp_path / "p.sqlite"}
+    ran = lemma3.run(4, limit=20, names=names, runner=runner)
+    again = lemma3.run(4, limit=20, names=names, runner=runner)  # read from the store
+    assert ran.table() == plain.table() == again.table()
+    with ResultStore(tmp_path / "p.sqlite") as st:
+        assert len(st.rows()) == 2 and [r[3] for r in st.runs()] == [0, 2]
+
+
+def test_the_proof_command_line_takes_the_runner_options(tmp_path, capsys) -> None:
+    db = tmp_path / "p.sqlite"
+    argv = ["--max-darts", "4", "--limit", "5", "--names", "translate_vertex"]
+    assert lemma1.main([*argv, "--scheduler", "serial", "--store", str(db)]) == 0
+    assert "Lemma 1" in capsys.readouterr().out
+    from gmaprewrite.smt.store import ResultStore
+
+    with ResultStore(db) as st:
+        assert [r.rule for r in st.rows()] == ["py:proofs._exhaustive:tally_job"]

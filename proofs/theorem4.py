@@ -83,6 +83,7 @@ def run(
     names: tuple[str, ...] | None = None,
     budget: float | None = None,
     progress: Callable[[str], None] | None = None,
+    runner: dict[str, Any] | None = None,
 ) -> Report:
     rep = Report(
         f"Theorem 4 — embedding consistency preservation of instantiation (N = {max_darts})"
@@ -189,6 +190,7 @@ def run(
         limit=limit,
         budget=budget,
         progress=progress,
+        runner=runner,
     )
     for line in ex.lines:
         line.subject = "exhaustive: " + line.subject
