@@ -369,7 +369,7 @@ def _run(
         index.setdefault(job.key, []).append(k)
     done_before: dict[str, StoredRow] = {}
     if st is not None:
-        done_before = {r.key: r for r in st.rows() if r.key in index}
+        done_before = {r.key: r for r in st.rows() if r.key in index and r.verdict != "error"}
     todo = [key for key in index if key not in done_before]
     for key, s in done_before.items():
         for k in index[key]:

@@ -24,7 +24,8 @@ Tables (SQLite through the standard library's :mod:`sqlite3`):
     one line per campaign run (``run``, ``started``, ``jobs``, ``skipped``).
 
 A job lost for good (its workers kept dying) gets no row: it is reported by the
-campaign as ``lost`` and redone by the next run.
+campaign as ``lost`` and redone by the next run; an ``error`` row (the job raised) is
+kept for the record but redone by the next run, whose row replaces it.
 
 Examples
 --------
@@ -155,13 +156,17 @@ class ResultStore:
 
     def record(self, row: StoredRow) -> None:
         """Append *row* now (one committed transaction); a row already there for the
-        same key is kept (a job finished twice keeps its first row)."""
+        same key is kept (a job finished twice keeps its first row), unless it is an
+        ``error`` row: an error (an exception in the job, e.g. a broken install on a
+        worker) is not a result, the next run redoes the job and its row replaces it."""
         if not row.finished:
             row = StoredRow(**{**asdict(row), "finished": time.time()})
+        cols = ", ".join(map(_quote, _COLUMNS))
+        update = ", ".join(f"{_quote(c)} = excluded.{_quote(c)}" for c in _COLUMNS if c != "key")
         with self._lock:
             self._db.execute(
-                f"INSERT OR IGNORE INTO rows ({', '.join(map(_quote, _COLUMNS))}) "
-                f"VALUES ({', '.join('?' * len(_COLUMNS))})",
+                f"INSERT INTO rows ({cols}) VALUES ({', '.join('?' * len(_COLUMNS))}) "
+                f"ON CONFLICT(key) DO UPDATE SET {update} WHERE rows.verdict = 'error'",
                 [getattr(row, c) for c in _COLUMNS],
             )
 
@@ -175,9 +180,9 @@ class ResultStore:
 
     # -- reading ------------------------------------------------------------------------
     def finished_keys(self) -> set[str]:
-        """The keys of every job with a row."""
+        """The keys of every finished job (a row that is not an ``error``)."""
         with self._lock:
-            return {k for (k,) in self._db.execute("SELECT key FROM rows")}
+            return {k for (k,) in self._db.execute("SELECT key FROM rows WHERE verdict != 'error'")}
 
     def rows(self, run: int | None = None) -> list[StoredRow]:
         """Every row (of one *run* if given), in the order they were finished."""

@@ -25,3 +25,10 @@ def die_once(marker: str) -> dict:
         time.sleep(1.0)  # the start event reaches the scheduler first
         os._exit(1)
     return {"verdict": "proved", "detail": "second start", "payload": {"pid": p.read_text()}}
+
+
+def fails_until(marker: str) -> dict:
+    """Raise until the marker file exists (a broken worker install, then fixed)."""
+    if not Path(marker).exists():
+        raise RuntimeError("not yet")
+    return {"verdict": "proved", "detail": "fixed", "payload": None}

@@ -96,3 +96,20 @@ def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(tmp_path):
     assert set(runs) == {str(k) for k in range(20)}
     # only the job running at the kill (if any) ran twice
     assert sum(c - 1 for c in runs.values()) <= 1
+
+
+def test_an_error_row_is_redone_by_the_next_run_and_replaced(tmp_path):
+    db = tmp_path / "c.sqlite"
+    marker = tmp_path / "fixed"
+    job = Job(
+        "py:tests.smt._campaign_jobs:fails_until", "call", 0, 10.0, (("marker", str(marker)),)
+    )
+    (first,) = run_campaign([job], scheduler="serial", store=db)
+    assert first.verdict == "error" and "not yet" in first.detail
+    marker.write_text("")
+    (second,) = run_campaign([job], scheduler="serial", store=db)
+    (third,) = run_campaign([job], scheduler="serial", store=db)
+    assert second.verdict == third.verdict == "proved"
+    with ResultStore(db) as st:
+        assert [r.verdict for r in st.rows()] == ["proved"] and st.finished_keys() == {job.key}
+        assert [r[3] for r in st.runs()] == [0, 0, 1]
