@@ -787,7 +787,37 @@ def _cmd_verify(args: argparse.Namespace) -> int:
                 print(f"  written {f}")
         elif isinstance(result, Unknown) and worst == EXIT_OK:
             worst = EXIT_VIOLATION  # inconclusive is never a pass
+        _overlap_warnings(scheme, out)
     return worst
+
+
+def _overlap_warnings(scheme: Any, out: Path) -> None:
+    """The Lemma 2 warnings of ``verify``: each pair of L-orbits that can overlap, with
+    its witness map written like a counterexample (``.gmap`` and a picture).  A warning
+    is not a failure: ``apply`` refuses exactly the matches whose overlap is harmful."""
+    from .checks.overlap import overlap_risks
+
+    for r in overlap_risks(scheme):
+        print(f"  Lemma 2 ({'harmful' if r.harmful else 'harmless'}): {r.message()}")
+        if r.witness is not None:
+            tag = "-".join(str(x) for x in (r.embedding.name, *r.nodes))
+            for f in save_witness(r.witness, out, f"{scheme.name}-overlap-{tag}"):
+                print(f"  written {f}")
+
+
+def save_witness(W: Any, out: Path, name: str) -> list[Path]:
+    """Write an overlap witness (a :class:`~gmaprewrite.gmap.GMapGraph`) into *out* as
+    ``NAME.gmap`` and ``NAME.png``, as counterexamples are written."""
+    from . import draw
+    from .gmap import io as gio
+    from .gmap.store import GMap
+
+    out.mkdir(parents=True, exist_ok=True)
+    p = out / f"{name}.gmap"
+    gio.write(GMap.from_graph(W.graph, W.dimension, W.embeddings), p)
+    pic = out / f"{name}.png"
+    draw.save(W.graph, pic, title=f"{name}: overlap witness")
+    return [p, pic]
 
 
 def _verify_orbit_rules(args: argparse.Namespace, chosen: Sequence[Any]) -> int:

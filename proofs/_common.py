@@ -353,6 +353,7 @@ def try_sew(alpha: dict[int, dict[int, int]], n: int, i: int, u: int, v: int) ->
             return False
     for x, y in phi.items():
         alpha[i][x] = y
+        alpha[i][y] = x  # an involution: the reverse link too
     return True
 
 

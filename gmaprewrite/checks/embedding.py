@@ -63,7 +63,28 @@ def _braces(G: Graph, nodes: Iterable[Node]) -> str:
     return "{" + ", ".join(fmt(v) for v in sorted_nodes(G, nodes)) + "}"
 
 
-def extension_classes(rule: Any, o: Any) -> dict[str, dict[Node, Node]]:
+def _merged(
+    G: Graph, reps: dict[Node, Node], merge: Iterable[tuple[Node, Node]]
+) -> dict[Node, Node]:
+    """*reps* (``{node: representative}``) with the classes of each pair united (the
+    first node in G's order represents a united class)."""
+    pairs = [(a, b) for a, b in merge if a in reps and b in reps]
+    if not pairs:
+        return reps
+    order = {v: k for k, v in enumerate(G.nodes)}
+    out = dict(reps)
+    for a, b in pairs:
+        ra, rb = out[a], out[b]
+        if ra == rb:
+            continue
+        keep, drop = sorted((ra, rb), key=order.__getitem__)
+        out = {v: (keep if r == drop else r) for v, r in out.items()}
+    return out
+
+
+def extension_classes(
+    rule: Any, o: Any, merge: Iterable[tuple[Node, Node]] = ()
+) -> dict[str, dict[Node, Node]]:
     """The ⟨o⟩-classes of K and R *as the topological extension can join them*.
 
     Two R-nodes of different R⟨o⟩-orbits end up in one orbit of R⊕m when a path of the
@@ -91,12 +112,17 @@ def extension_classes(rule: Any, o: Any) -> dict[str, dict[Node, Node]]:
     >>> classes = extension_classes(lemma3_gap().rule, COL.orbit)
     >>> classes["R"]       # {c, i} and {d, j} are two R-faces, but the extension joins them
     {'c': 'c', 'i': 'c', 'd': 'c', 'j': 'c'}
+
+    *merge* — pairs of L nodes whose ⟨o⟩-orbits the kernel match puts into one orbit of
+    the map (an overlap, Lemma 2): the L-orbits are united first, and so are their
+    open preserved nodes (a path of the map joining two L-orbits leaves and enters the
+    pattern at open preserved nodes: removed nodes have all their arcs in L by Thm 1).
     """
     from ..category.unionfind import UnionFind
 
     L, K, R = rule.L, rule.K, rule.R
     dims = list(as_orbit_type(o).dims)
-    lreps = classes(L, o)
+    lreps = _merged(L, classes(L, o), merge)
     open_by_orbit: dict[Node, list[Node]] = {}
     for v in K.nodes:
         c = label_counts(L, v)
@@ -131,6 +157,7 @@ def embedding_condition_violations(
     kind: str = "label",
     hint: Callable[[Node], str] | None = None,
     through_extension: bool = False,
+    merge: Iterable[tuple[Node, Node]] = (),
 ) -> list[Violation]:
     """The conditions of Thm 2 for one embedding, on labels read by *value*.
 
@@ -158,6 +185,11 @@ def embedding_condition_violations(
     through_extension
         Check the consistency of K and R on the classes of :func:`extension_classes`
         (Thm 4: what K⊕m and R⊕m can join), not only on their own orbits.
+    merge
+        Pairs of L nodes whose ⟨o⟩-orbits a kernel match puts into one orbit of the map
+        (an overlap): L's orbits are read united, and so are the classes of K and R the
+        extension joins (the consequences of an overlap, used by
+        :func:`gmaprewrite.checks.overlap.harmful_overlap_violations`).
 
     Examples
     --------
@@ -177,7 +209,9 @@ def embedding_condition_violations(
         def hint(v: Node) -> str:
             return f"label {fmt(v)} in L with the {name} value of its orbit"
 
+    merge = list(merge)
     reps = {side: classes(G, o) for side, G in (("L", L), ("K", K), ("R", R))}
+    reps["L"] = _merged(L, reps["L"], merge)
 
     # -- embedding consistency -------------------------------------------------------------
     def distinct(members: list[Node], side: str) -> tuple[dict[Any, list[Node]], dict[Any, Any]]:
@@ -215,7 +249,7 @@ def embedding_condition_violations(
     def rule_graph(side: str) -> Graph:
         return {"L": L, "K": K, "R": R}[side]
 
-    joined = extension_classes(rule, o) if through_extension else {}
+    joined = extension_classes(rule, o, merge) if through_extension else {}
     for side, G in (("L", L), ("K", K), ("R", R)):
         groups: dict[Node, list[Node]] = {}
         for v in G.nodes:

@@ -5,8 +5,12 @@
 - the scheme, completed with the map's embeddings exactly as instantiation completes it,
   satisfies Theorem 1 and Theorem 4 for every embedding (checked once per scheme and
   set of embeddings, then cached — :func:`rule_report_for`);
-- the kernel match satisfies the non-overlap condition of Lemma 2 and the dangling
-  condition (checked at every call — :func:`match_violations`).
+- the kernel match satisfies the dangling condition and makes no *harmful* overlap
+  (checked at every call — :func:`match_violations`): an overlap (Lemma 2: two
+  L-orbits matched into one orbit of the map) is refused only when it brings
+  different terms into one orbit (:func:`~gmaprewrite.checks.overlap.overlap_consequences`,
+  Theorem 4's conditions read with the orbits united); a harmless one — the merged
+  orbit keeps one term — is applied, with the guarantee of Theorem 4.
 
 Otherwise it raises :class:`~gmaprewrite.errors.UnsafeRuleError` carrying the report
 (``.report``) and the match's violations (``.match_violations``).  With
@@ -52,7 +56,7 @@ from ..gmap.embedding import embedded_gmap_violations, embedding_violations
 from ..schemes.instantiate import SchemeApplication, apply_scheme
 from ..schemes.scheme import RuleScheme
 from ._cache import cached, scheme_key
-from .overlap import as_kernel_match, match_overlap_violations
+from .overlap import as_kernel_match, harmful_overlap_violations
 from .report import RuleReport, check_rule
 from .schemes import completed_scheme, labelled_embeddings
 
@@ -88,8 +92,10 @@ def rule_report_for(scheme: RuleScheme, G: GMapGraph | None = None) -> RuleRepor
 def match_violations(
     scheme: RuleScheme, G: GMapGraph, match: Morphism | Mapping[Hashable, Hashable]
 ) -> list[Violation]:
-    """Why this kernel match is unsafe: Lemma 2 non-overlap and the dangling condition
-    of the topological rule.
+    """Why this kernel match is unsafe: a harmful overlap (Lemma 2's non-overlap
+    violations whose consequences break Theorem 4's consistency,
+    :func:`~gmaprewrite.checks.overlap.harmful_overlap_violations`) and the dangling
+    condition of the topological rule.
 
     Non-overlap is checked for the embeddings that the scheme, completed with the map's
     embeddings, labels somewhere (:func:`~gmaprewrite.checks.schemes.labelled_embeddings`):
@@ -114,7 +120,7 @@ def match_violations(
         ("labelled-embeddings", scheme_key(scheme), tuple(G.embeddings)),
         lambda: labelled_embeddings(completed_scheme(scheme, G.embeddings)[0]),
     )
-    out = match_overlap_violations(scheme, G, m, embs)
+    out = harmful_overlap_violations(scheme, G, m, embs)
     out += dangling_violations(scheme.rule.l, m)
     return out
 

@@ -88,8 +88,10 @@ __all__ = [
     "can_overlap",
     "complete_partial_gmap",
     "extension_overlap_violations",
+    "harmful_overlap_violations",
     "is_non_overlapping",
     "match_overlap_violations",
+    "overlap_consequences",
     "overlap_risks",
     "overlap_witness",
     "register_overlap_decider",
@@ -153,6 +155,104 @@ def match_overlap_violations(
     else:
         chosen = [as_embedding(e) for e in embeddings]
     return overlap_violations(scheme, G, m, chosen)
+
+
+def overlap_consequences(
+    scheme: RuleScheme,
+    embedding: Embedding | str,
+    pairs: Iterable[tuple[Node, Node]],
+    embeddings: Iterable[Embedding | str] | None = None,
+) -> list[Violation]:
+    """What an overlap does: the Theorem 4 consistency conditions of the (completed)
+    scheme for *embedding*, read with the ⟨o⟩-orbits of each pair of L nodes united —
+    as a kernel match that puts them into one orbit of the map makes the extension.
+
+    Empty means the overlap is **harmless**: every orbit of L⊕m, K⊕m and R⊕m that the
+    union can form still carries one term (normalised with the union: reads of the two
+    orbits are reads of one orbit of the map), so the instance is consistent and,
+    with Theorems 1 and 4 for the scheme, the result is an embedded G-map.  Otherwise
+    the ``"Thm 4 embedding consistency"`` violations name the terms that would meet in
+    one orbit (in the free algebra they differ: the overlap is harmful).
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> from gmaprewrite.examples.objects import POS
+    >>> lib = load_library()
+    >>> [v.clause for v in overlap_consequences(lib["face_stretch"], POS, [("p", "q")])]
+    ['R⊕m']
+    >>> overlap_consequences(lib["flip_flap"], POS, [("pa", "ra")])   # P = R: one term s
+    []
+    """
+    from .embedding import embedding_condition_violations
+    from .schemes import TermNormaliser, completed_scheme
+
+    full, _embs, _ = completed_scheme(scheme, embeddings)
+    if isinstance(embedding, str) and ":" not in embedding:
+        name = embedding
+    else:
+        name = as_embedding(embedding).name
+    emb = full.embeddings_by_name[name]
+    pairs = [tuple(p) for p in pairs]
+    norm = TermNormaliser(full.L, full.embeddings_by_name, merge=pairs, merge_orbits=[emb.orbit])
+    graphs = {"L": full.L, "K": full.K, "R": full.R}
+
+    def value(side: str, v: Node) -> Any:
+        return value_of(graphs[side].node_label(v), name)
+
+    return embedding_condition_violations(
+        full,
+        emb,
+        theorem="Thm 4",
+        value=value,
+        key=norm,
+        show=str,
+        full_match=False,
+        kind="term",
+        through_extension=True,
+        merge=pairs,
+    )
+
+
+def harmful_overlap_violations(
+    scheme: RuleScheme,
+    G: GMapGraph,
+    match: Morphism | Mapping[Hashable, Hashable],
+    embeddings: Iterable[Embedding | str] | None = None,
+) -> list[Violation]:
+    """The overlaps of this kernel match that can make the instance inconsistent.
+
+    The non-overlap violations of :func:`match_overlap_violations`, per embedding,
+    kept only when :func:`overlap_consequences` says the union of the orbits the match
+    joins (all of them, at once) brings different terms into one orbit; a harmless
+    overlap (the merged orbit keeps one term, e.g. an edge flip whose two opposite
+    corners are one vertex) is dropped.  Decided syntactically and exactly in the free
+    algebra: two different normalised terms differ for some values.
+
+    Examples
+    --------
+    >>> from gmaprewrite.examples.negative import fig40
+    >>> ex = fig40()                         # the triangle: p.pos - $v meets q.pos + $v
+    >>> [v.elements for v in harmful_overlap_violations(ex.rule, ex.gmap(), ex.match)]
+    [('o', 'r')]
+    """
+    from ._cache import cached, scheme_key
+
+    ov = match_overlap_violations(scheme, G, match, embeddings)
+    if not ov:
+        return []
+    by_emb: dict[str, list[Violation]] = {}
+    for v in ov:
+        by_emb.setdefault(str(v.clause), []).append(v)
+    out: list[Violation] = []
+    embs = tuple(G.embeddings)
+    for name, vs in by_emb.items():
+        pairs = tuple(tuple(v.elements) for v in vs)
+        key = ("overlap-consequences", scheme_key(scheme), embs, name, pairs)
+        bad = cached(key, lambda n=name, p=pairs: tuple(overlap_consequences(scheme, n, p, embs)))
+        if bad:
+            out += vs
+    return out
 
 
 def is_non_overlapping(
@@ -495,6 +595,7 @@ class OverlapRisk:
     match: Morphism | None = field(default=None, compare=False, repr=False)
     terms: tuple[tuple[str, tuple[str, ...]], ...] = ()
     link_ends: tuple[Node, ...] = ()
+    consequences: tuple[Violation, ...] = field(default=(), compare=False, repr=False)
 
     @property
     def can_overlap(self) -> bool:
@@ -503,8 +604,10 @@ class OverlapRisk:
 
     @property
     def harmful(self) -> bool:
-        """True when the merged orbit would carry two different terms (in L or R)."""
-        return any(len(ts) > 1 for _, ts in self.terms)
+        """True when the merged orbit would carry two different terms (in L or R), or
+        the orbits the extension then joins would (:func:`overlap_consequences`) — the
+        very test :func:`harmful_overlap_violations` applies to a match."""
+        return any(len(ts) > 1 for _, ts in self.terms) or bool(self.consequences)
 
     def message(self) -> str:
         """The warning: "this scheme can overlap on maps where …".
@@ -537,7 +640,11 @@ class OverlapRisk:
         for side, ts in self.terms:
             if len(ts) > 1:
                 conseq.append(f"{side} gives that orbit the terms {' and '.join(ts)}")
-        if conseq:
+        if not conseq and self.consequences:
+            first = self.consequences[0].message
+            conseq.append(f"then {first[:200]}{'…' if len(first) > 200 else ''}")
+            head += "; " + conseq.pop()
+        elif conseq:
             head += "; then " + "; ".join(conseq)
         elif self.terms:
             head += "; harmless: the merged orbit keeps one term"
@@ -599,6 +706,17 @@ def _merged_terms(
                 rterms.setdefault(norm(t), str(t))
     out.append(("R", tuple(rterms.values())))
     return tuple(out)
+
+
+def _effects(
+    scheme: RuleScheme, emb: Embedding, c1: Iterable[Node], c2: Iterable[Node], x: Node, y: Node
+) -> dict[str, Any]:
+    """The ``terms`` and ``consequences`` of an overlap joining the orbits of x and y."""
+    c1, c2 = list(c1), list(c2)
+    return {
+        "terms": _merged_terms(scheme, emb, c1, c2, x, y),
+        "consequences": tuple(overlap_consequences(scheme, emb, [(x, y)])),
+    }
 
 
 def _link_text(path: list[tuple[Node, int, Node]]) -> str:
@@ -779,7 +897,7 @@ def overlap_risks(
                 k1 = base.orbit(v, o)
                 if w in k1:
                     why = "the G-map constraints force the arcs that join them"
-                    out.append(risk("always", why, terms=_merged_terms(full, emb, c1, c2, v, w)))
+                    out.append(risk("always", why, **_effects(full, emb, c1, c2, v, w)))
                     continue
                 k2 = base.orbit(w, o)
                 full1, full2 = base.is_full(k1, o), base.is_full(k2, o)
@@ -805,7 +923,7 @@ def overlap_risks(
                             link=link,
                             witness=W,
                             match=m,
-                            terms=_merged_terms(full, emb, c1, c2, x, y),
+                            **_effects(full, emb, c1, c2, x, y),
                             link_ends=(x, y),
                         )
                     )
@@ -827,7 +945,7 @@ def overlap_risks(
                             "witness found by a registered decider",
                             witness=W,
                             match=m,
-                            terms=_merged_terms(full, emb, c1, c2, v, w),
+                            **_effects(full, emb, c1, c2, v, w),
                         )
                     )
                     continue
@@ -835,7 +953,7 @@ def overlap_risks(
                     risk(
                         "undecided",
                         "both orbits are open in L and no witness was found within the bounds",
-                        terms=_merged_terms(full, emb, c1, c2, v, w),
+                        **_effects(full, emb, c1, c2, v, w),
                     )
                 )
     return out

@@ -42,10 +42,14 @@ from .laws import (
     identity,
 )
 from .model import Sym, model_algebra
-from .overlap import find_overlap
+from .overlap import find_overlap, register_overlap_decider
 from .results import Counterexample, Proved, Unknown, Verdict
 from .search import find_counterexample
 from .semantic import Distinguished, semantic_consistency_violations, terms_equal
+
+# the Z3 overlap decider answers the pairs of orbits the syntactic witness search of
+# gmaprewrite.checks.overlap_risks leaves undecided (time-out: still undecided)
+register_overlap_decider()
 
 __all__ = [
     "BoundedGMap",

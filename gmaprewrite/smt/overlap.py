@@ -34,7 +34,11 @@ from typing import Any
 from .results import Verdict
 from .schemes import scheme_counterexample
 
-__all__ = ["find_overlap", "overlap_decider", "register_overlap_decider"]
+__all__ = ["DECIDER_TIMEOUT", "find_overlap", "overlap_decider", "register_overlap_decider"]
+
+#: Seconds the overlap decider may spend per undecided pair of orbits (a time-out
+#: leaves the pair undecided: the conservative answer).
+DECIDER_TIMEOUT = 5.0
 
 
 def find_overlap(
@@ -66,15 +70,17 @@ def overlap_decider(
     w: Any,
     *,
     max_darts: int | None = None,
-    timeout: float = 20.0,
+    timeout: float = DECIDER_TIMEOUT,
 ) -> Any:
     """A decider for :func:`gmaprewrite.checks.overlap_risks`: an embedded G-map and a
     kernel match putting the ⟨o⟩-orbits of v and w of L into one orbit of the map
     (``(GMapGraph, Morphism)``), or ``None`` (no witness up to the bound — a bounded
-    search cannot prove impossibility for every size).
+    search cannot prove impossibility for every size; a time-out, after *timeout*
+    seconds, gives ``None`` too: the pair stays undecided, the conservative answer).
 
-    Not registered on import (that would change other packages' verdicts behind their
-    back); call :func:`register_overlap_decider`.
+    Registered with :mod:`gmaprewrite.checks` when :mod:`gmaprewrite.smt` is imported
+    (the command line does), so ``overlap_risks`` asks it about the pairs its own
+    witness search leaves undecided; :func:`register_overlap_decider` is idempotent.
     """
     import z3
 
