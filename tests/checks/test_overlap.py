@@ -104,13 +104,16 @@ def test_registered_deciders_are_asked_about_undecided_pairs():
         asked.append((v, w))
         return False
 
-    register_overlap_decider(never)
+    saved = list(OVERLAP_DECIDERS)  # the Z3 decider is there once gmaprewrite.smt is imported
+    OVERLAP_DECIDERS.clear()
     try:
+        register_overlap_decider(never)
         assert overlap_risks(s, witnesses=False) == []
         assert len(asked) == 6
-    finally:
         OVERLAP_DECIDERS.remove(never)
-    assert {r.status for r in overlap_risks(s, witnesses=False)} == {"undecided"}
+        assert {r.status for r in overlap_risks(s, witnesses=False)} == {"undecided"}
+    finally:
+        OVERLAP_DECIDERS[:] = saved
 
 
 def test_lemma2_holds_for_L_and_the_corrected_statement_for_K_and_R():
