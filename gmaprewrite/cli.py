@@ -60,6 +60,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from . import limits as _limits
 from .errors import DataError, FileFormatError, GmapRewriteError
 
 __all__ = [
@@ -1129,13 +1130,16 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     def add(name: str, help: str, description: str, examples: list[str]) -> argparse.ArgumentParser:
-        return sub.add_parser(
+        p = sub.add_parser(
             name,
             help=help,
             description=description,
             formatter_class=_Formatter,
             epilog="examples:\n" + "\n".join(f"  {e}" for e in examples) + "\n\n" + _EXIT_TEXT,
         )
+        if name in ("apply", "draw", "info"):  # they read object files
+            _limits.add_arguments(p)  # --max-darts, --max-memory, --allow-nonfinite
+        return p
 
     tour = add(
         "tour",
@@ -1346,7 +1350,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # --help (0) or a usage error (2)
         return int(exc.code or 0)
     try:
-        return int(args.func(args))
+        with _limits.using(_limits.from_args(args)):
+            return int(args.func(args))
     except CommandError as exc:
         print(f"gmaprewrite {args.command}: error: {exc.message}", file=sys.stderr)
         return exc.code
@@ -1357,6 +1362,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         name = getattr(exc, "filename", None)
         where = f"{name}: " if name else ""
         print(f"gmaprewrite {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except MemoryError:
+        print(
+            f"gmaprewrite {args.command}: error: out of memory; the input is too large for "
+            "this machine (lower --max-darts / --max-memory to refuse such files early)",
+            file=sys.stderr,
+        )
         return EXIT_BAD_INPUT
     except Exception as exc:  # a bug: say so plainly, without a traceback wall
         import traceback

@@ -160,22 +160,28 @@ class Graph:
         >>> G = Graph.undirected("ab", [("a", "b", 0), ("a", "a", 1)])
         >>> sorted(G.arcs, key=repr)
         [('a', 0, 'b'), ('a', 1, 'a'), ('b', 0, 'a')]
+        >>> sorted(Graph.undirected("ab", [("a", "b", 0), ("b", "a", 0), ("a", "b", 0)]).arcs, key=repr)
+        [('a', 0, 'b'), ('a', 0, 'b', 1), ('a', 0, 'b', 2), ('b', 0, 'a'), ('b', 0, 'a', 1), ('b', 0, 'a', 2)]
         """
         nl = list(nodes)
         arcs: dict[Arc, tuple[Node, Node]] = {}
         labels: dict[Arc, Any] = {}
+        # the counter last used for the edges between u and v with this label: every
+        # smaller one is taken, so n repeated edges cost O(n), not O(n²)
+        used: dict[tuple[Any, ...], int] = {}
         for edge in edges:
             if len(edge) == 2:
                 u, v = edge  # type: ignore[misc]
                 lab = None
             else:
                 u, v, lab = edge  # type: ignore[misc]
-            fwd: tuple[Any, ...] = (u, lab, v)
-            bwd: tuple[Any, ...] = (v, lab, u)
-            k = 1
+            k = used.get((u, lab, v), 0)
+            fwd: tuple[Any, ...] = (u, lab, v, k) if k else (u, lab, v)
+            bwd: tuple[Any, ...] = (v, lab, u, k) if k else (v, lab, u)
             while fwd in arcs or bwd in arcs:
-                fwd, bwd = (u, lab, v, k), (v, lab, u, k)
                 k += 1
+                fwd, bwd = (u, lab, v, k), (v, lab, u, k)
+            used[(u, lab, v)] = used[(v, lab, u)] = k
             arcs[fwd] = (u, v)
             labels[fwd] = lab
             if u != v:

@@ -44,12 +44,14 @@ from __future__ import annotations
 
 import ast
 import math
+import re
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
 from ..errors import DataError, EmbeddingError
+from ..limits import clip, current, exact_number
 
 __all__ = [
     "Codec",
@@ -57,6 +59,7 @@ __all__ = [
     "codecs_for",
     "register_codec",
     "register_value_class",
+    "sort_problem",
     "text_to_value",
     "value_to_text",
 ]
@@ -331,19 +334,22 @@ def _classes() -> dict[str, Callable[..., Any]]:
     return _CLASSES
 
 
-def _eval_node(node: ast.AST) -> Any:
+def _eval_node(node: ast.AST, depth: int = 0) -> Any:
+    if depth > current().max_nesting:
+        raise ValueError(f"nesting deeper than {current().max_nesting}")
+    sub = depth + 1
     if isinstance(node, ast.Constant):
         return node.value
     if isinstance(node, ast.Tuple):
-        return tuple(_eval_node(e) for e in node.elts)
+        return tuple(_eval_node(e, sub) for e in node.elts)
     if isinstance(node, ast.List):
-        return [_eval_node(e) for e in node.elts]
+        return [_eval_node(e, sub) for e in node.elts]
     if isinstance(node, ast.Set):
-        return {_eval_node(e) for e in node.elts}
+        return {_eval_node(e, sub) for e in node.elts}
     if isinstance(node, ast.Dict):
-        return {_eval_node(k): _eval_node(v) for k, v in zip(node.keys, node.values)}  # type: ignore[arg-type]
+        return {_eval_node(k, sub): _eval_node(v, sub) for k, v in zip(node.keys, node.values)}  # type: ignore[arg-type]
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
-        v = _eval_node(node.operand)
+        v = _eval_node(node.operand, sub)
         if not isinstance(v, (int, float, complex)) or isinstance(v, bool):
             raise ValueError("unary sign on a non-number")
         return -v if isinstance(node.op, ast.USub) else v
@@ -356,20 +362,44 @@ def _eval_node(node: ast.AST) -> Any:
                 if name in _PROVIDERS
                 else "register its class with gmaprewrite.gmap.codecs.register_value_class"
             )
-            raise ValueError(f"unknown constructor {name}; {fix}")
-        args = [_eval_node(a) for a in node.args]
-        kwargs = {k.arg: _eval_node(k.value) for k in node.keywords if k.arg is not None}
+            raise ValueError(f"unknown constructor {clip(name, 40)}; {fix}")
+        args = [_eval_node(a, sub) for a in node.args]
+        kwargs = {k.arg: _eval_node(k.value, sub) for k in node.keywords if k.arg is not None}
+        if cls is Fraction:
+            # Fraction("1e50000000") would compute 10**50000000: read the text exactly,
+            # within the digit and exponent limits (gmaprewrite.limits)
+            args = [exact_number(a) if isinstance(a, str) else a for a in args]
         return cls(*args, **kwargs)
     if isinstance(node, ast.Name) and node.id in ("inf", "nan"):
         return float(node.id)
     raise ValueError(f"unsupported syntax {type(node).__name__}")
 
 
+_SIGNS = re.compile(r"(?:[-+~]\s*)+")
+_BRACKETS = re.compile(r"[][(){}]")
+
+
+def _nesting_problem(text: str) -> str | None:
+    """Why *text* nests too deep for the value reader (checked before ``ast.parse``)."""
+    lim = current().max_nesting
+    for m in _SIGNS.finditer(text):
+        run = m.group()
+        if len(run) > lim and len(run) - sum(map(str.isspace, run)) > lim:
+            return f"more than {lim} signs in a row at column {m.start() + 1}"
+    depth = 0
+    for m in _BRACKETS.finditer(text):
+        depth += 1 if m.group() in "([{" else -1
+        if depth > lim:
+            return f"nesting deeper than {lim} at column {m.start() + 1}"
+    return None
+
+
 def text_to_value(text: str) -> Any:
     """Read a value written by :func:`value_to_text`.
 
     Raises :class:`~gmaprewrite.errors.DataError` (a ``ValueError``, with the reason)
-    on anything else.
+    on anything else, and on texts above the limits of :mod:`gmaprewrite.limits`
+    (nesting, digits, exponents).
 
     Examples
     --------
@@ -379,12 +409,27 @@ def text_to_value(text: str) -> Any:
     Traceback (most recent call last):
     ...
     gmaprewrite.errors.DataError: cannot read value "__import__('os')": unknown constructor __import__; register its class with gmaprewrite.gmap.codecs.register_value_class
+    >>> text_to_value('Fraction("1e50000000")')
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.DataError: cannot read value 'Fraction("1e50000000")': '1e50000000': exponent 50000000 is above the limit 1000 (gmaprewrite.limits)
     """
+    t = text.strip()
+    if len(t) > current().max_value_chars:
+        raise DataError(
+            f"cannot read value {clip(t, 60)!r}: longer than {current().max_value_chars} "
+            "characters (gmaprewrite.limits)"
+        )
     try:
-        tree = ast.parse(text.strip(), mode="eval")
+        problem = _nesting_problem(t)
+        if problem:
+            raise ValueError(problem)
+        tree = ast.parse(t, mode="eval")
         return _eval_node(tree.body)
     except (SyntaxError, ValueError, TypeError, DataError, ArithmeticError) as exc:
-        raise DataError(f"cannot read value {text.strip()!r}: {exc}") from None
+        raise DataError(f"cannot read value {clip(t)!r}: {clip(str(exc))}") from None
+    except (RecursionError, MemoryError):
+        raise DataError(f"cannot read value {clip(t)!r}: it nests too deep") from None
 
 
 def value_to_text(value: Any) -> str:
@@ -411,3 +456,86 @@ def value_to_text(value: Any) -> str:
     if back != value:
         raise EmbeddingError(f"value {value!r} does not read back equal from its repr {text!r}")
     return text
+
+
+# -- values of the declared sort ---------------------------------------------------------------
+
+_EXACT_SORTS = {
+    "point2D": ("Point", 2),
+    "point3D": ("Point", 3),
+    "vector2D": ("Vector", 2),
+    "vector3D": ("Vector", 3),
+}
+
+
+def _number_problem(x: Any, allow_nonfinite: bool) -> str | None:
+    if isinstance(x, bool) or not isinstance(x, (int, float, Fraction)):
+        import numbers
+
+        if isinstance(x, bool) or not isinstance(x, numbers.Real):
+            return f"{clip(repr(x), 60)} is not a number"
+    if not allow_nonfinite and isinstance(x, float) and not math.isfinite(x):
+        return f"{x!r} is not finite"
+    return None
+
+
+def sort_problem(sort: str, value: Any, *, allow_nonfinite: bool | None = None) -> str | None:
+    """Why *value* is not a value of the exact sort *sort*, or ``None``.
+
+    The exact sorts are the paper's: ``real`` (a number), ``point2D`` / ``point3D``
+    (a :class:`~gmaprewrite.data.paper.Point` with 2 / 3 coordinates), ``vector2D`` /
+    ``vector3D``, ``color`` and ``bool``; their numbers must be finite (NaN and ±inf
+    are refused unless *allow_nonfinite*, by default
+    :func:`gmaprewrite.limits.current`'s).  Any other sort is the user's: every
+    value is accepted.  A symbolic value (an object whose ``sort`` attribute is
+    *sort*, e.g. the solver's ``Sym``) is accepted in any sort.
+
+    Examples
+    --------
+    >>> from gmaprewrite.data.paper import Point
+    >>> sort_problem("point2D", Point(1, 2)) is None, sort_problem("density", "hello")
+    (True, None)
+    >>> sort_problem("point2D", "hello")
+    "'hello' is not a point2D (a Point with 2 coordinates)"
+    >>> sort_problem("point2D", Point(float("nan"), 0))
+    'coordinate 0 of Point(nan, 0): nan is not finite'
+    >>> sort_problem("real", float("-inf")), sort_problem("real", float("inf"), allow_nonfinite=True)
+    ('-inf is not finite', None)
+    """
+    if value is None or getattr(value, "sort", None) == sort:
+        return None
+    allow = current().allow_nonfinite if allow_nonfinite is None else allow_nonfinite
+    if sort in _EXACT_SORTS:
+        cls_name, dim = _EXACT_SORTS[sort]
+        cls = getattr(_paper(), cls_name)
+        if type(value) is not cls or len(value.coords) != dim:
+            return f"{clip(repr(value), 80)} is not a {sort} (a {cls_name} with {dim} coordinates)"
+        for k, c in enumerate(value.coords):
+            p = _number_problem(c, allow)
+            if p:
+                return f"coordinate {k} of {clip(repr(value), 80)}: {p}"
+        return None
+    if sort == "real":
+        return _number_problem(value, allow)
+    if sort == "color":
+        if type(value) is not _paper().Color:
+            return f"{clip(repr(value), 80)} is not a color (a Color)"
+        for name in ("r", "g", "b"):
+            p = _number_problem(getattr(value, name), allow)
+            if p:
+                return f"component {name} of {clip(repr(value), 80)}: {p}"
+        return None
+    if sort == "bool" and not isinstance(value, bool):
+        return f"{clip(repr(value), 80)} is not a bool"
+    return None
+
+
+def is_exact_sort(sort: str) -> bool:
+    """True for the sorts whose values :func:`sort_problem` checks.
+
+    Examples
+    --------
+    >>> is_exact_sort("point2D"), is_exact_sort("density")
+    (True, False)
+    """
+    return sort in _EXACT_SORTS or sort in ("real", "color", "bool")

@@ -25,6 +25,7 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
 from ..errors import EmbeddingError
+from ..limits import clip, natural
 
 __all__ = ["Embedding", "OrbitType"]
 
@@ -67,9 +68,10 @@ class OrbitType:
         if inner[:1] in "<⟨" and inner[-1:] in ">⟩":
             inner = inner[1:-1]
         parts = [p for p in re.split(r"[\s,]+", inner) if p]
-        if not all(p.isdigit() for p in parts):
+        if not all(natural(p) is not None for p in parts):
             raise EmbeddingError(
-                f"cannot read orbit type {text!r}: write dimensions between brackets, e.g. <1 2>"
+                f"cannot read orbit type {clip(text)!r}: write dimensions between brackets, "
+                "e.g. <1 2>"
             )
         return cls(int(p) for p in parts)
 
@@ -162,7 +164,9 @@ class Embedding:
         """
         m = re.fullmatch(r"\s*(\w+)\s*:\s*([<⟨][^>⟩]*[>⟩])\s*(?:->|→)\s*(\w+)\s*", text)
         if not m:
-            raise EmbeddingError(f"cannot read embedding {text!r}: write it as 'name: <o> -> type'")
+            raise EmbeddingError(
+                f"cannot read embedding {clip(text)!r}: write it as 'name: <o> -> type'"
+            )
         return cls(m.group(1), OrbitType.parse(m.group(2)), m.group(3))
 
     def __str__(self) -> str:

@@ -81,6 +81,7 @@ from ..data.algebra import Algebra
 from ..data.terms import App, Position, Term
 from ..errors import GmapRewriteError, ParseError, RuleError, Violation
 from ..gmap.orbit_type import Embedding, OrbitType
+from ..limits import clip, natural
 from ..schemes.parser import _parse_located
 from ..schemes.rulefile import (
     _NAME,
@@ -145,11 +146,12 @@ def _read_word(
         p = m.group()
         if p in ("_", "-1"):
             letters.append((None, at))
-        elif p.isdigit():
+        elif natural(p) is not None and len(p) <= 6:
             letters.append((int(p), at))
         else:
             raise lexer.error(
-                f"cannot read {p!r} in the {what} {stripped}: its letters are dimensions or "
+                f"cannot read {clip(p, 60)!r} in the {what} {clip(stripped, 80)}: its letters "
+                "are dimensions or "
                 "'_' (e.g. <0 _ 2>)",
                 *at,
             )
@@ -222,7 +224,7 @@ class _ORulesLexer(_RuleLexer):
                     col + opened.start(),
                 )
             raise err(
-                f"cannot read {body!r}: write a node 'n0 <0 _ 2> [pos = term]' or arcs 'a -0- b'",
+                f"cannot read {clip(body)!r}: write a node 'n0 <0 _ 2> [pos = term]' or arcs 'a -0- b'",
                 line,
                 col,
             )

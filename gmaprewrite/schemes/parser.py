@@ -62,6 +62,7 @@ gmaprewrite.errors.ParseError: 2:11: expected ',' or ')' in the arguments of mix
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -70,6 +71,8 @@ from ..data.signature import Sort, as_sort
 from ..data.terms import App, Const, Position, Term, Var
 from ..errors import ParseError, TermError
 from ..gmap.orbit_type import OrbitType
+from ..limits import clip
+from ..limits import current as current_limits
 from .terms import Collect, LabelOf, Neighbour, NodeVar, Param, is_alpha_name
 
 __all__ = ["parse_term", "tokenize"]
@@ -89,7 +92,7 @@ class Token:
 _TOKEN_RE = re.compile(
     r"""
     (?P<ws>\s+)
-  | (?P<NUMBER>\d+(?:\.\d+)?(?:[eE][+-]?\d+)?)
+  | (?P<NUMBER>[0-9]+(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?)
   | (?P<PARAM>\$[^\W\d]\w*)
   | (?P<NAME>[^\W\d]\w*)
   | (?P<OP>[-+*/])
@@ -120,6 +123,26 @@ _DESCRIBE = {
 }
 
 
+def window(line: str, col: int, width: int = 100) -> tuple[str, int]:
+    """At most about *width* characters of *line* around column *col* (``…`` marks a
+    cut), and the column of *col* in that text: long lines are not echoed whole.
+
+    Examples
+    --------
+    >>> window("short", 3)
+    ('short', 3)
+    >>> text, c = window("x" * 1000 + "!" + "y" * 1000, 1001)
+    >>> len(text) < 120, text[c - 1]
+    (True, '!')
+    """
+    if len(line) <= width:
+        return line, col
+    lo = max(0, col - 1 - width // 2)
+    hi = min(len(line), lo + width)
+    head = "…" if lo > 0 else ""
+    return head + line[lo:hi] + ("…" if hi < len(line) else ""), col - lo + len(head)
+
+
 class _Source:
     def __init__(self, text: str, source: str | None) -> None:
         self.text = text
@@ -141,8 +164,8 @@ class _Source:
         line, col = self.where(offset)
         start = self.line_starts[line - 1]
         end = self.text.find("\n", start)
-        src_line = self.text[start : end if end >= 0 else len(self.text)]
-        caret = " " * (col - 1) + "^"
+        src_line, ccol = window(self.text[start : end if end >= 0 else len(self.text)], col)
+        caret = " " * (ccol - 1) + "^"
         return ParseError(
             message,
             line=line,
@@ -207,6 +230,9 @@ class _Parser:
         self.params = params
         self.number_sort = number_sort
         self.anchors: dict[int, int] = {}  # id(term) -> offset of the token that built it
+        self.depths: dict[int, int] = {}  # id(term) -> its depth (a leaf is 1)
+        self.level = 0  # recursion depth of sum() / unary minus
+        self.max_nesting = current_limits().max_nesting
 
     # -- token helpers ------------------------------------------------------------------
     @property
@@ -225,7 +251,7 @@ class _Parser:
     def describe(self, t: Token) -> str:
         if t.kind == "EOF":
             return "the text ends"
-        return f"found {t.text!r}"
+        return f"found {clip(t.text, 60)!r}"
 
     def error(
         self, message: str, t: Token | None = None, related: tuple[Token, ...] = ()
@@ -234,9 +260,27 @@ class _Parser:
         return self.src.error(message, t.offset, tuple(r.offset for r in related))
 
     def at(self, term: Term, tok: Token) -> Term:
-        """Record that ``term`` was built at ``tok`` (see :func:`_parse_located`)."""
+        """Record that ``term`` was built at ``tok`` (see :func:`_parse_located`); refuse
+        a term deeper than the nesting limit (:mod:`gmaprewrite.limits`) there."""
         self.anchors[id(term)] = tok.offset
+        depth = 1 + max((self.depths.get(id(c), 1) for c in term.children()), default=0)
+        if depth > self.max_nesting:
+            raise self.too_deep(tok)
+        self.depths[id(term)] = depth
         return term
+
+    def too_deep(self, tok: Token) -> ParseError:
+        return self.error(
+            f"the term nests deeper than {self.max_nesting} levels here (brackets, signs, "
+            "operators or .αi steps); gmaprewrite.limits.limits(max_nesting=...) raises the limit",
+            tok,
+        )
+
+    def nest(self) -> None:
+        """Enter one level of recursion (a bracket or a sign); refused past the limit."""
+        self.level += 1
+        if self.level > self.max_nesting:
+            raise self.too_deep(self.tok)
 
     def expect(self, kind: str, context: str) -> Token:
         if self.tok.kind != kind:
@@ -250,16 +294,19 @@ class _Parser:
         t = self.sum()
         if self.tok.kind != "EOF":
             raise self.error(
-                f"unexpected {self.tok.text!r} after the complete term {t}; "
+                f"unexpected {clip(self.tok.text, 60)!r} after the complete term "
+                f"{clip(str(t), 80)}; "
                 "is an operator or a comma missing?"
             )
         return t
 
     def sum(self) -> Term:
+        self.nest()
         left = self.product()
         while self.tok.kind == "OP" and self.tok.text in "+-":
             op = self.advance()
             left = self.at(App(op.text, (left, self.product())), op)
+        self.level -= 1
         return left
 
     def product(self) -> Term:
@@ -274,13 +321,29 @@ class _Parser:
             minus = self.advance()
             if self.tok.kind == "NUMBER":
                 return self.at(self.number(negative=True), minus)
-            return self.at(App("-", (self.unary(),)), minus)
+            self.nest()
+            inner = self.unary()
+            self.level -= 1
+            return self.at(App("-", (inner,)), minus)
         return self.primary()
 
     def number(self, negative: bool = False) -> Term:
         t = self.advance()
         text = ("-" if negative else "") + t.text
+        lim = current_limits()
+        if len(t.text) > lim.max_digits:
+            raise self.error(
+                f"the number has {len(t.text)} characters, above the limit {lim.max_digits} "
+                "(gmaprewrite.limits)",
+                t,
+            )
         value: int | float = float(text) if any(c in t.text for c in ".eE") else int(text)
+        if isinstance(value, float) and not math.isfinite(value) and not lim.allow_nonfinite:
+            raise self.error(
+                f"the number {clip(t.text, 40)} is not a finite float (it reads as {value}); "
+                "write a smaller constant",
+                t,
+            )
         return self.at(Const(value, self.number_sort), t)
 
     def no_step_on_value(self, value: Term) -> Term:

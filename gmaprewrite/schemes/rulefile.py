@@ -84,14 +84,16 @@ from ..data.algebra import Algebra
 from ..data.terms import App, Position, Term
 from ..errors import EmbeddingError, FileFormatError, GmapRewriteError, ParseError, Violation
 from ..gmap.orbit_type import Embedding
-from .parser import _parse_located
+from ..limits import clip, natural, read_text_file, refuse_long_lines
+from ..limits import current as current_limits
+from .parser import _parse_located, window
 from .scheme import RuleScheme, complete_scheme, scheme_graph
 from .terms import _hint
 
 __all__ = ["dump_rules", "load_rules", "load_rules_file", "scheme_to_text"]
 
 _NAME = r"[A-Za-z_][A-Za-z_0-9]*"
-_LINK_RE = re.compile(rf"^{_NAME}(\s*-\s*\d+\s*-\s*{_NAME})+$")
+_LINK_RE = re.compile(rf"^{_NAME}(\s*-\s*[0-9]{{1,6}}\s*-\s*{_NAME})+$")
 _NODES_RE = re.compile(rf"^({_NAME}(\s*,\s*{_NAME})*)\s*(\[(.*)\])?$")
 
 _Built = TypeVar("_Built")
@@ -198,6 +200,7 @@ class _RuleLexer:
         cur: Any = None
         side: str | None = None
         explicit_embs = False
+        refuse_long_lines(text, self.source)
         self.lines = text.splitlines()
         for lineno, raw in enumerate(self.lines, start=1):
             line = _strip(raw)
@@ -212,7 +215,7 @@ class _RuleLexer:
                 if word == "rule":
                     if not re.fullmatch(_NAME, rest):
                         raise err(
-                            f"rule name {rest!r} must be an identifier (letters, digits, _; "
+                            f"rule name {clip(rest)!r} must be an identifier (letters, digits, _; "
                             "not starting with a digit)",
                             lineno,
                             rest_col,
@@ -232,7 +235,7 @@ class _RuleLexer:
                     default_embs.append(emb)
                     continue
                 raise err(
-                    f"expected 'rule NAME', 'dimension N' or 'embedding ...', not {body!r}",
+                    f"expected 'rule NAME', 'dimension N' or 'embedding ...', not {clip(body)!r}",
                     lineno,
                     col,
                 )
@@ -329,7 +332,7 @@ class _RuleLexer:
         m = re.fullmatch(rf"({_NAME})\s*:\s*({_NAME})", rest)
         if not m:
             raise self.error(
-                f"write a parameter as 'param NAME: SORT' (e.g. 'param v: vector2D'), not {body!r}",
+                f"write a parameter as 'param NAME: SORT' (e.g. 'param v: vector2D'), not {clip(body)!r}",
                 line,
                 rest_col,
             )
@@ -363,9 +366,17 @@ class _RuleLexer:
         return {rt.name: build(rt, default_dim, default_embs) for rt in parsed}
 
     def natural(self, text: str, line: int, col: int) -> int:
-        if not text.isdigit():
-            raise self.error(f"expected a dimension (a natural number), not {text!r}", line, col)
-        return int(text)
+        n = natural(text)
+        if n is None:
+            raise self.error(
+                f"expected a dimension (a natural number in ASCII digits), not {clip(text)!r}",
+                line,
+                col,
+            )
+        problem = current_limits().dimension_problem(n)
+        if problem:
+            raise self.error(problem, line, col)
+        return n
 
     def embedding(self, text: str, line: int, col: int) -> Embedding:
         try:
@@ -379,7 +390,7 @@ class _RuleLexer:
         is not one."""
         if not _LINK_RE.match(body):
             return None
-        parts = re.split(r"\s*-\s*(\d+)\s*-\s*", body)
+        parts = re.split(r"\s*-\s*([0-9]+)\s*-\s*", body)
         return [(parts[k], parts[k + 2], int(parts[k + 1])) for k in range(0, len(parts) - 2, 2)]
 
     @classmethod
@@ -390,7 +401,7 @@ class _RuleLexer:
         if links is None:
             return None
         # a chain reads NAME INT NAME INT NAME …: the columns of those words
-        spots = [col + w.start() for w in re.finditer(rf"{_NAME}|\d+", body)]
+        spots = [col + w.start() for w in re.finditer(rf"{_NAME}|[0-9]+", body)]
         return [
             (u, v, i, spots[2 * k], spots[2 * k + 1], spots[2 * k + 2])
             for k, (u, v, i) in enumerate(links)
@@ -423,7 +434,7 @@ class _RuleLexer:
             lm = re.fullmatch(rf"({_NAME})\s*=\s*(.+)", piece, flags=re.S)
             if not lm:
                 raise self.error(
-                    f"write a label as 'embedding = {what}', not {piece!r}", line, pcol
+                    f"write a label as 'embedding = {what}', not {clip(piece)!r}", line, pcol
                 )
             term_col = pcol + piece.index(lm.group(2))
             for n in names:
@@ -502,7 +513,7 @@ class _RuleLexer:
         """Line ``line`` of the file with a caret under column ``col``."""
         if not 1 <= line <= len(self.lines):
             return None
-        text = self.lines[line - 1]
+        text, col = window(self.lines[line - 1], col)
         pad = "".join("\t" if ch == "\t" else " " for ch in text[: col - 1])
         return f"  {text}\n  {pad}^"
 
@@ -522,7 +533,7 @@ def _read_rule_file(path: str | Path) -> tuple[str, str]:
     """The text of a rule file and its name for error messages."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = read_text_file(p)
     except OSError as exc:
         raise FileFormatError(f"cannot read the rule file: {exc.strerror}", path=str(p)) from None
     return text, str(p)
@@ -634,14 +645,14 @@ class _RulesLexer(_RuleLexer):
         if word == "complete":
             if rest not in ("yes", "no"):
                 raise self.error(
-                    f"write 'complete yes' or 'complete no', not {body!r}", line, rest_col
+                    f"write 'complete yes' or 'complete no', not {clip(body)!r}", line, rest_col
                 )
             rule.complete = rest == "yes"
         elif word == "let":
             m = re.fullmatch(rf"({_NAME})\s*=\s*(.+)", rest)
             if not m:
                 raise self.error(
-                    f"write a named term as 'let NAME = TERM', not {body!r}", line, rest_col
+                    f"write a named term as 'let NAME = TERM', not {clip(body)!r}", line, rest_col
                 )
             if m.group(1) in rule.lets:
                 raise self.error(
@@ -670,7 +681,7 @@ class _RulesLexer(_RuleLexer):
         m = _NODES_RE.match(body)
         if not m:
             raise self.error(
-                f"cannot read {body!r}: write a node list 'a, b [emb = term]' or links 'a -0- b'",
+                f"cannot read {clip(body)!r}: write a node list 'a, b [emb = term]' or links 'a -0- b'",
                 line,
                 col,
             )

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..._files import write_text_atomic
 from ...errors import EmbeddingError, FileFormatError, NotAGMapError
+from ...limits import read_text_file
 from .. import _store_kernels as K
 from ..orbit_type import OrbitType
 from ..store import GMap
@@ -27,10 +28,7 @@ def read_text(source: PathLike | Any) -> tuple[str, str]:
     if hasattr(source, "read"):
         return source.read(), getattr(source, "name", "<stream>")
     p = Path(source)
-    try:
-        return p.read_text(encoding="utf-8"), str(p)
-    except UnicodeDecodeError as exc:
-        raise FileFormatError(f"not a UTF-8 text file ({exc})", path=str(p)) from None
+    return read_text_file(p), str(p)
 
 
 def write_text(dest: PathLike | Any, text: str) -> None:

@@ -68,19 +68,20 @@ True
 from __future__ import annotations
 
 import re
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
 from ...errors import DataError, FileFormatError, NotAGMapError
-from ..codecs import text_to_value, value_to_text
+from ...limits import clip, current, exact_number, finite_float, natural, refuse_long_lines
+from ..codecs import sort_problem, text_to_value, value_to_text
 from ..orbit_type import Embedding, OrbitType
 from ..store import GMap
 from ._common import (
     PathLike,
     coords_of,
     format_number,
-    parse_exact_number,
     read_text,
     write_text,
 )
@@ -88,7 +89,8 @@ from ._common import (
 __all__ = ["read_jba", "write_jba"]
 
 MAGIC = "Jerboa JBA Generic Format"
-_ORBIT = re.compile(r"<\s*((?:a\d+\s*,\s*)*a\d+)?\s*>")
+_INT_RE = re.compile(r"[+-]?[0-9]+\Z")
+_ORBIT = re.compile(r"<\s*((?:a[0-9]{1,6}\s*,\s*)*a[0-9]{1,6})?\s*>")
 
 _WRITE_TYPES = {
     "point3D": "up.xlim.ig.jerboa.demo.ebds.Point3",
@@ -138,18 +140,33 @@ def _parse_value(sort: str, foreign: bool, text: str) -> Any:
     }
     if sort in nums_sorts:
         cls, k = nums_sorts[sort]
-        nums = [parse_exact_number(t) for t in text.split()]
+        nums = [_number(t) for t in text.split()]
         if len(nums) != k:
             raise ValueError(f"a {sort} has {k} numbers, found {len(nums)}")
         return cls(*nums)
     if sort == "color":
-        nums = [parse_exact_number(t) for t in text.split()]
+        nums = [_number(t) for t in text.split()]
         if len(nums) not in (3, 4):
             raise ValueError(f"a colour is 'r g b [a]', found {len(nums)} numbers")
         return paper.Color(*nums[:3])
     if sort == "real":
-        return parse_exact_number(text.strip())
+        return _number(text.strip())
     return text_to_value(text)
+
+
+def _number(tok: str) -> int | float | Fraction:
+    """A number of a value line: an int or ``p/q`` exactly, else a finite float (ASCII
+    only, within :mod:`gmaprewrite.limits`)."""
+    if "/" in tok or _INT_RE.match(tok):
+        return exact_number(tok)
+    return finite_float(tok)
+
+
+def _int(tok: str) -> int | None:
+    """An ASCII integer of a dart line (``None`` otherwise)."""
+    neg = tok.startswith("-")
+    v = natural(tok[1:] if neg else tok)
+    return None if v is None else (-v if neg else v)
 
 
 def _format_value(sort: str, foreign: bool, v: Any) -> str:
@@ -184,6 +201,7 @@ def read_jba(source: PathLike | Any, *, check: bool = True) -> GMap:
     ((6, 7, 2), {'pos': 'point2D/float'}, True)
     """
     text, path = read_text(source)
+    refuse_long_lines(text, path)
     raw = text.splitlines()
     pos = 0
 
@@ -214,37 +232,48 @@ def read_jba(source: PathLike | Any, *, check: bool = True) -> GMap:
         raise err(f"unsupported version {' '.join(toks[1:])!r} (only version 1 is known)", ln, 9)
     keyed("name")
     ln, toks = keyed("dimension")
-    if len(toks) != 2 or not toks[1].isdigit():
+    if len(toks) != 2 or natural(toks[1]) is None:
         raise err("expected 'dimension N'", ln, 11)
     n = int(toks[1])
+    lim = current()
+    problem = lim.dimension_problem(n)
+    if problem:
+        raise err(problem, ln, 11)
     ln, toks = keyed("nbebd")
-    if len(toks) != 2 or not toks[1].isdigit():
+    if len(toks) != 2 or natural(toks[1]) is None:
         raise err("expected 'nbebd K'", ln, 7)
     k = int(toks[1])
+    if k > len(raw) - pos:
+        raise err(f"'nbebd {k}' declares more embeddings than the file has lines", ln, 7)
     embs: list[Embedding] = []
     foreign: dict[str, bool] = {}
     for _ in range(k):
         ln, line = nxt("an 'ebdid' line")
-        m = re.match(r"\s*ebdid\s+(\d+)\s+(\S+)\s+(<[^>]*>)\s+(\S+)\s*$", line)
+        m = re.match(r"\s*ebdid\s+([0-9]{1,9})\s+(\S+)\s+(<[^>]*>)\s+(\S+)\s*$", line)
         if not m:
             raise err("expected 'ebdid ID NAME <a…> TYPE'", ln, 1)
         om = _ORBIT.fullmatch(m.group(3))
         if not om:
             raise err(f"cannot read the orbit {m.group(3)!r}", ln, m.start(3) + 1)
-        dims = [int(x) for x in re.findall(r"a(\d+)", m.group(3))]
+        dims = [int(x) for x in re.findall(r"a([0-9]{1,6})(?![0-9])", m.group(3))]
         if any(i > n for i in dims):
             raise err(f"orbit {m.group(3)} uses a dimension above {n}", ln, m.start(3) + 1)
         sort = _sort_of(m.group(4))
         name = m.group(2)
         if not name.isidentifier():
-            raise err(f"embedding name {name!r} is not an identifier", ln, m.start(2) + 1)
+            raise err(f"embedding name {clip(name)!r} is not an identifier", ln, m.start(2) + 1)
         embs.append(Embedding(name, OrbitType(dims), sort))
         foreign[name] = "." in sort
     ln, line = nxt("the dart count line")
     toks = line.split()
-    if len(toks) not in (1, 2) or not all(t.isdigit() for t in toks):
+    if len(toks) not in (1, 2) or not all(natural(t) is not None for t in toks):
         raise err("expected 'NBDARTS M'", ln, 1)
     N = int(toks[0])
+    if len(raw) - pos < N:
+        raise err(f"{N} darts declared, but the file has only {len(raw) - pos} more lines", ln, 1)
+    problem = lim.darts_problem(N, n, 3 * len(embs))
+    if problem:
+        raise err(problem, ln, 1)
     M = GMap(n, N)
     for e in embs:
         M.add_embedding(e, storage="object" if foreign[e.name] else "auto")
@@ -258,11 +287,10 @@ def read_jba(source: PathLike | Any, *, check: bool = True) -> GMap:
             raise err(
                 f"a dart line is 'ID α0 … α{n}' ({n + 2} integers), found {len(toks)} values", ln, 1
             )
-        try:
-            vals = [int(t) for t in toks]
-        except ValueError:
-            bad = next(t for t in toks if not t.lstrip("-").isdigit())
-            raise err(f"{bad!r} is not an integer", ln, line.index(bad) + 1) from None
+        vals = [_int(t) for t in toks]
+        if None in vals:
+            bad = toks[vals.index(None)]
+            raise err(f"{clip(bad)!r} is not an integer", ln, line.index(bad) + 1)
         if vals[0] in ids:
             raise err(f"dart id {vals[0]} is given twice", ln, 1)
         ids[vals[0]] = d
@@ -289,7 +317,7 @@ def read_jba(source: PathLike | Any, *, check: bool = True) -> GMap:
             break
         ln, line = nxt("an embedding section")
         toks = line.split()
-        if len(toks) != 2 or toks[0] not in by_name or not toks[1].isdigit():
+        if len(toks) != 2 or toks[0] not in by_name or natural(toks[1]) is None:
             raise err(
                 f"expected 'EMBEDDING COUNT' for a declared embedding, found {line.strip()[:40]!r}",
                 ln,
@@ -301,22 +329,27 @@ def read_jba(source: PathLike | Any, *, check: bool = True) -> GMap:
         seen.add(name)
         e = by_name[name]
         col = M._col(name)
-        for _ in range(int(toks[1])):
+        count = int(toks[1])
+        if 2 * count > len(raw) - pos:
+            raise err(f"{count} {name} values declared, but the file has fewer lines", ln, 1)
+        for _ in range(count):
             ln, dline = nxt(f"the darts of a {name} value")
-            try:
-                ds = [ids[int(t)] for t in dline.split()]
-            except (KeyError, ValueError):
-                bad = next(
-                    t for t in dline.split() if not t.lstrip("-").isdigit() or int(t) not in ids
-                )
-                raise err(f"{bad!r} is not a dart id", ln, dline.index(bad) + 1) from None
+            dtoks = dline.split()
+            dids = [ids.get(_int(t)) for t in dtoks]  # type: ignore[arg-type]
+            if None in dids:
+                bad = dtoks[dids.index(None)]
+                raise err(f"{clip(bad)!r} is not a dart id", ln, dline.index(bad) + 1)
+            ds = [d for d in dids if d is not None]
             if not ds:
                 raise err(f"empty dart list for a {name} value", ln, 1)
             vln, vline = nxt(f"a {name} value")
             try:
                 value = _parse_value(e.sort, foreign[name], vline.strip())
             except (ValueError, ArithmeticError, TypeError, DataError) as exc:
-                raise err(f"cannot read the {name} value: {exc}", vln, 1) from None
+                raise err(f"cannot read the {name} value: {clip(str(exc))}", vln, 1) from None
+            problem = None if foreign[name] else sort_problem(e.sort, value)
+            if problem:
+                raise err(f"a {name} value must be a {e.sort}: {problem}", vln, 1)
             col.set(np.array(ds, dtype=np.int64), value)
     if check:
         problems = M.validate(total=False)

@@ -53,7 +53,9 @@ from typing import Any
 import numpy as np
 
 from ...errors import EmbeddingError, FileFormatError
-from ..codecs import text_to_value, value_to_text
+from ...limits import clip, natural, refuse_long_lines
+from ...limits import current as current_limits
+from ..codecs import sort_problem, text_to_value, value_to_text
 from ..orbit_type import Embedding
 from ..store import GMap
 from ._common import PathLike, read_text, write_text
@@ -87,6 +89,13 @@ def _tokens(line: str, path: str, ln: int) -> list[tuple[str, int, bool]]:
                 out.append((tok, pos + 1, False))
         pos = m.end()
     return out
+
+
+def _width(sort: str) -> int:
+    """Float components per dart of an embedding of *sort* (for the memory estimate)."""
+    return {"real": 1, "point2D": 2, "vector2D": 2, "point3D": 3, "vector3D": 3, "color": 3}.get(
+        sort, 1
+    )
 
 
 def _dart_token(name: Hashable) -> str:
@@ -189,6 +198,7 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     ((2, 1), 'b', 2)
     """
     text, path = read_text(source)
+    refuse_long_lines(text, path)
     raw_lines = text.splitlines()
     items: list[tuple[int, str, list[tuple[str, int, bool]]]] = []
     for ln, raw in enumerate(raw_lines, start=1):
@@ -203,9 +213,13 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     if not items:
         raise err("empty file: expected 'gmap N'", 1)
     ln, raw, toks = items[0]
-    if toks[0][0] != "gmap" or len(toks) != 2 or not toks[1][0].isdigit():
+    if toks[0][0] != "gmap" or len(toks) != 2 or natural(toks[1][0]) is None:
         raise err("expected the header 'gmap N' (N the dimension)", ln, toks[0][1])
     n = int(toks[1][0])
+    lim = current_limits()
+    problem = lim.dimension_problem(n)
+    if problem:
+        raise err(problem, ln, toks[1][1])
     k = 1
     embs: list[Embedding] = []
     while k < len(items) and items[k][2][0][0] == "embedding":
@@ -227,7 +241,7 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     if (
         toks[0][0] != "darts"
         or len(toks) not in (2, 3)
-        or not toks[1][0].isdigit()
+        or natural(toks[1][0]) is None
         or (len(toks) == 3 and toks[2][0] != "named")
     ):
         raise err("expected 'darts COUNT [named]'", ln, toks[0][1])
@@ -235,23 +249,30 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     named = len(toks) == 3
     k += 1
     if k + count > len(items):
-        raise err(f"expected {count} dart lines, the file has {len(items) - k}", len(raw_lines) + 1)
+        raise err(
+            f"expected {count} dart lines after 'darts {count}', the file has {len(items) - k}",
+            ln,
+            toks[1][1],
+        )
+    problem = lim.darts_problem(count, n, sum(_width(e.sort) for e in embs))
+    if problem:
+        raise err(problem, ln, toks[1][1])
     dart_items = items[k : k + count]
     k += count
     index: dict[Any, int] = {}
     for d, (ln, _raw, toks) in enumerate(dart_items):
         name, col, _q = toks[0]
         if not named and name != str(d):
-            raise err(f"dart line {d} must start with its number {d}, not {name!r}", ln, col)
+            raise err(f"dart line {d} must start with its number {d}, not {clip(name)!r}", ln, col)
         if name in index:
-            raise err(f"dart {name!r} is defined twice", ln, col)
+            raise err(f"dart {clip(name)!r} is defined twice", ln, col)
         index[name] = d
     M = GMap(n, count, embeddings=embs)
     A = np.full((n + 1, count), -1, dtype=np.int32)
     for d, (ln, _raw, toks) in enumerate(dart_items):
         if len(toks) != n + 2:
             raise err(
-                f"dart {toks[0][0]!r}: expected {n + 1} α references, found {len(toks) - 1}",
+                f"dart {clip(toks[0][0])!r}: expected {n + 1} α references, found {len(toks) - 1}",
                 ln,
                 toks[-1][1],
             )
@@ -261,7 +282,9 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
             e = index.get(ref)
             if e is None:
                 raise err(
-                    f"α{i} of dart {toks[0][0]} refers to {ref!r}, which is not a dart", ln, col
+                    f"α{i} of dart {clip(toks[0][0])} refers to {clip(ref)!r}, which is not a dart",
+                    ln,
+                    col,
                 )
             A[i, d] = e
     M._alpha[:, :count] = A
@@ -283,14 +306,14 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
         if head[0] == "values" and not head[2] and len(toks) == 2:
             name = toks[1][0]
             if name not in declared:
-                raise err(f"values for undeclared embedding {name!r}", ln, toks[1][1])
+                raise err(f"values for undeclared embedding {clip(name)!r}", ln, toks[1][1])
             if name in done:
-                raise err(f"a second values section for {name!r}", ln, toks[1][1])
+                raise err(f"a second values section for {clip(name)!r}", ln, toks[1][1])
             done.add(name)
             current = name
             continue
         if current is None:
-            raise err(f"unexpected {head[0]!r}: expected 'values NAME' or 'end'", ln, head[1])
+            raise err(f"unexpected {clip(head[0])!r}: expected 'values NAME' or 'end'", ln, head[1])
         sep = next((t for t in toks if t[0] == ":" and not t[2]), None)
         if sep is None:
             raise err("a value line is 'DART … : VALUE'", ln, head[1])
@@ -300,7 +323,7 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
                 break
             d = index.get(t)
             if d is None:
-                raise err(f"{t!r} is not a dart", ln, col)
+                raise err(f"{clip(t)!r} is not a dart", ln, col)
             ds.append(d)
         vcol = sep[1] + 1
         vtext = raw[sep[1] :]
@@ -310,7 +333,11 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
             raise err(str(exc), ln, vcol) from None
         if not ds:
             raise err("a value line needs at least one dart before ':'", ln, sep[1])
-        M._col(current).set(np.array(ds, dtype=np.int64), value)
+        vcol_of = M._col(current)
+        problem = sort_problem(vcol_of.emb.sort, value)
+        if problem:
+            raise err(f"a {current} value must be a {vcol_of.emb.sort}: {problem}", ln, vcol)
+        vcol_of.set(np.array(ds, dtype=np.int64), value)
     if check:
         problems = M.validate()
         if problems:

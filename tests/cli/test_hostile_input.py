@@ -1,0 +1,263 @@
+"""Hostile and malformed input (issue 19, issue 20 items 4-5): each row of the issues'
+tables as a regression test.
+
+Each file is small; the command runs in a subprocess under an address-space limit
+(``RLIMIT_AS``), and the command itself (after the imports, which the commands do lazily)
+must finish in under 2 s with exit 2 and a message located at ``file:line:column``.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+#: address-space limit of the subprocess (numpy and the library need ~0.5 GB virtual)
+MEMORY = 1 << 30
+SECONDS = 2.0
+
+_RUNNER = textwrap.dedent(
+    """
+    import contextlib, io, json, resource, sys, time
+    resource.setrlimit(resource.RLIMIT_AS, ({mem}, {mem}))
+    import gmaprewrite.cli as cli
+    # what the commands import lazily (z3 with the counterexample values) is not timed
+    import gmaprewrite.gmap.io, gmaprewrite.smt.model, gmaprewrite.checks.report
+    import gmaprewrite.schemes.rulefile, gmaprewrite.orbitrules.text
+    out = []
+    for argv in {argvs!r}:
+        err = io.StringIO()
+        t0 = time.perf_counter()
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            code = cli.main(argv)
+        out.append({{"code": code, "seconds": time.perf_counter() - t0, "stderr": err.getvalue()}})
+    print(json.dumps(out))
+    """
+)
+
+
+def run_bounded(argvs: list[list[str]], cwd: Path) -> list[dict]:
+    """Run ``gmaprewrite argv`` for each *argv* in one memory-bounded subprocess; for
+    each, its exit code, time and stderr."""
+    code = _RUNNER.format(mem=MEMORY, argvs=argvs)
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=cwd, capture_output=True, text=True, timeout=120
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _write(tmp: Path, name: str, data: str | bytes) -> Path:
+    p = tmp / name
+    if isinstance(data, bytes):
+        p.write_bytes(data)
+    else:
+        p.write_text(data, encoding="utf-8")
+    return p
+
+
+_RULE = "rule r\n  dimension 2\n  embedding pos: <1 2> -> point2D\n  L:\n    a [pos = a.pos]\n"
+_GMAP2 = "gmap 2\nembedding pos: <1 2> -> point2D\ndarts 2\n0 1 0 0\n1 0 1 1\nvalues pos\n"
+
+# (name, file name, contents, command, expected "line:col" or "line", words in the message)
+ROWS = [
+    ("gmap dimension", "big.gmap", "gmap 100000000\ndarts 0\nend\n", "info", "1:6", "limit 32"),
+    (
+        "rule dimension",
+        "dim.rules",
+        "rule r\n  dimension 10000\n  L:\n    a\n  R:\n    a\nend\n",
+        "check",
+        "2:13",
+        "limit 32",
+    ),
+    (
+        "huge Fraction",
+        "frac.gmap",
+        _GMAP2 + '0 1 : Point(Fraction("1e50000000"), 0)\nend\n',
+        "info",
+        "7:6",
+        "exponent",
+    ),
+    (
+        "jba 10^12 darts",
+        "huge.jba",
+        "Jerboa JBA Generic Format\nversion 1\nname x\ndimension 2\nnbebd 0\n1000000000000 1\n",
+        "info",
+        "6:1",
+        "darts declared",
+    ),
+    (
+        "non-UTF-8 .rules",
+        "bad.rules",
+        _RULE.encode() + b"  R:\n    a [pos = a.pos\xff]\nend\n",
+        "check",
+        "7:19",
+        "0xff is not UTF-8",
+    ),
+    (
+        "non-UTF-8 .orules",
+        "bad.orules",
+        b"rule r\n  dimension 2\n  orbit <0 1>\n  L:\n    n0 <0 1>\n  R:\n    n0 <0 1>\xe9\nend\n",
+        "check",
+        "7:13",
+        "0xe9 is not UTF-8",
+    ),
+    (
+        "400 unary minus",
+        "minus.rules",
+        _RULE + "  R:\n    a [pos = " + "-" * 400 + "a.pos]\nend\n",
+        "check",
+        "7:",
+        "nests deeper than 100",
+    ),
+    (
+        "1000 parentheses",
+        "paren.rules",
+        _RULE + "  R:\n    a [pos = " + "(" * 1000 + "a.pos" + ")" * 1000 + "]\nend\n",
+        "check",
+        "7:",
+        "nests deeper than 100",
+    ),
+    (
+        "Unicode digit dimension",
+        "sup.rules",
+        "rule r\n  dimension ²\n  L:\n    a\n  R:\n    a\nend\n",
+        "check",
+        "2:13",
+        "ASCII digits",
+    ),
+    (
+        "Unicode digit dart count",
+        "sup.gmap",
+        "gmap 2\ndarts ²\nend\n",
+        "info",
+        "2:1",
+        "darts COUNT",
+    ),
+    (
+        "Arabic-Indic dimension",
+        "arabic.gmap",
+        "gmap ٢\ndarts 0\nend\n",
+        "info",
+        "1:1",
+        "gmap N",
+    ),
+    (
+        "string as a point",
+        "hello.gmap",
+        _GMAP2 + "0 1 : 'hello'\nend\n",
+        "info",
+        "7:6",
+        "not a point2D",
+    ),
+    ("-inf as a point", "ninf.gmap", _GMAP2 + "0 1 : -inf\nend\n", "info", "7:6", "not a point2D"),
+    (
+        "Point(nan, inf)",
+        "nan.gmap",
+        _GMAP2 + "0 1 : Point(nan, inf)\nend\n",
+        "info",
+        "7:6",
+        "nan is not finite",
+    ),
+    (
+        "jba non-finite point",
+        "nan.jba",
+        "Jerboa JBA Generic Format\nversion 1\nname x\ndimension 0\nnbebd 1\n"
+        "ebdid 0 pos <> gmaprewrite.point2D\n1 1\n0 0\npos 1\n0\n1e999 1\n",
+        "info",
+        "11:1",
+        "not a finite number",
+    ),
+    (
+        "rule constant 1e999 (issue 20.4)",
+        "inf.rules",
+        "rule r\n  dimension 2\n  embedding pos: <1 2> -> point2D\n  param v: vector2D\n"
+        "  L:\n    a [pos = a.pos]\n  R:\n    a [pos = a.pos + $v * 1e999]\nend\n",
+        "check",
+        "8:27",
+        "not a finite float",
+    ),
+    (
+        "9 MB line (issue 20.5)",
+        "line.rules",
+        _RULE + "    a" + " -0- a" * 1_500_000 + "\n  R:\n    a [pos = a.pos]\nend\n",
+        "check",
+        "6:100001",
+        "max_line_chars",
+    ),
+    (
+        "10 MB bad token echoed (issue 20.5)",
+        "token.gmap",
+        "gmap 1\ndarts 1\n0 " + "x" * 10_000_000 + " 0\nend\n",
+        "info",
+        "3:",
+        "max_line_chars",
+    ),
+]
+
+
+@pytest.fixture(scope="module")
+def table(tmp_path_factory):
+    """Every row run once, in one bounded subprocess: ``{row name: result}``."""
+    tmp = tmp_path_factory.mktemp("hostile")
+    for _name, fname, data, *_ in ROWS:
+        _write(tmp, fname, data)
+    results = run_bounded([[cmd, fname] for _n, fname, _d, cmd, *_ in ROWS], tmp)
+    return {row[0]: res for row, res in zip(ROWS, results)}
+
+
+@pytest.mark.parametrize("row", ROWS, ids=[r[0] for r in ROWS])
+def test_hostile_file_is_refused_quickly_at_its_place(table, row):
+    name, fname, _data, _cmd, where, words = row
+    res = table[name]
+    err = res["stderr"]
+    assert res["code"] == 2, err
+    assert f"{fname}:{where}" in err, err[:500]
+    assert words in err, err[:500]
+    assert "internal error" not in err
+    assert len(err) < 2000, "the culprit must not be echoed whole"
+    assert res["seconds"] < SECONDS, res
+
+
+def test_8000_repeated_links_allow_nonfinite_and_max_darts(tmp_path):
+    """Issue 20.5: 8 000 repeated links ``a -0- a`` took 8.4 s (a counter loop in
+    ``Graph.undirected``); ``--allow-nonfinite`` lets NaN in; ``--max-darts`` and
+    ``--max-memory`` refuse a file before reading its darts."""
+    _write(
+        tmp_path, "links.rules", _RULE + "    a -0- a\n" * 8000 + "  R:\n    a [pos = a.pos]\nend\n"
+    )
+    _write(tmp_path, "nan.gmap", _GMAP2 + "0 1 : Point(nan, inf)\nend\n")
+    darts = "".join(f"{d} {d ^ 1} {d}\n" for d in range(1000))
+    _write(tmp_path, "m.gmap", "gmap 1\ndarts 1000\n" + darts + "end\n")
+    links, nan, few, small, default = run_bounded(
+        [
+            ["check", "links.rules"],
+            ["info", "--allow-nonfinite", "nan.gmap"],
+            ["info", "--max-darts", "999", "m.gmap"],
+            ["info", "--max-memory", "0", "m.gmap"],
+            ["info", "m.gmap"],
+        ],
+        tmp_path,
+    )
+    assert links["code"] in (0, 1) and links["seconds"] < SECONDS, links
+    assert nan["code"] == 0, nan
+    assert few["code"] == 2 and "m.gmap:2:7" in few["stderr"] and "--max-darts" in few["stderr"]
+    assert small["code"] == 2 and "--max-memory" in small["stderr"], small
+    assert default["code"] == 0, default
+
+
+def test_graph_undirected_repeated_edges_are_linear():
+    import time
+
+    from gmaprewrite.category.graph import Graph
+
+    t0 = time.perf_counter()
+    G = Graph.undirected(["a", "b"], [("a", "b", 0)] * 20_000 + [("a", "a", 1)] * 20_000)
+    assert time.perf_counter() - t0 < SECONDS
+    assert len(G.arcs) == 60_000
+    assert ("a", 0, "b", 19_999) in G.arcs and ("b", 0, "a", 19_999) in G.arcs
+    assert ("a", 1, "a", 19_999) in G.arcs
