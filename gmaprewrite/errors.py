@@ -159,6 +159,10 @@ class SewingError(GmapRewriteError, ValueError):
     """Two darts cannot be i-sewn (or unsewn) without breaking the G-map constraints."""
 
 
+#: violations a FileFormatError shows in its text (all stay in ``violations``)
+_SHOWN = 50
+
+
 class FileFormatError(GmapRewriteError, ValueError):
     """A file could not be read; carries the path, line and column when known."""
 
@@ -189,7 +193,8 @@ class FileFormatError(GmapRewriteError, ValueError):
         if not self.violations:
             return self.message
         lines = [self.message]
-        for v in self.violations:
+        shown = self.violations[:_SHOWN]
+        for v in shown:
             d = dict(v.details)
             if isinstance(d.get("line"), int):
                 where = f"{self.path}:" if self.path is not None else "line "
@@ -199,6 +204,8 @@ class FileFormatError(GmapRewriteError, ValueError):
                 lines.append(f"  - {where}: {v}")
             else:
                 lines.append(f"  - {v}")
+        if len(self.violations) > len(shown):
+            lines.append(f"  … and {len(self.violations) - len(shown)} more")
         return "\n".join(lines)
 
 

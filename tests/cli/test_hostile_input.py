@@ -190,6 +190,15 @@ ROWS = [
         "max_line_chars",
     ),
     (
+        "1.6 MB line of hooks (fuzz: hung)",
+        "hooks.orules",
+        "rule r\n  dimension 2\n  orbit <0 1>\n" + "  hook n0" * 200_000 + "\n  L:\n    n0 <0 1>\n"
+        "  R:\n    n0 <0 1>\nend\n",
+        "check",
+        "4:100001",
+        "max_line_chars",
+    ),
+    (
         "10 MB bad token echoed (issue 20.5)",
         "token.gmap",
         "gmap 1\ndarts 1\n0 " + "x" * 10_000_000 + " 0\nend\n",

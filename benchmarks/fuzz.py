@@ -1,0 +1,108 @@
+"""A fuzzing campaign over the file formats (issue 19): counts per exit code, the slowest
+inputs, and every crasher kept as a regression file.
+
+Run: ``python benchmarks/fuzz.py [--minutes 10] [--seed 0] [--formats .gmap .rules …]
+[--keep tests/fuzz/regressions]``.
+
+It draws random cases the way ``tests/fuzz`` does (a seed file of the format and one to
+four mutations of :mod:`tests.fuzz.harness`: byte flips, truncation, duplicated /
+deleted / swapped lines, huge numbers, Unicode digits, deep nesting, non-finite values,
+binary garbage, long lines), runs the command line in-process on each (``info`` for
+objects, ``check`` for rule files) under a 10 s alarm, and prints one table: per format,
+the number of cases and how many ended with exit 0 (read, valid), 1 (read, a condition
+violated), 2 (refused, with a located message), 3 (internal error), hang (> 10 s), and
+ill-typed values accepted; then the slowest cases.  Every case that breaks a property
+(exit 3, a hang, an ill-typed value accepted, exit ≥ 4) is written to ``--keep``
+(``<format>-<hash><ext>``, with a ``.txt`` saying how it was made and what happened),
+where ``tests/fuzz/test_fuzz.py`` replays it.  The exit status is 1 when any such case
+was found.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import random
+import sys
+import tempfile
+import time
+from collections import Counter
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from tests.fuzz.harness import COMMANDS, MUTATORS, mutate, run_case, seeds  # noqa: E402
+
+
+def campaign(minutes: float, seed: int, formats: list[str], keep: Path) -> int:
+    rnd = random.Random(seed)
+    names = sorted(MUTATORS)
+    counts: dict[str, Counter] = {ext: Counter() for ext in formats}
+    slow: list[tuple[float, str, str, int]] = []
+    found = 0
+    deadline = time.monotonic() + 60 * minutes
+    t_start = time.monotonic()
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        k = 0
+        while time.monotonic() < deadline:
+            ext = formats[k % len(formats)]
+            k += 1
+            name, data = rnd.choice(seeds()[ext])
+            ops = [(rnd.choice(names), rnd.randrange(2**32)) for _ in range(rnd.randint(1, 4))]
+            case = mutate(data, ops)
+            out = run_case(ext, case, folder)
+            c = counts[ext]
+            c["cases"] += 1
+            c["hang" if out.code == -1 else f"exit {out.code}"] += 1
+            if out.ill_typed:
+                c["ill-typed"] += 1
+            slow.append((out.seconds, ext, name, out.code))
+            slow = sorted(slow, reverse=True)[:8]
+            if out.bad:
+                found += 1
+                h = hashlib.sha1(case).hexdigest()[:12]
+                keep.mkdir(parents=True, exist_ok=True)
+                (keep / f"{ext[1:]}-{h}{ext}").write_bytes(case)
+                (keep / f"{ext[1:]}-{h}.txt").write_text(
+                    f"seed file {name}, mutations {ops}\n{out.bad}\n", encoding="utf-8"
+                )
+                print(f"  crasher {ext[1:]}-{h}{ext}: {out.bad}", file=sys.stderr)
+    elapsed = time.monotonic() - t_start
+    load = os.getloadavg()[0]
+    cols = ["cases", "exit 0", "exit 1", "exit 2", "exit 3", "hang", "ill-typed"]
+    print(
+        f"fuzz campaign: {elapsed / 60:.1f} min, seed {seed}, load average {load:.1f} "
+        f"on {os.cpu_count()} cores"
+    )
+    print()
+    print("| format | " + " | ".join(cols) + " |")
+    print("|---|" + "---:|" * len(cols))
+    total: Counter = Counter()
+    for ext in formats:
+        total.update(counts[ext])
+        print(f"| {ext} | " + " | ".join(str(counts[ext][c]) for c in cols) + " |")
+    print("| all | " + " | ".join(str(total[c]) for c in cols) + " |")
+    print()
+    print(
+        "slowest cases: "
+        + ", ".join(f"{ext} from {n} {s:.2f} s (exit {c})" for s, ext, n, c in slow)
+    )
+    print(f"crashers kept: {found} (in {keep})")
+    return 1 if found else 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--minutes", type=float, default=10.0)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--formats", nargs="+", default=sorted(COMMANDS), choices=sorted(COMMANDS))
+    ap.add_argument("--keep", type=Path, default=ROOT / "tests" / "fuzz" / "regressions")
+    args = ap.parse_args(argv)
+    return campaign(args.minutes, args.seed, args.formats, args.keep)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,413 @@
+"""The fuzzing harness shared by ``tests/fuzz`` (bounded, CI) and ``benchmarks/fuzz.py``
+(a longer campaign): seed files per format, mutations, and the judge of one case.
+
+A *case* is a file (bytes) of one format.  :func:`run_case` writes it and runs the
+command line in-process on it — ``info`` for objects (``.gmap``, ``.jba``, ``.off``,
+``.obj``), ``check`` for rule files (``.rules``, ``.orules``) — under a wall-clock alarm,
+and returns an :class:`Outcome`: the exit code, the time, the first line of stderr and
+whether the command *accepted a value of the wrong sort* (a read map with a value of an
+exact sort that :func:`gmaprewrite.gmap.codecs.sort_problem` refuses, or a rule with a
+non-finite constant).  The properties of the issue are:
+
+- exit 3 ("internal error") is never reachable from file contents;
+- no case runs longer than :data:`HANG_SECONDS`;
+- no ill-typed value is silently accepted.
+
+Mutations (:data:`MUTATORS`) act on the bytes of a valid seed: byte flips, truncation,
+duplicated / deleted / swapped lines, huge numbers, Unicode digits, deep nesting,
+non-finite numbers, binary garbage.  Each takes the data and a ``random.Random`` and is
+deterministic given both, so a case is reproduced by ``(seed name, [(mutator, int)])``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+import random
+import signal
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+HANG_SECONDS = 10.0
+
+#: the formats, with the command the fuzzer runs on their files
+COMMANDS = {
+    ".gmap": "info",
+    ".jba": "info",
+    ".off": "info",
+    ".obj": "info",
+    ".rules": "check",
+    ".orules": "check",
+}
+
+
+class Hang(BaseException):
+    """Raised by the alarm: a case ran longer than :data:`HANG_SECONDS` (a
+    ``BaseException``, so the command line's ``except Exception`` does not eat it)."""
+
+
+# -- seeds ---------------------------------------------------------------------------------------
+
+
+def _seed_texts() -> dict[str, list[tuple[str, str]]]:
+    from gmaprewrite.examples.objects import COL, POS, two_faces
+    from gmaprewrite.gmap import io as gio
+    from gmaprewrite.gmap.build import cube, grid_quads, polygon, tetrahedron
+    from gmaprewrite.gmap.store import GMap
+    from gmaprewrite.orbitrules.library import load_orbit_library
+    from gmaprewrite.orbitrules.text import dump_orules
+    from gmaprewrite.schemes.library import load_library
+    from gmaprewrite.schemes.rulefile import dump_rules
+
+    def text(M: GMap, writer: Callable) -> str:
+        buf = io.StringIO()
+        writer(M, buf)
+        return buf.getvalue()
+
+    T = GMap.from_graph(two_faces(), 2, [POS, COL])
+    lib = load_library()
+    olib = load_orbit_library()
+    return {
+        ".gmap": [
+            ("two_faces.gmap", text(T, gio.write_gmap)),
+            ("triangle.gmap", text(polygon(3), gio.write_gmap)),
+        ],
+        ".jba": [
+            ("grid.jba", text(grid_quads(2, 1), gio.write_jba)),
+            ("cube.jba", text(cube(), gio.write_jba)),
+        ],
+        ".off": [("tetra.off", text(tetrahedron(dim=2), gio.write_off))],
+        ".obj": [("grid.obj", text(grid_quads(2, 1), gio.write_obj))],
+        ".rules": [
+            ("paper2.rules", dump_rules([lib["translate_vertex"], lib["red_face"]])),
+            ("fold.rules", dump_rules([lib["fold_edge"]])),
+        ],
+        ".orules": [
+            ("tri.orules", dump_orules([olib["triangulate"], olib["cone_face"]])),
+        ],
+    }
+
+
+_SEEDS: dict[str, list[tuple[str, bytes]]] | None = None
+
+
+def seeds() -> dict[str, list[tuple[str, bytes]]]:
+    """``{extension: [(file name, valid contents)]}`` — the valid files mutated.
+
+    Examples
+    --------
+    >>> sorted(seeds())
+    ['.gmap', '.jba', '.obj', '.off', '.orules', '.rules']
+    """
+    global _SEEDS
+    if _SEEDS is None:
+        _SEEDS = {
+            ext: [(name, t.encode("utf-8")) for name, t in items]
+            for ext, items in _seed_texts().items()
+        }
+    return _SEEDS
+
+
+# -- mutations -------------------------------------------------------------------------------------
+
+_UNICODE_DIGITS = ["²", "٣", "۷", "१", "０", "𝟗", "½", "Ⅻ", "⁴", "₃"]
+_HUGE = [
+    "9" * 5000,
+    "1" + "0" * 400,
+    "1e999",
+    "-1e999",
+    "1e50000000",
+    "1000000000000",
+    "4294967296",
+    "2147483648",
+    "nan",
+    "inf",
+    "-inf",
+    "1_0",
+    "0x10",
+    "1/0",
+    "-0",
+]
+_NEST = ["(", "-", "[", "(-", "a.α0.", "-(", "bary(", "Point(", "{"]
+
+
+def _lines(data: bytes) -> list[bytes]:
+    return data.split(b"\n")
+
+
+def flip_byte(data: bytes, rnd: random.Random) -> bytes:
+    if not data:
+        return data
+    k = rnd.randrange(len(data))
+    return data[:k] + bytes([data[k] ^ (1 << rnd.randrange(8))]) + data[k + 1 :]
+
+
+def truncate(data: bytes, rnd: random.Random) -> bytes:
+    return data[: rnd.randrange(len(data) + 1)]
+
+
+def duplicate_line(data: bytes, rnd: random.Random) -> bytes:
+    ls = _lines(data)
+    k = rnd.randrange(len(ls))
+    times = rnd.choice([1, 2, 10, 1000])
+    return b"\n".join(ls[:k] + [ls[k]] * (times + 1) + ls[k + 1 :])
+
+
+def delete_line(data: bytes, rnd: random.Random) -> bytes:
+    ls = _lines(data)
+    k = rnd.randrange(len(ls))
+    return b"\n".join(ls[:k] + ls[k + 1 :])
+
+
+def swap_lines(data: bytes, rnd: random.Random) -> bytes:
+    ls = _lines(data)
+    i, j = rnd.randrange(len(ls)), rnd.randrange(len(ls))
+    ls[i], ls[j] = ls[j], ls[i]
+    return b"\n".join(ls)
+
+
+def _digit_spots(data: bytes) -> list[int]:
+    return [k for k, c in enumerate(data) if 48 <= c <= 57]
+
+
+def huge_number(data: bytes, rnd: random.Random) -> bytes:
+    """Replace a run of digits by a huge / non-finite / odd number."""
+    spots = _digit_spots(data)
+    if not spots:
+        return data + rnd.choice(_HUGE).encode()
+    k = rnd.choice(spots)
+    j = k
+    while j < len(data) and 48 <= data[j] <= 57:
+        j += 1
+    while k > 0 and 48 <= data[k - 1] <= 57:
+        k -= 1
+    return data[:k] + rnd.choice(_HUGE).encode() + data[j:]
+
+
+def unicode_digit(data: bytes, rnd: random.Random) -> bytes:
+    spots = _digit_spots(data)
+    if not spots:
+        return data
+    k = rnd.choice(spots)
+    return data[:k] + rnd.choice(_UNICODE_DIGITS).encode() + data[k + 1 :]
+
+
+def deep_nesting(data: bytes, rnd: random.Random) -> bytes:
+    """Insert a deep prefix (brackets, signs, steps) before a token, and maybe closers."""
+    k = rnd.randrange(len(data) + 1)
+    depth = rnd.choice([50, 101, 300, 1000, 5000])
+    opener = rnd.choice(_NEST)
+    closer = {"(": ")", "[": "]", "{": "}", "(-": ")", "-(": ")", "bary(": ")", "Point(": ")"}
+    tail = closer.get(opener, "") * depth if rnd.random() < 0.5 else ""
+    j = k
+    while j < len(data) and data[j : j + 1] not in (b" ", b"\n", b"]", b",", b")"):
+        j += 1
+    return data[:k] + (opener * depth).encode() + data[k:j] + tail.encode() + data[j:]
+
+
+def garbage(data: bytes, rnd: random.Random) -> bytes:
+    k = rnd.randrange(len(data) + 1)
+    junk = bytes(rnd.randrange(256) for _ in range(rnd.choice([1, 4, 64, 512])))
+    return data[:k] + junk + data[k:]
+
+
+def long_line(data: bytes, rnd: random.Random) -> bytes:
+    """Repeat a short piece of a line into a very long line (quadratic corners)."""
+    ls = _lines(data)
+    k = rnd.randrange(len(ls))
+    piece = ls[k][-8:] or b"x"
+    ls[k] = ls[k] + piece * rnd.choice([1000, 20000, 200000])
+    return b"\n".join(ls)
+
+
+def nonfinite_value(data: bytes, rnd: random.Random) -> bytes:
+    """Replace a number by a non-finite or ill-typed value text."""
+    spots = _digit_spots(data)
+    if not spots:
+        return data
+    k = rnd.choice(spots)
+    j = k
+    while j < len(data) and (48 <= data[j] <= 57 or data[j] in b"."):
+        j += 1
+    new = rnd.choice(["nan", "inf", "-inf", "float('nan')", "'hello'", "1e999", "Point(nan, 0)"])
+    return data[:k] + new.encode() + data[j:]
+
+
+MUTATORS: dict[str, Callable[[bytes, random.Random], bytes]] = {
+    f.__name__: f
+    for f in (
+        flip_byte,
+        truncate,
+        duplicate_line,
+        delete_line,
+        swap_lines,
+        huge_number,
+        unicode_digit,
+        deep_nesting,
+        garbage,
+        long_line,
+        nonfinite_value,
+    )
+}
+
+
+def mutate(data: bytes, ops: list[tuple[str, int]]) -> bytes:
+    """Apply the mutations *ops* (``(mutator name, random seed)``) in order.
+
+    Examples
+    --------
+    >>> mutate(b"gmap 1", [("unicode_digit", 0)]) != b"gmap 1"
+    True
+    """
+    for name, seed in ops:
+        data = MUTATORS[name](data, random.Random(seed))
+    return data
+
+
+# -- judging ---------------------------------------------------------------------------------------
+
+
+@dataclass
+class Outcome:
+    """What the command line did with one case."""
+
+    code: int
+    seconds: float
+    message: str
+    ill_typed: str | None = None
+
+    @property
+    def bad(self) -> str | None:
+        """Why this outcome breaks a property of the issue, or ``None``."""
+        if self.code == -1:
+            return f"hang (> {HANG_SECONDS:g} s)"
+        if self.code == 3:
+            return f"internal error: {self.message}"
+        if self.code not in (0, 1, 2):
+            return f"exit {self.code}: {self.message}"
+        if self.ill_typed:
+            return f"ill-typed value accepted: {self.ill_typed}"
+        if self.seconds > HANG_SECONDS:
+            return f"slow ({self.seconds:.1f} s)"
+        return None
+
+
+@contextlib.contextmanager
+def _alarm(seconds: float):
+    def on_alarm(signum, frame):  # pragma: no cover - only on a hang
+        raise Hang()
+
+    old = signal.signal(signal.SIGALRM, on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def _ill_typed_map(path: Path) -> str | None:
+    """A value of an exact sort that the read map should not hold, or ``None``."""
+    from gmaprewrite.cli import load_object
+    from gmaprewrite.gmap.codecs import sort_problem
+
+    try:
+        M = load_object(str(path), check=False)
+    except Exception:
+        return None  # the command accepted it; reading without checks may still refuse
+    for e in M.embeddings:
+        col = M._col(e.name)
+        for d in M.darts().tolist():
+            v = col.get(d)
+            p = sort_problem(e.sort, v)
+            if p:
+                return f"{e.name} at dart {d}: {p}"
+    return None
+
+
+def _ill_typed_rules(path: Path) -> str | None:
+    """A non-finite number constant in a term of an accepted rule file, or ``None``."""
+    from gmaprewrite.data.terms import Const
+
+    try:
+        if path.suffix == ".orules":
+            from gmaprewrite.orbitrules.text import load_orules_file
+
+            rules = load_orules_file(path)
+        else:
+            from gmaprewrite.schemes.rulefile import load_rules_file
+
+            rules = load_rules_file(path)
+    except Exception:
+        return None
+    for name, rule in rules.items():
+        for term in _terms_of(rule):
+            for sub in term.subterms():
+                v = sub.value if isinstance(sub, Const) else None
+                if isinstance(v, float) and not math.isfinite(v):
+                    return f"rule {name}: constant {v!r}"
+    return None
+
+
+def _terms_of(rule: object) -> list:
+    """The terms written in a rule: the labels of a scheme's sides (flat or
+    ``Labels`` records), the expressions of an orbit rule."""
+    from gmaprewrite.data.terms import Term
+
+    out: list = []
+
+    def add(x: object) -> None:
+        if isinstance(x, Term):
+            out.append(x)
+        elif isinstance(x, dict):
+            for v in x.values():
+                add(v)
+        elif hasattr(x, "items") and callable(x.items):
+            for _k, v in x.items():
+                add(v)
+
+    for side in ("L", "K", "R"):
+        G = getattr(rule, side, None)
+        if G is not None and hasattr(G, "node_items"):
+            for _n, lab in G.node_items():
+                add(lab)
+    add(getattr(rule, "expressions", None))
+    return out
+
+
+def run_case(ext: str, data: bytes, folder: Path, *, name: str = "case") -> Outcome:
+    """Write *data* as ``folder/name<ext>`` and run its command on it (see module).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     out = run_case(".gmap", b"gmap 1_0\\n", Path(tmp))
+    >>> out.code, out.bad is None, "case.gmap:1:1" in out.message
+    (2, True, True)
+    """
+    from gmaprewrite.cli import main
+
+    path = folder / f"{name}{ext}"
+    path.write_bytes(data)
+    err = io.StringIO()
+    t0 = time.perf_counter()
+    try:
+        with (
+            _alarm(HANG_SECONDS),
+            contextlib.redirect_stderr(err),
+            contextlib.redirect_stdout(io.StringIO()),
+        ):
+            code = main([COMMANDS[ext], str(path)])
+    except Hang:
+        return Outcome(-1, time.perf_counter() - t0, "hang")
+    seconds = time.perf_counter() - t0
+    text = err.getvalue().strip()
+    message = text.splitlines()[0][:300] if text else ""
+    ill = None
+    if code in (0, 1):
+        ill = _ill_typed_rules(path) if ext in (".rules", ".orules") else _ill_typed_map(path)
+    return Outcome(code, seconds, message, ill)

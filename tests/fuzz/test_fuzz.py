@@ -1,0 +1,74 @@
+"""Fuzzing the file formats through the command line (issue 19, "a fuzz suite").
+
+Per format, Hypothesis mutates the valid seed files of :mod:`tests.fuzz.harness` (one to
+three mutations: byte flips, truncation, duplicated / deleted / swapped lines, huge
+numbers, Unicode digits, deep nesting, non-finite values, binary garbage, long lines)
+and runs ``info`` (objects) or ``check`` (rule files) on the result, asserting the
+properties of the issue: never exit 3, never a hang (> 10 s), never an ill-typed value
+accepted silently.  Bounded for CI: :data:`EXAMPLES` cases per format under the
+derandomised ``ci`` profile (about 30 s in all on two loaded cores); the longer campaign
+is ``benchmarks/fuzz.py``, whose crashers are kept in ``tests/fuzz/regressions`` and
+replayed here.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from .harness import COMMANDS, MUTATORS, mutate, run_case, seeds
+
+REGRESSIONS = Path(__file__).parent / "regressions"
+
+#: cases per format in CI (the ci profile's derandomised examples)
+EXAMPLES = {".gmap": 60, ".jba": 60, ".off": 40, ".obj": 40, ".rules": 40, ".orules": 30}
+
+_ops = st.lists(
+    st.tuples(st.sampled_from(sorted(MUTATORS)), st.integers(0, 2**32 - 1)),
+    min_size=1,
+    max_size=3,
+)
+
+
+@pytest.mark.parametrize("ext", sorted(COMMANDS))
+def test_mutated_files_are_refused_or_read_never_crash(ext, tmp_path):
+    items = seeds()[ext]
+
+    @settings(
+        max_examples=EXAMPLES[ext],
+        derandomize=True,
+        deadline=None,
+        database=None,
+        suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+    )
+    @given(k=st.integers(0, len(items) - 1), ops=_ops)
+    def case(k, ops):
+        name, data = items[k]
+        out = run_case(ext, mutate(data, ops), tmp_path)
+        assert out.bad is None, f"{name} mutated by {ops}: {out.bad}"
+
+    case()
+
+
+@pytest.mark.parametrize("ext", sorted(COMMANDS))
+def test_seed_files_are_accepted(ext, tmp_path):
+    """The seeds are valid (so the mutations start from files the tool reads)."""
+    for name, data in seeds()[ext]:
+        out = run_case(ext, data, tmp_path)
+        assert out.code in (0, 1) and out.bad is None, (name, out)
+
+
+def _regression_files() -> list[Path]:
+    if not REGRESSIONS.is_dir():
+        return []
+    return sorted(p for p in REGRESSIONS.iterdir() if p.suffix in COMMANDS)
+
+
+@pytest.mark.parametrize("path", _regression_files(), ids=lambda p: p.name)
+def test_kept_crashers_stay_fixed(path, tmp_path):
+    """Every crasher a campaign found (``benchmarks/fuzz.py``) is replayed."""
+    out = run_case(path.suffix, path.read_bytes(), tmp_path)
+    assert out.bad is None, f"{path.name}: {out.bad}"
