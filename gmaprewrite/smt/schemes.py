@@ -519,9 +519,32 @@ def scheme_counterexample(
     refinements: int = 6,
 ) -> Verdict:
     """Thm 4's conclusion for a rule scheme (module docstring); see
-    :func:`gmaprewrite.smt.find_counterexample`."""
+    :func:`gmaprewrite.smt.find_counterexample`.
+
+    The search is bounded: orbits, collects and the topological extension are not
+    first-order, so there is no quantified attempt for a scheme's embeddings.
+    ``method="bounded"`` and ``"auto"`` (which is the bounded search here) are
+    accepted; ``method="unbounded"`` is refused rather than ignored (the topology of a
+    scheme has one: ``find_counterexample(scheme, check="topology", method="unbounded")``).
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> scheme_counterexample(load_library()["red_face"], 8, method="unbounded")
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.SolverError: method='unbounded': the embedding check of a rule scheme is bounded only (orbits and collects are not first-order); use method='bounded' (or 'auto'), or check='topology' for the unbounded attempt on its topology
+    """
     from ..schemes.scheme import complete_scheme
 
+    if method == "unbounded":
+        raise SolverError(
+            "method='unbounded': the embedding check of a rule scheme is bounded only "
+            "(orbits and collects are not first-order); use method='bounded' (or 'auto'), "
+            "or check='topology' for the unbounded attempt on its topology"
+        )
+    if method not in ("auto", "bounded"):
+        raise SolverError(f"unknown method {method!r}: use 'auto', 'bounded' or 'unbounded'")
     t0 = time.perf_counter()
     max_darts = check_bound(max_darts)
     timeout = check_timeout(timeout)

@@ -117,7 +117,9 @@ def find_counterexample(
     method
         ``"auto"`` (bounded, then an unbounded attempt to cover every size),
         ``"bounded"`` or ``"unbounded"`` (see the module docstring).  Schemes: the
-        embedding part is bounded only (orbits are not first-order).
+        embedding check is bounded only (orbits are not first-order): ``"auto"`` is
+        the bounded search and ``"unbounded"`` is refused (a
+        :class:`~gmaprewrite.errors.SolverError`), not ignored.
     nonoverlap
         Schemes: only kernel matches satisfying Lemma 2's non-overlap condition (the
         hypothesis of Thm 4).
@@ -150,6 +152,8 @@ def find_counterexample(
     """
     max_darts = check_bound(max_darts)
     timeout = check_timeout(timeout)
+    if method not in ("auto", "bounded", "unbounded"):
+        raise SolverError(f"unknown method {method!r}: use 'auto', 'bounded' or 'unbounded'")
     n = _dimension(rule, dim)
     if check == "auto":
         check = "embedding" if (_is_scheme(rule) or embeddings) else "topology"
