@@ -171,19 +171,26 @@ def gmap_axes(
         fontsize = 8 if len(darts) <= 40 else 6
     present = set(darts)
     hl = set(highlight)
+    tint: dict[Dart, tuple[float, float, float]] = {}
     if fill:
         for face in geo.faces:
-            if not face.closed or not face.filled or not face.darts <= present:
+            if not face.closed or not face.darts <= present or len(face.polygon) < 3:
                 continue
-            if len(face.polygon) < 3:
-                continue
+            if not face.filled:
+                # a face the layout cannot fill cleanly (crossings, the outer face) still
+                # shows its colour: a light wash, and its darts drawn in the colour
+                if face.colour is None or face.outer:
+                    if face.colour is not None:
+                        tint.update(dict.fromkeys(face.darts, face.colour))
+                    continue
+                tint.update(dict.fromkeys(face.darts, face.colour))
             colour = face.colour if face.colour is not None else (0.93, 0.93, 0.93)
             ax.add_patch(
                 Polygon(
                     face.polygon,
                     closed=True,
                     facecolor=colour,
-                    alpha=0.38,
+                    alpha=0.38 if face.filled else 0.16,
                     edgecolor=(0.6, 0.6, 0.6),
                     linewidth=0.6,
                     zorder=0,
@@ -222,7 +229,7 @@ def gmap_axes(
         ax.plot(
             (g.start[0], g.end[0]),
             (g.start[1], g.end[1]),
-            color="#ff7f0e" if d in hl else "#5a5a5a",
+            color="#ff7f0e" if d in hl else _darker(tint[d]) if d in tint else "#5a5a5a",
             linewidth=lw,
             solid_capstyle="butt",
             zorder=3,
@@ -360,6 +367,10 @@ def _free_size(geo: MapGeometry) -> tuple[float, float, float]:
     k = min(1.0, 14.0 / max(want_w, want_h))
     width, height = max(3.0, want_w * k), max(2.6, want_h * k)
     return width, height, max(4.5, round(8.0 * k, 1))
+
+
+def _darker(c: tuple[float, float, float]) -> tuple[float, float, float]:
+    return (0.75 * c[0], 0.75 * c[1], 0.75 * c[2])
 
 
 def _sub(p, q):
