@@ -578,7 +578,9 @@ def _report_application(
         if output_kind(out) == "picture":
             from . import draw
 
-            draw.save(derivation() if args.squares else H, out)
+            draw.save(
+                derivation() if args.squares else H, out, dpi=args.dpi, width=args.size
+            )
             print(f"written to {out}")
 
 
@@ -952,6 +954,33 @@ def save_counterexample(result: Any, out: Path, name: str) -> list[Path]:
     return files
 
 
+def _picture_options(p: argparse.ArgumentParser) -> None:
+    """``--dpi`` and ``--size`` of the commands that write pictures."""
+    p.add_argument(
+        "--dpi", type=_positive_int, default=100, help="pixels per inch of a .png (default 100)"
+    )
+    p.add_argument(
+        "--size",
+        type=_positive_float,
+        metavar="INCHES",
+        help="the picture's width in inches (texts keep their size: larger reads easier)",
+    )
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive number, not {text}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    value = float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be a positive number, not {text}")
+    return value
+
+
 def _cmd_draw(args: argparse.Namespace) -> int:
     from . import draw
 
@@ -1005,7 +1034,9 @@ def _cmd_draw(args: argparse.Namespace) -> int:
             fig = draw.draw_graph(G, names=not args.no_names, topological=True)
         else:
             fig = draw.draw_gmap(G, names=not args.no_names, **opts)
-    draw._common.save_figure(fig, out)
+    if args.size is not None:
+        draw.display.resize(fig, args.size)
+    draw._common.save_figure(fig, out, dpi=args.dpi)
     print(f"written to {out}")
     return EXIT_OK
 
@@ -1225,6 +1256,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="with a picture output, draw the two DPO squares instead of H",
     )
+    _picture_options(apply)
     apply.set_defaults(func=_cmd_apply)
 
     verify = add(
@@ -1312,6 +1344,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="darts",
         help="darts as segments (default) or darts as nodes",
     )
+    _picture_options(drw)
     drw.set_defaults(func=_cmd_draw)
 
     info = add(

@@ -297,7 +297,7 @@ class _Doc:
         path = self.report.folder / "pictures" / f"{name}.png"
         path.parent.mkdir(parents=True, exist_ok=True)
         try:
-            draw.save(obj, path, dpi=80, **options)
+            draw.save(obj, path, dpi=110, **options)
         except GmapRewriteError as exc:
             self.p(f"(no picture: {exc.message})")
             return None

@@ -39,8 +39,10 @@ def _is_gmap_like(G: Graph) -> bool:
     return all(c == [1] * (n + 1) for c in count.values())
 
 
-def figure(obj: Any, **options: Any) -> Any:
-    """The matplotlib Figure of *obj* (keyword options go to the drawing function).
+def figure(obj: Any, *, width: float | None = None, **options: Any) -> Any:
+    """The matplotlib Figure of *obj* (keyword options go to the drawing function);
+    *width* (inches) scales the whole picture to that width, texts keeping their size
+    (so a larger width reads more easily, a smaller one packs the labels tighter).
 
     Examples
     --------
@@ -51,6 +53,8 @@ def figure(obj: Any, **options: Any) -> Any:
     ['L', 'K', 'R']
     >>> [ax.get_title() for ax in figure(quotient(two_faces(), POS)).axes]
     ['G', 'G/pos']
+    >>> float(figure(fig7().rule, width=12).get_size_inches()[0])
+    12.0
     >>> figure(42)
     Traceback (most recent call last):
     ...
@@ -59,8 +63,25 @@ def figure(obj: Any, **options: Any) -> Any:
     from .legible import declutter
 
     fig = _figure(obj, **options)
+    if width is not None:
+        resize(fig, width)
     declutter(fig)
     return fig
+
+
+def resize(fig: Any, width: float) -> None:
+    """Scale *fig* to *width* inches, keeping its proportions.
+
+    Examples
+    --------
+    >>> from gmaprewrite.draw._common import new_figure
+    >>> fig = new_figure(4, 2); resize(fig, 8); fig.get_size_inches().tolist()
+    [8.0, 4.0]
+    """
+    if width <= 0:
+        raise DrawError(f"a picture needs a positive width, not {width}")
+    w, h = fig.get_size_inches()
+    fig.set_size_inches(width, h * width / w)
 
 
 def _figure(obj: Any, **options: Any) -> Any:

@@ -319,7 +319,7 @@ def draw_gmap(
             width, height, fontsize = _free_size(geo)
         else:
             if size is None:
-                size = max(4.5, 0.9 * len(G.nodes) ** 0.5)
+                size = _placed_size(geo, len(G.nodes))
             width = height = size
         fig = new_figure(width, height)
         ax = fig.add_subplot(1, 1, 1)
@@ -338,6 +338,30 @@ def draw_gmap(
     if title:
         ax.set_title(title, fontsize=10)
     return fig if fig is not None else ax
+
+
+def _placed_size(geo: MapGeometry, n: int) -> float:
+    """The side (inches) of the picture of a map with positions: large enough that the
+    shorter darts (the 5th percentile) are 0.3 inch long, so that names sit
+    at their darts; between 4.5 and 13 inches.
+
+    Examples
+    --------
+    >>> from gmaprewrite.examples.objects import two_faces
+    >>> _placed_size(map_geometry(two_faces(), 2), 14)
+    4.5
+    """
+    import math
+
+    lengths = sorted(math.dist(g.start, g.end) for g in geo.darts.values())
+    pts = geo.points() or [(0.0, 0.0)]
+    extent = max(
+        max(p[0] for p in pts) - min(p[0] for p in pts),
+        max(p[1] for p in pts) - min(p[1] for p in pts),
+    )
+    short = lengths[len(lengths) // 20] if lengths else 0.0
+    want = 0.3 * extent / short if short > 0 else 0.0
+    return round(min(13.0, max(4.5, 0.9 * n**0.5, want)), 2)
 
 
 def _free_size(geo: MapGeometry) -> tuple[float, float, float]:

@@ -242,7 +242,7 @@ def graph_axes(
                     )
                 text = _arc_text(lab, k, arc_labels)
                 if text:
-                    tp = (c[0] + 1.25 * rl * math.cos(ang), c[1] + 1.25 * rl * math.sin(ang))
+                    tp = (c[0] + 1.9 * rl * math.cos(ang), c[1] + 1.9 * rl * math.sin(ang))
                     movable(
                         ax.text(
                             tp[0],

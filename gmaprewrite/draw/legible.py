@@ -26,6 +26,7 @@ Examples
 from __future__ import annotations
 
 import math
+import textwrap
 from typing import Any
 
 import numpy as np
@@ -36,8 +37,8 @@ from ..errors import Violation
 
 __all__ = ["all_texts", "declutter", "movable", "text_violations"]
 
-#: Pixels two text boxes must keep between them.
-GAP = 1.0
+#: Pixels two text boxes must keep between them (at 100 dpi).
+GAP = 4.0
 _MOVABLE = "_gmaprewrite_movable"
 
 
@@ -106,6 +107,16 @@ def declutter(fig: Any) -> None:
     width, height = fig.bbox.width, fig.bbox.height
     fixed = [t for t in texts if not getattr(t, _MOVABLE, False)]
     moving = [t for t in texts if getattr(t, _MOVABLE, False)]
+    for t in fixed:  # a title wider than the picture is wrapped to fit
+        box = _box(t, renderer)
+        if (box[0] < 0 or box[2] > width) and " " in t.get_text():
+            text = " ".join(t.get_text().split())
+            chars = max(12, int(len(text) * 0.92 * width / max(box[2] - box[0], 1.0)))
+            t.set_text(textwrap.fill(text, chars))
+        for _ in range(6):  # still out (a small picture): a smaller font
+            if _inside(_box(t, renderer), width, height) or t.get_fontsize() <= 5:
+                break
+            t.set_fontsize(0.88 * t.get_fontsize())
     boxes = [_box(t, renderer) for t in fixed]
     placed = np.array(boxes) if boxes else np.zeros((0, 4))
     for t in moving:

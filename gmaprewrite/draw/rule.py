@@ -126,7 +126,12 @@ def draw_rule(
     title_lines = len(title_text.splitlines())
     top_in = 0.45 + 0.2 * title_lines
     bottom_in = 0.1 + (0.125 * lines + 0.15 if lines else 0.0)
-    height = size * 0.95 + top_in + bottom_in
+    xs = [p[0] for p in pos.values()] or [0.0]
+    ys = [p[1] for p in pos.values()] or [0.0]
+    spread = scale_of(pos) if len(pos) > 1 else 1.0
+    flat = (max(ys) - min(ys) + 1.6 * spread) / (max(xs) - min(xs) + 1.2 * spread)
+    panel_h = size * min(0.95, max(0.4, flat))  # flat rules: flat panels
+    height = panel_h + top_in + bottom_in
     fig = new_figure(3 * size, height)
     axes = [fig.add_subplot(1, 3, k + 1) for k in range(3)]
     everything = {v: pos[v] for v in pos}
@@ -152,13 +157,13 @@ def draw_rule(
     fig.subplots_adjust(
         left=0.02, right=0.98, wspace=0.25, top=1 - top_in / height, bottom=bottom_in / height
     )
-    mid = 1 - (top_in + 0.5 * size * 0.95) / height
+    mid = 1 - (top_in + 0.5 * panel_h) / height
     for x, arrow in ((0.345, "←"), (0.655, "→")):
         fig.text(x, mid, arrow, fontsize=22, ha="center", va="center", color="#444444")
     for ax, text in zip(axes, legends):
         ax.text(
             0.0,
-            -0.1 / (size * 0.95),
+            -0.1 / panel_h,
             text,
             transform=ax.transAxes,
             ha="left",
@@ -174,7 +179,7 @@ def draw_rule(
 
 
 #: Labels longer than this are listed under their graph instead of under their node.
-LONG_LABEL = 16
+LONG_LABEL = 12
 
 
 def _long_labels(graphs: tuple[Graph, ...]) -> bool:

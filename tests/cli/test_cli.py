@@ -263,6 +263,29 @@ def test_draw_objects_rules_and_quotients(run, tmp_path):
     assert run("draw", f, "-o", "one.png")[0] == EXIT_OK  # the file's only rule
 
 
+def _png_width(path) -> int:
+    import matplotlib.image
+
+    return matplotlib.image.imread(path).shape[1]
+
+
+def test_draw_and_apply_pictures_take_dpi_and_size(run, tmp_path):
+    """--dpi sets pixels per inch, --size the width in inches (texts keep their size)."""
+    assert run("draw", "example:two_faces", "-o", "a.png", "--dpi", "50")[0] == EXIT_OK
+    assert run("draw", "example:two_faces", "-o", "b.png", "--dpi", "100")[0] == EXIT_OK
+    assert run("draw", "example:two_faces", "-o", "c.png", "--dpi", "50", "--size", "9")[0] == 0
+    a, b, c = (_png_width(tmp_path / f"{x}.png") for x in "abc")
+    assert 1.8 < b / a < 2.2  # twice the pixels per inch
+    assert c > 1.5 * a  # a wider picture
+    argv = ["apply", "paper.rules", "red_face", "example:two_faces", "--at", "a"]
+    assert run(*argv, "-o", "h.png", "--dpi", "40", "--size", "5")[0] == EXIT_OK
+    assert 150 < _png_width(tmp_path / "h.png") <= 5 * 40 + 2
+    code, _, err = run("draw", "example:two_faces", "-o", "x.png", "--dpi", "0")
+    assert code == EXIT_BAD_INPUT and "positive" in err
+    code, _, err = run("draw", "example:two_faces", "-o", "x.png", "--size", "-3")
+    assert code == EXIT_BAD_INPUT and "positive" in err
+
+
 def test_draw_bad_input(run):
     code, _, err = run("draw", "example:two_faces", "-o", "x.jpg")
     assert code == EXIT_BAD_INPUT and ".jpg" in err

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import re
 from pathlib import Path
 
@@ -10,20 +11,33 @@ import pytest
 from gmaprewrite.cli import main
 from gmaprewrite.schemes.library import load_library
 from gmaprewrite.tour import PAPER_APPLICATIONS
+from tests.draw._spy import spy_on_pictures
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
+#: The legibility problems of every picture the tour wrote: {file name: violations}.
+LEGIBILITY: dict[str, list] = {}
+
+
 @pytest.fixture(scope="module")
 def tour(tmp_path_factory):
-    import contextlib
     import io
 
     folder = tmp_path_factory.mktemp("tour")
     out = io.StringIO()
-    with contextlib.redirect_stdout(out):
+    with contextlib.redirect_stdout(out), spy_on_pictures(LEGIBILITY):
         code = main(["tour", "--out", str(folder / "report")])
     return code, out.getvalue(), folder / "report"
+
+
+def test_no_text_of_any_tour_picture_overlaps_another_or_is_cut(tour):
+    """Measured with the renderer's text boxes (get_window_extent), picture by picture."""
+    _, _, folder = tour
+    pngs = {p.name for p in (folder / "pictures").glob("*.png")}
+    assert pngs and pngs <= set(LEGIBILITY), sorted(pngs - set(LEGIBILITY))
+    bad = {name: [str(v) for v in vs] for name, vs in LEGIBILITY.items() if vs}
+    assert bad == {}
 
 
 def _table(md: str, heading: str) -> list[list[str]]:

@@ -83,8 +83,16 @@ def run_page(path: Path, workdir: Path) -> int:
 
 @pytest.mark.parametrize("page", PAGES, ids=[p.name for p in PAGES])
 def test_page_code_runs(page, tmp_path, monkeypatch, capsys):
+    """Every block runs, and every picture the page writes is legible (no two texts
+    overlap, none is cut short or leaves the picture: measured by the renderer)."""
+    from tests.draw._spy import spy_on_pictures
+
     monkeypatch.chdir(tmp_path)
-    ran = run_page(page, tmp_path)
+    found: dict = {}
+    with spy_on_pictures(found):
+        ran = run_page(page, tmp_path)
+    bad = {name: [str(v) for v in vs] for name, vs in found.items() if vs}
+    assert bad == {}, f"{page.name}: illegible pictures"
     if page.name != "index.md":
         assert ran > 0, f"{page.name} has no runnable block"
     if os.environ.get("GMAPREWRITE_UPDATE_DOC_PICTURES") and (tmp_path / "pictures").exists():

@@ -230,3 +230,53 @@ def test_save_to_a_stream():
     buf = io.BytesIO()
     save_figure(draw.figure(two_faces()), buf, "png")
     assert buf.getvalue().startswith(PNG)
+
+
+# -- legibility ------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("rule", ["flip_flap", "loop_subdivision", "sew_edges"])
+def test_dart_names_sit_at_their_darts_and_do_not_overlap(rule):
+    """The applications the issue found illegible: every name within one dart length of
+    its dart's middle, no two texts overlapping."""
+    import math
+
+    from gmaprewrite.tour import PAPER_APPLICATIONS, _attempt
+
+    app = next(a for a in PAPER_APPLICATIONS if a.rule == rule)
+    _, application, _ = _attempt(app)
+    H = application.result()
+    geo = map_geometry(H.graph, 2)
+    fig = draw.figure(H)
+    assert draw.text_violations(fig) == []
+    at = {t.get_text(): t.get_position() for t in fig.axes[0].texts}
+    for d in H.graph.nodes:
+        g = geo.darts[d]
+        assert math.dist(at[str(d)], g.mid) <= math.dist(g.start, g.end), d
+
+
+def test_dollars_are_text_not_math():
+    fig = draw.figure(LIB["face_stretch"])
+    title = fig._suptitle
+    assert "$v" in title.get_text() and not title.get_parse_math()
+    texts = [t for ax in fig.axes for t in ax.texts]
+    assert any("$v" in t.get_text() for t in texts)
+    assert not any(t.get_parse_math() for t in texts)
+
+
+def test_long_labels_are_listed_whole():
+    fig = draw.figure(LIB["enlarge_triangle"])
+    texts = "\n".join(t.get_text() for ax in fig.axes for t in ax.texts)
+    assert "…" not in texts and "vec(bary(pos⟨0 1⟩(a)), a.pos) / 2" in texts.replace("\n    ", " ")
+    assert draw.text_violations(fig) == []
+
+
+def test_counterexample_colours_are_drawn():
+    """Uninterpreted colours (the solver's color#0, color#1) get distinct colours."""
+    from gmaprewrite.category import Labels
+    from gmaprewrite.gmap import gmap_graph
+    from gmaprewrite.smt.model import Sym
+
+    G = gmap_graph(2, "abcdef", {0: ["ab", "cd", "ef"], 1: ["bc", "de", "fa"], 2: []})
+    G = G.with_node_labels({d: Labels(col=Sym("color", 0 if d in "abc" else 1)) for d in "abcdef"})
+    ax = draw.figure(G).axes[0]
+    dots = {tuple(ln.get_markerfacecolor()[:3]) for ln in ax.lines if ln.get_marker() == "o"}
+    assert len(dots) == 2 and (1.0, 1.0, 1.0) not in dots
