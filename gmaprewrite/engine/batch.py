@@ -208,13 +208,14 @@ def apply_batch(
 def _all_or_nothing(engine: Engine, name: str) -> Iterator[Journal]:
     """A journal for many applications: one entry of the undo history when the block
     ends normally, everything reverted when anything escapes it."""
-    journal = Journal(name)
+    tx = engine.M.transaction(name)
     try:
-        yield journal
+        yield tx.journal
     except BaseException:
-        engine._rollback(journal)
+        engine._rollback(tx)
         raise
-    engine._record(journal)
+    tx.commit()
+    engine._record(tx)
 
 
 def _attempt(
@@ -338,7 +339,7 @@ def _vectorised(engine, b, rows, P, mode, skip, res, journal, progress) -> str |
         if len(journal.entries) > n0:  # pragma: no cover - every check precedes the writes
             part = Journal()
             part.entries = journal.entries[n0:]
-            engine._rollback(part)
+            part.undo(engine.M)
             del journal.entries[n0:]
         res.applied = res.created = res.deleted = 0
         res.skipped.clear()
@@ -361,18 +362,18 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
                 rule=plan.name,
             )
     k = len(rows)
-    N = M._size
+    N = M.high_water
     if k == 0:
         return None
     h = rows[:, 0]
-    alive = M._alive
+    alive = M.lowlevel().alive
     bad_hook = (h < 0) | (h >= N)
     hc = np.where(bad_hook, 0, h)
     bad_hook |= ~alive[hc]
     nl = plan.n_left
     D = np.empty((k, nl), dtype=np.int64)
     D[:, 0] = hc
-    A = M._alpha
+    A = M.lowlevel().alpha
     for s, i, t in plan.walk:
         D[:, t] = A[i, D[:, s]]
     ok = ~bad_hook
@@ -438,7 +439,9 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
             t = ct.term
             if j not in needed and isinstance(t, LabelOf) and isinstance(t.node, NodeVar):
                 # read only to be evaluable (Def 9): the darts must be labelled
-                if not np.all(M._cols[t.embedding].mask[Dg[:, plan.index[t.node.name]]]):
+                if not np.all(
+                    M.lowlevel().columns[t.embedding].mask[Dg[:, plan.index[t.node.name]]]
+                ):
                     raise _Fallback("a term reads an unlabelled dart; locating it per match")
                 continue
             if ct.vector is None:
@@ -450,7 +453,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
     # m*
     mfail = np.zeros(len(good), dtype=bool)
     for kk, emb, j in plan.mstar:
-        col = M._cols[emb]
+        col = M.lowlevel().columns[emb]
         if col.codec is None or emb not in b.raw_cols:
             raise _Fallback(f"m* on the non-float column {emb}")
         d = Dg[:, kk]
@@ -515,7 +518,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
         if c.mode == "none" or (c.accumulate is not None and use_acc):
             continue
         ct = b.cterms[c.term]
-        col = M._cols[c.emb]
+        col = M.lowlevel().columns[c.emb]
         if ct.vkind == "X":
             row = None if col.codec is None else col.codec.try_encode(ct.object(None, None, P))
             if row is None:
@@ -538,7 +541,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
         got = _allocate_many(M, kg * plan.n_added, journal)
         new = got.reshape(kg, plan.n_added)
         res.created = got.size
-        A = M._alpha
+        A = M.lowlevel().alpha
     full = Dg if new is None else np.concatenate([Dg, new], axis=1)
     for i, r, t in plan.relinks:
         arr = full[:, r]
@@ -546,14 +549,14 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
             journal.entries.append(("alphas", i, arr.copy(), A[i, arr].copy()))
         A[i, arr] = full[:, t] if t >= 0 else -1
     if plan.topological:
-        M._touch()
+        M.clear_caches()
     sorts = b.sorts
     after_ids: dict[tuple[int, ...], np.ndarray] = {}
     for c in plan.classes:
         if c.mode == "none":
             continue
         emb = c.emb
-        col = M._cols[emb]
+        col = M.lowlevel().columns[emb]
         val = xrows.get(c.term, vals[c.term])
         if c.mode == "new":
             targets = full[:, list(c.added)]
@@ -567,22 +570,22 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
             continue
         dims = c.dims
         if dims not in after_ids:
-            M._touch()
+            M.clear_caches()
             after_ids[dims] = M.orbit_ids(dims)
         ids = after_ids[dims]
-        N2 = M._size
+        N2 = M.high_water
         slot = np.full(N2, -1, dtype=np.int64)
         oid = ids[full[:, c.nodes[0]]]
         slot[oid] = np.arange(kg)
         which = slot[ids[:N2]]
-        darts = np.flatnonzero((which >= 0) & M._alive[:N2])
+        darts = np.flatnonzero((which >= 0) & M.lowlevel().alive[:N2])
         _write_cols(
             M, journal, emb, darts[None, :], _rows(val, which[darts]), sorts[emb], b, per_dart=True
         )
         del col
     if use_acc:
         _accumulate(M, b, Dg, extra, journal, ids_of)
-    M._touch()
+    M.clear_caches()
     res.applied = kg
     if progress is not None:
         progress(k, k)
@@ -622,7 +625,7 @@ def _check_independent(M, b, Dg, flat, written, use_acc, ids_of, emb_dims) -> No
     """Sequential = simultaneous here: no read of one match is written by another."""
     plan = b.plan
     kg = len(Dg)
-    N = M._size
+    N = M.high_water
     owner = np.full(N, -1, dtype=np.int64)
     owner[flat] = np.repeat(np.arange(kg), Dg.shape[1])
     me = np.arange(kg)
@@ -637,7 +640,7 @@ def _check_independent(M, b, Dg, flat, written, use_acc, ids_of, emb_dims) -> No
         for k, path, emb in ct.reads:
             d = Dg[:, k]
             for i in path:
-                d = M._alpha[i, d]
+                d = M.lowlevel().alpha[i, d]
                 o = owner[d]
                 if np.any((o >= 0) & (o != me)):
                     raise _Fallback("a term reads through a dart of another match")
@@ -652,7 +655,7 @@ def _write_cols(M, journal, emb, targets, val, sort, b, per_dart=False, old=None
     """Write *val* (one value per match, or per dart with *per_dart*) at *targets*
     (shape (k, c): c darts per match); *old* (bool per column) says which columns hold
     pre-existing darts — only those are journalled (default: all)."""
-    col = M._cols[emb]
+    col = M.lowlevel().columns[emb]
     k, c = targets.shape
     arr = targets.ravel()
     jt = arr if old is None else targets[:, np.asarray(old, dtype=bool)].ravel()
@@ -696,10 +699,10 @@ def _accumulate(M, b, Dg, extra, journal, ids_of) -> None:
         if c.accumulate is not None:
             by_emb.setdefault(c.emb, []).append(c)
     for emb, classes in by_emb.items():
-        col = M._cols[emb]
+        col = M.lowlevel().columns[emb]
         dims = classes[0].dims
         ids = ids_of(dims)
-        N = M._size
+        N = M.high_water
         w = col.codec.width
         idx = np.stack([ids[Dg[:, c.accumulate[0]]] for c in classes], axis=1).ravel()
         inc = np.stack(
@@ -713,7 +716,7 @@ def _accumulate(M, b, Dg, extra, journal, ids_of) -> None:
         ).reshape(w, -1)
         touched = np.zeros(N, dtype=bool)
         touched[idx] = True
-        darts = np.flatnonzero(touched[ids[:N]] & M._alive[:N])
+        darts = np.flatnonzero(touched[ids[:N]] & M.lowlevel().alive[:N])
         journal.entries.append(
             (
                 "cells",
@@ -733,50 +736,8 @@ def _accumulate(M, b, Dg, extra, journal, ids_of) -> None:
 
 
 def _delete_many(M, dl: np.ndarray, journal: Journal) -> None:
-    darts = dl.tolist()
-    journal.entries.append(("slots", Journal.slot_state(M, darts)))
-    if M._names is not None:
-        for d in darts:
-            nm = M._names[d]
-            if nm is not None:
-                del M._index[nm]
-                M._names[d] = None
-    M._alive[dl] = False
-    M._alpha[:, dl] = dl.astype(np.int32)
-    for c in M._cols.values():
-        c.mask[dl] = False
-        if c.codec is None:
-            c.data[dl] = None
-    M._free.extend(darts)
-    journal.entries.append(("free_push", len(darts)))
-    M._count -= len(darts)
-    journal.entries.append(("count", -len(darts)))
+    M.lowlevel().release_slots(dl.tolist(), journal.entries)
 
 
 def _allocate_many(M, k: int, journal: Journal) -> np.ndarray:
-    free = M._free
-    take = min(k, len(free))
-    popped = free[len(free) - take :] if take else []
-    fresh = k - take
-    if M._size + fresh > M.capacity:
-        M._grow(M._size + fresh)
-    ds = np.concatenate(
-        [np.asarray(popped, dtype=np.int64), np.arange(M._size, M._size + fresh, dtype=np.int64)]
-    )
-    if popped:
-        journal.entries.append(("slots", Journal.slot_state(M, popped)))
-    if fresh:
-        journal.entries.append(("fresh", M._size, M._size + fresh))
-    if take:
-        del free[len(free) - take :]
-    journal.entries.append(("free_pop", popped, M._size))
-    M._size += fresh
-    M._alpha[:, ds] = ds.astype(np.int32)
-    M._alive[ds] = True
-    for c in M._cols.values():
-        c.mask[ds] = False
-        if c.codec is None:
-            c.data[ds] = None
-    M._count += k
-    journal.entries.append(("count", k))
-    return ds
+    return np.asarray(M.lowlevel().take_slots(k, journal.entries), dtype=np.int64)

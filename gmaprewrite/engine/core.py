@@ -10,9 +10,13 @@ An application at hook darts runs in two phases:
    propagation clashes (Def 11) are found.  Any failure raises an
    :class:`~.errors.EngineError` and nothing has been written;
 2. **commit**: delete, create (recycling free slots like :meth:`GMap.add_darts`),
-   relink, relabel — every write journalled, so that an unexpected failure (or
-   :meth:`Engine.undo`) restores the map bit-identically: α, liveness, free list,
-   counts, names, every column's mask, data and storage.
+   relink, relabel — inside a store transaction (:meth:`GMap.transaction`), every
+   write journalled in the store's one undo log
+   (:class:`~gmaprewrite.gmap.transaction.Journal`), so that any exception
+   (``BaseException`` included) or :meth:`Engine.undo` restores the map
+   bit-identically: α, liveness, free list, counts, names, every column's mask, data
+   and storage.  The raw arrays come from the store's one low-level view
+   (:meth:`GMap.lowlevel`); no private attribute of the store is read here.
 
 Cost: O(|rule| + the orbits the rule touches); no full-map scan, no array copy (the
 arrays grow geometrically, as :meth:`GMap.add_darts` does).
@@ -45,7 +49,7 @@ Examples
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Hashable, Mapping, Sequence
+from collections.abc import Hashable, Mapping
 from typing import Any
 
 import numpy as np
@@ -59,6 +63,7 @@ from ..errors import (
     check_dimension,
 )
 from ..gmap.store import GMap
+from ..gmap.transaction import Journal, Transaction, TransactionError
 from ..schemes.scheme import RuleScheme
 from ..schemes.terms import LabelOf, NodeVar
 from .errors import (
@@ -254,206 +259,6 @@ class BoundRule:
         self.fast = f(reader, reader.M) if f is not None else None
 
 
-# -- journal --------------------------------------------------------------------------------------
-class Journal:
-    """The undo log of one application (or one batch): entries in execution order.
-
-    Examples
-    --------
-    >>> from gmaprewrite.gmap.build import grid_quads
-    >>> M = grid_quads(2, 1)
-    >>> j = Journal("unsew by hand")
-    >>> j.entries.append(("slots", Journal.slot_state(M, [2, 3, 14, 15])))
-    >>> _ = M.unsew(2, 2); M.component_count()
-    2
-    >>> j.undo(M); M.component_count(), M == grid_quads(2, 1)
-    (1, True)
-    """
-
-    __slots__ = ("entries", "label")
-
-    def __init__(self, label: str = "") -> None:
-        self.entries: list[tuple] = []
-        self.label = label
-
-    def __len__(self) -> int:
-        return len(self.entries)
-
-    # snapshots ---------------------------------------------------------------------------
-    @staticmethod
-    def slot_state(M: GMap, slots: Sequence[int]) -> tuple:
-        """Everything stored at *slots*: α, liveness, names, every column's mask and data."""
-        arr = np.asarray(slots, dtype=np.int64)
-        alpha = M._alpha[:, arr].copy()
-        alive = M._alive[arr].copy()
-        cols = {}
-        for k, c in M._cols.items():
-            cols[k] = (c.mask[arr].copy(), c.data[..., arr].copy(), c.codec, c.data)
-        names = [M._names[s] for s in slots] if M._names is not None else None
-        return (list(slots), alpha, alive, cols, names)
-
-    @staticmethod
-    def small_state(M: GMap, R: Reader, slots: Sequence[int]) -> list[tuple]:
-        """:meth:`slot_state` for a few slots, read through memoryviews."""
-        A = R.A
-        alive = R.alive
-        names = M._names
-        num = list(R.num.items())
-        out = []
-        for s in slots:
-            cols = [
-                (name, mask, mask[s], tuple([r[s] for r in rows]))
-                if type(rows) is tuple
-                else (name, mask, mask[s], rows[s])
-                for name, (mask, rows) in num
-            ]
-            out.append((s, [a[s] for a in A], alive[s], cols, None if names is None else names[s]))
-        return out
-
-    @staticmethod
-    def deletion_state(M: GMap, R: Reader, slots: Sequence[int]) -> tuple:
-        """What deleting *slots* changes: α, masks, object values, names (a deletion
-        leaves numeric data in place)."""
-        A = R.A
-        masks = [mask for mask, _rows in R.num.values()]
-        objs = [(name, rows) for name, (_m, rows) in R.num.items() if type(rows) is not tuple]
-        names = M._names
-        return (
-            list(slots),
-            [[a[s] for a in A] for s in slots],
-            [[mk[s] for mk in masks] for s in slots],
-            [[rows[s] for _n, rows in objs] for s in slots] if objs else None,
-            [n for n, _ in objs],
-            None if names is None else [names[s] for s in slots],
-        )
-
-    @staticmethod
-    def restore_deletion(M: GMap, state: tuple) -> None:
-        slots, alphas, masks, objs, obj_names, names = state
-        cols = list(M._cols.values())
-        for k, s in enumerate(slots):
-            for i, a in enumerate(alphas[k]):
-                M._alpha[i, s] = a
-            M._alive[s] = True
-            for c, mk in zip(cols, masks[k]):
-                c.mask[s] = mk
-            if objs is not None:
-                for name, v in zip(obj_names, objs[k]):
-                    M._cols[name].data[s] = v
-            if names is not None and names[k] is not None:
-                assert M._names is not None and M._index is not None
-                M._names[s] = names[k]
-                M._index[names[k]] = s
-
-    @staticmethod
-    def restore_small(M: GMap, state: list[tuple]) -> None:
-        for s, alpha, alive, cols, nm in state:
-            for i, a in enumerate(alpha):
-                M._alpha[i, s] = a
-            M._alive[s] = alive
-            for name, _view, mask, val in cols:
-                c = M._cols[name]
-                c.mask[s] = mask
-                if c.codec is not None and type(val) is tuple:
-                    c.data[:, s] = val
-                else:
-                    c.data[s] = val
-            if M._names is not None:
-                assert M._index is not None
-                old = M._names[s]
-                if old is not None and M._index.get(old) == s:
-                    del M._index[old]
-                M._names[s] = nm
-                if nm is not None:
-                    M._index[nm] = s
-
-    def restore_slots(self, M: GMap, state: tuple) -> None:
-        slots, alpha, alive, cols, names = state
-        arr = np.asarray(slots, dtype=np.int64)
-        M._alpha[:, arr] = alpha
-        M._alive[arr] = alive
-        for k, (mask, data, codec, ref) in cols.items():
-            c = M._cols[k]
-            if c.data is not ref:
-                c.data, c.codec = ref, codec
-            c.mask[arr] = mask
-            c.data[..., arr] = data
-        if names is not None:
-            assert M._names is not None and M._index is not None
-            for s, nm in zip(slots, names):
-                old = M._names[s]
-                if old is not None and M._index.get(old) == s:
-                    del M._index[old]
-                M._names[s] = nm
-                if nm is not None:
-                    M._index[nm] = s
-
-    def undo(self, M: GMap) -> None:
-        """Restore *M* to its state before the journalled writes."""
-        for e in reversed(self.entries):
-            op = e[0]
-            if op == "raw":
-                _, name, darts, masks, rows = e
-                c = M._cols[name]
-                if darts:
-                    arr = np.asarray(darts, dtype=np.int64)
-                    c.mask[arr] = masks
-                    c.data[:, arr] = np.asarray(rows, dtype=np.float64).reshape(len(darts), -1).T
-            elif op == "cells":
-                _, name, arr, masks, data, codec, ref = e
-                c = M._cols[name]
-                if c.data is not ref:
-                    c.data, c.codec = ref, codec
-                c.mask[arr] = masks
-                c.data[..., arr] = data
-            elif op == "alpha":
-                _, i, d, old = e
-                M._alpha[i, d] = old
-            elif op == "alpha_many":
-                flat = e[1]
-                alpha = M._alpha
-                for k in range(0, len(flat), 3):
-                    alpha[flat[k], flat[k + 1]] = flat[k + 2]
-            elif op == "alphas":
-                _, i, arr, old = e
-                M._alpha[i, arr] = old
-            elif op == "slots":
-                self.restore_slots(M, e[1])
-            elif op == "sslots":
-                self.restore_small(M, e[1])
-            elif op == "dslots":
-                self.restore_deletion(M, e[1])
-            elif op == "fresh":
-                # slots above the old high-water mark: back to never used
-                _, lo, hi = e
-                M._alpha[:, lo:hi] = np.arange(lo, hi, dtype=np.int32)
-                M._alive[lo:hi] = False
-                for c in M._cols.values():
-                    c.mask[lo:hi] = False
-                    if c.codec is None:
-                        c.data[lo:hi] = None
-            elif op == "free_push":
-                k = e[1]
-                if k:
-                    del M._free[len(M._free) - k :]
-            elif op == "free_pop":
-                _, popped, old_size = e
-                M._free.extend(popped)
-                M._size = old_size
-            elif op == "count":
-                M._count -= e[1]
-            elif op == "names_del":
-                _, pairs = e
-                assert M._names is not None and M._index is not None
-                for s, nm in pairs:
-                    M._names[s] = nm
-                    M._index[nm] = s
-            else:  # pragma: no cover
-                raise AssertionError(op)
-        M._mv = None
-        M._touch()
-
-
 # -- application records ----------------------------------------------------------------------------
 class Application:
     """What one application did: the match (dart per rule node, in ``plan.names``
@@ -585,7 +390,7 @@ class Engine:
         self._reader = Reader(M)
         self._plans: dict[int, tuple[RuleScheme, CompiledRule]] = {}
         self._bound: dict[int, BoundRule] = {}
-        self._history: deque[Journal] = deque(maxlen=max(0, int(history)) or None)
+        self._history: deque[Transaction] = deque(maxlen=max(0, int(history)) or None)
         self._keep = int(history) > 0
         if validate:
             problems = M.validate(limit=5)
@@ -615,11 +420,12 @@ class Engine:
             return hit[1]
         check_dimension(rule.name, rule.dimension, self.M.n)
         plan = compile_rule(rule, self.M.embeddings, checks=self.checks)
-        missing = [e.name for e in plan.embeddings if e.name not in self.M._cols]
+        declared = [e.name for e in self.M.embeddings]
+        missing = [e.name for e in plan.embeddings if e.name not in declared]
         if missing:
             raise InstantiationError(
                 f"rule {plan.name!r} uses the embedding(s) {', '.join(missing)}, which this map "
-                f"does not declare (it has {', '.join(self.M._cols) or 'none'})"
+                f"does not declare (it has {', '.join(declared) or 'none'})"
             )
         self._plans[id(rule)] = (rule, plan)
         return plan
@@ -680,37 +486,27 @@ class Engine:
             hl = self._hook_darts(plan, hooks)
         P = params if params is not None else {}
         fast = b.fast
-        if fast is not None:
-            entries: list[tuple] = []  # the journal's entries (a Journal only when kept)
-            try:
-                app = fast(hl, P, entries)
-            except BaseException:
-                journal = Journal(plan.name)
-                journal.entries = entries
-                self._rollback(journal)
-                raise
-            if app is not None:
-                if self._keep:
-                    journal = Journal(plan.name)
-                    journal.entries = entries
-                    self._history.append(journal)
-                return app
-            # declined before writing anything: the generic path decides
-        prep = self.prepare(b, hl, P, R)
-        journal = Journal(plan.name)
+        tx = self.M.transaction(plan.name)
         try:
-            app = self.commit(prep, journal, R)
+            app = fast(hl, P, tx.journal.entries) if fast is not None else None
+            if app is None:
+                # declined before writing anything: the generic path decides
+                prep = self.prepare(b, hl, P, R)
+                app = self.commit(prep, tx.journal, R)
         except BaseException:
-            self._rollback(journal)
+            self._rollback(tx)
             raise
+        tx.commit()
         if self._keep:
-            self._history.append(journal)
+            self._history.append(tx)
         return app
 
-    def _rollback(self, journal: Journal) -> None:
-        """Revert what *journal* recorded on the map (the arrays' reader is rebuilt)."""
-        journal.undo(self.M)
-        self._reader = Reader(self.M)
+    def _rollback(self, tx: Transaction) -> None:
+        """Roll *tx* back (the arrays' reader is rebuilt when something was written)."""
+        wrote = len(tx.journal.entries) > 0
+        tx.rollback()
+        if wrote:
+            self._reader = Reader(self.M)
 
     def can_apply(
         self, rule: RuleScheme | CompiledRule, hooks: Any, params: Mapping[str, Any] | None = None
@@ -769,9 +565,11 @@ class Engine:
         >>> eng.undo(), M.cell_counts(), eng.undo()
         (1, (6, 7, 2), 0)
         """
+        if self.M.journal is not None:
+            raise TransactionError("cannot undo while a transaction of this map is open")
         done = 0
         while done < k and self._history:
-            self._history.pop().undo(self.M)
+            self._history.pop().undo()
             done += 1
         self._reader = Reader(self.M)
         return done
@@ -780,9 +578,6 @@ class Engine:
     def undo_depth(self) -> int:
         """How many applications :meth:`undo` can still revert."""
         return len(self._history)
-
-    def clear_history(self) -> None:
-        self._history.clear()
 
     # -- many applications (see .batch and .strategies) --------------------------------------
     def apply_batch(
@@ -805,9 +600,9 @@ class Engine:
 
         return apply_all(self, rule, params, **kw)
 
-    def _record(self, journal: Journal) -> None:
+    def _record(self, tx: Transaction) -> None:
         if self._keep:
-            self._history.append(journal)
+            self._history.append(tx)
 
     # -- hooks ------------------------------------------------------------------------------------------
     @staticmethod
@@ -853,7 +648,7 @@ class Engine:
         plan = b.plan
         A = R.A
         alive = R.alive
-        size = self.M._size
+        size = self.M.high_water
         nl = plan.n_left
         m = hooks + [0] * (nl - len(hooks)) if nl > len(hooks) else hooks
         for d in hooks:
@@ -1159,7 +954,7 @@ class Engine:
                 darts = [x if x >= 0 else created[-2 - x] for x in darts]
             relabelled += len(darts)
             R = self._write(R, emb, darts, values[j], israw[j], b.sorts[emb], journal, olds)
-        M._touch()
+        M.clear_caches()
         return Application(plan.name, plan, D, created, deleted, relabelled)
 
     def _write(
@@ -1180,16 +975,23 @@ class Engine:
         raw = R.raw.get(emb)
         if raw is not None and israw and _raw_ok(v):
             mask, rows = raw
-            oldm = [mask[x] for x in olds]
+            if olds:  # journalled before the write
+                journal.entries.append(
+                    (
+                        "raw",
+                        emb,
+                        olds,
+                        [mask[x] for x in olds],
+                        [tuple([r[x] for r in rows]) for x in olds],
+                    )
+                )
             if len(rows) == 1:
-                oldr = [(rows[0][x],) for x in olds]
                 r0 = rows[0]
                 for x in darts:
                     r0[x] = v
                     mask[x] = True
             elif len(rows) == 2:
                 r0, r1 = rows
-                oldr = [(r0[x], r1[x]) for x in olds]
                 v0, v1 = v
                 for x in darts:
                     r0[x] = v0
@@ -1197,7 +999,6 @@ class Engine:
                     mask[x] = True
             elif len(rows) == 3:
                 r0, r1, r2 = rows
-                oldr = [(r0[x], r1[x], r2[x]) for x in olds]
                 v0, v1, v2 = v
                 for x in darts:
                     r0[x] = v0
@@ -1205,97 +1006,34 @@ class Engine:
                     r2[x] = v2
                     mask[x] = True
             else:
-                oldr = [tuple(r[x] for r in rows) for x in olds]
                 for x in darts:
                     for r, c in zip(rows, v):
                         r[x] = c
                     mask[x] = True
-            if olds:
-                journal.entries.append(("raw", emb, olds, oldm, oldr))
             return R
-        col = self.M._cols[emb]
+        col = self.M.lowlevel().column(emb)
         obj = to_value(sort, v) if israw else v
         arr = np.asarray(darts, dtype=np.int64)
-        oa = np.asarray(olds, dtype=np.int64)
-        journal.entries.append(
-            ("cells", emb, oa, col.mask[oa].copy(), col.data[..., oa].copy(), col.codec, col.data)
-        )
+        journal.entries.append(Journal.cells_entry(self.M, emb, olds))
         col.set(arr, obj)
         if not R.valid():
             R = self._reader = Reader(self.M)
         return R
 
     def _delete(self, darts: list[int], journal: Journal, R: Reader) -> None:
-        """Delete *darts* like :meth:`GMap.delete_darts` (journalled; α loops, ⊥, free list)."""
-        M = self.M
-        journal.entries.append(("dslots", Journal.deletion_state(M, R, darts)))
-        A = R.A
-        alive = R.alive
-        names = M._names
-        for d in darts:
-            if names is not None:
-                nm = names[d]
-                if nm is not None:
-                    del M._index[nm]  # type: ignore[union-attr]
-                    names[d] = None
-            alive[d] = False
-            for a in A:
-                a[d] = d
-            for mask, rows in R.num.values():
-                mask[d] = False
-                if type(rows) is not tuple:
-                    rows[d] = None
-        M._free.extend(darts)
-        journal.entries.append(("free_push", len(darts)))
-        M._count -= len(darts)
-        journal.entries.append(("count", -len(darts)))
+        """Delete *darts* like :meth:`GMap.delete_darts` (journalled)."""
+        self.M.lowlevel().release_slots(darts, journal.entries)
 
     def _allocate(self, k: int, journal: Journal, R: Reader) -> tuple[list[int], Reader]:
         """Create *k* darts like :meth:`GMap.add_darts` (free slots first; journalled)."""
-        M = self.M
-        fresh = k - min(k, len(M._free))
-        if M._size + fresh > M.capacity:
-            M._grow(M._size + fresh)
-            R = self._reader = Reader(M)
-        ds = _alloc(M, R, k, journal.entries)
-        A = R.A
-        alive = R.alive
-        for d in ds:
-            for a in A:
-                a[d] = d
-            alive[d] = True
-            for mask, rows in R.num.values():
-                mask[d] = False
-                if type(rows) is not tuple:
-                    rows[d] = None
-        M._count += k
-        journal.entries.append(("count", k))
+        ds = self.M.lowlevel().take_slots(k, journal.entries)
+        if not R.valid():  # the arrays grew
+            R = self._reader = Reader(self.M)
         return ds, R
-
-
-def _alloc(M: GMap, R: Reader, k: int, E: list) -> list[int]:
-    """Take *k* dart slots, free ones first, journalled in *E*; the arrays are not grown
-    and the slots not initialised (:meth:`Engine._allocate` and the generated appliers
-    do both)."""
-    free = M._free
-    take = min(k, len(free))
-    popped = free[len(free) - take :] if take else []
-    fresh = k - take
-    size = M._size
-    if popped:
-        E.append(("sslots", Journal.small_state(M, R, popped)))
-    if fresh:
-        E.append(("fresh", size, size + fresh))
-    if take:
-        del free[len(free) - take :]
-    E.append(("free_pop", popped, size))
-    M._size = size + fresh
-    return popped + list(range(size, size + fresh))
 
 
 _FAST_HELPERS = {
     "_App": Application,
-    "_alloc": _alloc,
     "_orbit": Engine._orbit,
 }
 

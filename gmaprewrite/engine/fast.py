@@ -401,7 +401,7 @@ class _Gen:
         col_ix = {name: k for k, name in enumerate(cols)}
 
         E("def fast(hl, P, E):", 1)
-        E("size = M._size")
+        E("size = V.size")
         for k in range(len(plan.hooks)):
             E(f"m{k} = hl[{k}]")
             E(f"if not (0 <= m{k} < size and alive[m{k}]):")
@@ -477,7 +477,7 @@ class _Gen:
         # capacity: the generic path grows the arrays
         k_add, n_del = plan.n_added, len(plan.deleted)
         if k_add:
-            E(f"fresh = {k_add} - len(M._free) - {n_del}")
+            E(f"fresh = {k_add} - len(V.free) - {n_del}")
             E("if fresh > 0 and size + fresh > CAP:")
             E("return None", 3)
 
@@ -561,71 +561,14 @@ class _Gen:
         ncols = len(cols)
         if n_del:
             E(f"dl = sorted([{', '.join(f'm{k}' for k in plan.deleted)}])")
-            E("names = M._names")
-            E(
-                "E.append(('dslots', (dl, "
-                f"[[{', '.join(f'{a}[s]' for a in A_all)}] for s in dl], "
-                f"[[{', '.join(f'nm{c}[s]' for c in range(ncols))}] for s in dl], "
-                "[[rows[s] for rows in OBJ] for s in dl] if OBJ else None, OBJ_NAMES, "
-                "None if names is None else [names[s] for s in dl])))"
-            )
-            E("if names is not None:")
-            E("for s in dl:", 3)
-            E("nmv = names[s]", 4)
-            E("if nmv is not None:", 4)
-            E("del M._index[nmv]", 5)
-            E("names[s] = None", 5)
-            E("for s in dl:")
-            E("alive[s] = False", 3)
-            for a in A_all:
-                E(f"{a}[s] = s", 3)
-            for c in range(ncols):
-                E(f"nm{c}[s] = False", 3)
-            E("for rows in OBJ:", 3)
-            E("rows[s] = None", 4)
-            E("M._free.extend(dl)")
-            E(f"E.append(('free_push', {n_del}))")
-            E(f"M._count -= {n_del}")
-            E(f"E.append(('count', -{n_del}))")
+            E("V.release_slots(dl, E)")
         else:
             E("dl = []")
         cs = [f"c{t}" for t in range(k_add)]
         if k_add:
-            E("free = M._free")
-            E("if not free:")
-            E(f"E.append(('fresh', size, size + {k_add}))", 3)
-            E("E.append(('free_pop', [], size))", 3)
-            E(f"M._size = size + {k_add}", 3)
-            for t, c in enumerate(cs):
-                E(f"{c} = size + {t}" if t else f"{c} = size", 3)
-            E(f"created = [{', '.join(cs)}]", 3)
-            E("else:")
-            E(f"created = _alloc(M, R, {k_add}, E)", 3)
-            E(f"{', '.join(cs)}, = created", 3)
-            # initial state of the created slots (what relinks / static writes override
-            # is left out)
-            linked = {(i, r) for i, r, _t in plan.relinks}
-            static_masks = {
-                (e, d) for e, kind, darts, _o, _j, _ol in writes if kind == "static" for d in darts
-            }
-            for t, c in enumerate(cs):
-                r = nl + t
-                for i in range(n + 1):
-                    if (i, r) not in linked:
-                        E(f"A{i}[{c}] = {c}")
-                E(f"alive[{c}] = True")
-                for name in cols:
-                    ci = col_ix[name]
-                    e = self.emb_ix.get(name)
-                    if e is not None and (e, c) in static_masks:
-                        continue
-                    E(f"nm{ci}[{c}] = False")
-            E("if OBJ:")
-            E("for s in created:", 3)
-            E("for rows in OBJ:", 4)
-            E("rows[s] = None", 5)
-            E(f"M._count += {k_add}")
-            E(f"E.append(('count', {k_add}))")
+            # free slots first, like GMap.add_darts; the capacity was checked above
+            E(f"created = V.take_slots({k_add}, E)")
+            E(f"{', '.join(cs)}, = created")
         else:
             E("created = []")
         # relinks (preserved darts journalled; created ones are restored with their slots)
@@ -681,7 +624,7 @@ class _Gen:
                 E(f"rw{e}_{c}[x] = {v}", ind + 1)
             E(f"mk{e}[x] = True", ind + 1)
             dyn.append(f"len({o}n)")
-        E("M._touch()")
+        E("V.touch()")
         if dyn:
             terms = " + ".join(f"(len({o}n) if {o} is not None else 0)" for *_x, o in writes if o)
             E(f"rel = {static_count} + {terms}")
@@ -693,6 +636,7 @@ class _Gen:
         head = ["def factory(R, M):"]
         head.append(f"    {', '.join(A_all)}, = R.A")
         head.append("    A = R.A")
+        head.append("    V = M.lowlevel()")
         head.append("    alive = R.alive")
         head.append("    CAP = len(R.alive)")
         if ncols:
@@ -716,7 +660,7 @@ def build_fast(b: Any, M: Any, helpers: dict[str, Any]) -> Callable | None:
     """The factory ``factory(reader, M) → fast`` of bound rule *b*, or ``None`` when the
     rule is not one the generator handles (the generic path then always runs).
 
-    *helpers* supplies the engine's ``_App`` (Application), ``_alloc`` and ``_orbit``
+    *helpers* supplies the engine's ``_App`` (Application) and ``_orbit``
     (the two-involution walks ``_orbit2``/``_orbit2_ov`` are written out inline).
     """
     plan = b.plan

@@ -127,17 +127,18 @@ class Reader:
 
     def __init__(self, M: GMap) -> None:
         self.M = M
-        self.A = [memoryview(M._alpha[i]) for i in range(M.n + 1)]
-        self.alive = memoryview(M._alive)
-        self.alpha_ref = M._alpha
-        self.alive_ref = M._alive
+        V = M.lowlevel()
+        self.A = [memoryview(V.alpha[i]) for i in range(M.n + 1)]
+        self.alive = memoryview(V.alive)
+        self.alpha_ref = V.alpha
+        self.alive_ref = V.alive
         self.raw: dict[str, tuple[memoryview, tuple[memoryview, ...]] | None] = {}
         self.num: dict[str, tuple[memoryview, Any]] = {}
         """Every column: (mask view, tuple of row views) when numeric, (mask view, the
         object array) otherwise."""
-        self.cols = M._cols
-        self.colkey = tuple((c, c.data, c.mask, c.codec) for c in M._cols.values())
-        for name, c in M._cols.items():
+        self.cols = V.columns
+        self.colkey = tuple((c, c.data, c.mask, c.codec) for c in self.cols.values())
+        for name, c in self.cols.items():
             if c.codec is not None:
                 views = (
                     memoryview(c.mask),
@@ -152,10 +153,10 @@ class Reader:
     def valid(self) -> bool:
         """Whether the views still point into the store's arrays (they are replaced when
         the store grows or a column switches storage)."""
-        M = self.M
-        if self.alpha_ref is not M._alpha or self.alive_ref is not M._alive:
+        V = self.M.lowlevel()
+        if self.alpha_ref is not V.alpha or self.alive_ref is not V.alive:
             return False
-        cols = M._cols
+        cols = V.columns
         if cols is not self.cols or len(cols) != len(self.colkey):
             return False
         for c2, (c, data, mask, codec) in zip(cols.values(), self.colkey):
@@ -431,7 +432,7 @@ class TermCompiler:
         self.embs = {e.name: e for e in scheme.embeddings}
         self.float_cols = {
             name
-            for name, c in M._cols.items()
+            for name, c in M.lowlevel().columns.items()
             if c.codec is not None and c.codec.name == FLOAT_CODECS.get(c.emb.sort)
         }
         self._sorts: dict[Term, str] = {}
@@ -652,7 +653,7 @@ class TermCompiler:
                 return "X", _as_raw(self._object(term, t))
             nf = self._node_fn(t.node)
             emb = t.embedding
-            w = self.M._cols[emb].codec.width
+            w = self.M.lowlevel().columns[emb].codec.width
             sort = self.embs[emb].sort
             scalar = sort == "real"
 
@@ -775,7 +776,7 @@ class TermCompiler:
         emb = t.embedding
         classes = self.closed_collect(t)
         M = self.M
-        w = M._cols[emb].codec.width
+        w = M.lowlevel().columns[emb].codec.width
         scalar = self.embs[emb].sort == "real"
         if classes is not None:
 
@@ -854,7 +855,7 @@ class TermCompiler:
         def f(M, D):
             d = D[:, k]
             for i in path:
-                d = np.take(M._alpha[i], d)
+                d = np.take(M.lowlevel().alpha[i], d)
             return d
 
         return f
@@ -869,7 +870,7 @@ class TermCompiler:
 
             def vlabel(M, D, P):
                 d = nf(M, D)
-                col = M._cols[emb]
+                col = M.lowlevel().columns[emb]
                 if not np.all(np.take(col.mask, d)):
                     raise EvaluationError(f"in {term}: {t} reads an unlabelled dart (⊥)")
                 vals = col.data[:, d]
@@ -901,7 +902,7 @@ class TermCompiler:
                     raise _NotRaw
 
                 def vbary(M, D, P):
-                    col = M._cols[emb]
+                    col = M.lowlevel().columns[emb]
                     vals = []
                     for cls in classes:
                         d = D[:, cls[0]]

@@ -74,6 +74,7 @@ from . import _store_kernels as K
 from .classes import class_values
 from .codecs import Codec, choose_codec
 from .orbit_type import Embedding, OrbitType, _as_embedding
+from .transaction import Journal, StoreView, Transaction
 
 __all__ = ["GMap", "is_isomorphic"]
 
@@ -202,6 +203,7 @@ class GMap:
         "_cache",
         "_cols",
         "_count",
+        "_cv",
         "_dims_cache",
         "_flat",
         "_free",
@@ -210,7 +212,9 @@ class GMap:
         "_n",
         "_names",
         "_size",
+        "_tx",
         "_version",
+        "_view",
     )
 
     def __init__(
@@ -245,6 +249,9 @@ class GMap:
         self._cache: dict[Any, Any] = {}
         self._dims_cache: dict[Any, tuple[int, ...]] = {}
         self._mv: list[memoryview] | None = None
+        self._cv: tuple | None = None
+        self._tx: Journal | None = None
+        self._view: StoreView | None = None
         for e in embeddings:
             self.add_embedding(e)
         if name_list is not None:
@@ -415,9 +422,12 @@ class GMap:
         gmaprewrite.errors.InvalidGraphError: dart name 'a' is already used by dart 0
         """
         d = self._check_dart(d)
+        E = self._tx
         if self._names is None:
             if name is None:
                 return
+            if E is not None:
+                E.entries.append(("names_init",))
             self._names = [None] * self.capacity
             self._index = {}
         assert self._index is not None
@@ -426,6 +436,8 @@ class GMap:
             other = self._index.get(name)
             if other is not None and other != d:
                 raise InvalidGraphError(f"dart name {name!r} is already used by dart {other}")
+        if E is not None:
+            E.entries.append(("name", d, old))
         if old is not None:
             del self._index[old]
         self._names[d] = name
@@ -503,6 +515,32 @@ class GMap:
         if self._mv is None:
             self._mv = [memoryview(self._alpha[i]) for i in range(self._n + 1)]
         return self._mv
+
+    def _colviews(self) -> tuple:
+        """Memoryviews of the columns for dart-by-dart writers, cached while the arrays
+        live: ``(key, alive, [(name, mask, rows or None, objects or None)])`` — *rows*
+        the row views of a numeric column, *objects* the array of an object column."""
+        cv = self._cv
+        cols = self._cols
+        if cv is not None and cv[1] is self._alive and len(cv[0]) == len(cols):
+            for (c, data, mask), c2 in zip(cv[0], cols.values()):
+                if c is not c2 or c.data is not data or c.mask is not mask:
+                    break
+            else:
+                return cv
+        views = []
+        for name, c in cols.items():
+            if c.codec is not None:
+                views.append((name, memoryview(c.mask), tuple(memoryview(r) for r in c.data), None))
+            else:
+                views.append((name, memoryview(c.mask), None, c.data))
+        cv = self._cv = (
+            tuple((c, c.data, c.mask) for c in cols.values()),
+            self._alive,
+            memoryview(self._alive),
+            views,
+        )
+        return cv
 
     def alpha(self, d: int, i: int) -> int:
         """αi(d), the unique i-neighbour of dart *d* (O(1)).
@@ -613,7 +651,10 @@ class GMap:
             if not found:
                 raise EmbeddingError(f"no codec {storage!r} for sort {e.sort!r}")
             codec = found[0]
-        self._cols[e.name] = _Column(e, codec, self.capacity)
+        col = _Column(e, codec, self.capacity)
+        if self._tx is not None:
+            self._tx.entries.append(("emb_add", e.name))
+        self._cols[e.name] = col
         return e
 
     def remove_embedding(self, name: str) -> None:
@@ -627,7 +668,9 @@ class GMap:
         >>> M.embeddings, M.is_valid()
         ((), True)
         """
-        self._col(name)
+        col = self._col(name)
+        if self._tx is not None:
+            self._tx.entries.append(("emb_del", name, col, list(self._cols)))
         del self._cols[name]
 
     def storage(self) -> dict[str, str]:
@@ -694,7 +737,10 @@ class GMap:
         (Point(5, 5), ['Def 5 consistency'])
         """
         d = self._check_dart(d)
-        self._col(name).set(d, value)
+        col = self._col(name)
+        if self._tx is not None:
+            self._tx.entries.append(Journal.cells_entry(self, name, [d]))
+        col.set(d, value)
 
     def set_orbit_label(self, d: int, name: str, value: Any) -> np.ndarray:
         """Set *name* to *value* on the whole π-orbit ⟨o⟩(d); returns the darts set.
@@ -712,6 +758,8 @@ class GMap:
         d = self._check_dart(d)
         col = self._col(name)
         ds = self.orbit(d, col.emb.orbit)
+        if self._tx is not None:
+            self._tx.entries.append(Journal.cells_entry(self, name, ds))
         col.set(ds, value)
         return ds
 
@@ -730,7 +778,10 @@ class GMap:
         (True, 'blue')
         """
         col = self._col(name)
-        col.set(np.asarray(darts, dtype=np.int64), value)
+        ds = np.asarray(darts, dtype=np.int64)
+        if self._tx is not None:
+            self._tx.entries.append(Journal.cells_entry(self, name, ds))
+        col.set(ds, value)
 
     def set_values(self, darts: Sequence[int] | np.ndarray, name: str, values: Any) -> None:
         """Per-dart assignment: ``values[k]`` for ``darts[k]`` — a sequence of values or,
@@ -752,12 +803,16 @@ class GMap:
                 raise EmbeddingError(
                     f"values of shape {values.shape} for {len(ds)} darts of width {col.codec.width}"
                 )
+            if self._tx is not None:
+                self._tx.entries.append(Journal.cells_entry(self, name, ds))
             col.data[:, ds] = values.T
             col.mask[ds] = True
             return
         vals = list(values)
         if len(vals) != len(ds):
             raise EmbeddingError(f"{len(vals)} values for {len(ds)} darts")
+        if self._tx is not None:
+            self._tx.entries.append(Journal.cells_entry(self, name, ds))
         for d, v in zip(ds.tolist(), vals):
             col.set(d, v)
 
@@ -1524,6 +1579,9 @@ class GMap:
         M._cache = {}
         M._dims_cache = {}
         M._mv = None
+        M._tx = None
+        M._view = None
+        M._cv = None
         return M
 
     def compacted(self) -> tuple[GMap, np.ndarray]:
@@ -1592,11 +1650,158 @@ class GMap:
         embs = "; ".join(str(e) for e in self.embeddings)
         return f"{self._n}-G-map, {self._count} darts" + (f"; {embs}" if embs else "")
 
+    # -- transactions ---------------------------------------------------------------------------------
+    def transaction(self, label: str = "") -> Transaction:
+        """Open a :class:`~gmaprewrite.gmap.transaction.Transaction`: the store's writes
+        are journalled until it commits (``with`` exits normally) or rolls back (on any
+        exception, ``BaseException`` included, which is re-raised); ``tx.undo()`` reverts
+        a committed one.
+
+        Examples
+        --------
+        >>> from gmaprewrite.gmap.build import grid_quads
+        >>> M = grid_quads(2, 1); before = M.copy()
+        >>> with M.transaction() as tx:
+        ...     M.link(0, 0, 5); _ = M.add_darts(2); M.delete_darts([7])
+        >>> M == before
+        False
+        >>> tx.undo(); M == before
+        True
+        """
+        return Transaction(self, label)
+
+    @property
+    def journal(self) -> Journal | None:
+        """The journal of the innermost open transaction (``None``: none is open)."""
+        return self._tx
+
+    def lowlevel(self) -> StoreView:
+        """The one low-level view of the raw arrays, for generated and vectorised writers
+        (:class:`~gmaprewrite.gmap.transaction.StoreView`; writes through it are journalled
+        by the writer).
+
+        Examples
+        --------
+        >>> M = GMap(1, 3)
+        >>> V = M.lowlevel()
+        >>> V.alpha.shape, V.size, V.count, V.free
+        ((2, 8), 3, 3, [])
+        """
+        v = self._view
+        if v is None:
+            v = self._view = StoreView(self)
+        return v
+
+    def _take(self, k: int, E: list | None) -> list[int]:
+        """Create *k* darts (free slots first; every αi a loop, every embedding ⊥),
+        journalled in *E* when given; their indices, as a list."""
+        free = self._free
+        n_free = len(free)
+        take = min(k, n_free)
+        popped = free[n_free - take :] if take else []
+        fresh = k - take
+        a = self._size
+        b = a + fresh
+        if b > self._alpha.shape[1]:
+            self._grow(b)
+        if E is not None:
+            if take:
+                E.append(
+                    ("sslots", Journal.small_state(self, popped))
+                    if take <= 16
+                    else ("slots", Journal.slot_state(self, popped))
+                )
+            if fresh:
+                E.append(("fresh", a, b))
+            E.append(("size", n_free, popped, a))
+        if take:
+            del free[n_free - take :]
+        self._size = b
+        out = popped + list(range(a, b))
+        if k > 16:  # many slots: numpy
+            arr = np.asarray(out, dtype=np.int64)
+            self._alpha[:, arr] = arr.astype(np.int32)
+            self._alive[arr] = True
+            for c in self._cols.values():
+                c.mask[arr] = False
+                if c.codec is None:
+                    c.data[arr] = None
+        elif k:  # a few: dart by dart through memoryviews
+            for row in self._rows_mv():
+                for d in out:
+                    row[d] = d
+            cv = self._colviews()
+            alive = cv[2]
+            for d in out:
+                alive[d] = True
+            for _name, mask, _rows, objs in cv[3]:
+                for d in out:
+                    mask[d] = False
+                if objs is not None:
+                    for d in out:
+                        objs[d] = None
+        if E is not None:
+            E.append(("count_abs", self._count))
+        self._count += k
+        self._touch()
+        return out
+
+    def _release(self, ds: list[int], E: list | None) -> None:
+        """Delete the live darts *ds* (distinct; no checks), journalled in *E* when given."""
+        if not ds:
+            return
+        small = len(ds) <= 16
+        if E is not None:
+            E.append(
+                ("sslots", Journal.small_state(self, ds))
+                if small
+                else ("slots", Journal.slot_state(self, ds))
+            )
+        names = self._names
+        if names is not None:
+            index = self._index
+            assert index is not None
+            for d in ds:
+                nm = names[d]
+                if nm is not None:
+                    del index[nm]
+                    names[d] = None
+        if small:
+            rows = self._rows_mv()
+            cv = self._colviews()
+            alive = cv[2]
+            for d in ds:
+                alive[d] = False
+                for row in rows:
+                    row[d] = d
+            for _name, mask, _rows, objs in cv[3]:
+                for d in ds:
+                    mask[d] = False
+                if objs is not None:
+                    for d in ds:
+                        objs[d] = None
+        else:
+            arr = np.asarray(ds, dtype=np.int64)
+            self._alive[arr] = False
+            self._alpha[:, arr] = arr.astype(np.int32)
+            for c in self._cols.values():
+                c.mask[arr] = False
+                if c.codec is None:
+                    c.data[arr] = None
+        if E is not None:
+            E.append(("free_len", len(self._free)))
+        self._free.extend(ds)
+        if E is not None:
+            E.append(("count_abs", self._count))
+        self._count -= len(ds)
+        self._touch()
+
     # -- low-level mutation (the engine's API) ------------------------------------------------------------
     def add_darts(self, k: int, *, names: Iterable[Hashable] | None = None) -> np.ndarray:
         """Create *k* isolated darts (every αi a loop, every embedding ⊥); their indices.
 
-        Deleted slots are reused first (O(1) per dart, amortised).
+        Deleted slots are reused first (O(1) per dart, amortised).  Journalled in an
+        open :meth:`transaction`.
 
         Examples
         --------
@@ -1610,36 +1815,25 @@ class GMap:
         k = int(k)
         if k < 0:
             raise InvalidGraphError("cannot add a negative number of darts")
-        if k <= _SMALL_ADD and names is None:
-            return np.array(self._add_darts_list(k), dtype=np.int32)
-        take = min(k, len(self._free))
-        reused = self._free[len(self._free) - take :] if take else []
-        if take:
-            del self._free[len(self._free) - take :]
-        fresh = k - take
-        if self._size + fresh > self.capacity:
-            self._grow(self._size + fresh)
-        ds = np.array(reused + list(range(self._size, self._size + fresh)), dtype=np.int32)
-        self._size += fresh
-        self._alpha[:, ds] = ds
-        self._alive[ds] = True
-        for c in self._cols.values():
-            c.mask[ds] = False
-            if c.codec is None:
-                c.data[ds] = None
-        self._count += k
-        self._touch()
+        nl = None
         if names is not None:
             nl = list(names)
             if len(nl) != k:
                 raise InvalidGraphError(f"{len(nl)} names for {k} new darts")
+        E = self._tx.entries if self._tx is not None else None
+        if k > _SMALL_ADD or E is not None or nl is not None:
+            ds = np.array(self._take(k, E), dtype=np.int32)
+        else:
+            return np.array(self._add_darts_list(k), dtype=np.int32)
+        if nl is not None:
             for d, nm in zip(ds.tolist(), nl):
                 self.set_name(d, nm)
         return ds
 
     def _add_darts_list(self, k: int) -> list[int]:
         """:meth:`add_darts` without names, for a small *k* (no numpy temporaries): the
-        same darts in the same order, as a list of ints.
+        same darts in the same order, as a list of ints (journalled in an open
+        transaction).
 
         Examples
         --------
@@ -1648,53 +1842,7 @@ class GMap:
         >>> M._add_darts_list(2), len(M)
         ([1, 3], 4)
         """
-        free = self._free
-        take = min(k, len(free))
-        if take:
-            cut = len(free) - take
-            ds = free[cut:]
-            del free[cut:]
-        else:
-            ds = []
-        fresh = k - take
-        a = self._size
-        b = a + fresh
-        if b > self._alpha.shape[1]:
-            self._grow(b)
-        self._size = b
-        rows = self._rows_mv()
-        few = fresh <= 8
-        if few:
-            ds += range(a, b)
-        else:  # many fresh slots: one slice per array
-            loops = np.arange(a, b, dtype=self._alpha.dtype)
-            for row in rows:
-                row[a:b] = loops
-            self._alive[a:b] = True
-            for c in self._cols.values():
-                c.mask[a:b] = False
-                if c.codec is None:
-                    c.data[a:b] = None
-        if ds:  # reused slots (and a few fresh ones), dart by dart
-            for row in rows:
-                for d in ds:
-                    row[d] = d
-            alive = memoryview(self._alive)
-            for d in ds:
-                alive[d] = True
-            for c in self._cols.values():
-                mask = memoryview(c.mask)
-                for d in ds:
-                    mask[d] = False
-                if c.codec is None:
-                    data = c.data
-                    for d in ds:
-                        data[d] = None
-        if not few:
-            ds += range(a, b)
-        self._count += k
-        self._touch()
-        return ds
+        return self._take(k, self._tx.entries if self._tx is not None else None)
 
     def add_dart(self, name: Hashable | None = None) -> int:
         """Create one isolated dart; its index.
@@ -1713,7 +1861,8 @@ class GMap:
 
     def delete_darts(self, ds: Iterable[int] | np.ndarray) -> None:
         """Delete darts (no checks: links from other darts to them are left dangling and
-        reported by :meth:`validate`); their slots are recycled.
+        reported by :meth:`validate`); their slots are recycled.  Journalled in an open
+        :meth:`transaction`.
 
         Examples
         --------
@@ -1731,22 +1880,7 @@ class GMap:
         if arr.min() < 0 or arr.max() >= self._size or not self._alive[arr].all():
             bad = next(int(d) for d in arr.tolist() if not self.is_dart(d))
             raise NotAGMapError(f"cannot delete {bad}: it is not a live dart")
-        if self._names is not None:
-            for d in arr.tolist():
-                nm = self._names[d]
-                if nm is not None:
-                    assert self._index is not None
-                    del self._index[nm]
-                    self._names[d] = None
-        self._alive[arr] = False
-        self._alpha[:, arr] = arr.astype(np.int32)
-        for c in self._cols.values():
-            c.mask[arr] = False
-            if c.codec is None:
-                c.data[arr] = None
-        self._free.extend(arr.tolist())
-        self._count -= int(arr.size)
-        self._touch()
+        self._release(arr.tolist(), self._tx.entries if self._tx is not None else None)
 
     def link(self, i: int, d: int, e: int) -> None:
         """Set αi(d) = e and αi(e) = d (no checks; ``d == e`` makes an i-loop).
@@ -1759,6 +1893,8 @@ class GMap:
         ((2, 2), True, True)
         """
         A = self._alpha[i]
+        if self._tx is not None:
+            self._tx.entries.append(("alpha_many", [i, d, int(A[d]), i, e, int(A[e])]))
         A[d] = e
         A[e] = d
         self._touch()
@@ -1778,6 +1914,9 @@ class GMap:
         A = self._alpha[i]
         ds = np.asarray(ds, dtype=np.int64)
         es = np.asarray(es, dtype=np.int64)
+        if self._tx is not None:
+            both = np.concatenate((ds, es))
+            self._tx.entries.append(("alphas", i, both, A[both].copy()))
         A[ds] = es
         A[es] = ds
         self._touch()
@@ -1795,6 +1934,10 @@ class GMap:
         """
         A = self._alpha[i]
         e = int(A[d])
+        if self._tx is not None:
+            self._tx.entries.append(
+                ("alpha_many", [i, d, e] + ([i, e, int(A[e])] if e >= 0 else []))
+            )
         A[d] = d
         if e >= 0:
             A[e] = e
@@ -1810,6 +1953,8 @@ class GMap:
         >>> M.alpha(0, 0), M.alpha(1, 0), [v.condition for v in M.validate()]
         (1, 1, ['Def 4 symmetry'])
         """
+        if self._tx is not None:
+            self._tx.entries.append(("alpha", i, d, int(self._alpha[i, d])))
         self._alpha[i, d] = e
         self._touch()
 
@@ -1955,6 +2100,9 @@ class GMap:
                                 "values (Def 5); use embeddings='first' to keep d's values"
                             )
         A = self._alpha[i]
+        if self._tx is not None:
+            xs = [z for p in pairs for z in p]
+            self._tx.entries.append(("alphas", i, np.asarray(xs, dtype=np.int64), A[xs].copy()))
         for x, y in pairs:
             A[x] = y
             A[y] = x
@@ -1969,6 +2117,8 @@ class GMap:
                     ds = self.orbit(x, c.emb.orbit)
                     done.update(ds.tolist())
                     if v is not None:
+                        if self._tx is not None:
+                            self._tx.entries.append(Journal.cells_entry(self, c.emb.name, ds))
                         c.set(ds, v)
         return pairs
 
@@ -1989,6 +2139,9 @@ class GMap:
         """
         pairs = self._sew_pairs(i, d, d, sewing=False)
         A = self._alpha[i]
+        if self._tx is not None:
+            xs = [z for p in pairs for z in p]
+            self._tx.entries.append(("alphas", i, np.asarray(xs, dtype=np.int64), A[xs].copy()))
         for x, y in pairs:
             A[x] = x
             A[y] = y

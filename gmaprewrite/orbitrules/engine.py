@@ -19,8 +19,10 @@ involutions); each gets the value of its expression, read before any change at i
 first expressed dart, or else the old value of its first preserved dart; values of
 orbits that leave the rule (open dimensions of preserved nodes) are propagated to the
 whole orbit of the result, and a clash there (the overlap of Lemma 2, or an
-inconsistent rule) undoes the application and raises.  Darts are created before any
-is deleted, so an undo never meets a recycled slot.
+inconsistent rule) raises.  Every write happens inside one store transaction
+(:meth:`GMap.transaction <gmaprewrite.gmap.store.GMap.transaction>`), so any exception —
+a clash, ``KeyboardInterrupt``, ``MemoryError`` — leaves the map bit-identical and is
+re-raised.
 
 Examples
 --------
@@ -59,6 +61,7 @@ from ..errors import (
 from ..gmap import _store_kernels as K
 from ..gmap.orbit_type import Embedding
 from ..gmap.store import GMap
+from ..gmap.transaction import Journal
 from ..schemes.terms import Collect, Param
 from .local import apply_local, plan_for, uses_stock
 from .rule import OrbitRule
@@ -244,7 +247,7 @@ class OrbitApplication:
 def _bfs(
     M: GMap, d: int, orbit: Sequence[int]
 ) -> tuple[np.ndarray, list[np.ndarray], list[tuple[int, int] | None]]:
-    rows = M._rows_mv()
+    rows = M.lowlevel().rows
     rs = [rows[i] for i in orbit]
     darts = [int(d)]
     index = {int(d): 0}
@@ -262,14 +265,14 @@ def _bfs(
     X = np.array(darts, dtype=np.int64)
     pos = np.full(M.high_water, -1, dtype=np.int64)
     pos[X] = np.arange(len(X))
-    steps = [pos[M._alpha[i, X]] for i in orbit]
+    steps = [pos[M.lowlevel().alpha[i, X]] for i in orbit]
     return X, steps, parent
 
 
 def _parallel(
     M: GMap, d: int, parent: list[tuple[int, int] | None], orbit: Sequence[int]
 ) -> np.ndarray:
-    rows = M._rows_mv()
+    rows = M.lowlevel().rows
     out = [int(d)]
     for m in range(1, len(parent)):
         pm, p = parent[m]  # type: ignore[misc]
@@ -297,7 +300,7 @@ def _instances(
         for h in rule.hooks[1:]:
             D = _parallel(M, hs[h], parent, rule.orbit)
             for p, i in enumerate(rule.orbit):
-                if not np.array_equal(M._alpha[i, D], D[steps[p]]):
+                if not np.array_equal(M.lowlevel().alpha[i, D], D[steps[p]]):
                     raise MatchError(
                         f"{rule.name!r}: the orbit of hook {h} at dart {hs[h]} is not isomorphic "
                         f"to that of {first} at {hs[first]} along the traversal"
@@ -326,7 +329,7 @@ def _whole(
     X = live[order]
     pos = np.full(M.high_water, -1, dtype=np.int64)
     pos[X] = np.arange(len(X))
-    steps = [pos[M._alpha[i, X]] for i in rule.orbit]
+    steps = [pos[M.lowlevel().alpha[i, X]] for i in rule.orbit]
     roots = np.unique(lab[X])
     sizes = np.bincount(np.searchsorted(roots, lab[X])).tolist()
     return X, steps, {rule.hooks[0]: X}, sizes
@@ -357,10 +360,10 @@ def _aligned(
     n = len(sets[first])
     for h, ds in sets.items():
         ok = (ds >= 0) & (ds < M.high_water)
-        if not ok.all() or not M._alive[ds].all():
-            bad = int(ds[~ok][0]) if not ok.all() else int(ds[~M._alive[ds]][0])
+        if not ok.all() or not M.lowlevel().alive[ds].all():
+            bad = int(ds[~ok][0]) if not ok.all() else int(ds[~M.lowlevel().alive[ds]][0])
             raise MatchError(f"hook {h} is given {bad!r}, which is not a live dart")
-    A = M._alpha
+    A = M.lowlevel().alpha
     reps = sets[first]
     owner = np.full(M.high_water, -1, dtype=np.int64)
     scratch = np.zeros(M.high_water, dtype=np.int64)
@@ -433,7 +436,7 @@ def _match(
     C: Compiled, M: GMap, X: np.ndarray, steps: list[np.ndarray], D: dict[str, np.ndarray]
 ) -> dict[str, np.ndarray]:
     rule = C.rule
-    A = M._alpha
+    A = M.lowlevel().alpha
     for b, a, i in C.L_order:
         D[b] = A[i, D[a]].astype(np.int64)
     for a, p, x in C.L_letters:
@@ -485,34 +488,9 @@ def _classes(C: Compiled, N: int, steps: list[np.ndarray], e: frozenset[int]) ->
     return K.label_orbits(rows, S, involutive=True)
 
 
-class _Undo:
-    """What to restore if the application fails after it started changing the map:
-    the α columns and label slices of the rule's old darts, the labels of the darts a
-    propagation reached, the darts it created."""
-
-    def __init__(self, M: GMap, darts: np.ndarray):
-        self.M = M
-        self.darts = darts
-        self.alpha = M._alpha[:, darts].copy()
-        self.labels: list[tuple[str, np.ndarray, np.ndarray, np.ndarray]] = []
-        self.added = np.zeros(0, dtype=np.int64)
-
-    def remember(self, name: str, ds: np.ndarray | Iterable[int]) -> None:
-        arr = np.asarray(ds if isinstance(ds, np.ndarray) else list(ds), dtype=np.int64)
-        col = self.M._col(name)
-        self.labels.append((name, arr, col.mask[arr].copy(), col.data[..., arr].copy()))
-
-    def rollback(self) -> None:
-        M = self.M
-        M._alpha[:, self.darts] = self.alpha
-        for name, arr, mask, data in reversed(self.labels):
-            col = M._col(name)
-            keep = arr < len(col.mask)
-            col.mask[arr[keep]] = mask[keep]
-            col.data[..., arr[keep]] = data[..., keep]
-        if len(self.added):
-            M.delete_darts(self.added)
-        M._touch()
+def _remember(M: GMap, E: list, name: str, ds: np.ndarray | Iterable[int]) -> None:
+    """Journal the column *name* at *ds* (before a raw write) in the open transaction."""
+    E.append(Journal.cells_entry(M, name, ds if isinstance(ds, np.ndarray) else list(ds)))
 
 
 def _first_slots(
@@ -605,7 +583,7 @@ def _evaluate(
                 continue
         missing = np.flatnonzero(~have).tolist()
         if missing:
-            col = M._col(emb.name)
+            col = M.lowlevel().column(emb.name)
             pres = [r for r, a in enumerate(nodes) if a in rule.left]
             need = set(missing)
             for r in pres:
@@ -649,7 +627,7 @@ def _inherit_raw(
 ) -> np.ndarray | None:
     """For an embedding without expressions on a numeric column: every class's value
     is the stored row of its first preserved dart (no decoding), or ``None``."""
-    col = M._col(emb.name)
+    col = M.lowlevel().column(emb.name)
     if col.codec is None:
         return None
     rule = C.rule
@@ -698,7 +676,7 @@ def _vectorised(
         )
         if global_reads:
             return None
-    col = M._col(emb.name)
+    col = M.lowlevel().column(emb.name)
     if col.codec is None or not col.codec.name.endswith("/float"):
         return None
     rule = C.rule
@@ -768,22 +746,27 @@ def _core(
         )
     vals = _evaluate(C, M, D, N, steps, embs, dict(params or {}), verify, vectorise)
     kept = [a for a in rule.left if a in rule.right]
-    old_darts = np.concatenate([D[a] for a in rule.left]) if rule.left else np.zeros(0, np.int64)
-    undo = _Undo(M, old_darts)
-    try:
+    V = M.lowlevel()
+    # every write inside one store transaction: any exception (BaseException included)
+    # restores the map bit-identically and is re-raised
+    with M.transaction(rule.name) as tx:
+        E = tx.entries
         DR: dict[str, np.ndarray] = {a: D[a] for a in kept}
         new_nodes = [a for a in rule.right if a not in DR]
-        undo.added = (
+        added = (
             M.add_darts(N * len(new_nodes)).astype(np.int64) if new_nodes else np.zeros(0, np.int64)
         )
         for j, a in enumerate(new_nodes):
-            DR[a] = undo.added[j * N : (j + 1) * N]
+            DR[a] = added[j * N : (j + 1) * N]
         deleted = (
             np.concatenate([D[a] for a in rule.deleted]) if rule.deleted else np.zeros(0, np.int64)
         )
         if len(deleted):
-            # isolated until they are deleted at the end (undo restores their links)
-            M._alpha[:, deleted] = deleted.astype(np.int32)
+            # isolated until they are deleted at the end
+            A = V.alpha
+            for i in range(M.n + 1):
+                E.append(("alphas", i, deleted, A[i, deleted].copy()))
+                A[i, deleted] = deleted.astype(np.int32)
         for a, p, x in C.R_letters:
             M.link_many(x, DR[a], DR[a][steps[p]])
         for a, b, i in C.R_arcs:
@@ -793,8 +776,7 @@ def _core(
         all_slots = np.concatenate([DR[a] for a in nodes]) if nodes else np.zeros(0, np.int64)
         for emb in embs:
             cls, roots, values = vals[emb.name]
-            col = M._col(emb.name)
-            undo.remember(emb.name, all_slots)
+            _remember(M, E, emb.name, all_slots)
             k_of = np.searchsorted(roots, cls)
             _assign(M, emb.name, all_slots, k_of, values)
             # only orbits given a new value are spread: an orbit keeping its old value
@@ -804,19 +786,15 @@ def _core(
                 if rule.expression(a, emb.name) is not None:
                     expressed[k_of[r * N : (r + 1) * N]] = True
             if expressed.any():
-                touched += _propagate(C, M, emb, DR, N, cls, roots, values, undo, expressed)
-            del col
-    except GmapRewriteError:
-        undo.rollback()
-        raise
-    if len(deleted):
-        M.delete_darts(deleted)
-    M._touch()
-    return OrbitApplication(rule, DR, undo.added, deleted, n_inst, touched)
+                touched += _propagate(C, M, emb, DR, N, cls, roots, values, E, expressed)
+        if len(deleted):
+            M.delete_darts(deleted)
+        V.touch()
+    return OrbitApplication(rule, DR, added, deleted, n_inst, touched)
 
 
 def _assign(M: GMap, name: str, darts: np.ndarray, k_of: np.ndarray, values: Any) -> None:
-    col = M._col(name)
+    col = M.lowlevel().column(name)
     if isinstance(values, np.ndarray):
         col.data[:, darts] = values[k_of].T
         col.mask[darts] = True
@@ -847,7 +825,7 @@ def _propagate_all(
     cls: np.ndarray,
     roots: np.ndarray,
     values: Any,
-    undo: _Undo,
+    E: list,
     open_nodes: Sequence[str],
     expressed: np.ndarray | None = None,
 ) -> int:
@@ -859,7 +837,7 @@ def _propagate_all(
     nodes = C.R_nodes
     idx = {a: r for r, a in enumerate(nodes)}
     raw = isinstance(values, np.ndarray)
-    A = M._alpha
+    A = M.lowlevel().alpha
     dims = sorted(emb.orbit.dims)
     owner = np.full(M.high_water, -1, dtype=np.int64)
     for a in nodes:
@@ -920,9 +898,9 @@ def _propagate_all(
     outside = np.flatnonzero((owner >= 0) & ~is_rule)
     if not len(outside):
         return 0
-    undo.remember(emb.name, outside)
+    _remember(M, E, emb.name, outside)
     kk = owner[outside]
-    col = M._col(emb.name)
+    col = M.lowlevel().column(emb.name)
     if raw:
         col.data[:, outside] = values[kk].T
         col.mask[outside] = True
@@ -940,7 +918,7 @@ def _propagate(
     cls: np.ndarray,
     roots: np.ndarray,
     values: list[Any],
-    undo: _Undo,
+    E: list,
     expressed: np.ndarray | None = None,
 ) -> int:
     """Spread the values of orbits that leave the rule to the whole orbit of the result
@@ -953,7 +931,7 @@ def _propagate(
     nodes = C.R_nodes
     n_open = sum(len(DR[a]) for a in open_nodes)
     if n_open > 32:
-        return _propagate_all(C, M, emb, DR, N, cls, roots, values, undo, open_nodes, expressed)
+        return _propagate_all(C, M, emb, DR, N, cls, roots, values, E, open_nodes, expressed)
     raw = isinstance(values, np.ndarray)
     keyed = [tuple(r) for r in values.tolist()] if raw else values
 
@@ -962,7 +940,7 @@ def _propagate(
 
     def show(k: int) -> Any:
         if raw:
-            codec = M._col(emb.name).codec
+            codec = M.lowlevel().column(emb.name).codec
             assert codec is not None
             return codec.decode(values[k].tolist())
         return values[k]
@@ -974,8 +952,8 @@ def _propagate(
         ks = np.searchsorted(roots, cls[r * N : (r + 1) * N])
         for d, k in zip(DR[a].tolist(), ks.tolist()):
             rule_value[d] = k
-    col = M._col(emb.name)
-    rows = M._rows_mv()
+    col = M.lowlevel().column(emb.name)
+    rows = M.lowlevel().rows
     dims = sorted(e)
     assigned: dict[int, int] = {}
     touched = 0
@@ -1029,7 +1007,7 @@ def _propagate(
                     stack.append(y)
             if outside:
                 ods = np.asarray(outside, dtype=np.int64)
-                undo.remember(emb.name, ods)
+                _remember(M, E, emb.name, ods)
                 if raw:
                     col.data[:, ods] = values[k][:, None]
                     col.mask[ods] = True

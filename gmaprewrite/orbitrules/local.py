@@ -59,6 +59,7 @@ from ..data.terms import App, Const, Term
 from ..errors import EmbeddingError, GmapRewriteError, MatchError, Violation
 from ..gmap.classes import class_values
 from ..gmap.store import GMap
+from ..gmap.transaction import Journal
 from ..schemes.terms import Collect, LabelOf
 from .terms import dart_path, evaluate_expression
 
@@ -409,7 +410,7 @@ class _Cols(dict):
         self.M = M
 
     def __missing__(self, name: str) -> tuple[Any, memoryview, bool]:
-        col = self.M._cols.get(name)
+        col = self.M.lowlevel().columns.get(name)
         if col is None or col.codec is None or not col.codec.name.endswith("/float"):
             raise _Unsupported
         mvs, mk, rd = _views(col)
@@ -435,7 +436,7 @@ class _Ctx:
         self.M = M
         self.S = S
         self.D = D
-        self.rows = M._rows_mv()
+        self.rows = M.lowlevel().rows
         self.params = params
         self.algebra = algebra
         self.cols = _Cols(M)
@@ -620,7 +621,7 @@ def _fast(
                 if scalar:
                     raise _Unsupported
                 S = ctx.S
-                groups = S.groups(ctx.M._col(name).emb.orbit.dims)
+                groups = S.groups(ctx.M.lowlevel().column(name).emb.orbit.dims)
                 return _g_bary(_hook_collect(ctx.D[root], groups, rd, mk))
 
             return bary_hook, True
@@ -715,7 +716,7 @@ def _raw_collect(
     M = ctx.M
     rows = ctx.rows
     orows = [rows[i] for i in outer]
-    e = M._col(name).emb.orbit.dims
+    e = M.lowlevel().column(name).emb.orbit.dims
     irows = [rows[i] for i in outer if i in e]
     order = [d]
     seen = {d}
@@ -743,32 +744,6 @@ _isfinite = math.isfinite
 
 
 # -- the application -----------------------------------------------------------------------------------
-class _Log:
-    """The undo record of one local application."""
-
-    __slots__ = ("M", "added", "alpha", "cols", "objects")
-
-    def __init__(self, M: GMap) -> None:
-        self.M = M
-        self.alpha: list[tuple[memoryview, list[int], list[int]]] = []
-        self.objects: list[tuple[Any, int, bool, Any]] = []
-        self.cols: list[tuple[Any, Any]] = []  # column snapshots (before a conversion)
-        self.added: list[int] = []
-
-    def rollback(self) -> None:
-        for col, d, old_mask, old in reversed(self.objects):
-            col.mask[d] = old_mask
-            col.data[d] = old
-        for col, snap in reversed(self.cols):
-            col.codec, col.data, col.mask = snap.codec, snap.data, snap.mask
-        for row, ds, olds in reversed(self.alpha):
-            for d, old in zip(ds, olds):
-                row[d] = old
-        if self.added:
-            self.M.delete_darts(self.added)
-        self.M._touch()
-
-
 def _clash(rule: Any, name: str, a: Any, b: Any, x: int, y: int) -> EmbeddingError:
     return EmbeddingError(
         f"{rule.name!r}: after the rewrite one {name}-orbit holds {a!r} and {b!r} — two parts "
@@ -805,11 +780,12 @@ def apply_local(
     missing link) for the local path.  Returns (darts per R node, created, deleted,
     number of darts outside the rule given a value)."""
     rule = P.rule
-    size, alive = M._size, M._alive
+    V = M.lowlevel()
+    size, alive = V.size, V.alive
     for h, d in hs.items():
         if not (type(d) is int and 0 <= d < size and alive[d]) and not M.is_dart(d):
             raise MatchError(f"hook {h} is given {d!r}, which is not a live dart")
-    rows = M._rows_mv()
+    rows = M.lowlevel().rows
     rs = [rows[i] for i in P.orbit]
     # -- the hook orbit: breadth-first along the orbit's dimensions in word order ----------
     d0 = int(hs[P.first])
@@ -872,7 +848,7 @@ def apply_local(
     todo = []
     ctx: _Ctx | None = None
     raw_allowed = vectorise is not False and not verify and P.consistent
-    for name, col in M._cols.items():
+    for name, col in V.columns.items():
         dims = col.emb.orbit.dims
         ent = S.by_name.get(name)
         if ent is None or ent[0] != dims:
@@ -947,33 +923,33 @@ def apply_local(
                 else:
                     vals[kk] = col.get(d) if col.mask[d] else None
         todo.append((name, col, E, ES, vals, rows_mode))
-    # -- the change -------------------------------------------------------------------------
-    log = _Log(M)
+    # -- the change: one store transaction (any exception restores the map and re-raises) --
+    V = M.lowlevel()
     deleted: list[int] = []
-    try:
+    with M.transaction(rule.name) as tx:
+        E = tx.entries
         DR: dict[str, list[int]] = {a: D[a] for a in R_nodes if a in D}
+        added: list[int] = []
         if P.added:
-            new = M._add_darts_list(N * len(P.added))
-            log.added = new
+            added = V.take_slots(N * len(P.added), E)
             for j, a in enumerate(P.added):
-                DR[a] = new[j * N : (j + 1) * N]
-            rows = M._rows_mv()
+                DR[a] = added[j * N : (j + 1) * N]
+            rows = V.rows
         flat: list[int] = []
         for a in R_nodes:
             flat += DR[a]
-        alog = log.alpha
         for a in P.deleted:
             deleted += D[a]
         if deleted:
-            # isolated until they are deleted at the end (the undo restores their links)
-            for row in rows:
-                alog.append((row, deleted, [row[d] for d in deleted]))
+            # isolated until they are deleted at the end
+            for i, row in enumerate(rows):
+                E.append(("row", i, deleted, [row[d] for d in deleted]))
                 for d in deleted:
                     row[d] = d
         for i, ss in S.undo_slots:
             row = rows[i]
             ds = [flat[s] for s in ss]
-            alog.append((row, ds, [row[d] for d in ds]))
+            E.append(("row", i, ds, [row[d] for d in ds]))
         for i, ss, ts in S.links:
             row = rows[i]
             for s, t in zip(ss, ts):
@@ -983,32 +959,35 @@ def apply_local(
                     row[flat[t]] = flat[s]
         # every walk (and its clash check) before any label is written
         writes = []
-        for name, col, E, ES, vals, rows_mode in todo:
+        for name, col, E_, ES, vals, rows_mode in todo:
             out_d: list[int] = []
             out_k: list[tuple[int, int, int]] = []  # (class, start, end) in out_d
-            if ES.expressed and E.open_nodes:
+            if ES.expressed and E_.open_nodes:
                 if P.safe:
-                    out_d, out_k = _walk_safe(P, M, name, col, E, ES, vals, rows_mode, flat)
+                    out_d, out_k = _walk_safe(P, M, name, col, E_, ES, vals, rows_mode, flat)
                 else:
-                    _spread_all(P, M, name, col, E, ES, vals, rows_mode, flat, N, out_d, out_k)
-            writes.append((col, ES, vals, rows_mode, out_d, out_k))
+                    _spread_all(P, M, name, col, E_, ES, vals, rows_mode, flat, N, out_d, out_k)
+            writes.append((name, col, ES, vals, rows_mode, out_d, out_k))
         touched = 0
-        # columns turning into objects first (logged); then rows, which cannot fail
-        for col, ES, vals, rows_mode, out_d, out_k in writes:
+        # columns turning into objects first; then rows
+        for name, col, ES, vals, rows_mode, out_d, out_k in writes:
             if not rows_mode:
-                _write_objects(log, col, ES, vals, flat, log.added, out_d, out_k)
+                _write_objects(M, E, name, col, ES, vals, flat, added, out_d, out_k)
                 touched += len(out_d)
-    except BaseException:
-        log.rollback()
-        raise
-    for col, ES, vals, rows_mode, out_d, out_k in writes:
-        if rows_mode:
-            _write_rows(col, ES, vals, flat, out_d, out_k)
-            touched += len(out_d)
-    if deleted:
-        M.delete_darts(deleted)
-    M._touch()
-    return DR, log.added, deleted, touched
+        # the darts to journal: created ones are restored with their slots
+        if added:
+            fresh = set(added)
+            old = [d for d in flat if d not in fresh]
+        else:
+            old = flat
+        for name, col, ES, vals, rows_mode, out_d, out_k in writes:
+            if rows_mode:
+                _write_rows(M, E, name, col, ES, vals, flat, out_d, out_k, old)
+                touched += len(out_d)
+        if deleted:
+            V.release_slots(deleted, E)
+        V.touch()
+    return DR, added, deleted, touched
 
 
 #: The largest match (hook-orbit darts × L nodes) whose checks are generated.
@@ -1318,7 +1297,7 @@ def _spread_safe(
     dimensions lead, the rule being without violations, to darts of the same class); a
     dart outside the rule steps along every dimension of e; reaching a rule dart enters
     its class, whose value must be the walk's."""
-    rows = M._rows_mv()
+    rows = M.lowlevel().rows
     erows = [rows[i] for i in E.dims]
     # rule darts → their class; outside darts reached → -1
     mark = dict(zip(flat, ES.slot_k))
@@ -1392,7 +1371,7 @@ def _walk_safe(
     values — then the walk would reach the same darts in the same order, with the same
     comparisons, and not clash.  Otherwise the walk runs (and raises a clash); a walk
     met twice in a row (by its counts) is generated for the next applications."""
-    rows = M._rows_mv()
+    rows = M.lowlevel().rows
     walks = ES.walks
     for n, fn in enumerate(walks):
         got = fn(rows, flat, vals)
@@ -1505,7 +1484,7 @@ def _spread_all(
     slot_k = ES.slot_k
     rule_k = dict(zip(flat, slot_k))
     expressed = set(ES.expressed)
-    rows = M._rows_mv()
+    rows = M.lowlevel().rows
     erows = [rows[i] for i in E.dims]
     assigned: dict[int, int] = {}
     for r in E.open_nodes:
@@ -1551,7 +1530,9 @@ _NUMPY_WRITES = 128  # from this many darts, one numpy write is cheaper than mem
 
 
 def _write_objects(
-    log: _Log,
+    M: GMap,
+    E: list,
+    name: str,
     col: Any,
     ES: _EmbShape,
     vals: list[Any],
@@ -1561,14 +1542,15 @@ def _write_objects(
     out_k: list[tuple[int, int, int]],
 ) -> None:
     """Label the R darts and the outside darts reached with Python values (an object
-    column, or a column that a value without an exact row turns into one), logged."""
+    column, or a column that a value without an exact row turns into one), journalled
+    in *E*."""
     darts = flat + out_d
     ks = list(ES.slot_k)
     for k, a, b in out_k:
         ks += [k] * (b - a)
     if col.codec is not None:
-        # col.set converts the column; the snapshot restores it
-        log.cols.append((col, col.copy()))
+        # col.set converts the column; the entry keeps the old storage
+        E.append(Journal.cells_entry(M, name, darts))
         by_k: dict[int, list[int]] = {}
         for d, kk in zip(darts, ks):
             by_k.setdefault(kk, []).append(d)
@@ -1576,28 +1558,39 @@ def _write_objects(
             col.set(np.asarray(by_k[kk], dtype=np.int64), vals[kk])
         return
     new = set(fresh)
-    obj = log.objects
+    obj: list[tuple[int, bool, Any]] = []
+    E.append(("objs", name, obj))
     for d, kk in zip(darts, ks):
         v = vals[kk]
         if d not in new:
-            obj.append((col, d, bool(col.mask[d]), col.data[d]))
+            obj.append((d, bool(col.mask[d]), col.data[d]))
         col.data[d] = v
         col.mask[d] = v is not None
 
 
 def _write_rows(
+    M: GMap,
+    E: list,
+    name: str,
     col: Any,
     ES: _EmbShape,
     vals: list[Any],
     flat: list[int],
     out_d: list[int],
     out_k: list[tuple[int, int, int]],
+    old: list[int],
 ) -> None:
     """Label the R darts and the outside darts reached with rows (``None``: unlabelled)
-    of a numeric column.  Nothing can fail here, so nothing is logged."""
+    of a numeric column, journalled in *E* (the darts of *old*, and *out_d*)."""
     groups = [([flat[s] for s in c], vals[k]) for k, c in enumerate(ES.classes)]
     groups += [(out_d[a:b], vals[k]) for k, a, b in out_k]
     n = len(flat) + len(out_d)
+    ds = old + out_d if out_d else old
+    if len(ds) >= _NUMPY_WRITES:
+        E.append(Journal.cells_entry(M, name, ds))
+    elif ds:
+        mvs, mk, _rd = _views(col)
+        E.append(("raw", name, ds, [mk[d] for d in ds], [tuple([mv[d] for mv in mvs]) for d in ds]))
     if n >= _NUMPY_WRITES and None not in vals:
         ks = list(ES.slot_k)
         for k, a, b in out_k:

@@ -48,7 +48,8 @@ class _MS:
 
 def numeric_columns(M: GMap, names: Any = None) -> bool:
     """Whether the named columns (default all) are stored as floats."""
-    cols = M._cols if names is None else {k: M._cols[k] for k in names if k in M._cols}
+    allc = M.lowlevel().columns
+    cols = allc if names is None else {k: allc[k] for k in names if k in allc}
     return all(c.codec is not None and c.codec.name.endswith("/float") for c in cols.values())
 
 
@@ -76,7 +77,7 @@ class _Ctx:
         self.cache: dict[Any, Any] = {}
 
     def column(self, name: str) -> tuple[np.ndarray, np.ndarray]:
-        col = self.M._col(name)
+        col = self.M.lowlevel().column(name)
         if col.codec is None or not col.codec.name.endswith("/float"):
             raise Unsupported(f"column {name} is not a float column")
         return col.data, col.mask
@@ -93,7 +94,7 @@ def _chain(ctx: _Ctx, env: Mapping[str, np.ndarray], t: Term) -> np.ndarray:
     if root not in env:
         raise Unsupported(f"unbound node variable {root}")
     d = env[root]
-    A = ctx.M._alpha
+    A = ctx.M.lowlevel().alpha
     for i in path:
         d = A[i, d].astype(np.int64)
     return d
