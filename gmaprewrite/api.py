@@ -426,24 +426,6 @@ def _names(M: GMap, hooks: Mapping[Hashable, int]) -> dict[Hashable, Hashable]:
     return {h: M.name(d) for h, d in hooks.items()}
 
 
-def _snapshot_undo(M: GMap) -> Callable[[], None]:
-    """An undo for the orbit-rule engine (which keeps no history): restore a copy."""
-    saved = M.copy()
-
-    def undo() -> None:
-        version = M._version
-        for k in ("_n", "_alpha", "_alive", "_size", "_count", "_free", "_cols", "_names"):
-            setattr(M, k, getattr(saved, k))
-        M._index = saved._index
-        M._flat = saved._flat
-        M._mv = None
-        M._dims_cache = {}
-        M._version = version + 1
-        M.clear_caches()
-
-    return undo
-
-
 def _unsafe_message(name: str, exc: GmapRewriteError) -> RuleError:
     return RuleError(
         f"{name} was not applied: the rule breaks the conditions of Theorem 1 for orbit "
@@ -536,13 +518,14 @@ def apply(
 
         if check:
             _require_safe_orbit_rule(rule)
-        undo = _snapshot_undo(M)
         try:
-            a = orbit_apply(rule, M, hooks, P, unsafe=not check)
+            with M.transaction(rule.name) as tx:  # undone by Application.undo
+                a = orbit_apply(rule, M, hooks, P, unsafe=not check)
         except RuleError as exc:
             if check and exc.violations and "Theorem 1" in exc.message:
                 raise _unsafe_message(rule.name, exc) from None
             raise
+        undo = tx.undo
         if not check:
             _refuse_broken(rule, M, undo)
         return Application(
@@ -632,13 +615,14 @@ def apply_batch(
 
         if check:
             _require_safe_orbit_rule(rule)
-        undo = _snapshot_undo(M)
         try:
-            a = orbit_batch(rule, M, places, P, unsafe=not check)
+            with M.transaction(rule.name) as tx:  # undone by Application.undo
+                a = orbit_batch(rule, M, places, P, unsafe=not check)
         except RuleError as exc:
             if check and exc.violations and "Theorem 1" in exc.message:
                 raise _unsafe_message(rule.name, exc) from None
             raise
+        undo = tx.undo
         if not check:
             _refuse_broken(rule, M, undo)
         return Application(
@@ -706,13 +690,14 @@ def apply_everywhere(
             )
         if check:
             _require_safe_orbit_rule(rule)
-        undo = _snapshot_undo(M)
         try:
-            a = orbit_everywhere(rule, M, P, unsafe=not check)
+            with M.transaction(rule.name) as tx:  # undone by Application.undo
+                a = orbit_everywhere(rule, M, P, unsafe=not check)
         except RuleError as exc:
             if check and exc.violations and "Theorem 1" in exc.message:
                 raise _unsafe_message(rule.name, exc) from None
             raise
+        undo = tx.undo
         if not check:
             _refuse_broken(rule, M, undo)
         return Application(
