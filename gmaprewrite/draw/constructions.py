@@ -274,11 +274,29 @@ def _pull(X: Graph, f: Morphism, posY: Mapping[Hashable, Point], r: float) -> di
     return out
 
 
-def _push(Y: Graph, f: Morphism, posX: Mapping[Hashable, Point]) -> dict:
+def _push(Y: Graph, into: list[tuple[Morphism, Mapping[Hashable, Point]]], scale: float) -> dict:
+    """Positions of Y from the images of positioned graphs; the other nodes of Y in a
+    row under them (near, so that one far node does not shrink the whole picture)."""
     known: dict[Hashable, Point] = {}
-    for x in f.dom.nodes:
-        known.setdefault(f.node(x), posX[x])
-    return graph_layout(Y, known)
+    taken: set[tuple[float, float]] = set()
+    for f, posX in into:
+        for x in f.dom.nodes:
+            y = f.node(x)
+            if y in known:
+                continue
+            p = posX[x]
+            while (round(p[0], 6), round(p[1], 6)) in taken:  # two images at one place
+                p = (p[0] + 0.55 * scale, p[1] - 0.55 * scale)
+            taken.add((round(p[0], 6), round(p[1], 6)))
+            known[y] = p
+    if not known:
+        return graph_layout(Y)
+    rest = [v for v in Y.nodes if v not in known]
+    x0 = min(p[0] for p in known.values())
+    y0 = min(p[1] for p in known.values()) - 1.2 * scale
+    for k, v in enumerate(rest):
+        known[v] = (x0 + k * scale, y0)
+    return known
 
 
 def _positions(panels: list[_Panel], arrows: list[_Arrow]) -> dict[str, dict]:
@@ -294,7 +312,8 @@ def _positions(panels: list[_Panel], arrows: list[_Arrow]) -> dict[str, dict]:
             continue
         step = next((a for a in live if a.src in pos and a.dst not in pos), None)
         if step is not None:
-            pos[step.dst] = _push(graphs[step.dst], step.f, pos[step.src])
+            into = [(a.f, pos[a.src]) for a in live if a.dst == step.dst and a.src in pos]
+            pos[step.dst] = _push(graphs[step.dst], into, scale)
             continue
         name = next(n for n in graphs if n not in pos)
         pos[name] = graph_layout(graphs[name])
@@ -421,17 +440,22 @@ def _diagram(
             )
         )
         mx, my = (p0[0] + p1[0]) / 2, (p0[1] + p1[1]) / 2
-        dx, dy = p1[0] - p0[0], (p1[1] - p0[1]) * height / width
+        dx, dy = (p1[0] - p0[0]) * width, (p1[1] - p0[1]) * height  # inches
         n = math.hypot(dx, dy) or 1.0
-        off = 0.018
+        nx, ny = -dy / n, dx / n  # the label's side of the arrow
+        if abs(nx) > abs(ny):
+            ha, va = ("left" if nx > 0 else "right"), "center"
+        else:
+            ha, va = "center", ("bottom" if ny > 0 else "top")
+        off = 0.08  # inches
         movable(
             fig.text(
-                mx - dy / n * off,
-                my + dx / n * off * width / height,
+                mx + nx * off / width,
+                my + ny * off / height,
                 a.label,
                 fontsize=10,
-                ha="center",
-                va="center",
+                ha=ha,
+                va=va,
                 color=colour,
                 fontweight="bold",
             )
@@ -654,11 +678,16 @@ def draw_construction(obj: Any, *, title: str | None = None, size: float = 2.9) 
         notes = [f"{v}" for v in obj.violations[:4]]
         if len(obj.violations) > 4:
             notes.append(f"... and {len(obj.violations) - 4} more")
+        if obj.dangling_arcs():
+            head = "no pushout complement: the deleted nodes (orange) have arcs outside the match (orange)"
+        else:
+            head = "no pushout complement: " + "; ".join(
+                dict.fromkeys(v.condition for v in obj.violations)
+            )
         return _diagram(
             panels,
             arrows,
-            title=title
-            or "no pushout complement: the deleted nodes (orange) have arcs outside the match (orange)",
+            title=title or head,
             notes=notes,
             size=size,
         )
@@ -669,7 +698,7 @@ def draw_construction(obj: Any, *, title: str | None = None, size: float = 2.9) 
             _Panel("B", obj.f.cod, (0, 0)),
             _Panel("A", obj.f.dom, (0, 1)),
             _Panel("C", obj.g.cod, (0, 2)),
-            _Panel("P", None, (1, 1), text="no pushout: " + obj.reason),
+            _Panel("P", None, (1, 1), text=obj.reason),
         ]
         arrows = [_Arrow(obj.f, "A", "B", "f"), _Arrow(obj.g, "A", "C", "g")]
         return _diagram(
