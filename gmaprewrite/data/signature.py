@@ -236,10 +236,6 @@ def _base(sort: Sort) -> str:
     return sort.base if isinstance(sort, MultisetSort) else sort
 
 
-def _fmt_sorts(sorts: Iterable[Sort]) -> str:
-    return "(" + ", ".join(str(s) for s in sorts) + ")"
-
-
 class Signature:
     """A data type signature Ω = (S, F) (§3.4), with overloaded function names.
 

@@ -55,13 +55,14 @@ from collections.abc import Hashable, Iterable
 from dataclasses import dataclass, field
 
 from ..category.notation import fmt_element as _fmt
+from ..checks.schemes import theorem4_violations
+from ..checks.topological import theorem1_violations
 from ..data.terms import App, Term
 from ..errors import InstantiationError, RuleError, UnsafeRuleError, Violation
 from ..gmap.orbit_type import Embedding
 from ..gmap.topological import orbit_classes
 from ..schemes.scheme import RuleScheme, complete_scheme
 from ..schemes.terms import LabelOf, NodeVar, embeddings_used
-from ._checks import theorem1_violations, theorem4_violations
 
 __all__ = ["CompiledRule", "RClass", "compile_rule"]
 

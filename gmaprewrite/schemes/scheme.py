@@ -505,11 +505,6 @@ def _component_roots(G: Graph) -> list[Node]:
 
 
 # -- implicit labels -----------------------------------------------------------------------------
-def _get(G: Graph, v: Node, kind: str) -> Term | None:
-    lab = G.node_label(v)
-    return None if lab is None else lab.get(kind)
-
-
 def _set(labels: dict[Node, dict[str, Term]], v: Node, kind: str, term: Term) -> None:
     labels.setdefault(v, {})[kind] = term
 

@@ -459,14 +459,6 @@ class SchemeEncoding:
         return list(self.cons)
 
 
-def _xor(a: Any, b: Any) -> Any:
-    if a is False:
-        return b
-    if b is False:
-        return a
-    return z3.Xor(a, b)
-
-
 def _and(a: Any, b: Any) -> Any:
     if a is True:
         return b

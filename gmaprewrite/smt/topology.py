@@ -201,12 +201,6 @@ class TopologyEncoding:
             return ("n", y)
         return ("w", y, w)
 
-    def _word_expr(self, y: Node, w: str, i: int, j: int) -> z3.ExprRef:
-        u = self.shape.index[y]
-        if w == "ij":
-            return self.M.Q(i, j, u)
-        return self.M.P(i if w == "i" else j, u)
-
     def _word_is(self, y: Node, w: str, z: Node, i: int, j: int) -> z3.BoolRef:
         u, v = self.shape.index[y], self.shape.index[z]
         if w == "ij":
