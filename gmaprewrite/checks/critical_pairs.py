@@ -1,0 +1,559 @@
+"""Critical pairs of G-map rule schemes, by exhaustive enumeration up to a bound.
+
+A **critical pair** of two schemes s1, s2 is a minimal situation where an application
+of s1 and one of s2 on the same G-map are not independent
+(:func:`gmaprewrite.schemes.independence.independence_violations`: delete–use,
+change–use after propagation, delete–read, change–read).  For plain graphs the
+minimal situations are the jointly surjective pairs of matches ``L1 → O ← L2``
+(Ehrig et al., ch. 6).  On G-maps two things change:
+
+- the overlap O must extend to a **valid G-map** (most gluings of two patterns do not:
+  a dart has one i-neighbour);
+- applications interact through the **embedding orbits** their extensions complete and
+  the values their terms read (Def 10, Def 11), which lie outside the kernel patterns:
+  two translations of darts a ≠ b of one vertex conflict although their kernel
+  matches are disjoint.
+
+So the overlap of a pair is taken **after extension**: the sub-pattern of the map
+spanned by both extended matches and the darts their terms read, its darts marked
+with the kernel nodes of L1 and L2 they carry.  It is the jointly surjective image of
+the two instances, and two conflicting pairs of applications are the same critical
+pair when their overlaps are isomorphic (marks included).
+
+**Method: enumeration decides**, not Z3: every n-G-map of at most N darts around
+L1 (:func:`gmaprewrite.gmap.enumeration.completions`, one per isomorphism class), every
+kernel match of L2 into it, both schemes applied literally.  Each critical pair keeps
+its smallest witness map, both applications on it, the violations and the replay of
+both orders (:func:`~gmaprewrite.schemes.independence.replay`): ``disable`` and
+``diverge`` are real conflicts, ``commute`` a conservative verdict (the pair is
+strictly confluent, e.g. two triangulations growing one vertex).
+
+Values: each map is labelled **generic** (every orbit its own value, so no equation
+holds by accident) and, when some application is refused with generic values,
+**uniform** too (one value per embedding, so guards like Fig 37's equal colours hold).  Parameters get fixed generic values.  Limits: the
+bound is N darts for the whole witness; the parts of L2 that meet nothing of L1's
+map are matched inside it too (a component of L2 alone in its own component of the
+map cannot conflict, but its darts count towards N).  *Essential* critical pairs
+(Lambers et al.) are not separated out: the pairs listed are all minimal overlaps up
+to isomorphism, each with the elements its violations name (its conflict reason).
+
+Examples
+--------
+>>> from gmaprewrite.schemes.library import load_library
+>>> lib = load_library()
+>>> cps = critical_pairs(lib["red_face"], lib["translate_vertex"], 3)
+>>> cps
+[]
+>>> cps = critical_pairs(lib["translate_vertex"], lib["translate_vertex"], 2)
+>>> [(cp.kind, cp.clauses, cp.outcome) for cp in cps]      # vector addition commutes
+[('kernel overlap', ('change–use',), 'commute'), ('orbit overlap', ('change–use',), 'commute')]
+>>> print(critical_pairs(lib["translate_vertex"], lib["fold_edge"], 3)[0].describe())
+translate_vertex × fold_edge: kernel overlap, 2-dart witness, diverge
+  translate_vertex at {a↦i}; fold_edge at {i↦i, k↦k}
+  [independence / change–read] translate_vertex rewrites pos on the ⟨1 2⟩-orbit of i, whose value fold_edge reads in a term
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from ..category.graph import Graph
+from ..category.isomorphism import is_isomorphic
+from ..category.labels import Labels
+from ..category.notation import fmt_element as _fmt
+from ..data.paper import Color, Point, Vector
+from ..errors import GmapRewriteError, Violation
+from ..gmap.constraints import GMapGraph
+from ..gmap.enumeration import completions
+from ..gmap.orbit_type import Embedding
+from ..gmap.topological import orbit_classes
+from ..schemes.independence import (
+    Replay,
+    SchemeStep,
+    independence_violations,
+    replay,
+    scheme_step,
+)
+from ..schemes.instantiate import find_kernel_matches
+from ..schemes.scheme import RuleScheme
+
+__all__ = [
+    "ConflictMatrix",
+    "CriticalPair",
+    "conflict_matrix",
+    "critical_pairs",
+    "generic_value",
+    "label_map",
+    "overlap_graph",
+]
+
+Dart = Hashable
+
+
+def generic_value(sort: str, k: int) -> Any:
+    """The k-th generic value of a sort of the paper's signature (distinct for distinct
+    k ≥ 1): points ``(k, k²)``, vectors ``(k, 1)``, colours with components k/(k+1)
+    and 1/(k+1), reals k; any other sort: k.
+
+    Examples
+    --------
+    >>> generic_value("point2D", 2), generic_value("color", 1), generic_value("real", 3)
+    (Point(2, 4), Color(Fraction(1, 2), Fraction(1, 2), 0), 3)
+    """
+    if sort in ("point2D", "point3D"):
+        return Point(k, k * k) if sort == "point2D" else Point(k, k * k, 1)
+    if sort in ("vector2D", "vector3D"):
+        return Vector(k, 1) if sort == "vector2D" else Vector(k, 1, 0)
+    if sort == "color":
+        return Color(Fraction(k, k + 1), Fraction(1, k + 1), 0)
+    return k
+
+
+def label_map(G: Graph, n: int, embeddings: Sequence[Embedding], mode: str) -> GMapGraph:
+    """G labelled with one value per orbit and embedding: ``"generic"`` (orbit k of an
+    embedding gets :func:`generic_value` k + 1) or ``"uniform"`` (every orbit the
+    first value).
+
+    Examples
+    --------
+    >>> from gmaprewrite.examples.objects import COL, two_faces
+    >>> M = label_map(two_faces().unlabelled(), 2, [COL], "generic")
+    >>> sorted({str(M.label(d, "col")) for d in M.darts})
+    ['color(1/2, 1/2, 0)', 'color(2/3, 1/3, 0)']
+    """
+    if mode not in ("generic", "uniform"):
+        raise GmapRewriteError(f"labelling {mode!r}: choose 'generic' or 'uniform'")
+    recs: dict[Dart, dict[str, Any]] = {v: {} for v in G.nodes}
+    for e in embeddings:
+        for k, cls in enumerate(orbit_classes(G, e.orbit)):
+            val = generic_value(e.sort, k + 1 if mode == "generic" else 1)
+            for v in cls:
+                recs[v][e.name] = val
+    return GMapGraph(G.with_node_labels({v: Labels(r) for v, r in recs.items()}), n, embeddings)
+
+
+def _params(scheme: RuleScheme, params: Mapping[str, Any] | None) -> dict[str, Any]:
+    out = {}
+    for k, sort in scheme.params.items():
+        out[k] = (params or {}).get(k, generic_value(str(sort), 7))
+    return out
+
+
+def _footprint(st: SchemeStep) -> set[Dart]:
+    ms = st.application.extended_match
+    return set(ms.node_map.values()) | {d for d, _ in st.reads.labels}
+
+
+def overlap_graph(
+    first: SchemeStep, second: SchemeStep, embeddings: Iterable[str] | None = None
+) -> Graph:
+    """The overlap of two applications on one map: the jointly surjective image of the
+    two kernel patterns (darts and α-links), each dart labelled with the kernel nodes
+    ``(L1 nodes, L2 nodes)`` it carries, plus, for each embedding of *embeddings*
+    (default: all of the map's), an arc ``("≡", name)`` from each dart of the first
+    pattern to each other dart of the second in the same orbit of the map — what the
+    two extensions share (Def 10).  The orbits inside one pattern are context: they
+    do not make two critical pairs different.
+
+    Examples
+    --------
+    >>> from gmaprewrite.examples.objects import COL, POS, two_faces
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> G = GMapGraph(two_faces(), 2, (POS, COL))
+    >>> r, t = (scheme_step(load_library()["red_face"], G, {"a": d}) for d in "ab")
+    >>> O = overlap_graph(r, t, ["col"])         # a and b: one face, not one dart
+    >>> sorted(O.nodes), O.node_label("a"), sorted(O.arc_labels.values(), key=str)
+    (['a', 'b'], (('a',), ()), [('≡', 'col')])
+    """
+    G = first.G.graph
+    k1: dict[Dart, list[str]] = {}
+    k2: dict[Dart, list[str]] = {}
+    for x, d in first.node_map.items():
+        k1.setdefault(d, []).append(str(x))
+    for x, d in second.node_map.items():
+        k2.setdefault(d, []).append(str(x))
+    darts = [d for d in G.nodes if d in k1 or d in k2]
+    arcs: dict[Hashable, tuple[Dart, Dart]] = {}
+    labels: dict[Hashable, Any] = {}
+    for st in (first, second):
+        km = st.application.instantiation.kernel_match
+        for e in km.dom.arcs:
+            a = km.arc(e)
+            arcs[a] = G.ends(a)
+            labels[a] = G.arc_label(a)
+    names = [e.name for e in first.G.embeddings] if embeddings is None else list(embeddings)
+    for name in names:
+        emb = first.G.embedding(name)
+        classes = {}
+        for d in darts:
+            classes.setdefault(min(map(repr, first.G.orbit(d, emb.orbit))), []).append(d)
+        for cls in classes.values():
+            for u in cls:
+                for v in cls:
+                    if u != v and u in k1 and v in k2:
+                        arcs[("≡", name, u, v)] = (u, v)
+                        labels[("≡", name, u, v)] = ("≡", name)
+    return Graph(
+        darts,
+        arcs,
+        {d: (tuple(sorted(k1.get(d, ()))), tuple(sorted(k2.get(d, ())))) for d in darts},
+        labels,
+    )
+
+
+def _relevant(G: GMapGraph, violations: Iterable[Violation]) -> list[str]:
+    """Embeddings a conflict is about: those its change violations name; all when a
+    delete violation is among them (a deleted link may cut any extended orbit)."""
+    names: list[str] = []
+    for v in violations:
+        if str(v.clause).startswith("delete"):
+            return [e.name for e in G.embeddings]
+        k = dict(v.details).get("embedding")
+        if k is not None and k not in names:
+            names.append(k)
+    return sorted(names)
+
+
+@dataclass(frozen=True, eq=False)
+class CriticalPair:
+    """One minimal conflicting situation of two schemes, with its smallest witness.
+
+    Attributes
+    ----------
+    first, second
+        The two applications on the witness map.
+    violations
+        Why they are not independent.
+    overlap
+        :func:`overlap_graph` of the two applications, on the embeddings the conflict
+        is about (the key: two conflicts with isomorphic overlaps are one pair).
+    labelling
+        ``"generic"`` or ``"uniform"`` (how the witness is labelled).
+    """
+
+    first: SchemeStep
+    second: SchemeStep
+    violations: tuple[Violation, ...]
+    overlap: Graph
+    labelling: str
+    _replay: list[Replay] = field(default_factory=list, repr=False)
+
+    @property
+    def witness(self) -> GMapGraph:
+        """The G-map on which the two applications conflict."""
+        return self.first.G
+
+    @property
+    def shared(self) -> tuple[tuple[str, str], ...]:
+        """Pairs ``(node of L1, node of L2)`` matched to one dart."""
+        inv = {d: x for x, d in self.first.node_map.items()}
+        return tuple(
+            sorted((str(inv[d]), str(y)) for y, d in self.second.node_map.items() if d in inv)
+        )
+
+    @property
+    def kind(self) -> str:
+        """``"kernel overlap"`` (the kernel matches share a dart) or ``"orbit overlap"``
+        (they meet only through extended orbits or reads)."""
+        return "kernel overlap" if self.shared else "orbit overlap"
+
+    @property
+    def clauses(self) -> tuple[str, ...]:
+        """The kinds of violation, sorted."""
+        return tuple(sorted({str(v.clause) for v in self.violations}))
+
+    @property
+    def replay(self) -> Replay:
+        """Both orders on the witness (computed once)."""
+        if not self._replay:
+            self._replay.append(replay(self.first, self.second))
+        return self._replay[0]
+
+    @property
+    def outcome(self) -> str:
+        """``"disable"``, ``"diverge"`` (real conflicts) or ``"commute"``."""
+        return self.replay.outcome
+
+    def describe(self) -> str:
+        """A few lines: the pair, the kind, the witness, the outcome and the reasons."""
+        a, b = self.first, self.second
+        head = (
+            f"{a.name} × {b.name}: {self.kind}, {len(self.witness.graph.nodes)}-dart witness, "
+            f"{self.outcome}"
+        )
+        if self.labelling != "generic":
+            head += f" ({self.labelling} values)"
+        at = f"  {a.name} at {_nm(a.node_map)}; {b.name} at {_nm(b.node_map)}"
+        return "\n".join([head, at, *(f"  {v}" for v in self.violations)])
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-friendly summary (the witness as α-pairs)."""
+        G = self.witness.graph
+        pairs: dict[str, list[list[str]]] = {}
+        for _e, s, t, lab in G.arc_items():
+            if repr(s) <= repr(t):
+                pairs.setdefault(str(lab), []).append([str(s), str(t)])
+        return {
+            "first": self.first.name,
+            "second": self.second.name,
+            "kind": self.kind,
+            "outcome": self.outcome,
+            "clauses": list(self.clauses),
+            "labelling": self.labelling,
+            "first_match": {str(k): str(v) for k, v in self.first.node_map.items()},
+            "second_match": {str(k): str(v) for k, v in self.second.node_map.items()},
+            "witness": {"darts": [str(d) for d in G.nodes], "alpha": pairs},
+            "violations": [v.to_dict() for v in self.violations],
+        }
+
+    def _repr_svg_(self) -> str | None:
+        """Jupyter display: the witness with both applications (imported on demand)."""
+        from gmaprewrite.draw import repr_svg
+
+        return repr_svg(self.first.application)
+
+
+def _nm(m: Mapping[Hashable, Dart]) -> str:
+    return "{" + ", ".join(f"{_fmt(k)}↦{_fmt(v)}" for k, v in m.items()) + "}"
+
+
+def _bucket(ov: Graph) -> tuple:
+    return (len(ov.nodes), len(ov.arcs), tuple(sorted(map(repr, ov.node_labels.values()))))
+
+
+def _embeddings(s1: RuleScheme, s2: RuleScheme) -> tuple[Embedding, ...]:
+    out: dict[str, Embedding] = {}
+    for e in (*s1.embeddings, *s2.embeddings):
+        if e.name in out and out[e.name] != e:
+            raise GmapRewriteError(
+                f"{s1.name!r} and {s2.name!r} declare the embedding {e.name!r} differently "
+                f"({out[e.name]} and {e}); they cannot run on one map"
+            )
+        out.setdefault(e.name, e)
+    return tuple(out.values())
+
+
+def critical_pairs(
+    s1: RuleScheme,
+    s2: RuleScheme,
+    max_darts: int | None = None,
+    *,
+    params: Mapping[str, Any] | None = None,
+    labellings: Iterable[str] = ("generic", "uniform"),
+    embeddings: Sequence[Embedding] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> list[CriticalPair]:
+    """The critical pairs of *s1* and *s2* on maps of at most *max_darts* darts (module
+    docstring), one per isomorphism class of overlap, each with its smallest witness.
+
+    Parameters
+    ----------
+    max_darts
+        The bound on the witness maps (default: ``max(|L1|, |L2|) + 2``; kernel matches
+        that share no dart and meet only through orbits may need up to ``|L1| + |L2|``).
+    params
+        Values for the schemes' parameters (default: generic values).
+    labellings
+        Which labellings of each map to try (``"generic"``, ``"uniform"``).
+    embeddings
+        The map's embeddings (default: those of both schemes).
+    progress
+        Called with the number of maps done, every 100 maps.
+
+    Raises
+    ------
+    GmapRewriteError
+        When the schemes have different dimensions or incompatible embeddings.
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> lib = load_library()
+    >>> [cp.outcome for cp in critical_pairs(lib["red_face"], lib["red_face"], 2)]
+    ['commute', 'commute']
+    """
+    if s1.dimension != s2.dimension:
+        raise GmapRewriteError(
+            f"{s1.name!r} is a rule of dimension {s1.dimension} and {s2.name!r} of "
+            f"dimension {s2.dimension}; they do not run on one map"
+        )
+    embs = tuple(embeddings) if embeddings is not None else _embeddings(s1, s2)
+    N = max_darts if max_darts is not None else max(len(s1.L.nodes), len(s2.L.nodes)) + 2
+    modes = tuple(labellings)
+    if len(s2.L.nodes) > len(s1.L.nodes):
+        # enumerate around the larger pattern (fewer maps); report in the caller's order
+        out = _critical_pairs(s2, s1, N, params, modes, embs, progress)
+        out = [
+            CriticalPair(
+                cp.second,
+                cp.first,
+                cp.violations,
+                overlap_graph(cp.second, cp.first, _relevant(cp.witness, cp.violations)),
+                cp.labelling,
+            )
+            for cp in out
+        ]
+    else:
+        out = _critical_pairs(s1, s2, N, params, modes, embs, progress)
+    out.sort(key=lambda cp: (cp.kind != "kernel overlap", len(cp.witness.graph.nodes), cp.clauses))
+    return out
+
+
+def _critical_pairs(
+    s1: RuleScheme,
+    s2: RuleScheme,
+    N: int,
+    params: Mapping[str, Any] | None,
+    modes: tuple[str, ...],
+    embs: tuple[Embedding, ...],
+    progress: Callable[[int], None] | None,
+) -> list[CriticalPair]:
+    n = s1.dimension
+    p1, p2 = _params(s1, params), _params(s2, params)
+    found: dict[tuple, list[CriticalPair]] = {}
+    ident = {x: x for x in s1.L.nodes}
+    for count, G0 in enumerate(completions(s1.L.unlabelled(), n, N), 1):
+        if progress is not None and count % 100 == 0:
+            progress(count)
+        for k, mode in enumerate(modes):
+            G = label_map(G0, n, embs, mode)
+            refused = False
+            try:
+                x = scheme_step(s1, G, ident, p1)
+            except GmapRewriteError:
+                refused = True
+                x = None
+            ys: list[SchemeStep] = []
+            if x is not None:
+                fx = _footprint(x)
+                for m in find_kernel_matches(s2, G):
+                    try:
+                        y = scheme_step(s2, G, m, p2)
+                    except GmapRewriteError:
+                        refused = True
+                        continue
+                    if fx & _footprint(y):
+                        ys.append(y)  # otherwise nothing in common: independent
+            for y in ys:
+                assert x is not None
+                viol = independence_violations(x, y)
+                if not viol:
+                    continue
+                ov = overlap_graph(x, y, _relevant(G, viol))
+                bucket = found.setdefault(_bucket(ov), [])
+                for j, cp in enumerate(bucket):
+                    if is_isomorphic(cp.overlap, ov):
+                        if len(G.graph.nodes) < len(cp.witness.graph.nodes):
+                            bucket[j] = CriticalPair(x, y, tuple(viol), ov, mode)
+                        break
+                else:
+                    bucket.append(CriticalPair(x, y, tuple(viol), ov, mode))
+            if not refused and k == 0:
+                break  # every application exists with generic values: other labellings only add equations
+    return [cp for b in found.values() for cp in b]
+
+
+@dataclass(frozen=True, eq=False)
+class ConflictMatrix:
+    """The critical pairs of every pair of a set of schemes (:func:`conflict_matrix`)."""
+
+    names: tuple[str, ...]
+    max_darts: int | None
+    pairs: Mapping[tuple[str, str], tuple[CriticalPair, ...]]
+
+    def entry(self, a: str, b: str) -> tuple[CriticalPair, ...]:
+        """The critical pairs of (a, b) (computed once per unordered pair)."""
+        return self.pairs[(a, b)] if (a, b) in self.pairs else self.pairs[(b, a)]
+
+    def cell(self, a: str, b: str) -> str:
+        """``·`` when independent at the bound, else the count by outcome: ``D`` disable,
+        ``V`` diverge, ``C`` commute (e.g. ``2D1C``)."""
+        cps = self.entry(a, b)
+        if not cps:
+            return "·"
+        counts = {"disable": 0, "diverge": 0, "commute": 0}
+        for cp in cps:
+            counts[cp.outcome] += 1
+        return "".join(f"{c}{k}" for c, k in zip(counts.values(), "DVC") if c)
+
+    def text(self) -> str:
+        """The matrix as an aligned table, with its legend."""
+        short = [f"{i + 1}" for i in range(len(self.names))]
+        rows = [["", *short]]
+        for i, a in enumerate(self.names):
+            rows.append([short[i]] + [self.cell(a, b) for b in self.names])
+        w = [max(len(r[c]) for r in rows) for c in range(len(rows[0]))]
+        lines = ["  ".join(r[c].rjust(w[c]) for c in range(len(r))).rstrip() for r in rows]
+        lines.append("")
+        lines += [f"{short[i]:>{w[0]}} = {a}" for i, a in enumerate(self.names)]
+        bound = f"maps of at most {self.max_darts} darts" if self.max_darts else "default bounds"
+        lines.append(
+            f"· independent on {bound}; otherwise critical pairs by outcome: "
+            "kD = k disable, kV = k diverge, kC = k commute"
+        )
+        return "\n".join(lines)
+
+    def to_json(self) -> str:
+        """The matrix and every critical pair as JSON."""
+        return json.dumps(
+            {
+                "names": list(self.names),
+                "max_darts": self.max_darts,
+                "pairs": [
+                    {"first": a, "second": b, "critical_pairs": [cp.to_dict() for cp in cps]}
+                    for (a, b), cps in self.pairs.items()
+                ],
+            },
+            indent=2,
+        )
+
+    def independent_pairs(self) -> list[tuple[str, str]]:
+        """The unordered pairs with no critical pair at the bound."""
+        return [k for k, v in self.pairs.items() if not v]
+
+
+def conflict_matrix(
+    schemes: Mapping[str, RuleScheme],
+    max_darts: int | None = None,
+    *,
+    names: Sequence[str] | None = None,
+    params: Mapping[str, Any] | None = None,
+    labellings: Iterable[str] = ("generic", "uniform"),
+    progress: Callable[[str], None] | None = None,
+) -> ConflictMatrix:
+    """The critical pairs of every unordered pair of *schemes* (or of *names*).
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> lib = load_library()
+    >>> cm = conflict_matrix(lib, 2, names=["translate_vertex", "red_face"])
+    >>> print(cm.text())
+        1   2
+    1  2C   ·
+    2   ·  2C
+    <BLANKLINE>
+    1 = translate_vertex
+    2 = red_face
+    · independent on maps of at most 2 darts; otherwise critical pairs by outcome: kD = k disable, kV = k diverge, kC = k commute
+    """
+    chosen = list(names) if names is not None else list(schemes)
+    missing = [x for x in chosen if x not in schemes]
+    if missing:
+        raise GmapRewriteError(
+            f"no rule {', '.join(map(repr, missing))}; the rules are {', '.join(schemes)}"
+        )
+    modes = tuple(labellings)
+    pairs: dict[tuple[str, str], tuple[CriticalPair, ...]] = {}
+    for i, a in enumerate(chosen):
+        for b in chosen[i:]:
+            if progress is not None:
+                progress(f"{a} × {b}")
+            pairs[(a, b)] = tuple(
+                critical_pairs(schemes[a], schemes[b], max_darts, params=params, labellings=modes)
+            )
+    return ConflictMatrix(tuple(chosen), max_darts, pairs)

@@ -1,0 +1,154 @@
+"""Critical pairs of G-map rule schemes: each is a real conflict (replayed from scratch),
+and on maps of at most N darts no conflict lies outside the pairs found."""
+
+import contextlib
+from functools import cache
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from gmaprewrite.category import is_isomorphic
+from gmaprewrite.checks.critical_pairs import _relevant as relevant
+from gmaprewrite.checks.critical_pairs import (
+    conflict_matrix,
+    critical_pairs,
+    label_map,
+    overlap_graph,
+)
+from gmaprewrite.errors import GmapRewriteError
+from gmaprewrite.examples.objects import COL, POS
+from gmaprewrite.gmap.constraints import is_gmap
+from gmaprewrite.gmap.enumeration import completions
+from gmaprewrite.schemes.independence import independence_violations, replay, scheme_step
+from gmaprewrite.schemes.instantiate import find_kernel_matches
+from gmaprewrite.schemes.library import load_library
+from gmaprewrite.strategies import gmaps
+
+PAIRS = [
+    ("translate_vertex", "translate_vertex"),
+    ("translate_vertex", "red_face"),
+    ("translate_vertex", "fold_edge"),
+    ("red_face", "propagate_color"),
+    ("fold_edge", "fold_edge"),
+]
+BOUND = 4
+
+
+@cache
+def cps(a: str, b: str, bound: int = BOUND):
+    lib = load_library()
+    return tuple(critical_pairs(lib[a], lib[b], bound))
+
+
+@pytest.mark.parametrize("a,b", PAIRS)
+def test_every_critical_pair_is_a_conflict_replayed_from_scratch(a, b):
+    lib = load_library()
+    for cp in cps(a, b):
+        W = cp.witness
+        assert is_gmap(W.graph, 2)
+        x = scheme_step(lib[a], W, cp.first.node_map, cp.first.params)
+        y = scheme_step(lib[b], W, cp.second.node_map, cp.second.params)
+        viol = independence_violations(x, y)
+        assert viol and {v.clause for v in viol} == set(cp.clauses)
+        assert replay(x, y).outcome == cp.outcome
+        assert is_isomorphic(overlap_graph(x, y, relevant(W, viol)), cp.overlap)
+
+
+def _conflicts_on(G, a, b):
+    lib = load_library()
+    s1, s2 = lib[a], lib[b]
+    steps = []
+    for s in (s1, s2):
+        out = []
+        for m in find_kernel_matches(s, G):
+            with contextlib.suppress(GmapRewriteError):  # does not apply there
+                out.append(scheme_step(s, G, m, cps_params(s)))
+        steps.append(out)
+    for x in steps[0]:
+        for y in steps[1]:
+            viol = independence_violations(x, y)
+            if viol:
+                yield overlap_graph(x, y, relevant(G, viol))
+
+
+def cps_params(s):
+    from gmaprewrite.checks.critical_pairs import _params
+
+    return _params(s, None)
+
+
+@given(gmaps(dim=2, max_darts=BOUND), st.sampled_from(PAIRS))
+def test_no_conflict_outside_the_critical_pairs(M, pair):
+    """Random maps (made by sewing, not by the enumeration) of at most N darts: every
+    conflicting pair of applications has the overlap of a critical pair found."""
+    a, b = pair
+    G = label_map(M.to_graph().unlabelled(), 2, (POS, COL), "generic")
+    found = [cp.overlap for cp in cps(a, b)]
+    for ov in _conflicts_on(G, a, b):
+        assert any(is_isomorphic(ov, f) for f in found), (a, b, ov)
+
+
+def test_completeness_is_not_vacuous():
+    """The random maps above do produce conflicts, of both kinds."""
+    kinds = {cp.kind for cp in cps("translate_vertex", "translate_vertex")}
+    assert kinds == {"kernel overlap", "orbit overlap"}
+    G = label_map(
+        next(iter(completions(load_library()["fold_edge"].L.unlabelled(), 2, 4))),
+        2,
+        (POS, COL),
+        "generic",
+    )
+    assert list(_conflicts_on(G, "translate_vertex", "fold_edge"))
+
+
+def test_the_library_examples():
+    assert cps("translate_vertex", "red_face") == ()
+    tf = cps("translate_vertex", "fold_edge")
+    assert tf and {cp.outcome for cp in tf} == {"diverge"}  # the new vertex reads the moved one
+    ff = cps("fold_edge", "fold_edge")
+    assert ff and {cp.outcome for cp in ff} == {"disable"}  # one border edge split twice
+
+
+def test_edge_removal_with_itself_on_one_edge():
+    lib = load_library()
+    pairs = critical_pairs(lib["remove_edge"], lib["remove_edge"], 8)
+    same = [
+        cp
+        for cp in pairs
+        if all(cp.first.node_map[x] == cp.second.node_map[x] for x in cp.first.node_map)
+    ]
+    assert same and all(cp.outcome == "disable" for cp in same)
+    assert {"delete–use"} <= set(same[0].clauses)
+
+
+def test_translation_against_barycentric_triangulation_conflicts_through_the_barycentre():
+    lib = load_library()
+    pairs = critical_pairs(lib["translate_vertex"], lib["triangulate_bary"], 6)
+    assert pairs and {cp.outcome for cp in pairs} == {"diverge"}
+    assert all("change–use" in cp.clauses for cp in pairs)
+
+
+def test_matrix_text_and_json():
+    lib = load_library()
+    cm = conflict_matrix(lib, 3, names=["translate_vertex", "red_face", "fold_edge"])
+    assert cm.cell("translate_vertex", "red_face") == "·"
+    assert cm.cell("red_face", "translate_vertex") == "·"
+    assert "V" in cm.cell("translate_vertex", "fold_edge")
+    import json
+
+    data = json.loads(cm.to_json())
+    assert data["names"] == ["translate_vertex", "red_face", "fold_edge"]
+    assert any(p["critical_pairs"] for p in data["pairs"])
+    assert ("translate_vertex", "red_face") in cm.independent_pairs()
+    with pytest.raises(GmapRewriteError, match="no rule"):
+        conflict_matrix(lib, 3, names=["nope"])
+
+
+def test_dimension_mismatch_is_refused():
+    from gmaprewrite.schemes.library import load_library_file
+
+    s3 = load_library_file("springs3d.rules")
+    s2 = load_library()["red_face"]
+    with pytest.raises(GmapRewriteError, match="dimension"):
+        critical_pairs(s2, next(iter(s3.values())), 3)
