@@ -7,7 +7,7 @@
   folder; the exit code must be 0, or the one written as ``# exit N`` at the end;
 - every block runs: nothing is skipped (the solver and the checkers are part of the
   library, so a page cannot pass while they are broken);
-- notebooks: the code cells run in order in one namespace.
+- notebooks: executed by a kernel (nbclient); the committed copies hold their outputs.
 
 ``GMAPREWRITE_UPDATE_DOC_PICTURES=1 python -m pytest tests/docs`` copies the pictures
 the pages write into ``docs/pictures/`` (the images the pages show).
@@ -16,7 +16,6 @@ the pages write into ``docs/pictures/`` (the images the pages show).
 from __future__ import annotations
 
 import doctest
-import json
 import os
 import re
 import shlex
@@ -117,26 +116,66 @@ def test_pages_link_to_existing_pages():
             assert (page.parent / rel).exists(), f"{page.name} links to missing {rel}"
 
 
+def _nbclient():
+    """nbclient and a Python kernel: the test extra has them; CI must."""
+    if os.environ.get("CI"):
+        import nbclient
+    else:  # a development venv made before the notebook packages joined the test extra
+        nbclient = pytest.importorskip("nbclient", reason="pip install -e '.[test]'")
+        pytest.importorskip("ipykernel", reason="pip install -e '.[test]'")
+    return nbclient
+
+
+def _kinds(cell) -> list[str]:
+    """The kinds of output of a code cell (stream, error, image/png, text/plain...)."""
+    out = []
+    for o in cell.get("outputs", []):
+        if o["output_type"] in ("stream", "error"):
+            out.append(o["output_type"])
+        else:
+            out += sorted(o.get("data", {}))
+    return out
+
+
+def _slim(book) -> None:
+    """Keep one picture per output (PNG) so that committed notebooks stay small."""
+    for cell in book.cells:
+        for o in cell.get("outputs", []):
+            data = o.get("data", {})
+            if "image/png" in data:
+                data.pop("image/svg+xml", None)
+
+
 @pytest.mark.parametrize("nb", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
-def test_notebook_runs(nb, tmp_path, monkeypatch, capsys):
-    """Executed cell by cell (nbclient is not a dependency): the cells must run in order."""
-    monkeypatch.chdir(tmp_path)
-    data = json.loads(nb.read_text(encoding="utf-8"))
-    assert data["nbformat"] == 4
-    shown: list = []
+def test_notebook_runs_with_its_stored_outputs(nb, tmp_path):
+    """Executed by a real kernel (nbclient): every cell runs, every picture is a PNG
+    drawn inline, and the committed notebook holds the outputs the run produces
+    (``GMAPREWRITE_UPDATE_NOTEBOOKS=1`` writes the executed notebooks back)."""
+    nbclient = _nbclient()
+    import nbformat
 
-    def display(obj):
-        """Jupyter's ``display`` builtin: the object must draw itself."""
-        svg = obj._repr_svg_()
-        assert svg and svg.lstrip().startswith(("<?xml", "<svg")), (
-            f"{type(obj).__name__} did not draw"
+    stored = nbformat.read(nb, as_version=4)
+    book = nbformat.read(nb, as_version=4)
+    client = nbclient.NotebookClient(
+        book, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+    )
+    client.execute()  # raises CellExecutionError, naming the cell, when one fails
+    _slim(book)
+    fresh = [c for c in book.cells if c.cell_type == "code"]
+    assert fresh and any("image/png" in _kinds(c) for c in fresh), "no picture drawn inline"
+    for c in fresh:
+        assert "error" not in _kinds(c)
+        for o in c.outputs:
+            data = o.get("data", {})
+            if str(data.get("text/plain", "")).startswith(("<Figure", "<Picture")):
+                assert "image/png" in data, "a figure displayed as text, not as a picture"
+    if os.environ.get("GMAPREWRITE_UPDATE_NOTEBOOKS"):
+        nbformat.write(book, nb)
+        return
+    old = [c for c in stored.cells if c.cell_type == "code"]
+    assert [c.source for c in old] == [c.source for c in fresh]
+    for k, (a, b) in enumerate(zip(old, fresh)):
+        assert _kinds(a) == _kinds(b), (
+            f"{nb.name} cell {k}: stored outputs {_kinds(a)}, a run gives {_kinds(b)}; "
+            "re-run with GMAPREWRITE_UPDATE_NOTEBOOKS=1"
         )
-        shown.append(obj)
-
-    globs: dict = {"__name__": "__main__", "display": display}
-    cells = [c for c in data["cells"] if c["cell_type"] == "code"]
-    assert cells
-    for k, cell in enumerate(cells):
-        src = "".join(cell["source"])
-        src = "\n".join(ln for ln in src.splitlines() if not ln.lstrip().startswith(("%", "!")))
-        exec(compile(src, f"{nb.name}[cell {k}]", "exec"), globs)
