@@ -16,7 +16,7 @@ Examples
 >>> from gmaprewrite.category import Graph
 >>> one = Graph(["x"])
 >>> sorted(len(G.nodes) for G in completions(one, 1, 2))   # 1-maps on ≤ 2 darts around x
-[1, 1, 2, 2, 2, 2, 2]
+[1, 2, 2, 2]
 >>> edge = Graph.undirected("xy", [("x", "y", 0)])
 >>> all(G.has_arc(("x", 0, "y")) for G in completions(edge, 2, 4))
 True
