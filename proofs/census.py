@@ -51,6 +51,7 @@ import time
 from collections import Counter
 from collections.abc import Iterable, Iterator, Sequence
 from functools import cache
+from pathlib import Path
 from typing import Any
 
 __all__ = [
@@ -64,6 +65,7 @@ __all__ = [
     "involutions",
     "k_variants_agree",
     "main",
+    "page",
     "rule_of",
     "summarise",
 ]
@@ -545,8 +547,105 @@ def differences(per_family: dict[tuple[int, int, int], dict], *, listed: int | N
     return "\n".join(out)
 
 
+def family_size(k: int, a: int, b: int) -> int:
+    """How many rules (isomorphism classes) family ``(k, a, b)`` has."""
+    return sum(sum(1 for _R in _r_canonical(k, b, st)) for _L, st in l_orbits(k, a))
+
+
+def page(
+    per_family: dict[tuple[int, int, int], dict],
+    expected_jobs: dict[tuple[int, int, int], int],
+    *,
+    max_nodes: int,
+    max_darts: int,
+    plot_path: str | None = None,
+    listed: int = 30,
+) -> tuple[str, str]:
+    """``(docs page, full list of differences)`` of a census store's rows."""
+    done = {f for f, acc in per_family.items() if acc["jobs"] == expected_jobs.get(f)}
+    partial = sorted(f for f in expected_jobs if f not in done)
+    covered = sum(per_family[f]["counts"]["rules"] for f in done)
+    lines = [
+        "# The census of small topological rules",
+        "",
+        "Theorem 1's conditions (`gmaprewrite.checks.theorem1_violations`) against the bounded",
+        "solver (`gmaprewrite.smt.find_counterexample`, topology, every injective match into",
+        f"every 2-G-map of at most {max_darts} darts) on every topological rule of dimension 2",
+        f"with at most {max_nodes} nodes in L and in R, up to isomorphism — how the rules are",
+        "enumerated, the reductions and why they are sound: the docstring of `proofs/census.py`.",
+        "Generated from the results store by",
+        "",
+        "    python -m proofs.census --workers 2 --store census.sqlite",
+        "    python -m proofs.census --store census.sqlite --report-only \\",
+        "        --table docs/census.md --plot docs/pictures/census.png",
+        "",
+        f"**Covered**: {len(done)} of {len(expected_jobs)} families completely, {covered} rules.",
+    ]
+    if partial:
+        lines.append(
+            "**Not finished** (the run on two shared cores stopped before; the store resumes "
+            "them): "
+            + ", ".join(
+                f"{f} {per_family.get(f, {'jobs': 0})['jobs']}/{expected_jobs[f]} jobs "
+                f"({per_family[f]['counts']['rules'] if f in per_family else 0} of "
+                f"{family_size(*f)} rules)"
+                for f in partial
+            )
+            + ".  The table counts the finished families; the second one what the jobs done "
+            "so far of the others found (their never-applicable jobs are quick, so these "
+            "partial counts lean towards them)."
+        )
+    lines += [
+        "",
+        "A family (k, a, b) has k preserved, a removed and b added nodes.  *Accepted*: the",
+        "conditions hold; *consistent*: the solver proves every derivation from a 2-G-map of",
+        f"at most {max_darts} darts gives a 2-G-map.  The conditions are sufficient, so",
+        "*accepted but inconsistent* must be 0 (it would refute Theorem 1 or the checker);",
+        "*consistent but rejected* shows how far from necessary they are — *never applicable*",
+        "rules (no G-map admits a derivation: dangling) and *applicable* ones (derivations",
+        "exist and always give G-maps).",
+        "",
+        summarise({f: per_family[f] for f in done}, expected_jobs),
+        "",
+    ]
+    if partial:
+        lines += [
+            "Families not finished (jobs done / jobs):",
+            "",
+            summarise({f: per_family[f] for f in partial if f in per_family}, expected_jobs),
+            "",
+        ]
+    if plot_path:
+        lines += [f"![census per family](pictures/{Path(plot_path).name})", ""]
+    lines += [
+        "The small census runs in the test suite against an independent brute force "
+        "(`proofs/test_census.py`); here the census of one-node sides, on the same runner:",
+        "",
+        "```python",
+        "from gmaprewrite.smt.campaign import run_campaign",
+        "from proofs.census import census_jobs, census_rows, summarise",
+        "",
+        "rows = run_campaign(census_jobs(1, 6), scheduler='serial')",
+        "table = summarise(census_rows(rows))",
+        "assert '| **all** | | **145** | **12** | **75** | **0** |' in table",
+        "```",
+        "",
+        "## The differences",
+        "",
+        f"At most {listed} rules per group here; every one is in "
+        "[census-differences.txt](census-differences.txt) (code and description).",
+        "A code `k,a,b|L|R` gives, per label 0;1;2, each node's partner (−1: no arc; itself:",
+        "a loop); nodes are `k0…` preserved, `d0…` removed, `n0…` added.",
+        "",
+        differences(per_family, listed=listed),
+    ]
+    full = differences(per_family)
+    return "\n".join(lines) + "\n", full + "\n"
+
+
 def plot(per_family: dict[tuple[int, int, int], dict], path: str) -> None:
-    """A bar chart per family: rules, consistent, accepted (log scale)."""
+    """A bar chart per family: rules, consistent, accepted (log scale; the command line
+    plots the finished families)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -666,10 +765,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(table)
     print(f"\n{len(jobs) - missing}/{len(jobs)} jobs done ({time.perf_counter() - t0:.1f} s)")
     if args.table:
-        with open(args.table, "w", encoding="utf-8") as f:
-            f.write(table + "\n\n" + differences(per) + "\n")
+        text, full = page(
+            per,
+            dict(expected),
+            max_nodes=args.max_nodes,
+            max_darts=args.max_darts,
+            plot_path=args.plot,
+        )
+        Path(args.table).write_text(text, encoding="utf-8")
+        Path(args.table).with_name("census-differences.txt").write_text(full, encoding="utf-8")
     if args.plot and per:
-        plot(per, args.plot)
+        finished = {f: acc for f, acc in per.items() if acc["jobs"] == expected[f]}
+        plot(finished or per, args.plot)
     unsound = sum(len(acc["unsound"]) for acc in per.values())
     unknown = sum(acc["counts"]["unknown"] for acc in per.values())
     return 1 if unsound or unknown or missing else 0
