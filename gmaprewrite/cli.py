@@ -61,7 +61,7 @@ from pathlib import Path
 from typing import Any
 
 from . import limits as _limits
-from .errors import DataError, FileFormatError, GmapRewriteError
+from .errors import DataError, GmapRewriteError
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -263,13 +263,8 @@ def load_object(spec: str, *, check: bool = False) -> Any:
         from .smt import model as _model  # noqa: F401  (reads counterexample values Sym(...))
 
         return gio.read(p, check=check)
-    if ext in (".off", ".obj"):
-        try:
-            return gio.read(p, pos_sort="point2D")
-        except FileFormatError as exc:
-            if "z =" not in exc.message:
-                raise
-            return gio.read(p, pos_sort="point3D")
+    if ext in (".off", ".obj"):  # point2D when every z is 0 (one parse)
+        return gio.read(p, pos_sort="auto")
     from .interop import read_mesh
 
     try:

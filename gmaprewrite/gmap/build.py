@@ -342,13 +342,16 @@ def from_faces(
     dim: int = 2,
     orientable: bool = True,
     pos_name: str = "pos",
+    sizes: np.ndarray | None = None,
 ) -> GMap:
     """A 2-G-map (or n-G-map, volumes open) from a polygon mesh: faces as vertex lists.
 
     Faces are sewn along the edges they share (matched by their two end vertices);
     an edge of one face only is a border (2-loops).  The orientation of the input
     faces does not matter to a G-map, but with ``orientable=True`` (default) a mesh
-    whose faces cannot be oriented consistently (a Möbius band) is refused.
+    whose faces cannot be oriented consistently (a Möbius band) is refused.  With
+    *sizes*, *faces* is the flat array of every face's vertices one face after the
+    other and *sizes* the number of vertices of each face (what the readers build).
 
     Raises
     ------
@@ -370,7 +373,14 @@ def from_faces(
     gmaprewrite.errors.NotAGMapError: not a manifold mesh: edge 0–1 is shared by 3 faces (0, 1, 2); a surface edge borders at most 2 faces
       - [mesh] edge 0–1 is shared by 3 faces (0, 1, 2); a surface edge borders at most 2 faces
     """
-    if isinstance(faces, np.ndarray) and faces.ndim == 2:
+    if sizes is not None:  # faces is the flat vertex list, sizes the face lengths
+        sizes = np.asarray(sizes, dtype=np.int64)
+        flat = np.asarray(faces, dtype=np.int64).ravel()
+        if int(sizes.sum()) != flat.size:
+            raise NotAGMapError(
+                f"the face sizes add up to {int(sizes.sum())}, but {flat.size} indices are given"
+            )
+    elif isinstance(faces, np.ndarray) and faces.ndim == 2:
         sizes = np.full(len(faces), faces.shape[1], dtype=np.int64)
         flat = faces.astype(np.int64).ravel()
     else:

@@ -145,9 +145,10 @@ def test_off_refuses_non_manifold_meshes_with_the_line():
     mobius = (
         "OFF\n6 3 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n1 1 0\n2 1 0\n4 0 1 4 3\n4 1 2 5 4\n4 2 3 0 5\n"
     )
-    e = _err(read_off, mobius)
+    e = _err(read_off, mobius, orientable=True)  # required: refused with its line
     assert e.line == 9 and "oriented" in e.message
-    assert read_off(io.StringIO(mobius), orientable=False).euler_characteristic() == 0
+    M = read_off(io.StringIO(mobius))  # accepted by default: G-maps represent it
+    assert M.euler_characteristic() == 0 and not M.is_orientable()
     e = _err(read_off, SQUARE.replace("1 1 0", "1 1 2"), pos_sort="point2D")
     assert e.line == 5 and "z = 0" in e.message
 

@@ -31,6 +31,17 @@ def read_text(source: PathLike | Any) -> tuple[str, str]:
     return read_text_file(p), str(p)
 
 
+def read_bytes(source: PathLike | Any) -> tuple[bytes, str]:
+    """``(bytes, shown path)`` from a path or a stream (text streams are encoded)."""
+    if hasattr(source, "read"):
+        data = source.read()
+        if isinstance(data, str):
+            data = data.encode("utf-8", "surrogateescape")
+        return data, getattr(source, "name", "<stream>")
+    p = Path(source)
+    return p.read_bytes(), str(p)
+
+
 def write_text(dest: PathLike | Any, text: str) -> None:
     """Write *text* to a stream, or to a path atomically (:mod:`gmaprewrite._files`:
     the previous file survives any failure)."""
@@ -50,27 +61,255 @@ def lines(text: str, comment: str = "#") -> Iterator[tuple[int, list[tuple[str, 
             yield k, toks
 
 
-def parse_float(tok: str, path: str, line: int, col: int, what: str) -> float:
+#: the longest piece of a culprit quoted in a message (a 10 MB bad token is not echoed)
+SHOWN = 200
+
+
+def shown(tok: str) -> str:
+    """``repr(tok)``, cut to :data:`SHOWN` characters with the length said.
+
+    Examples
+    --------
+    >>> shown("x" * 1000)[-25:]
+    "xxxxx'… (1000 characters)"
+    """
+    if len(tok) <= SHOWN:
+        return repr(tok)
+    return f"{tok[:SHOWN]!r}… ({len(tok)} characters)"
+
+
+# ASCII only: Python's float() and int() also take '1_0' and other scripts' digits
+_FLOAT_TEXT = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")
+_NONFINITE = re.compile(r"[+-]?(?:nan|inf|infinity)\Z", re.IGNORECASE)
+_INT_TEXT = re.compile(r"[+-]?[0-9]+\Z")
+
+
+def _ascii_hint(tok: str, example: str = "1.5 or -2e3") -> str:
+    """Why a token Python's float() would take is refused here."""
+    if len(tok) > SHOWN:
+        return ""
     try:
-        v = float(tok)
+        float(tok)
     except ValueError:
+        return ""
+    return f" (ASCII digits only, e.g. {example})"
+
+
+def parse_float(tok: str, path: str, line: int, col: int, what: str) -> float:
+    """A finite number written with ASCII digits (``1.5``, ``-2e3``), or a located
+    :class:`~gmaprewrite.errors.FileFormatError`.
+
+    Examples
+    --------
+    >>> parse_float("1_0", "f.off", 3, 1, "vertex 0")
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.FileFormatError: f.off:3:1: vertex 0: '1_0' is not a number (ASCII digits only, e.g. 1.5 or -2e3)
+    """
+    if not _FLOAT_TEXT.match(tok):
+        if _NONFINITE.match(tok):
+            raise FileFormatError(
+                f"{what}: {shown(tok)} is not a finite number", path=path, line=line, column=col
+            )
         raise FileFormatError(
-            f"{what}: {tok!r} is not a number", path=path, line=line, column=col
-        ) from None
+            f"{what}: {shown(tok)} is not a number{_ascii_hint(tok)}",
+            path=path,
+            line=line,
+            column=col,
+        )
+    v = float(tok)
     if not np.isfinite(v):
         raise FileFormatError(
-            f"{what}: {tok!r} is not a finite number", path=path, line=line, column=col
+            f"{what}: {shown(tok)} is not a finite number", path=path, line=line, column=col
         )
     return v
 
 
 def parse_int(tok: str, path: str, line: int, col: int, what: str) -> int:
-    try:
-        return int(tok)
-    except ValueError:
+    """An integer written with ASCII digits, or a located error.
+
+    Examples
+    --------
+    >>> parse_int("\u0661", "f.off", 9, 3, "face 0")
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.FileFormatError: f.off:9:3: face 0: '١' is not an integer (ASCII digits only, e.g. 12)
+    """
+    if not _INT_TEXT.match(tok):
         raise FileFormatError(
-            f"{what}: {tok!r} is not an integer", path=path, line=line, column=col
-        ) from None
+            f"{what}: {shown(tok)} is not an integer{_ascii_hint(tok, '12')}",
+            path=path,
+            line=line,
+            column=col,
+        )
+    return int(tok)
+
+
+class Tokens:
+    """The whitespace-separated tokens of a text, found with numpy (private).
+
+    ``start``/``end`` are byte offsets into ``data`` (comments blanked); ``first`` the
+    index of the first token of each significant line and ``count`` its number of
+    tokens.  Line numbers are computed on demand (:meth:`line_of`, :meth:`lines_of`);
+    columns are 1-based byte columns (characters for ASCII lines).
+    """
+
+    def __init__(self, data: bytes, comment: bytes = b"#") -> None:
+        arr = np.frombuffer(data, dtype=np.uint8)
+        nl = np.flatnonzero(arr == 10)
+        if comment and comment in data:
+            # blank each line from its first '#' to its end
+            hp = np.flatnonzero(arr == comment[0])
+            hl = np.searchsorted(nl, hp)
+            firsts = np.concatenate(([True], hl[1:] != hl[:-1]))
+            hp, hl = hp[firsts], hl[firsts]
+            ends = np.concatenate((nl, [arr.size]))
+            stop = ends[hl]
+            arr = arr.copy()
+            if hp.size < 4096:
+                for x, y in zip(hp.tolist(), stop.tolist()):
+                    arr[x:y] = 32
+            else:
+                diff = np.zeros(arr.size + 1, dtype=np.int32)
+                np.add.at(diff, hp, 1)
+                np.add.at(diff, stop, -1)
+                arr[np.cumsum(diff[:-1]) > 0] = 32
+            data = arr.tobytes()
+        self.data = data
+        self.arr = arr
+        self.nl = nl
+        ws = arr <= 32
+        if arr.size:
+            edge = np.flatnonzero(ws[1:] != ws[:-1]) + 1  # where runs change
+            starts = edge[~ws[edge]]
+            ends = edge[ws[edge]]
+            if not ws[0]:
+                starts = np.concatenate(([0], starts))
+            if not ws[-1]:
+                ends = np.concatenate((ends, [arr.size]))
+            self.start, self.end = starts, ends
+        else:
+            self.start = self.end = np.zeros(0, dtype=np.int64)
+        T = self.start.size
+        if T:
+            if T > 1:
+                # a token starts a line when the gap before it holds a newline
+                bounds = np.empty(2 * (T - 1), dtype=np.int64)
+                bounds[0::2] = self.end[:-1]
+                bounds[1::2] = self.start[1:]
+                gaps = np.logical_or.reduceat(arr == 10, bounds)[0::2]
+                self.first = np.concatenate(([0], np.flatnonzero(gaps) + 1))
+            else:
+                self.first = np.zeros(1, dtype=np.int64)
+            self.count = np.diff(np.concatenate((self.first, [T])))
+        else:
+            self.first = self.count = np.zeros(0, dtype=np.int64)
+        self.lines_total = nl.size + (1 if data and not data.endswith(b"\n") else 0)
+
+    def line_of(self, k: int) -> int:
+        """The 1-based line of token *k*."""
+        return int(np.searchsorted(self.nl, self.start[k])) + 1
+
+    def lines_of(self, ks: np.ndarray) -> np.ndarray:
+        """The 1-based lines of the tokens *ks*."""
+        return np.searchsorted(self.nl, self.start[ks]) + 1
+
+    def __len__(self) -> int:
+        return int(self.start.size)
+
+    def text(self, k: int) -> str:
+        """Token *k* as text (bytes that are not UTF-8 are shown escaped)."""
+        return self.data[self.start[k] : self.end[k]].decode("utf-8", "backslashreplace")
+
+    def column(self, k: int) -> int:
+        li = int(np.searchsorted(self.nl, self.start[k]))
+        line_start = 0 if li == 0 else int(self.nl[li - 1]) + 1
+        return int(self.start[k]) - line_start + 1
+
+    def where(self, k: int) -> tuple[int, int]:
+        """``(line, column)`` of token *k*."""
+        return self.line_of(k), self.column(k)
+
+    def line_tokens(self, j: int) -> list[tuple[str, int]]:
+        """``[(token, column), …]`` of significant line *j* (small lines only)."""
+        a = int(self.first[j])
+        return [(self.text(k), self.column(k)) for k in range(a, a + int(self.count[j]))]
+
+    def bad_bytes(self, a: int, b: int, allowed: bytes) -> int | None:
+        """The first token index in ``[a, b)`` holding a byte not in *allowed*."""
+        if a >= b:
+            return None
+        lo, hi = int(self.start[a]), int(self.end[b - 1])
+        lut = np.ones(256, dtype=bool)
+        lut[np.frombuffer(allowed, dtype=np.uint8)] = False
+        lut[:33] = False  # whitespace between the tokens
+        bad = np.flatnonzero(lut[self.arr[lo:hi]])
+        if not bad.size:
+            return None
+        pos = lo + int(bad[0])
+        return int(np.searchsorted(self.start, pos, side="right")) - 1
+
+    def ints(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(values, ok)`` of the tokens *idx* read as ASCII integers of at most 15
+        digits (``ok`` False where a token is not one)."""
+        s = self.start[idx]
+        e = self.end[idx]
+        n = idx.size
+        if not n:
+            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=bool)
+        sign = self.arr[s]
+        signed = (sign == 43) | (sign == 45)
+        ds = s + signed
+        dl = e - ds
+        ok = (dl >= 1) & (dl <= 15)
+        # every digit byte of every token, vectorised
+        total = int(dl[ok].sum()) if ok.any() else 0
+        vals = np.zeros(n, dtype=np.int64)
+        if total:
+            which = np.flatnonzero(ok)
+            rep = np.repeat(which, dl[which])
+            offs = np.arange(total) - np.repeat(np.cumsum(dl[which]) - dl[which], dl[which])
+            pos = ds[rep] + offs
+            digit = self.arr[pos].astype(np.int64) - 48
+            isdig = (digit >= 0) & (digit <= 9)
+            badtok = np.zeros(n, dtype=bool)
+            badtok[rep[~isdig]] = True
+            ok &= ~badtok
+            power = (dl[rep] - 1 - offs).astype(np.int64)
+            contrib = np.where(isdig, digit, 0) * (10**power)
+            # float sums are exact here: at most 15 digits < 2**53
+            vals = np.bincount(rep, weights=contrib, minlength=n).astype(np.int64)
+        vals = np.where(sign == 45, -vals, vals)
+        return vals, ok
+
+    def int_range(self, a: int, b: int) -> np.ndarray | None:
+        """Tokens ``[a, b)`` as int64 when every one is an ASCII integer (else ``None``)."""
+        if a >= b:
+            return np.zeros(0, dtype=np.int64)
+        if self.bad_bytes(a, b, b"0123456789+-") is not None:
+            return None
+        lo, hi = int(self.start[a]), int(self.end[b - 1])
+        parts = self.data[lo:hi].split()
+        if max(map(len, parts)) > 18:
+            return None
+        try:
+            return np.array(parts).astype(np.int64)
+        except ValueError:
+            return None
+
+    def floats(self, a: int, b: int) -> np.ndarray | None:
+        """Tokens ``[a, b)`` as float64 (``None`` when one is not a number)."""
+        if a >= b:
+            return np.zeros(0, dtype=np.float64)
+        lo, hi = int(self.start[a]), int(self.end[b - 1])
+        parts = self.data[lo:hi].split()
+        if len(parts) != b - a:  # pragma: no cover - tokens are whitespace-separated
+            return None
+        try:
+            out = np.array(parts, dtype=np.float64)
+        except ValueError:
+            return None
+        return out if bool(np.isfinite(out).all()) else None
 
 
 _INT = re.compile(r"[+-]?\d+\Z")
@@ -119,9 +358,9 @@ def xyz_lines(P: np.ndarray) -> list[str]:
 def mesh_to_gmap(
     path: str,
     positions: np.ndarray,
-    faces: list[list[int]],
-    vertex_lines: list[int],
-    face_lines: list[int],
+    faces: list[list[int]] | tuple[np.ndarray, np.ndarray],
+    vertex_lines: Any,
+    face_lines: Any,
     *,
     orientable: bool,
     pos_sort: str,
@@ -130,9 +369,7 @@ def mesh_to_gmap(
     from ..build import from_faces
 
     if pos_sort not in ("point2D", "point3D", "auto"):
-        raise EmbeddingError(
-            f"pos_sort must be 'point2D', 'point3D' or 'auto', not {pos_sort!r}"
-        )
+        raise EmbeddingError(f"pos_sort must be 'point2D', 'point3D' or 'auto', not {pos_sort!r}")
     if pos_sort == "auto":  # 2D when every z is 0: one parse, whatever the file
         flat = positions.shape[1] < 3 or not bool(np.any(positions[:, 2] != 0))
         pos_sort = "point2D" if flat else "point3D"
@@ -148,6 +385,8 @@ def mesh_to_gmap(
                 )
         positions = positions[:, :2]
     try:
+        if isinstance(faces, tuple):  # (flat vertex indices, face sizes)
+            return from_faces(faces[0], positions, orientable=orientable, sizes=faces[1])
         return from_faces(faces, positions, orientable=orientable)
     except NotAGMapError as exc:
         det = dict(exc.violations[0].details) if exc.violations else {}

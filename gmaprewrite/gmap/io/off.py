@@ -54,12 +54,13 @@ from ...errors import FileFormatError
 from ..store import GMap
 from ._common import (
     PathLike,
+    Tokens,
     gmap_to_mesh,
-    lines,
     mesh_to_gmap,
     parse_float,
     parse_int,
-    read_text,
+    read_bytes,
+    shown,
     write_text,
     xyz_lines,
 )
@@ -69,8 +70,15 @@ __all__ = ["read_off", "write_off"]
 _HEADER = re.compile(r"(ST)?(C)?(N)?(4)?OFF\Z")
 
 
-def read_off(source: PathLike | Any, *, orientable: bool = True, pos_sort: str = "point3D") -> GMap:
+def read_off(
+    source: PathLike | Any, *, orientable: bool = False, pos_sort: str = "point3D"
+) -> GMap:
     """Read an OFF file (path or text stream) into a 2-G-map with ``pos`` (see module).
+
+    The text is tokenised and converted with numpy (one pass over the bytes); every
+    error is located at its line and column.  Numbers are ASCII (``1_0`` and other
+    scripts' digits are refused).  Declared counts are checked against the lines the
+    file holds before anything is allocated.
 
     Examples
     --------
@@ -89,33 +97,39 @@ def read_off(source: PathLike | Any, *, orientable: bool = True, pos_sort: str =
     Traceback (most recent call last):
     ...
     gmaprewrite.errors.FileFormatError: <stream>:4: the file ends before vertex 1 of 4
+    >>> read_off(io.StringIO(square.replace("4 0 1 2 3", "4 0 1 2 \u0663")))
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.FileFormatError: <stream>:7:9: face 0: '٣' is not an integer (ASCII digits only, e.g. 12)
     """
-    text, path = read_text(source)
-    it = iter(lines(text))
+    data, path = read_bytes(source)
+    T = Tokens(data)
+    nlines = len(T.first)
 
-    def nxt(what: str) -> tuple[int, list[tuple[str, int]]]:
-        try:
-            return next(it)
-        except StopIteration:
-            raise FileFormatError(
-                f"the file ends before {what}", path=path, line=len(text.splitlines()) + 1
-            ) from None
+    def ends(what: str) -> FileFormatError:
+        return FileFormatError(f"the file ends before {what}", path=path, line=T.lines_total + 1)
 
-    ln, toks = nxt("the OFF header")
-    m = _HEADER.match(toks[0][0])
+    if not nlines:
+        raise ends("the OFF header")
+    head = T.line_tokens(0)
+    ln = T.line_of(int(T.first[0]))
+    m = _HEADER.match(head[0][0])
     if not m:
         raise FileFormatError(
-            f"expected the header 'OFF', found {toks[0][0]!r}",
+            f"expected the header 'OFF', found {shown(head[0][0])}",
             path=path,
             line=ln,
-            column=toks[0][1],
+            column=head[0][1],
         )
     if m.group(4):
         raise FileFormatError("4OFF (4D vertices) is not supported", path=path, line=ln, column=1)
     extra_vertex_columns = any(m.group(k) for k in (1, 2, 3))
-    rest = toks[1:]
+    rest, j = head[1:], 1
     if not rest:
-        ln, rest = nxt("the counts line 'nv nf ne'")
+        if nlines < 2:
+            raise ends("the counts line 'nv nf ne'")
+        rest, j = T.line_tokens(1), 2
+        ln = T.line_of(int(T.first[1]))
     if len(rest) not in (2, 3):
         raise FileFormatError(
             f"expected the counts 'nv nf ne', found {len(rest)} values",
@@ -125,65 +139,172 @@ def read_off(source: PathLike | Any, *, orientable: bool = True, pos_sort: str =
         )
     nv = parse_int(rest[0][0], path, ln, rest[0][1], "vertex count")
     nf = parse_int(rest[1][0], path, ln, rest[1][1], "face count")
+    if len(rest) == 3:
+        parse_int(rest[2][0], path, ln, rest[2][1], "edge count")
     if nv < 0 or nf < 0:
         raise FileFormatError("negative count", path=path, line=ln, column=rest[0][1])
-    P = np.zeros((nv, 3), dtype=np.float64)
-    vlines: list[int] = []
-    for v in range(nv):
-        ln, toks = nxt(f"vertex {v} of {nv}")
-        if len(toks) < 3 or (len(toks) != 3 and not extra_vertex_columns):
-            raise FileFormatError(
-                f"vertex {v}: expected 3 coordinates 'x y z', found {len(toks)} values",
+    # the declared counts against what the file holds: before any allocation
+    avail = nlines - j
+    if nv > avail:
+        raise (
+            ends(f"vertex {avail} of {nv}")
+            if nv <= 10 * avail + 10
+            else FileFormatError(
+                f"the header declares {nv} vertices and {nf} faces, but the file has "
+                f"{avail} more lines ({len(data)} bytes)",
                 path=path,
                 line=ln,
-                column=toks[0][1],
+                column=rest[0][1],
             )
-        for k in range(3):
-            P[v, k] = parse_float(toks[k][0], path, ln, toks[k][1], f"vertex {v}")
-        vlines.append(ln)
-    faces: list[list[int]] = []
-    flines: list[int] = []
-    for f in range(nf):
-        ln, toks = nxt(f"face {f} of {nf}")
-        k = parse_int(toks[0][0], path, ln, toks[0][1], f"face {f} size")
-        if k < 3:
-            raise FileFormatError(
-                f"face {f} has {k} vertices; a face needs at least 3",
-                path=path,
-                line=ln,
-                column=toks[0][1],
-            )
-        if len(toks) < 1 + k or len(toks) > 1 + k + 4:
-            raise FileFormatError(
-                f"face {f}: expected {k} vertex indices (and at most a colour), found "
-                f"{len(toks) - 1} values",
-                path=path,
-                line=ln,
-                column=toks[-1][1],
-            )
-        vs = []
-        for tok, col in toks[1 : 1 + k]:
-            i = parse_int(tok, path, ln, col, f"face {f}")
-            if not 0 <= i < nv:
-                raise FileFormatError(
-                    f"face {f} uses vertex {i}, but there are {nv} vertices (0..{nv - 1})",
-                    path=path,
-                    line=ln,
-                    column=col,
-                )
-            vs.append(i)
-        for tok, col in toks[1 + k :]:
-            parse_float(tok, path, ln, col, f"face {f} colour")
-        faces.append(vs)
-        flines.append(ln)
-    for ln, toks in it:
-        raise FileFormatError(
-            f"unexpected content after the last face: {toks[0][0]!r}",
-            path=path,
-            line=ln,
-            column=toks[0][1],
         )
-    return mesh_to_gmap(path, P, faces, vlines, flines, orientable=orientable, pos_sort=pos_sort)
+    if nf > avail - nv:
+        left = avail - nv
+        raise (
+            ends(f"face {left} of {nf}")
+            if nf <= 10 * left + 10
+            else FileFormatError(
+                f"the header declares {nv} vertices and {nf} faces, but the file has "
+                f"{avail} more lines ({len(data)} bytes)",
+                path=path,
+                line=ln,
+                column=rest[1][1],
+            )
+        )
+    P, vlines = _vertices(T, path, j, nv, extra_vertex_columns)
+    flat, sizes, flines = _faces(T, path, j + nv, nf, nv)
+    if j + nv + nf < nlines:
+        k = int(T.first[j + nv + nf])
+        raise FileFormatError(
+            f"unexpected content after the last face: {shown(T.text(k))}",
+            path=path,
+            line=T.line_of(k),
+            column=T.column(k),
+        )
+    return mesh_to_gmap(
+        path, P, (flat, sizes), vlines, flines, orientable=orientable, pos_sort=pos_sort
+    )
+
+
+class _Lines:
+    """The file lines of significant lines, computed when an error needs one."""
+
+    def __init__(self, T: Tokens, first: np.ndarray) -> None:
+        self.T, self.first = T, first
+
+    def __getitem__(self, k: int) -> int:
+        return self.T.line_of(int(self.first[k]))
+
+    def __len__(self) -> int:
+        return len(self.first)
+
+
+def _vertices(T: Tokens, path: str, j: int, nv: int, extra: bool) -> tuple[np.ndarray, _Lines]:
+    """The ``(nv, 3)`` positions of significant lines ``j … j+nv−1``, and their lines."""
+    count = T.count[j : j + nv]
+    first = T.first[j : j + nv]
+    vlines = _Lines(T, first)
+    bad = np.flatnonzero((count < 3) | ((count != 3) if not extra else False))
+    if bad.size:
+        v = int(bad[0])
+        k = int(first[v])
+        raise FileFormatError(
+            f"vertex {v}: expected 3 coordinates 'x y z', found {int(count[v])} values",
+            path=path,
+            line=T.line_of(k),
+            column=T.column(k),
+        )
+    if not nv:
+        return np.zeros((0, 3), dtype=np.float64), vlines
+    a, b = int(first[0]), int(first[-1] + count[-1])
+    vals = None
+    if T.bad_bytes(a, b, b"0123456789.eE+-") is None:
+        vals = T.floats(a, b)
+    if vals is None:  # locate the culprit (the slow way, only on an error)
+        for v in range(nv):
+            for k in range(int(first[v]), int(first[v] + count[v])):
+                parse_float(T.text(k), path, *T.where(k), f"vertex {v}")
+        raise FileFormatError("unreadable vertex coordinates", path=path)  # pragma: no cover
+    if extra:  # keep x y z of each line
+        cols = np.concatenate([np.arange(f, f + 3) for f in (first - a).tolist()])
+        vals = vals[cols]
+    return vals.reshape(nv, 3), vlines
+
+
+def _faces(T: Tokens, path: str, j: int, nf: int, nv: int) -> tuple[np.ndarray, np.ndarray, _Lines]:
+    """``(flat vertex indices, sizes, lines)`` of the faces on significant lines
+    ``j … j+nf−1`` (a trailing colour of up to 4 numbers is checked and ignored)."""
+    count = T.count[j : j + nf]
+    first = T.first[j : j + nf]
+    flines = _Lines(T, first)
+    if not nf:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64), flines
+    a, b = int(first[0]), int(first[-1] + count[-1])
+    whole = T.int_range(a, b)
+    if whole is not None:
+        ksz = whole[first - a]
+        kok = np.ones(nf, dtype=bool)
+    else:
+        ksz, kok = T.ints(first)
+    for f in np.flatnonzero(~kok)[:1].tolist():
+        parse_int(T.text(int(first[f])), path, *T.where(int(first[f])), f"face {f} size")
+    small = np.flatnonzero(ksz < 3)
+    if small.size:
+        f = int(small[0])
+        raise FileFormatError(
+            f"face {f} has {int(ksz[f])} vertices; a face needs at least 3",
+            path=path,
+            line=flines[f],
+            column=T.column(int(first[f])),
+        )
+    extra = count - 1 - ksz
+    bad = np.flatnonzero((extra < 0) | (extra > 4))
+    if bad.size:
+        f = int(bad[0])
+        k = int(first[f] + count[f] - 1)
+        raise FileFormatError(
+            f"face {f}: expected {int(ksz[f])} vertex indices (and at most a colour), found "
+            f"{int(count[f]) - 1} values",
+            path=path,
+            line=flines[f],
+            column=T.column(k),
+        )
+    total = int(ksz.sum())
+    if whole is not None and not extra.any():
+        keep = np.ones(whole.size, dtype=bool)
+        keep[first - a] = False
+        vals = whole[keep]
+        idx = None
+    elif not extra.any():
+        idx = np.arange(a, b)
+        keep = np.ones(idx.size, dtype=bool)
+        keep[first - a] = False
+        idx = idx[keep]
+    else:
+        starts = np.repeat(first + 1, ksz)
+        offs = np.arange(total) - np.repeat(np.cumsum(ksz) - ksz, ksz)
+        idx = starts + offs
+        for f in np.flatnonzero(extra).tolist():  # colours: numbers, ignored
+            for k in range(int(first[f] + 1 + ksz[f]), int(first[f] + count[f])):
+                parse_float(T.text(k), path, *T.where(k), f"face {f} colour")
+    if idx is not None:
+        vals, ok = T.ints(idx)
+        if not ok.all():
+            t = int(np.flatnonzero(~ok)[0])
+            k = int(idx[t])
+            f = int(np.searchsorted(np.cumsum(ksz), t, side="right"))
+            parse_int(T.text(k), path, *T.where(k), f"face {f}")
+    out = np.flatnonzero((vals < 0) | (vals >= nv))
+    if out.size:
+        t = int(out[0])
+        f = int(np.searchsorted(np.cumsum(ksz), t, side="right"))
+        k = int(first[f]) + 1 + (t - int((np.cumsum(ksz) - ksz)[f]))
+        raise FileFormatError(
+            f"face {f} uses vertex {int(vals[t])}, but there are {nv} vertices (0..{nv - 1})",
+            path=path,
+            line=T.line_of(k),
+            column=T.column(k),
+        )
+    return vals, ksz.astype(np.int64), flines
 
 
 def write_off(M: GMap, dest: PathLike | Any, *, pos: str = "pos") -> None:
