@@ -3,8 +3,15 @@
 This is the *obviously right* matcher used to test the fast ones (hook matching on
 G-maps, the engine): it enumerates all morphisms (injective by default) from a small
 pattern into a graph.  Nodes of L are visited in a connected order so that each new
-node is constrained by an arc to an already matched one; arcs are assigned last,
-among the arcs of G with the image ends and a compatible label.
+node is constrained by an arc to an already matched one: its candidates are the G
+neighbours (along that arc) of the image of that node, not all of G.  Arcs are
+assigned last, among the arcs of G with the image ends and a compatible label.
+
+Cost: O(|G|) to index G's arcs, then, per connected component of L, |G| candidates
+for its first node (one when a hook fixes it) and, for every other node, at most the
+degree Δ of the image it hangs on: O(|G| + c · Δ^(|L|−1)) steps per component start
+(c = |G| candidate starts without a hook, 1 with one), each step checking labels and
+the back arcs.
 
 Examples
 --------
@@ -73,28 +80,43 @@ def iter_matches(
     """
     order = _order(L)
     between: dict[tuple[Hashable, Hashable], list[Hashable]] = {}
+    succ: dict[Hashable, list[Hashable]] = {}
+    pred: dict[Hashable, list[Hashable]] = {}
     for e, s, t, _ in G.arc_items():
+        if (s, t) not in between:
+            succ.setdefault(s, []).append(t)
+            pred.setdefault(t, []).append(s)
         between.setdefault((s, t), []).append(e)
     # For pruning: arcs of L between v and earlier nodes.
     position = {v: i for i, v in enumerate(order)}
     back_arcs: dict[Hashable, list[Hashable]] = {v: [] for v in order}
+    # the anchor of v: an earlier node w and whether v is reached along w → v (True) or
+    # v → w (False); v's candidates are then the G neighbours of w's image
+    anchor: dict[Hashable, tuple[Hashable, bool]] = {}
     for e, s, t, _ in L.arc_items():
         later = s if position[s] >= position[t] else t
         back_arcs[later].append(e)
+        if s != t and later not in anchor:
+            anchor[later] = (s, True) if later == t else (t, False)
     fixed = dict(partial or {})
+    all_nodes = list(G.nodes)
 
     def arc_ok(e: Hashable, vm: dict[Hashable, Hashable]) -> bool:
         s, t = L.ends(e)
         lab = L.arc_label(e)
         return any(label_leq(lab, G.arc_label(f)) for f in between.get((vm[s], vm[t]), ()))
 
+    used: set[Hashable] = set()
+
     def candidates(v: Hashable, vm: dict[Hashable, Hashable]) -> list[Hashable]:
         if v in fixed:
             pool = [fixed[v]] if G.has_node(fixed[v]) else []
+        elif v in anchor:
+            w, forward = anchor[v]
+            pool = (succ if forward else pred).get(vm[w], [])
         else:
-            pool = list(G.nodes)
+            pool = all_nodes
         lab = L.node_label(v)
-        used = set(vm.values()) if injective else set()
         return [u for u in pool if u not in used and label_leq(lab, G.node_label(u))]
 
     def nodes(i: int, vm: dict[Hashable, Hashable]) -> Iterator[dict[Hashable, Hashable]]:
@@ -104,9 +126,13 @@ def iter_matches(
         v = order[i]
         for u in candidates(v, vm):
             vm[v] = u
+            if injective:
+                used.add(u)
             if all(arc_ok(e, vm) for e in back_arcs[v]):
                 yield from nodes(i + 1, vm)
             del vm[v]
+            if injective:
+                used.discard(u)
 
     for vm in nodes(0, {}):
         yield from _arc_assignments(L, G, vm, between, injective)
@@ -144,6 +170,10 @@ def find_matches(
     partial: dict[Hashable, Hashable] | None = None,
 ) -> list[Morphism]:
     """All morphisms ``L → G`` (or the first *limit*), injective by default.
+
+    Cost (module text): O(|G|) to index G, then the backtracking search from every
+    candidate image of each component's first node (all of G without *partial*), the
+    other nodes of L ranging over the G neighbours of an already matched node.
 
     Examples
     --------

@@ -77,7 +77,7 @@ from .errors import (
     ParameterError,
     PropagationClash,
 )
-from .fast import build_fast
+from .fast import _meets2_pair, _meets_pair, build_fast
 from .plan import CompiledRule, compile_rule
 from .terms import CompiledTerm, Reader, TermCompiler, _NotRawValue, to_value
 
@@ -843,13 +843,18 @@ class Engine:
 
     def _check_overlap(self, plan, R, m, dims, classes, embs, hooks) -> None:
         A = R.A
-        if len(classes) == 2 and len(dims) == 2:
-            other = {m[k] for k in classes[1]}
-            for x in _orbit2(A[dims[0]], A[dims[1]], m[classes[0][0]]):
-                if x in other:
-                    break
+        if len(classes) == 2:
+            # both orbits walked in lockstep: O(the smaller one) when they are apart,
+            # O(the distance between them) when they are one
+            c1, c2 = classes
+            mine, other = tuple(m[k] for k in c1), tuple(m[k] for k in c2)
+            if len(dims) == 2:
+                meet = _meets2_pair(A[dims[0]], A[dims[1]], mine[0], mine, other[0], other)
             else:
-                return
+                meet = _meets_pair(A, dims, mine[0], mine, other[0], other)
+            if meet:
+                raise self._overlap(plan, plan.names[c1[0]], plan.names[c2[0]], dims, embs, hooks)
+            return
         cls_of = {}
         for ci, cl in enumerate(classes):
             for k in cl:
@@ -864,22 +869,21 @@ class Engine:
             for x in orbit:
                 cj = cls_of.get(x)
                 if cj is not None and cj != ci:
-                    u = plan.names[cl[0]]
                     v = next(plan.names[k] for k in classes[cj] if m[k] == x)
-                    o = "⟨" + " ".join(map(str, dims)) + "⟩"
-                    raise OverlapError(
-                        f"{plan.name!r} overlaps at these hooks (Lemma 2): nodes {_fmt(u)} and "
-                        f"{_fmt(v)} are in different {o}-orbits of L but their darts are in one "
-                        f"{o}-orbit of the map, so the extension would merge them "
-                        f"({', '.join(embs)})",
-                        [
-                            Violation(
-                                "Lemma 2 non-overlap", "two L-orbits hit one map orbit", (u, v)
-                            )
-                        ],
-                        rule=plan.name,
-                        hooks=hooks,
-                    )
+                    raise self._overlap(plan, plan.names[cl[0]], v, dims, embs, hooks)
+
+    @staticmethod
+    def _overlap(plan, u, v, dims, embs, hooks) -> OverlapError:
+        o = "⟨" + " ".join(map(str, dims)) + "⟩"
+        return OverlapError(
+            f"{plan.name!r} overlaps at these hooks (Lemma 2): nodes {_fmt(u)} and "
+            f"{_fmt(v)} are in different {o}-orbits of L but their darts are in one "
+            f"{o}-orbit of the map, so the extension would merge them "
+            f"({', '.join(embs)})",
+            [Violation("Lemma 2 non-overlap", "two L-orbits hit one map orbit", (u, v))],
+            rule=plan.name,
+            hooks=hooks,
+        )
 
     @staticmethod
     def _values_equal(values, israw, j1: int, j2: int, sort: str = "") -> bool:

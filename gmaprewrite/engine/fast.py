@@ -111,6 +111,72 @@ def _meets(A, d: int, dims: tuple[int, ...], other: tuple) -> bool:
     return False
 
 
+def _walk2(Ai, Aj, d: int):
+    """The darts of the ⟨i j⟩-orbit of d after d (a path or a cycle of two involutions),
+    both ways from d, lazily."""
+    x = d
+    a, b = Ai, Aj
+    while True:
+        y = a[x]
+        if y == x:
+            break
+        if y == d:
+            return
+        yield y
+        x = y
+        a, b = b, a
+    x = d
+    a, b = Aj, Ai
+    while True:
+        y = a[x]
+        if y == x:
+            return
+        yield y
+        x = y
+        a, b = b, a
+
+
+def _walk(A, d: int, dims: tuple[int, ...]):
+    """The darts of the ⟨dims⟩-orbit of d after d, breadth first, lazily."""
+    out = [d]
+    seen = {d}
+    rows = [A[i] for i in dims]
+    for x in out:
+        for r in rows:
+            y = r[x]
+            if y not in seen and y >= 0:
+                seen.add(y)
+                out.append(y)
+                yield y
+
+
+def _meet_pair(wa, mine: tuple, wb, other: tuple) -> bool:
+    """Whether two orbits, walked in lockstep by *wa* (from a dart of *mine*) and *wb*
+    (from a dart of *other*), are one: a walk reaches the other's darts.  Orbits are
+    equal or disjoint, so the first walk to end without meeting proves them apart:
+    O(the smaller orbit, or the distance between the two) instead of O(the orbit of
+    the first), which is what keeps a growing face cheap (``apply_all(remove_edge)``)."""
+    for x in wa:
+        if x in other:
+            return True
+        y = next(wb, None)
+        if y is None:
+            return False
+        if y in mine:
+            return True
+    return False
+
+
+def _meets2_pair(Ai, Aj, d: int, mine: tuple, e: int, other: tuple) -> bool:
+    """:func:`_meet_pair` on ⟨i j⟩-orbits."""
+    return _meet_pair(_walk2(Ai, Aj, d), mine, _walk2(Ai, Aj, e), other)
+
+
+def _meets_pair(A, dims: tuple[int, ...], d: int, mine: tuple, e: int, other: tuple) -> bool:
+    """:func:`_meet_pair` on ⟨dims⟩-orbits."""
+    return _meet_pair(_walk(A, d, dims), mine, _walk(A, e, dims), other)
+
+
 class _NoInline(Exception):
     pass
 
@@ -465,6 +531,16 @@ class _Gen:
 
         # non-overlap (Lemma 2)
         for dims, classes, _embs in plan.overlap:
+            if len(classes) == 2:  # both orbits walked in lockstep
+                c1, c2 = classes
+                t1 = f"({', '.join(f'm{k}' for k in c1)},)"
+                t2 = f"({', '.join(f'm{k}' for k in c2)},)"
+                if len(dims) == 2:
+                    E(f"if _meets2_pair(A{dims[0]}, A{dims[1]}, m{c1[0]}, {t1}, m{c2[0]}, {t2}):")
+                else:
+                    E(f"if _meets_pair(A, {dims!r}, m{c1[0]}, {t1}, m{c2[0]}, {t2}):")
+                E("return None", 3)
+                continue
             for ci, cl in enumerate(classes[:-1]):
                 other = [f"m{k}" for cj, c2 in enumerate(classes) if cj != ci for k in c2]
                 tup = f"({', '.join(other)},)"
@@ -675,6 +751,8 @@ def build_fast(b: Any, M: Any, helpers: dict[str, Any]) -> Callable | None:
     ns.update(g.ns)
     ns.update(
         _meets2=_meets2,
+        _meets2_pair=_meets2_pair,
+        _meets_pair=_meets_pair,
         _meets=_meets,
         _raw_of=raw_of,
         _Vector=Vector,
