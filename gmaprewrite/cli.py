@@ -765,41 +765,140 @@ def _cmd_verify(args: argparse.Namespace) -> int:
                 + "; ".join(parts)
                 + f" (a rule scheme applies to G-maps of its own dimension only); {fix}"
             )
+    _refuse_memory(args, chosen, orbit)
+    if orbit and args.max_orbit is not None and args.max_orbit > 4:
+        t = args.timeout if args.timeout is not None else VERIFY_TIMEOUT
+        print(
+            f"note: --max-orbit {args.max_orbit}: the hook-orbit shapes to unfold grow "
+            "exponentially with the bound (every map of up to that many darts for a ⟨0 1 2⟩ "
+            f"hook); each rule is stopped after {t:g} s (--timeout)",
+            file=sys.stderr,
+        )
     if orbit:
-        return _verify_orbit_rules(args, chosen)
-    from .smt import Counterexample, Unknown, find_counterexample
+        return _verify_in_worker(args, chosen, lambda rule: _verify_orbit_rule(args, rule))
+    return _verify_in_worker(args, chosen, lambda scheme: _verify_scheme(args, scheme))
 
-    out = Path(args.out)
+
+#: ``verify``'s time-out per rule when ``--timeout`` is not given (seconds).
+VERIFY_TIMEOUT = 60.0
+
+
+def _refuse_memory(args: argparse.Namespace, chosen: Sequence[Any], orbit: bool) -> None:
+    """Refuse, before any work, a bound whose estimated memory exceeds ``--max-memory``."""
+    from .errors import SolverError
+    from .smt.limits import check_memory
+
+    for rule in chosen:
+        n = rule.dimension if args.dim is None or orbit else args.dim
+        L = getattr(rule, "L", None)
+        size = max(args.max_darts, len(L.nodes) if L is not None else 0)
+        try:
+            check_memory(size, n, len(getattr(rule, "embeddings", ())), args.max_memory)
+        except SolverError as exc:
+            raise CommandError(
+                f"--max-darts {args.max_darts}: {rule.name}: {exc.message}"
+            ) from None
+
+
+def _verify_in_worker(
+    args: argparse.Namespace, chosen: Sequence[Any], one: Callable[[Any], tuple[int, float]]
+) -> int:
+    """Run ``one(rule)`` for each rule in one worker process (shared caches: the
+    axioms are built once per bound), each stopped at ``--timeout`` seconds whatever
+    it is doing (encoding included); print what each printed, its checking and wall
+    time, and the total."""
+    import io
+    from contextlib import redirect_stderr, redirect_stdout
+
+    from .smt.limits import Stopped, run_each
+
+    timeout = args.timeout if args.timeout is not None else VERIFY_TIMEOUT
+
+    def job(rule: Any) -> Callable[[], tuple[str, str, int, float]]:
+        def run() -> tuple[str, str, int, float]:
+            out, err = io.StringIO(), io.StringIO()
+            with redirect_stdout(out), redirect_stderr(err):
+                code, seconds = one(rule)
+            return out.getvalue(), err.getvalue(), code, seconds
+
+        return run
+
     worst = EXIT_OK
-    for scheme in chosen:
-        kw: dict[str, Any] = {"max_darts": args.max_darts}
-        if args.dim is not None:
-            kw["dim"] = args.dim
-        if args.timeout is not None:
-            kw["timeout"] = args.timeout
-        result = find_counterexample(scheme, **kw)
-        print(f"{scheme.name}: {result}")
-        if isinstance(result, Counterexample):
-            worst = EXIT_VIOLATION
-            for f in save_counterexample(result, out, scheme.name):
-                print(f"  written {f}")
-        elif isinstance(result, Unknown) and worst == EXIT_OK:
-            worst = EXIT_VIOLATION  # inconclusive is never a pass
-        _overlap_warnings(scheme, out)
+    wall = checking = 0.0
+    for k, res, took in run_each(
+        [job(r) for r in chosen], timeout=timeout, memory_mb=args.max_memory
+    ):
+        rule = chosen[k]
+        wall += took
+        if isinstance(res, Stopped):
+            print(f"{rule.name}: {res}")
+            worst = max(worst, EXIT_VIOLATION)  # inconclusive is never a pass
+            continue
+        text, err, code, seconds = res
+        sys.stdout.write(text)
+        sys.stderr.write(err)
+        checking += seconds
+        worst = max(worst, code)
+        print(f"  time: {seconds:.2f} s checking, {took:.2f} s wall")
+    if len(chosen) > 1:
+        print(
+            f"{len(chosen)} rules verified in {wall:.2f} s wall ({checking:.2f} s checking; "
+            f"each rule stopped at {timeout:g} s)"
+        )
     return worst
 
 
+def _verify_scheme(args: argparse.Namespace, scheme: Any) -> tuple[int, float]:
+    """``verify`` of one rule scheme (in the worker): the verdict, the counterexample's
+    files, the Lemma 2 warnings; ``(exit code, checking seconds)``."""
+    from .smt import Counterexample, Unknown, find_counterexample
+
+    out = Path(args.out)
+    kw: dict[str, Any] = {"max_darts": args.max_darts, "max_memory_mb": args.max_memory}
+    if args.dim is not None:
+        kw["dim"] = args.dim
+    if args.timeout is not None:
+        kw["timeout"] = args.timeout
+    result = find_counterexample(scheme, **kw)
+    print(f"{scheme.name}: {result}")
+    code = EXIT_OK
+    if isinstance(result, Counterexample):
+        code = EXIT_VIOLATION
+        for f in save_counterexample(result, out, scheme.name):
+            print(f"  written {f}")
+    elif isinstance(result, Unknown):
+        code = EXIT_VIOLATION  # inconclusive is never a pass
+    _overlap_warnings(scheme, out)
+    return code, float(getattr(result, "seconds", 0.0))
+
+
 def _overlap_warnings(scheme: Any, out: Path) -> None:
-    """The Lemma 2 warnings of ``verify``: each pair of L-orbits that can overlap, with
-    its witness map written like a counterexample (``.gmap`` and a picture).  A warning
-    is not a failure: ``apply`` refuses exactly the matches whose overlap is harmful."""
+    """The Lemma 2 warnings of ``verify``, one line per embedding whose L-orbits can
+    overlap.  A harmful overlap (different terms meet in one orbit: ``apply`` refuses
+    such matches) is a warning, and its witness map is written like a counterexample
+    (``.gmap`` and a picture); harmless ones (``apply`` accepts them, Theorem 4 still
+    holds) are only counted.  A warning is not a failure."""
     from .checks.overlap import overlap_risks
 
+    by_emb: dict[str, list[Any]] = {}
     for r in overlap_risks(scheme):
-        print(f"  Lemma 2 ({'harmful' if r.harmful else 'harmless'}): {r.message()}")
-        if r.witness is not None:
-            tag = "-".join(str(x) for x in (r.embedding.name, *r.nodes))
-            for f in save_witness(r.witness, out, f"{scheme.name}-overlap-{tag}"):
+        by_emb.setdefault(r.embedding.name, []).append(r)
+    for name, risks in by_emb.items():
+        bad = [r for r in risks if r.harmful]
+        if not bad:
+            print(
+                f"  Lemma 2 {name}: {len(risks)} pair(s) of orbits can overlap, all harmless "
+                "(the merged orbit keeps one term): apply accepts those matches"
+            )
+            continue
+        print(
+            f"  Lemma 2 {name}: {len(bad)} of {len(risks)} pair(s) of orbits can overlap "
+            f"harmfully (apply refuses those matches), e.g. {bad[0].message()}"
+        )
+        W = next((r for r in bad if r.witness is not None), None)
+        if W is not None:
+            tag = "-".join(str(x) for x in (name, *W.nodes))
+            for f in save_witness(W.witness, out, f"{scheme.name}-overlap-{tag}"):
                 print(f"  written {f}")
 
 
@@ -818,48 +917,51 @@ def save_witness(W: Any, out: Path, name: str) -> list[Path]:
     return [p, pic]
 
 
-def _verify_orbit_rules(args: argparse.Namespace, chosen: Sequence[Any]) -> int:
-    """``verify`` for orbit rules: :func:`gmaprewrite.orbitrules.bounded.bounded_check`
+def _verify_orbit_rule(args: argparse.Namespace, rule: Any) -> tuple[int, float]:
+    """``verify`` for one orbit rule: :func:`gmaprewrite.orbitrules.bounded.bounded_check`
     (Theorem 1 on the unfolding of every hook-orbit shape up to ``--max-orbit`` darts,
     and Z3 on maps of at most ``--max-darts`` darts); a counterexample is replayed
-    literally and written as for rule schemes, with the picture of its derivation."""
+    literally and written as for rule schemes, with the picture of its derivation.
+
+    The number of hook-orbit shapes grows exponentially with ``--max-orbit`` (for a
+    ⟨0 1 2⟩ hook, every 2-G-map of up to that many darts); like everything else the
+    rule is stopped at ``--timeout``."""
+    import time
     from types import SimpleNamespace
 
     from .orbitrules.bounded import bounded_check
 
+    t0 = time.perf_counter()
     out = Path(args.out)
     worst = EXIT_OK
     k = args.max_orbit if args.max_orbit is not None else 4
-    for rule in chosen:
-        kw: dict[str, Any] = {"max_darts": args.max_darts}
-        if args.timeout is not None:
-            kw["timeout"] = args.timeout
-        rep = bounded_check(rule, k, smt=True, **kw)
-        unknown = [r for r in rep.results if getattr(r.verdict, "kind", "") == "unknown"]
-        print(str(rep))
-        if unknown and rep.ok:
-            print(f"  {len(unknown)} shape(s) undecided by Z3 (time-out): not proved")
-        cex = rep.counterexample
-        if not rep.ok:
-            worst = EXIT_VIOLATION
-        elif unknown and worst == EXIT_OK:
-            worst = EXIT_VIOLATION  # inconclusive is never a pass
-        if cex is not None:
-            G = cex.G
-            flat = SimpleNamespace(G=G.graph, embeddings=G.embeddings, dimension=G.dimension)
-            flat.H = cex.H.graph if hasattr(cex.H, "graph") else cex.H
-            files = save_counterexample(flat, out, rule.name)
-            hooks = out / f"{rule.name}-counterexample-hooks.txt"
-            hooks.write_text(
-                "".join(f"{h} {d!r}\n" for h, d in cex.hooks.items()), encoding="utf-8"
-            )
-            files.append(hooks)
-            files.append(cex.draw(out / f"{rule.name}-counterexample-derivation.png"))
-            for f in files:
-                print(f"  written {f}")
-        if rule.embeddings:
-            worst = max(worst, _verify_orbit_consistency(args, rule, k, out))
-    return worst
+    kw: dict[str, Any] = {"max_darts": args.max_darts}
+    if args.timeout is not None:
+        kw["timeout"] = args.timeout
+    rep = bounded_check(rule, k, smt=True, **kw)
+    unknown = [r for r in rep.results if getattr(r.verdict, "kind", "") == "unknown"]
+    print(str(rep))
+    if unknown and rep.ok:
+        print(f"  {len(unknown)} shape(s) undecided by Z3 (time-out): not proved")
+    cex = rep.counterexample
+    if not rep.ok:
+        worst = EXIT_VIOLATION
+    elif unknown and worst == EXIT_OK:
+        worst = EXIT_VIOLATION  # inconclusive is never a pass
+    if cex is not None:
+        G = cex.G
+        flat = SimpleNamespace(G=G.graph, embeddings=G.embeddings, dimension=G.dimension)
+        flat.H = cex.H.graph if hasattr(cex.H, "graph") else cex.H
+        files = save_counterexample(flat, out, rule.name)
+        hooks = out / f"{rule.name}-counterexample-hooks.txt"
+        hooks.write_text("".join(f"{h} {d!r}\n" for h, d in cex.hooks.items()), encoding="utf-8")
+        files.append(hooks)
+        files.append(cex.draw(out / f"{rule.name}-counterexample-derivation.png"))
+        for f in files:
+            print(f"  written {f}")
+    if rule.embeddings:
+        worst = max(worst, _verify_orbit_consistency(args, rule, k, out))
+    return worst, time.perf_counter() - t0
 
 
 def _verify_orbit_consistency(args: argparse.Namespace, rule: Any, k: int, out: Path) -> int:
@@ -1289,7 +1391,7 @@ def build_parser() -> argparse.ArgumentParser:
         type=float,
         default=None,
         metavar="SECONDS",
-        help="seconds for each rule (positive; default 60); a time-out gives Unknown (exit 1)",
+        help="seconds for each rule, everything included (encoding, solving, replay; positive; default 60): the rule is stopped then and gives Unknown (exit 1)",
     )
     verify.add_argument(
         "--max-orbit",
@@ -1300,6 +1402,14 @@ def build_parser() -> argparse.ArgumentParser:
         "(default 4); --max-darts bounds the maps Z3 searches around each unfolding",
     )
     verify.add_argument("--out", default="verify-out", help="folder for counterexamples")
+    verify.add_argument(
+        "--max-memory",
+        type=float,
+        default=4096,
+        metavar="MB",
+        help="refuse, before building anything, a bound whose estimated memory exceeds "
+        "this (default 4096 MB); a check that still grows past it is stopped",
+    )
     verify.set_defaults(func=_cmd_verify)
 
     drw = add(

@@ -46,6 +46,7 @@ from ..gmap.constraints import _as_embedding
 from ..gmap.embedding import embedded_gmap_violations
 from ..gmap.orbit_type import Embedding
 from .encoding import BoundedGMap, Values
+from .limits import check_clock
 from .model import Sym
 from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import RuleShape
@@ -105,6 +106,7 @@ class EmbeddingEncoding:
                 if i > s.n:
                     continue
                 for u in range(M.N):
+                    check_clock()
                     for v in range(u + 1, M.N):
                         self._constraints.append(z3.Implies(M.E(i, u, v), p[u] == p[v]))
         else:

@@ -48,6 +48,7 @@ import z3
 
 from ..category.graph import Graph
 from ..gmap.topological import gmap_graph
+from .limits import check_clock
 
 __all__ = ["BoundedGMap", "Values", "bv_width", "select"]
 
@@ -152,11 +153,13 @@ def _axioms(N: int, n: int, width: int) -> tuple[tuple, dict, dict, dict]:
     out: list[z3.BoolRef] = []
     for i in range(n + 1):
         for u in range(N):
+            check_clock()
             for v in range(u, N):
                 b = z3.Bool(f"E{i}_{u}_{v}")
                 E[i, u, v] = b
                 E[i, v, u] = b
         for u in range(N):
+            check_clock()
             p = z3.BitVec(f"P{i}_{u}", width)
             P[i, u] = p
             row = [E[i, u, v] for v in range(N)]
@@ -166,6 +169,7 @@ def _axioms(N: int, n: int, width: int) -> tuple[tuple, dict, dict, dict]:
     for i in range(n + 1):
         for j in range(i + 2, n + 1):
             for u in range(N):
+                check_clock()
                 q = z3.BitVec(f"Q{i}{j}_{u}", width)
                 Q[i, j, u] = q
                 for v in range(N):

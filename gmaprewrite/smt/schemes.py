@@ -66,6 +66,7 @@ from .encoding import (
     select,
 )
 from .laws import interpreted_sorts
+from .limits import check_clock
 from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import RuleShape
 from .solve import check_bound, check_timeout, dart_namer, matchable_bound, solve_bounded
@@ -223,6 +224,7 @@ class SchemeEncoding:
             if i > s.n:
                 continue
             for u in range(k):
+                check_clock()
                 for v in range(M.N):
                     if v != u:
                         self.cons.append(z3.Implies(M.E(i, u, v), p[u] == p[v]))
@@ -272,6 +274,7 @@ class SchemeEncoding:
             edges: dict[tuple[int, int], list[Any]] = {}
             for i in dims:
                 for u in range(k, M.N):
+                    check_clock()
                     for v in range(u + 1, M.N):
                         edges.setdefault((u, v), []).append(M.E(i, u, v))
             tag = "U_" + "_".join(map(str, dims))
@@ -487,6 +490,7 @@ def nondegenerate(M: BoundedGMap) -> list[z3.BoolRef]:
     C = [z3.BitVec(f"__c10_{u}", M.width) for u in range(M.N)]
     D = [z3.BitVec(f"__c01_{u}", M.width) for u in range(M.N)]
     for u in range(M.N):
+        check_clock()
         for v in range(M.N):
             out.append(z3.Implies(M.E(0, u, v), C[u] == M.P(1, v)))
             out.append(z3.Implies(M.E(1, u, v), D[u] == M.P(0, v)))

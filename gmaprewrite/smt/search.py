@@ -50,6 +50,7 @@ from ..errors import GmapRewriteError, SolverError
 from ..gmap.constraints import gmap_violations
 from ..gmap.orbit_type import Embedding
 from .encoding import BoundedGMap
+from .limits import DEFAULT_MAX_MEMORY_MB, EncodingTimeout, check_memory, encoding_deadline
 from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import MARK, RuleShape, marker_rule
 from .solve import check_bound, check_timeout, dart_namer, matchable_bound, solve_bounded
@@ -86,6 +87,7 @@ def find_counterexample(
     method: str = "auto",
     nonoverlap: bool = False,
     overlap: bool = False,
+    max_memory_mb: float | None = DEFAULT_MAX_MEMORY_MB,
 ) -> Verdict:
     """Search a counterexample to the conclusion of Thm 1 / Thm 2 / Thm 4 for *rule*.
 
@@ -111,7 +113,9 @@ def find_counterexample(
     laws
         Algebraic laws of the user functions (:mod:`gmaprewrite.smt.laws`), schemes only.
     timeout
-        Seconds for the whole check; a time-out gives :class:`Unknown`.
+        Seconds for the whole check, the building of the encoding included (its
+        O(N²) loops watch the clock, :mod:`gmaprewrite.smt.limits`); a time-out gives
+        :class:`Unknown`.
     minimise
         Minimise the number of darts of a counterexample.
     method
@@ -126,6 +130,10 @@ def find_counterexample(
     overlap
         Schemes: only kernel matches *violating* the non-overlap condition
         (:func:`gmaprewrite.smt.overlap.find_overlap`).
+    max_memory_mb
+        Refuse (before building anything) a bound whose estimated memory
+        (:func:`gmaprewrite.smt.limits.estimate_memory`) exceeds this many MB; default
+        :data:`~gmaprewrite.smt.limits.DEFAULT_MAX_MEMORY_MB`, ``None`` for no limit.
 
     Returns
     -------
@@ -135,7 +143,8 @@ def find_counterexample(
     ------
     SolverError
         ``max_darts`` not a positive integer, ``timeout`` not positive (``None`` is no
-        limit), ``dim`` negative or, for a scheme, not its dimension.
+        limit), ``dim`` negative or, for a scheme, not its dimension; the bound's
+        estimated memory above ``max_memory_mb`` (the message gives both figures).
 
     Examples
     --------
@@ -157,6 +166,46 @@ def find_counterexample(
     n = _dimension(rule, dim)
     if check == "auto":
         check = "embedding" if (_is_scheme(rule) or embeddings) else "topology"
+    if max_memory_mb is not None:
+        embs = list(rule.embeddings) if _is_scheme(rule) else list(embeddings or ())
+        size = max(max_darts, len(rule.L.nodes))
+        check_memory(size, n, len(embs) if check == "embedding" else 0, max_memory_mb)
+    t0 = time.perf_counter()
+    try:
+        with encoding_deadline(timeout, t0):
+            return _find(
+                rule,
+                max_darts,
+                n,
+                check,
+                embeddings,
+                laws,
+                timeout,
+                minimise,
+                method,
+                nonoverlap,
+                overlap,
+            )
+    except EncodingTimeout:
+        return Unknown(
+            f"time-out ({timeout:g} s) while building the encoding",
+            time.perf_counter() - t0,
+        )
+
+
+def _find(
+    rule: Any,
+    max_darts: int,
+    n: int,
+    check: str,
+    embeddings: Iterable[Embedding | str] | None,
+    laws: Iterable[Any],
+    timeout: float | None,
+    minimise: bool,
+    method: str,
+    nonoverlap: bool,
+    overlap: bool,
+) -> Verdict:
     if check == "topology":
         return topology_counterexample(
             rule, max_darts, n, timeout=timeout, minimise=minimise, method=method
