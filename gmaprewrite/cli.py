@@ -1463,7 +1463,77 @@ def build_parser() -> argparse.ArgumentParser:
     info.add_argument("object", metavar="OBJECT_FILE")
     info.add_argument("--json", action="store_true")
     info.set_defaults(func=_cmd_info)
+    _add_conflicts(add)
     return parser
+
+
+# -- conflicts (issue 18): one self-contained command ------------------------------------------
+def _add_conflicts(add: Callable[..., argparse.ArgumentParser]) -> None:
+    p = add(
+        "conflicts",
+        "critical pairs and conflict matrix of a rule file",
+        "Enumerate every map of at most N darts around each pair of rules, apply both rules "
+        "literally, and print the conflict matrix: '·' when the two rules are independent "
+        "at the bound, else their critical pairs by outcome (D disable: one order is "
+        "impossible, V diverge: the orders give different maps, C commute: a conflict by "
+        "the independence conditions whose orders still agree). With two rules, every "
+        "critical pair is printed with its witness and reasons.",
+        [
+            "gmaprewrite conflicts paper.rules translate_vertex red_face fold_edge",
+            "gmaprewrite conflicts paper.rules translate_vertex fold_edge --max-darts 3",
+            "gmaprewrite conflicts my.rules --json -o matrix.svg",
+        ],
+    )
+    p.add_argument("rules", metavar="RULES_FILE", help="a .rules file or a library file name")
+    p.add_argument("names", nargs="*", metavar="RULE", help="the rules to compare (default: all)")
+    p.add_argument(
+        "--max-darts",
+        type=_positive_int,
+        default=None,
+        help="bound on the witness maps (default: largest pattern + 2)",
+    )
+    p.add_argument("--json", action="store_true", help="print the matrix and pairs as JSON")
+    p.add_argument(
+        "-o", "--out", default=None, help="also draw the matrix (two rules: each pair) to this file"
+    )
+    p.set_defaults(func=_cmd_conflicts)
+
+
+def _cmd_conflicts(args: argparse.Namespace) -> int:
+    from .checks.critical_pairs import conflict_matrix
+
+    rules, where = load_rules_arg(args.rules)
+    names = [pick_rule(rules, n, where).name for n in args.names] if args.names else list(rules)
+    cm = conflict_matrix(
+        rules,
+        args.max_darts,
+        names=names,
+        progress=lambda msg: print(f"  {msg}", file=sys.stderr, flush=True),
+    )
+    if args.json:
+        print(cm.to_json())
+    else:
+        print(cm.text())
+        if len(names) <= 2:
+            for cps in cm.pairs.values():
+                for k, cp in enumerate(cps, 1):
+                    print(f"\n#{k} {cp.describe()}")
+    if args.out:
+        from .draw._common import save_figure
+        from .draw.conflicts import draw_conflict_matrix, draw_critical_pair
+
+        out = Path(args.out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        save_figure(draw_conflict_matrix(cm), out)
+        written = [out]
+        if len(names) <= 2:
+            for (a, b), cps in cm.pairs.items():
+                for k, cp in enumerate(cps, 1):
+                    q = out.with_name(f"{out.stem}-{a}-{b}-{k}{out.suffix}")
+                    save_figure(draw_critical_pair(cp), q)
+                    written.append(q)
+        print(f"wrote {', '.join(map(str, written))}", file=sys.stderr)
+    return EXIT_OK
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -1,0 +1,45 @@
+"""`gmaprewrite conflicts`: the conflict matrix of a rule file (text, JSON, pictures)."""
+
+import json
+
+from gmaprewrite.cli import main
+
+
+def test_matrix_text(capsys):
+    code = main(["conflicts", "paper.rules", "translate_vertex", "red_face", "--max-darts", "2"])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "1 = translate_vertex" in out and "2 = red_face" in out
+    row1 = next(line for line in out.splitlines() if line.startswith("1 "))
+    assert row1.split()[1:] == ["2C", "·"]  # two translations commute; no pair with red_face
+    assert "#1 translate_vertex × translate_vertex: kernel overlap" in out
+
+
+def test_matrix_json_and_pictures(tmp_path, capsys):
+    out = tmp_path / "m.svg"
+    code = main(
+        [
+            "conflicts",
+            "paper.rules",
+            "translate_vertex",
+            "fold_edge",
+            "--max-darts",
+            "2",
+            "--json",
+            "-o",
+            str(out),
+        ]
+    )
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and data["names"] == ["translate_vertex", "fold_edge"]
+    tf = next(
+        p for p in data["pairs"] if p["first"] == "translate_vertex" and p["second"] == "fold_edge"
+    )
+    assert tf["critical_pairs"] and {cp["outcome"] for cp in tf["critical_pairs"]} == {"diverge"}
+    assert out.read_text().lstrip().startswith("<?xml")
+    assert (tmp_path / "m-translate_vertex-fold_edge-1.svg").exists()
+
+
+def test_unknown_rule_is_a_bad_input(capsys):
+    assert main(["conflicts", "paper.rules", "translate_vertex", "nosuch"]) == 2
+    assert "has no rule 'nosuch'" in capsys.readouterr().err
