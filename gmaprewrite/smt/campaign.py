@@ -6,6 +6,8 @@ A :class:`Job` names its rule by a *reference* string, resolved in the worker pr
 - ``"lib:<name>"`` — a rule of the shipped library (:func:`~gmaprewrite.schemes.library.load_library`);
 - ``"neg:<figure>"`` — a negative example (:data:`~gmaprewrite.examples.negative.NEGATIVE_EXAMPLES`),
   ``"neg:gap"`` the Lemma 3 gap;
+- ``"file:<path>:<name>"`` — the scheme *name* of a ``.rules`` file (read by each
+  worker: the path must be valid there);
 - ``"py:<module>:<function>"`` — any zero-argument function returning a rule, a scheme,
   or a :class:`~gmaprewrite.examples.negative.NegativeExample`.
 
@@ -157,12 +159,18 @@ def resolve(ref: str) -> tuple[Any, int | None, tuple[Any, ...]]:
 
         ex = negative.lemma3_gap() if rest == "gap" else negative.NEGATIVE_EXAMPLES[rest]()
         return ex.rule, ex.dimension, tuple(ex.embeddings)
+    if kind == "file":
+        from ..schemes.rulefile import load_rules_file
+
+        path, _, name = rest.rpartition(":")
+        s = load_rules_file(path)[name]
+        return s, s.dimension, tuple(s.embeddings)
     if kind == "py":
         obj = _function(rest)()
         if hasattr(obj, "rule") and hasattr(obj, "dimension"):
             return obj.rule, obj.dimension, tuple(obj.embeddings)
         return obj, getattr(obj, "dimension", None), tuple(getattr(obj, "embeddings", ()))
-    raise ValueError(f"unknown rule reference {ref!r}: use lib:, neg: or py:")
+    raise ValueError(f"unknown rule reference {ref!r}: use lib:, neg:, file: or py:")
 
 
 def _function(rest: str) -> Callable[..., Any]:
@@ -595,7 +603,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--bounds", type=int, nargs="+", default=[16])
     ap.add_argument("--checks", nargs="+", default=["topology", "embedding"])
     ap.add_argument(
-        "--rules", nargs="*", default=None, help="library rule names, or references lib:/neg:/py:"
+        "--rules",
+        nargs="*",
+        default=None,
+        help="library rule names, or references lib:/neg:/file:/py:",
     )
     ap.add_argument("--negatives", action="store_true", help="add the paper's negative examples")
     ap.add_argument("--processes", type=int, default=None, help="old spelling of --workers")

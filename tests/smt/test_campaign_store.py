@@ -113,3 +113,14 @@ def test_an_error_row_is_redone_by_the_next_run_and_replaced(tmp_path):
     with ResultStore(db) as st:
         assert [r.verdict for r in st.rows()] == ["proved"] and st.finished_keys() == {job.key}
         assert [r[3] for r in st.runs()] == [0, 0, 1]
+
+
+def test_a_rule_of_a_rules_file_travels_by_reference(tmp_path):
+    from gmaprewrite.schemes.library import load_library
+    from gmaprewrite.schemes.rulefile import dump_rules
+
+    path = tmp_path / "mine.rules"
+    path.write_text(dump_rules([load_library()["red_face"]]), encoding="utf-8")
+    (row,) = run_campaign([Job(f"file:{path}:red_face", "topology", 8)], scheduler="serial")
+    (lib,) = run_campaign([Job("lib:red_face", "topology", 8)], scheduler="serial")
+    assert row.verdict == lib.verdict == "proved" and row.rule_hash == lib.rule_hash
