@@ -495,7 +495,9 @@ def _run_dask(
                 poll_starts()
                 last_poll = now
             for fut in finished:
-                key = futures[fut]
+                # forget the future once read: a result still referenced would be
+                # recomputed by Dask if the worker holding it died later
+                key = futures.pop(fut)
                 job = keyed[key]
                 attempt = max(1, len(starts.get(key, ())))
                 if fut.status == "finished":
@@ -526,11 +528,13 @@ def _run_dask(
                                 attempt=attempt,
                             ),
                         )
+                fut.release()
             for fut in list(pending):
                 key = futures[fut]
                 job = keyed[key]
                 if key in starts and now - starts[key][-1][1] > 2 * job.timeout + 30:
                     pending.discard(fut)
+                    futures.pop(fut)
                     fut.cancel()
                     worker = starts[key][-1][0]
                     finish(

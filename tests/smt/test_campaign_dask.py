@@ -57,12 +57,15 @@ def test_a_worker_killed_mid_job_is_retried_and_recorded(client, tmp_path):
         for k in range(4)
     ]
     db = tmp_path / "c.sqlite"
-    rows = run_campaign([job, *others], scheduler=client, store=db)
+    # the others first: the dying worker has finished some of them when it dies
+    rows = run_campaign([*others, job], scheduler=client, store=db)
     assert marker.exists()  # the first start did kill its worker
     assert [r.verdict for r in rows] == ["proved"] * 5  # no gap
-    assert rows[0].attempt == 2 and rows[0].detail == "second start"
+    assert rows[-1].attempt == 2 and rows[-1].detail == "second start"
     with ResultStore(db) as st:
         starts = st.attempts(job.key)
         assert len(starts) == 2 and starts[0][1] != starts[1][1]  # two workers
         assert {r.key: r for r in st.rows()}[job.key].attempt == 2
+        # results already read are not recomputed when their worker dies
+        assert all(len(st.attempts(o.key)) == 1 for o in others)
     client.wait_for_workers(2, timeout=60)  # the nanny restarted it
