@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -198,6 +199,12 @@ class Peer:
         return json.loads(lines[-1]), ""
 
 
+def load() -> str:
+    """The machine load now (1, 5, 15 minutes), for the table headers."""
+    a, b, c = os.getloadavg()
+    return f"[load {a:.1f} / {b:.1f} / {c:.1f}]"
+
+
 def best(f, repeat: int) -> float:
     out = []
     for _ in range(repeat):
@@ -314,6 +321,7 @@ def main() -> None:
     print(
         "jerboapy side: shipped rules of jerboapy_ext 0.5.396 with the shims listed in the docstring"
     )
+    print(f"best of {a.repeat} (sewing rows: of {max(a.repeat, 3)}); {load()}")
     print()
     head = f"{'workload':32} {'darts':>8} {'jerboapy s':>10} {'ours s':>9} {'ratio':>9} {'ours, no numpy':>14} {'ratio':>9}"
     print(head)
@@ -394,6 +402,7 @@ def main() -> None:
     )
     if why:
         print(f"  jerboapy: {why}")
+    print(f"  {load()}")
     print()
     n = k - 1
     head2 = f"{'one application (µs)':32} {'darts':>8} {'jerboapy':>10} {'ours':>9} {'ratio':>9}"
@@ -405,8 +414,20 @@ def main() -> None:
             f"{label + f' (one of {n}, one by one)':32} {len(M):8d} "
             f"{'—' if jus is None else f'{jus:10.1f}'} {o / n * 1e6:9.1f} {ratio(jus, o / n * 1e6)}"
         )
+    print(f"  {load()}")
     print()
     single_applications(8 if a.quick else 16, 20 if a.quick else 60, reps)
+    print(f"  {load()}")
+    print()
+    print(f"Targets (issue 13) {load()}")
+    for label, j, o in (
+        ("SewA3 one by one at least as fast as jerboapy", js, t_sew),
+        ("UnSewA3 one by one at least as fast as jerboapy", ju, t_unsew),
+        (f"SewA3 batch of {n} at least as fast as jerboapy", js, b_sew),
+        (f"UnSewA3 batch of {n} at least as fast as jerboapy", ju, b_unsew),
+    ):
+        tag = "—" if j is None else ("met" if j >= o else "MISSED")
+        print(f"  {label:<56}{ratio(j, o):>10}  {tag}")
     print()
     print("ratio = jerboapy seconds / ours (> 1: ours faster).  jerboapy's DooSabin3D collects")
     print("positions over the whole volume <0 1 2> for each vertex (quadratic); ours reads the")

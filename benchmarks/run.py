@@ -1,4 +1,4 @@
-"""The engine benchmarks of issue 7, in one command, with the peers side by side.
+"""The engine benchmarks of issues 7 and 13, in one command, with the peers side by side.
 
 Run: ``python benchmarks/run.py`` (about 10 minutes the first time: the peers' virtual
 environments are created under ``~/.cache/gmaprewrite/peers``, or
@@ -16,8 +16,14 @@ Tables printed:
    rule whose node is the orbit ⟨0 1 2 3⟩; here: one batch over every vertex);
 4. ReGraph and hand-written networkx on the plain-graph form of the edge-cutting
    sequence (subdividing edges of a 10⁴-node cycle at known matches);
-5. the issue's targets, measured values and verdicts; for a missed target, where the
+5. scaling (issue 13 item 4): ``apply_all(remove_edge)`` without hooks on growing grids
+   (ms per step, and µs per relabelled dart: the work done), and the reference
+   matcher ``find_matches`` of a 2-node pattern on growing ladders without a hook;
+6. the issue's targets, measured values and verdicts; for a missed target, where the
    time goes (cProfile).
+
+Every table says the machine load (``os.getloadavg()``) when it was measured; every
+time is the best of R runs (``--repeat``).
 
 A peer that cannot be installed is reported with the reason and skipped.
 """
@@ -27,6 +33,7 @@ from __future__ import annotations
 import argparse
 import cProfile
 import io
+import os
 import pstats
 import sys
 import time
@@ -39,11 +46,79 @@ sys.path.insert(0, str(HERE.parent))
 
 import bench_engine as be  # noqa: E402
 
-TARGET_LOCAL_US = 25.0
-TARGET_FLAT = 1.5
-TARGET_BATCH = 1e6
+TARGET_LOCAL_US = 15.0
+TARGET_FLAT = 1.3
+TARGET_BATCH = 3e6
 TARGET_REGRAPH = 10.0
-SMALL_RULES = ("translate_vertex", "remove_edge", "fold_edge")
+SMALL_RULES = ("translate_vertex", "remove_edge", "fold_edge", "triangulate_4")
+
+
+def load() -> str:
+    """The machine load now (1, 5, 15 minutes), for the table headers."""
+    a, b, c = os.getloadavg()
+    return f"[load {a:.1f} / {b:.1f} / {c:.1f}]"
+
+
+def apply_all_scaling(widths: list[int], repeat: int) -> list[tuple[int, int, float, int]]:
+    """``apply_all(remove_edge)`` with no hooks on w × w coloured grids until exhausted:
+    (darts, steps, best seconds, darts relabelled in all)."""
+    from gmaprewrite.data import BLUE
+    from gmaprewrite.engine import Engine
+    from gmaprewrite.engine.core import Application
+    from gmaprewrite.engine.strategies import apply_all
+    from gmaprewrite.gmap.build import grid_quads
+
+    out = []
+    for w in widths:
+        best_t, steps, rel = float("inf"), 0, 0
+        for _ in range(repeat):
+            M = grid_quads(w, w, col=BLUE)
+            eng = Engine(M, history=0)
+            counted = [0]
+            real = Application.__init__
+
+            def spy(self, *a, _real=real, _c=counted, **k):
+                _real(self, *a, **k)
+                _c[0] += self.relabelled
+
+            Application.__init__ = spy  # type: ignore[method-assign]
+            try:
+                t = time.perf_counter()
+                r = apply_all(eng, be.LIB["remove_edge"])
+                dt = time.perf_counter() - t
+            finally:
+                Application.__init__ = real  # type: ignore[method-assign]
+            if dt < best_t:
+                best_t, steps, rel = dt, r.steps, counted[0]
+        out.append((8 * w * w, steps, best_t, rel))
+    return out
+
+
+def matcher_scaling(sizes: list[int], repeat: int) -> list[tuple[int, int, float]]:
+    """``find_matches`` of an α0 pair on a ladder of *n* nodes (no hook): (elements,
+    matches, best seconds; the garbage collector off while timing, as ``timeit`` does)."""
+    import gc
+
+    from gmaprewrite.category import Graph
+    from gmaprewrite.category.matching import find_matches
+
+    out = []
+    L = Graph.undirected("xy", [("x", "y", 0)])
+    for n in sizes:
+        arcs = [(i, i + 1, 0) for i in range(0, n - 1, 2)] + [(i, i + 2, 1) for i in range(n - 2)]
+        G = Graph.undirected(list(range(n)), arcs)
+        best_t, k = float("inf"), 0
+        for _ in range(repeat):
+            gc.collect()
+            gc.disable()
+            try:
+                t = time.perf_counter()
+                k = len(find_matches(L, G))
+                best_t = min(best_t, time.perf_counter() - t)
+            finally:
+                gc.enable()
+        out.append((len(G.nodes) + len(G.arcs), k, best_t))
+    return out
 
 
 def _print(*a: object) -> None:
@@ -98,14 +173,17 @@ def main(argv: list[str] | None = None) -> int:
     k_sub = 200
     t0 = time.time()
     _print(
-        f"gmaprewrite engine benchmarks (Python {sys.version.split()[0]}); best of {args.repeat}\n"
+        f"gmaprewrite engine benchmarks (Python {sys.version.split()[0]}); best of {args.repeat}; "
+        f"{load()}\n"
     )
 
     loc = be.local_costs(sizes, k=k_local, repeat=args.repeat)
     _print(be.render_local(loc))
+    _print(f"  {load()} best of {args.repeat}")
     _print()
     whole = be.whole_map(whole_sizes, repeat=args.repeat)
     _print(be.render_whole(whole))
+    _print(f"  {load()} best of {args.repeat}")
     n_mid = whole_sizes[min(1, len(whole_sizes) - 1)]
     per_match = be.per_match_rate(n_mid)
     vec_rate = whole["translate every vertex"][
@@ -124,7 +202,7 @@ def main(argv: list[str] | None = None) -> int:
     if not args.no_peers:
         got, jb_err = peer("jerboapy", "cut_edges", n=n_face, k=k_cut, repeat=args.repeat)
         jb_cut = got["us_per_application"] if got else None
-    _print("Side by side with jerboapy 0.5.396 (C++ core, called from Python)")
+    _print(f"Side by side with jerboapy 0.5.396 (C++ core, called from Python) {load()}")
     if jb_err:
         _print(f"  jerboapy unavailable: {jb_err}")
     header = f"  {'operation':<52}{'gmaprewrite':>14}{'jerboapy':>14}{'jerboapy/ours':>15}"
@@ -150,7 +228,7 @@ def main(argv: list[str] | None = None) -> int:
             f"  {f'translate a whole grid of {N:,} darts (darts/s)':<52}"
             f"{f'{N / ours_t / 1e6:.2f}M/s':>14}{jb_s:>14}{ratio:>15}"
         )
-    _print("  (ratio > 1: gmaprewrite is faster)\n")
+    _print(f"  (ratio > 1: gmaprewrite is faster; best of {args.repeat} on both sides)\n")
 
     # -- ReGraph / networkx ----------------------------------------------------------------------------
     ours_sub = be.subdivide_cycle(n_face, k_sub, args.repeat)
@@ -173,11 +251,34 @@ def main(argv: list[str] | None = None) -> int:
         rows.append(("networkx 3, the edits by hand (no rule, no checks)", rg["networkx_us"]))
     for name, us in rows:
         _print(f"  {name:<56}{us:>16.2f}{us / ours_sub:>17.2f}")
+    _print(f"  {load()} best of {args.repeat}")
+    _print()
+
+    # -- scaling (issue 13 item 4) --------------------------------------------------------------------
+    widths = [16, 32] if args.quick else [16, 32, 45]
+    sc = apply_all_scaling(widths, max(1, min(args.repeat, 2)))
+    _print(f"apply_all(remove_edge), no hooks, until no match is left {load()}")
+    _print(
+        f"  {'darts':>8}{'steps':>8}{'seconds':>10}{'ms/step':>10}{'relabelled':>12}{'µs/relabelled':>15}"
+    )
+    for n, st, t, rel in sc:
+        _print(
+            f"  {n:>8}{st:>8}{t:>10.2f}{t / st * 1e3:>10.3f}{rel:>12}{t / max(rel, 1) * 1e6:>15.2f}"
+        )
+    _print(
+        "  (every step mixes the two face colours over the merged face, which grows to the whole\n"
+        "  grid: the relabelled darts are the work done; µs per relabelled dart should stay flat)"
+    )
+    ms = matcher_scaling([1000, 4000] if args.quick else [1000, 4000, 16000], args.repeat)
+    _print(f"find_matches of an α0 pair on a ladder, no hook {load()}")
+    _print(f"  {'elements':>10}{'matches':>9}{'seconds':>10}{'µs/element':>12}")
+    for n, k, t in ms:
+        _print(f"  {n:>10}{k:>9}{t:>10.3f}{t / n * 1e6:>12.2f}")
     _print()
 
     # -- targets ------------------------------------------------------------------------------------------
     big = max(sizes)
-    _print("Targets (issue 7)")
+    _print(f"Targets (issue 13) {load()}")
     verdicts = []
 
     def verdict(name: str, value: str, ok: bool | None) -> None:
@@ -204,7 +305,9 @@ def main(argv: list[str] | None = None) -> int:
     for op, d in whole.items():
         n = max(d)
         verdict(
-            f"{op} ≥ 1M darts/s at {n:,} darts", f"{d[n][0] / 1e6:.2f}M/s", d[n][0] >= TARGET_BATCH
+            f"{op} ≥ {TARGET_BATCH / 1e6:.0f}M darts/s at {n:,} darts",
+            f"{d[n][0] / 1e6:.2f}M/s",
+            d[n][0] >= TARGET_BATCH,
         )
     if rg:
         r = rg["regraph_us"] / ours_batch
@@ -220,10 +323,22 @@ def main(argv: list[str] | None = None) -> int:
         )
     if jb_cut:
         verdict(
-            "edge cutting vs jerboapy (information: jerboapy/ours)",
+            "edge cutting faster than jerboapy (jerboapy/ours ≥ 1)",
             f"{jb_cut / ours_cut:.2f}",
-            None,
+            jb_cut >= ours_cut,
         )
+    per_rel = [t / max(rel, 1) for _n, _st, t, rel in sc]
+    verdict(
+        "apply_all(remove_edge): µs per relabelled dart flat (≤ 1.5×)",
+        f"{per_rel[-1] / per_rel[0]:.2f}",
+        per_rel[-1] / per_rel[0] <= 1.5,
+    )
+    per_el = [t / n for n, _k, t in ms]
+    verdict(
+        "find_matches without a hook: linear (µs/element ≤ 1.5×)",
+        f"{per_el[-1] / per_el[0]:.2f}",
+        per_el[-1] / per_el[0] <= 1.5,
+    )
     missed = [n for n, ok in verdicts if ok is False]
     for op in SMALL_RULES:
         if loc[op][max(loc[op])] > TARGET_LOCAL_US and big >= 1_000_000:
