@@ -27,11 +27,26 @@ budget of 60 s 11 min (5 rules × 2 checks; each reached N = 128 or 256).
 
 Targets (issue 6): every library rule proved up to 32 darts in under 2 s;
 counterexamples in under 1 s at N ≤ 32.
+
+``--cli`` measures what a user waits for (issue 15 item 4): the wall time of
+``gmaprewrite verify FILE RULE --max-darts 32`` from the command line, one fresh process
+per rule (start-up, axioms, solving, the Lemma 2 warnings and the files included),
+best of ``--repeat`` runs, with the verdict and the load average before and after;
+then one ``verify FILE`` per library file (one process, the axioms shared), with its
+total.  Target: ≤ 2 s per rule on an idle machine, counterexamples ≤ 1 s of checking.
+
+    python benchmarks/bench_smt.py --cli                  # every library rule, best of 3
+    python benchmarks/bench_smt.py --cli --cli-rules red_face flip_flap --repeat 5
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
 import time
 
 from gmaprewrite.examples.negative import NEGATIVE_EXAMPLES, lemma3_gap
@@ -70,18 +85,83 @@ def largest(check, budget: float, start: int = 8, cap: int = 512) -> tuple[int, 
     return best, t_best
 
 
+def _verify_cli(args: list[str]) -> tuple[float, str]:
+    """Wall seconds of one ``gmaprewrite verify`` process and its stdout."""
+    with tempfile.TemporaryDirectory() as out:
+        t = time.perf_counter()
+        p = subprocess.run(
+            [sys.executable, "-m", "gmaprewrite", "verify", *args, "--out", out],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        return time.perf_counter() - t, p.stdout
+
+
+def _verdict(text: str, name: str) -> tuple[str, str]:
+    """(verdict word, checking seconds) of *name* in ``verify``'s output."""
+    m = re.search(rf"^{re.escape(name)}: (\w+)", text, re.M)
+    word = m.group(1) if m else "?"
+    c = re.search(rf"^{re.escape(name)}: .*?\n  time: ([0-9.]+) s checking", text, re.M | re.S)
+    return word, c.group(1) if c else "?"
+
+
+def cli_section(names: list[str] | None, repeat: int, N: int = 32) -> None:
+    """The ``--cli`` table (module docstring)."""
+    from gmaprewrite.schemes.library import library_files, load_library_file
+
+    files = {k: load_library_file(k) for k in library_files()}
+    where = {nm: f for f, rules in files.items() for nm in rules}
+    print(
+        f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
+        f"({os.cpu_count()} cores)"
+    )
+    print(f"gmaprewrite verify FILE RULE --max-darts {N}: wall seconds, best of {repeat}")
+    print("rule".ljust(28) + "  verdict          best    worst  checking")
+    worst_best = 0.0
+    for nm in names or list(where):
+        f = where[nm]
+        runs = [_verify_cli([f, nm, "--max-darts", str(N)]) for _ in range(repeat)]
+        best = min(t for t, _ in runs)
+        word, checking = _verdict(runs[0][1], nm)
+        worst_best = max(worst_best, best)
+        print(
+            f"{nm.ljust(28)}  {word:14s}  {best:6.2f}  {max(t for t, _ in runs):6.2f}  "
+            f"{checking:>8s}",
+            flush=True,
+        )
+    print(f"slowest rule (best of {repeat}): {worst_best:.2f} s")
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    print()
+    print(f"gmaprewrite verify FILE --max-darts {N} (one process per file, axioms shared)")
+    for f, rules in files.items():
+        if names and not set(names) & set(rules):
+            continue
+        t, text = _verify_cli([f, "--max-darts", str(N)])
+        total = re.search(r"verified in ([0-9.]+) s wall \(([0-9.]+) s checking", text)
+        extra = f" (in the worker {total.group(1)} s, {total.group(2)} s checking)" if total else ""
+        print(f"  {f}: {len(rules)} rules, {t:.2f} s wall{extra}", flush=True)
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--budget", type=float, default=60.0)
     ap.add_argument("--no-largest", action="store_true")
     ap.add_argument("--rules", nargs="*")
+    ap.add_argument("--cli", action="store_true", help="only the command-line table")
+    ap.add_argument("--cli-rules", nargs="*", help="rules of the --cli table (default all)")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per rule (--cli): best of R")
     ap.add_argument(
         "--largest-rules",
         nargs="*",
         default=["red_face", "remove_edge", "flip_flap", "triangulate_6", "bending_spring_3d"],
     )
     args = ap.parse_args()
+    if args.cli:
+        cli_section(args.cli_rules, args.repeat)
+        return 0
     sizes = [8, 16] if args.quick else [8, 16, 32, 64]
     lib = load_library()
     names = args.rules or (

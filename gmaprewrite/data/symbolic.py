@@ -42,13 +42,25 @@ from collections.abc import Callable
 from fractions import Fraction
 from typing import Any
 
-import sympy
-
 from ..errors import GmapRewriteError
 from .signature import INFIX_OPERATORS, Signature, Sort
 from .terms import App, Const, Term, sort_of
 
 __all__ = ["DEFAULT_NUMERIC_SORTS", "terms_equal_symbolically", "to_sympy"]
+
+
+class _LazySympy:
+    """sympy, imported on first use (it takes most of the package's import time, and
+    only symbolic term equality needs it)."""
+
+    def __getattr__(self, name: str) -> Any:
+        import sympy as module
+
+        globals()["sympy"] = module
+        return getattr(module, name)
+
+
+sympy: Any = _LazySympy()
 
 #: Sorts on which ``+ - * /`` are read as field / vector-space operations by default.
 DEFAULT_NUMERIC_SORTS: frozenset[str] = frozenset(
