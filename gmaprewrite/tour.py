@@ -278,10 +278,38 @@ class _Doc:
         self.report = report
         self.md: list[str] = []
         self.html: list[str] = []
+        self.toc: list[tuple[int, str, str]] = []  # (level, anchor, text)
 
     def h(self, level: int, text: str) -> None:
         self.md += ["#" * level + " " + text, ""]
-        self.html.append(f"<h{level}>{_inline(text)}</h{level}>")
+        anchor = _slug(text).lower() or f"s{len(self.toc)}"
+        taken = {a for _, a, _ in self.toc}
+        base, k = anchor, 1
+        while anchor in taken:
+            k += 1
+            anchor = f"{base}-{k}"
+        if level > 1:
+            self.toc.append((level, anchor, text))
+        self.html.append(f'<h{level} id="{anchor}">{_inline(text)}</h{level}>')
+
+    def toc_html(self) -> str:
+        """The table of contents: the sections, each with its items."""
+        out = ['<nav class="toc"><h2>Contents</h2><ul>']
+        open_sub = False
+        for level, anchor, text in self.toc:
+            if level == 2:
+                if open_sub:
+                    out.append("</ul></li>")
+                    open_sub = False
+                out.append(f'<li><a href="#{anchor}">{_inline(text)}</a>')
+                out.append("<ul>")
+                open_sub = True
+            else:
+                out.append(f'<li><a href="#{anchor}">{_inline(text)}</a></li>')
+        if open_sub:
+            out.append("</ul></li>")
+        out.append("</ul></nav>")
+        return "".join(out).replace("<ul></ul>", "")
 
     def p(self, text: str) -> None:
         self.md += [text, ""]
@@ -304,10 +332,7 @@ class _Doc:
         self.report.pictures.append(path)
         rel = path.relative_to(self.report.folder).as_posix()
         self.md += [f"![{caption}]({rel})", "", f"*{caption}*", ""]
-        self.html.append(
-            f'<figure><img src="{html.escape(rel)}" alt="{html.escape(caption)}">'
-            f"<figcaption>{_inline(caption)}</figcaption></figure>"
-        )
+        self.html.append(_figure_html(rel, caption))
         return path
 
     def table(self, header: list[str], rows: list[list[str]]) -> None:
@@ -323,6 +348,39 @@ class _Doc:
         self.html.append(f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>")
 
 
+def _figure_html(rel: str, caption: str) -> str:
+    """A picture scaled to the column; a click opens it at full size."""
+    src, alt = html.escape(rel), html.escape(caption)
+    return (
+        f'<figure><a href="{src}" target="_blank" title="open at full size">'
+        f'<img src="{src}" alt="{alt}"></a>'
+        f"<figcaption>{_inline(caption)}</figcaption></figure>"
+    )
+
+
+def paper(G: Any) -> str:
+    """A graph written the paper's way, terms and values by their ``str`` (``x + y``,
+    ``1/2``), not their ``repr`` (``Var(name='x', sort='int')``).
+
+    Examples
+    --------
+    >>> from gmaprewrite.examples import teaching
+    >>> print(paper(teaching.fig10().scheme.R))
+    V = {a:x, b:x + y}; E = {a –y– b}
+    """
+    from .category.notation import fmt_element
+
+    def lab(x: Any) -> str:
+        return "⊥" if x is None else str(x)
+
+    vs = ", ".join(f"{fmt_element(v)}:{lab(x)}" for v, x in G.node_items())
+    es = [
+        f"{fmt_element(s)} –{lab(x)}{'–' if und else '→'} {fmt_element(t)}"
+        for _, s, t, x, und in G.links()
+    ]
+    return f"V = {{{vs}}}; E = {{{', '.join(es)}}}"
+
+
 def _inline(text: str) -> str:
     """Escape, then the Markdown marks the report uses: **bold**, *italic*, `code`."""
     import re
@@ -331,14 +389,30 @@ def _inline(text: str) -> str:
     out = re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", out)
     out = re.sub(r"(?<![\w*])\*(?!\s)(.+?)(?<!\s)\*(?![\w*])", r"<em>\1</em>", out)
     out = re.sub(r"`(.+?)`", r"<code>\1</code>", out)
+    out = out.replace("UNEXPECTED", '<strong class="bad">UNEXPECTED</strong>')
     return out
 
 
 _CSS = (
-    "body{font-family:sans-serif;max-width:70em;margin:2em auto;padding:0 1em;line-height:1.4}"
-    "pre{background:#f5f5f5;padding:.6em;overflow-x:auto}img{max-width:100%}"
-    "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.2em .5em;text-align:left}"
-    "figure{margin:1em 0}figcaption{font-style:italic;color:#555}"
+    "*{box-sizing:border-box}"
+    "body{font-family:system-ui,sans-serif;max-width:62em;margin:0 auto;padding:1em 1.2em;"
+    "line-height:1.45;color:#1a1a1a}"
+    "h1{margin-top:.4em}h2{border-bottom:1px solid #ddd;padding-bottom:.2em;margin-top:2em}"
+    "pre{background:#f5f5f5;padding:.6em .8em;white-space:pre-wrap;overflow-wrap:anywhere;"
+    "border-radius:4px;font-size:.88em}"
+    "code{overflow-wrap:anywhere;background:#f3f3f3;padding:0 .2em;border-radius:3px}"
+    "img{max-width:100%;height:auto;display:block;border:1px solid #e6e6e6;cursor:zoom-in}"
+    "figure{margin:1em 0}figcaption{font-style:italic;color:#555;font-size:.92em}"
+    "table{border-collapse:collapse;width:100%;font-size:.92em}"
+    "td,th{border:1px solid #ccc;padding:.2em .5em;text-align:left;vertical-align:top;"
+    "overflow-wrap:anywhere}"
+    "th{background:#f0f0f0}p{overflow-wrap:anywhere}"
+    "nav.toc{background:#fafafa;border:1px solid #e3e3e3;padding:.4em 1.2em;margin:1em 0}"
+    "nav.toc h2{border:none;margin:.3em 0;font-size:1.1em}"
+    "nav.toc ul{margin:.2em 0;padding-left:1.1em;list-style:none}"
+    "nav.toc ul ul{font-size:.92em;columns:2 18em}"
+    "strong.bad{color:#b00020}"
+    "a.top{font-size:.8em;margin-left:.6em;color:#777}"
 )
 
 
@@ -364,12 +438,12 @@ def _dpo_section(doc: _Doc) -> None:
         doc.code(
             "\n".join(
                 [
-                    f"L = {ex.rule.L}",
-                    f"K = {ex.rule.K}",
-                    f"R = {ex.rule.R}",
-                    f"G = {der.G}",
-                    f"D = {der.D}",
-                    f"H = {der.H}",
+                    f"L = {paper(ex.rule.L)}",
+                    f"K = {paper(ex.rule.K)}",
+                    f"R = {paper(ex.rule.R)}",
+                    f"G = {paper(der.G)}",
+                    f"D = {paper(der.D)}",
+                    f"H = {paper(der.H)}",
                 ]
             )
         )
@@ -393,12 +467,12 @@ def _dpo_section(doc: _Doc) -> None:
     doc.code(
         "\n".join(
             [
-                f"L = {ex.scheme.L}",
-                f"K = {ex.scheme.K}",
-                f"R = {ex.scheme.R}",
+                f"L = {paper(ex.scheme.L)}",
+                f"K = {paper(ex.scheme.K)}",
+                f"R = {paper(ex.scheme.R)}",
                 f"σ = {{{sigma}}}",
-                f"instance R = {inst.R}",
-                f"H = {app.derivation.H}",
+                f"instance R = {paper(inst.R)}",
+                f"H = {paper(app.derivation.H)}",
             ]
         )
     )
@@ -732,9 +806,7 @@ def _smt_section(doc: _Doc, checks: Mapping[str, str]) -> None:
                     rel = f.relative_to(report.folder).as_posix()
                     cap = f"{name}: counterexample {f.stem.rsplit('-', 1)[-1]}"
                     doc.md += [f"![{cap}]({rel})", "", f"*{cap}*", ""]
-                    doc.html.append(
-                        f'<figure><img src="{rel}" alt="{cap}"><figcaption>{cap}</figcaption></figure>'
-                    )
+                    doc.html.append(_figure_html(rel, cap))
             report.verdicts[key] = "counterexample found, replayed"
             if overlap:
                 from .gmap.topological import cell_counts
@@ -790,8 +862,9 @@ def run_tour(folder: str | Path = "tour-report") -> TourReport:
     report.report.write_text("\n".join(doc.md) + "\n", encoding="utf-8")
     page = (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">'
         f"<title>gmaprewrite tour</title><style>{_CSS}</style></head><body>\n"
-        + "\n".join(doc.html)
+        + "\n".join([*doc.html[:2], doc.toc_html(), *doc.html[2:]])
         + "\n</body></html>\n"
     )
     report.html.write_text(page, encoding="utf-8")

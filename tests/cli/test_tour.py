@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -173,3 +174,103 @@ def test_default_folder(tmp_path, monkeypatch, capsys):
 
     args = build_parser().parse_args(["tour"])
     assert Path(args.out) == Path("tour-report")
+
+
+# -- the HTML report in a real browser --------------------------------------------------------------------
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--hide-scrollbars",
+    "--force-device-scale-factor=1",
+]
+#: Appended to a copy of the page: once everything loaded, what the test checks.
+CHECK_JS = """<script>
+window.addEventListener('load', function () {
+  var W = document.documentElement.clientWidth;
+  var imgs = Array.prototype.slice.call(document.images);
+  var broken = imgs.filter(function (i) { return !(i.complete && i.naturalWidth > 0); })
+                   .map(function (i) { return i.getAttribute('src'); });
+  var wide = Array.prototype.slice.call(document.body.querySelectorAll('*')).filter(function (e) {
+    var r = e.getBoundingClientRect(); return r.width > 0 && (r.right > W + 1 || r.left < -1);
+  }).map(function (e) {
+    return e.tagName + ': ' + (e.getAttribute('src') || e.textContent || '').slice(0, 60);
+  });
+  var out = document.createElement('pre'); out.id = 'gmaprewrite-check';
+  out.textContent = JSON.stringify({width: W, scrollWidth: document.documentElement.scrollWidth,
+    images: imgs.length, broken: broken, wide: wide.slice(0, 20),
+    toc: document.querySelectorAll('nav.toc a').length,
+    enlarge: document.querySelectorAll('figure a[target=_blank] > img').length});
+  document.body.appendChild(out);
+});
+</script>"""
+
+
+def _chromium(page: Path, *extra: str, width: int = 1100, height: int = 1400):
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as profile:
+        cmd = [
+            CHROMIUM,
+            *FLAGS,
+            f"--user-data-dir={profile}",
+            f"--window-size={width},{height}",
+            "--virtual-time-budget=15000",
+            *extra,
+            page.as_uri(),
+        ]
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+
+
+def _measure(page: Path, width: int) -> dict:
+    import html as html_lib
+    import json
+
+    probe = page.with_name(f"probe-{width}-{page.name}")
+    probe.write_text(
+        page.read_text(encoding="utf-8").replace("</body>", CHECK_JS + "</body>"), encoding="utf-8"
+    )
+    run = _chromium(probe, "--dump-dom", width=width)
+    m = re.search(r'<pre id="gmaprewrite-check">(.*?)</pre>', run.stdout, re.S)
+    assert m, f"chromium gave no result (exit {run.returncode}): {run.stderr[-800:]}"
+    return json.loads(html_lib.unescape(m.group(1)))
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="no chromium on this machine (apt-get install chromium)")
+def test_the_html_report_in_headless_chromium(tour):
+    """Every picture loads (naturalWidth > 0), nothing is wider than the page (at a
+    desktop and at a phone width), the table of contents and click-to-enlarge links
+    are there; a screenshot is saved beside the report."""
+    _, _, folder = tour
+    n_pictures = len(re.findall(r"<img ", (folder / "report.html").read_text(encoding="utf-8")))
+    for width in (1100, 420):
+        got = _measure(folder / "report.html", width)
+        assert got["images"] == n_pictures >= 25
+        assert got["broken"] == [], got["broken"]
+        assert got["wide"] == [] and got["scrollWidth"] <= got["width"], (width, got)
+        assert got["toc"] >= 20 and got["enlarge"] == n_pictures
+    shot = folder / "screenshot.png"
+    run = _chromium(folder / "report.html", f"--screenshot={shot}")
+    assert run.returncode == 0 and shot.exists(), run.stderr[-800:]
+    _assert_decodes_as_a_picture(shot)
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="no chromium on this machine (apt-get install chromium)")
+def test_the_browser_check_sees_a_broken_image_and_a_wide_element(tmp_path):
+    """The measurement itself can fail: a missing picture and a too-wide box are seen."""
+    page = tmp_path / "bad.html"
+    page.write_text(
+        '<!DOCTYPE html><html><body><img src="missing.png">'
+        '<div style="width:3000px">too wide</div></body></html>',
+        encoding="utf-8",
+    )
+    got = _measure(page, 800)
+    assert got["broken"] == ["missing.png"]
+    assert any(w.startswith("DIV") for w in got["wide"]) and got["scrollWidth"] > got["width"]
