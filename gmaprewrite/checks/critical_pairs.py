@@ -345,6 +345,7 @@ def critical_pairs(
     params: Mapping[str, Any] | None = None,
     labellings: Iterable[str] = ("generic", "uniform"),
     embeddings: Sequence[Embedding] | None = None,
+    margin: int = 2,
     progress: Callable[[int], None] | None = None,
 ) -> list[CriticalPair]:
     """The critical pairs of *s1* and *s2* on maps of at most *max_darts* darts (module
@@ -353,8 +354,11 @@ def critical_pairs(
     Parameters
     ----------
     max_darts
-        The bound on the witness maps (default: ``max(|L1|, |L2|) + 2``; kernel matches
-        that share no dart and meet only through orbits may need up to ``|L1| + |L2|``).
+        The bound on the witness maps (default: ``max(|L1|, |L2|) + margin``; kernel
+        matches that share no dart and meet only through orbits may need up to
+        ``|L1| + |L2|``).
+    margin
+        Darts beyond the larger pattern when *max_darts* is not given (default 2).
     params
         Values for the schemes' parameters (default: generic values).
     labellings
@@ -382,7 +386,7 @@ def critical_pairs(
             f"dimension {s2.dimension}; they do not run on one map"
         )
     embs = tuple(embeddings) if embeddings is not None else _embeddings(s1, s2)
-    N = max_darts if max_darts is not None else max(len(s1.L.nodes), len(s2.L.nodes)) + 2
+    N = max_darts if max_darts is not None else max(len(s1.L.nodes), len(s2.L.nodes)) + margin
     modes = tuple(labellings)
     if len(s2.L.nodes) > len(s1.L.nodes):
         # enumerate around the larger pattern (fewer maps); report in the caller's order
@@ -464,6 +468,7 @@ class ConflictMatrix:
     names: tuple[str, ...]
     max_darts: int | None
     pairs: Mapping[tuple[str, str], tuple[CriticalPair, ...]]
+    margin: int = 2
 
     def entry(self, a: str, b: str) -> tuple[CriticalPair, ...]:
         """The critical pairs of (a, b) (computed once per unordered pair)."""
@@ -490,7 +495,11 @@ class ConflictMatrix:
         lines = ["  ".join(r[c].rjust(w[c]) for c in range(len(r))).rstrip() for r in rows]
         lines.append("")
         lines += [f"{short[i]:>{w[0]}} = {a}" for i, a in enumerate(self.names)]
-        bound = f"maps of at most {self.max_darts} darts" if self.max_darts else "default bounds"
+        bound = (
+            f"maps of at most {self.max_darts} darts"
+            if self.max_darts
+            else f"maps of at most max(|L1|, |L2|) + {self.margin} darts"
+        )
         lines.append(
             f"· independent on {bound}; otherwise critical pairs by outcome: "
             "kD = k disable, kV = k diverge, kC = k commute"
@@ -523,6 +532,7 @@ def conflict_matrix(
     names: Sequence[str] | None = None,
     params: Mapping[str, Any] | None = None,
     labellings: Iterable[str] = ("generic", "uniform"),
+    margin: int = 2,
     progress: Callable[[str], None] | None = None,
 ) -> ConflictMatrix:
     """The critical pairs of every unordered pair of *schemes* (or of *names*).
@@ -554,6 +564,13 @@ def conflict_matrix(
             if progress is not None:
                 progress(f"{a} × {b}")
             pairs[(a, b)] = tuple(
-                critical_pairs(schemes[a], schemes[b], max_darts, params=params, labellings=modes)
+                critical_pairs(
+                    schemes[a],
+                    schemes[b],
+                    max_darts,
+                    params=params,
+                    labellings=modes,
+                    margin=margin,
+                )
             )
-    return ConflictMatrix(tuple(chosen), max_darts, pairs)
+    return ConflictMatrix(tuple(chosen), max_darts, pairs, margin)

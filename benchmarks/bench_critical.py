@@ -1,0 +1,77 @@
+"""Time to compute the critical pairs of the paper's library at a given bound.
+
+Run: ``python benchmarks/bench_critical.py [--file paper.rules] [--names a,b,...]
+[--max-darts N | --margin M] [--repeat R] [--matrix]``.
+
+For every unordered pair of rules of the file (or of ``--names``) it enumerates every
+2-G-map of at most N darts around the larger pattern (``--max-darts``; by default
+``max(|L1|, |L2|) + margin`` per pair) and applies both rules literally
+(:func:`gmaprewrite.checks.critical_pairs.critical_pairs`).  Each pair is timed best of
+R; the table prints the number of critical pairs by outcome and the time, then the
+total.  ``os.getloadavg()`` is printed before and after: the machine is shared, and a
+loaded machine makes every row slower.  ``--matrix`` also prints the conflict matrix.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from gmaprewrite.checks.critical_pairs import ConflictMatrix, critical_pairs
+from gmaprewrite.schemes.library import load_library_file
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--file", default="paper.rules", help="a library rule file")
+    ap.add_argument("--names", default=None, help="comma-separated rule names (default: all)")
+    ap.add_argument("--max-darts", type=int, default=None, help="bound on the witness maps")
+    ap.add_argument("--margin", type=int, default=0, help="darts beyond the larger pattern")
+    ap.add_argument("--repeat", type=int, default=1, help="best of R runs per pair")
+    ap.add_argument("--matrix", action="store_true", help="print the conflict matrix too")
+    args = ap.parse_args(argv)
+    lib = load_library_file(args.file)
+    names = args.names.split(",") if args.names else list(lib)
+    print(f"load average before: {os.getloadavg()}")
+    bound = (
+        f"at most {args.max_darts} darts"
+        if args.max_darts
+        else f"max(|L1|, |L2|) + {args.margin} darts"
+    )
+    print(f"{args.file}: {len(names)} rules, maps of {bound}, best of {args.repeat}")
+    print(f"{'pair':48} {'N':>3} {'pairs':>5} {'D':>4} {'V':>4} {'C':>4} {'s':>8}")
+    total = 0.0
+    pairs = {}
+    for i, a in enumerate(names):
+        for b in names[i:]:
+            best = float("inf")
+            cps: list = []
+            for _ in range(args.repeat):
+                t = time.perf_counter()
+                cps = critical_pairs(lib[a], lib[b], args.max_darts, margin=args.margin)
+                best = min(best, time.perf_counter() - t)
+            total += best
+            pairs[(a, b)] = tuple(cps)
+            n = args.max_darts or max(len(lib[a].L.nodes), len(lib[b].L.nodes)) + args.margin
+            c = Counter(cp.outcome for cp in cps)
+            print(
+                f"{a + ' × ' + b:48} {n:>3} {len(cps):>5} {c['disable']:>4} {c['diverge']:>4} "
+                f"{c['commute']:>4} {best:>8.2f}",
+                flush=True,
+            )
+    print(f"total: {total:.1f} s for {len(pairs)} pairs")
+    print(f"load average after: {os.getloadavg()}")
+    if args.matrix:
+        print()
+        print(ConflictMatrix(tuple(names), args.max_darts, pairs, args.margin).text())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
