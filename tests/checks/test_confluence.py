@@ -28,9 +28,7 @@ def test_joinable_pairs_really_join():
         assert is_isomorphic(a.graph, j.common.graph)
 
 
-def test_a_diverging_pair_is_joined_by_one_more_step():
-    """translate then fold vs fold then translate diverge; with both rules one more
-    step cannot repair it, and the search says so only as far as it looked."""
+def test_strictly_confluent_pair_joins_in_zero_steps():
     lib = load_library()
     rules = {k: lib[k] for k in ("red_face",)}
     cp = critical_pairs(lib["red_face"], lib["red_face"], 1)[0]
@@ -39,8 +37,10 @@ def test_a_diverging_pair_is_joined_by_one_more_step():
 
 
 def test_not_joinable_when_both_sides_are_exhausted():
-    """fold_edge twice on one border edge, joined with a rule that never applies: both
-    sides are explored completely; the two results are mirror images, so joinable."""
+    """With a rule that never applies on the results both sides are explored
+    completely: fold_edge twice on one edge gives mirror images (joinable at once);
+    translating an end of the edge before or after folding it gives two different maps
+    (not joinable)."""
     lib = load_library()
     cp = critical_pairs(lib["fold_edge"], lib["fold_edge"], 2)[0]
     j = join(cp, {"remove_edge": lib["remove_edge"]}, depth=2)
@@ -48,11 +48,9 @@ def test_not_joinable_when_both_sides_are_exhausted():
     cp2 = critical_pairs(lib["translate_vertex"], lib["fold_edge"], 2)[0]
     j2 = join(cp2, {"remove_edge": lib["remove_edge"]}, depth=2)
     assert j2.verdict == "not joinable" and j2.explored == 2
-    assert (
-        "not joinable"
-        in local_confluence(
-            {"translate_vertex": lib["translate_vertex"], "fold_edge": lib["fold_edge"]},
-            max_darts=2,
-            depth=0,
-        ).verdict
+    rep = local_confluence(
+        {"translate_vertex": lib["translate_vertex"], "fold_edge": lib["fold_edge"]},
+        max_darts=2,
+        depth=0,
     )
+    assert rep.verdict == "unknown"  # depth 0 explores nothing: no verdict beyond it
