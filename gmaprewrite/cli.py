@@ -774,9 +774,51 @@ def _cmd_verify(args: argparse.Namespace) -> int:
             f"hook); each rule is stopped after {t:g} s (--timeout)",
             file=sys.stderr,
         )
+    if getattr(args, "workers", None) or getattr(args, "scheduler", None):
+        return _verify_on_dask(args, chosen, orbit)
     if orbit:
         return _verify_in_worker(args, chosen, lambda rule: _verify_orbit_rule(args, rule))
     return _verify_in_worker(args, chosen, lambda scheme: _verify_scheme(args, scheme))
+
+
+def _verify_task(spec: dict[str, Any], name: str, orbit: bool) -> tuple[str, str, int, float]:
+    """One rule's ``verify`` as a Dask task: the rule travels by file and name (re-read
+    here), what it prints is returned."""
+    import io
+    from contextlib import redirect_stderr, redirect_stdout
+
+    args = argparse.Namespace(**spec)
+    rule = load_any_rules_arg(args.rules)[0][name]
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        one = _verify_orbit_rule if orbit else _verify_scheme
+        code, seconds = one(args, rule)
+    return out.getvalue(), err.getvalue(), code, seconds
+
+
+def _verify_on_dask(args: argparse.Namespace, chosen: Sequence[Any], orbit: bool) -> int:
+    """``--workers`` / ``--scheduler``: each rule a task of the campaign runner's Dask
+    cluster (:func:`gmaprewrite.smt.campaign.run_campaign`'s schedulers); the output in
+    rule order.  The time-out is the solver's (a task is not killed at ``--timeout`` as
+    in the one-worker path).  The rules file and ``--out`` are read and written by the
+    workers: on a remote cluster they are paths of its (shared) file system."""
+    from .smt.campaign import _client
+
+    spec = {k: v for k, v in vars(args).items() if k != "func"}
+    client, close = _client(args.scheduler, args.workers)
+    worst = EXIT_OK
+    try:
+        futs = [client.submit(_verify_task, spec, r.name, orbit, pure=False) for r in chosen]
+        for fut in futs:
+            text, err, code, seconds = fut.result()
+            fut.release()
+            sys.stdout.write(text)
+            sys.stderr.write(err)
+            worst = max(worst, code)
+            print(f"  time: {seconds:.2f} s checking")
+    finally:
+        close()
+    return worst
 
 
 #: ``verify``'s time-out per rule when ``--timeout`` is not given (seconds).
@@ -1409,6 +1451,19 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="MB",
         help="refuse, before building anything, a bound whose estimated memory exceeds "
         "this (default 4096 MB); a check that still grows past it is stopped",
+    )
+    verify.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="verify the rules in parallel on a local Dask cluster of N workers",
+    )
+    verify.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDR",
+        help="verify the rules on the Dask cluster at ADDR (tcp://host:8786), or 'threads'",
     )
     verify.set_defaults(func=_cmd_verify)
 
