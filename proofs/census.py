@@ -414,6 +414,12 @@ def check_family_l(
     }
 
 
+def _work(k: int, a: int, b: int) -> int:
+    """The solver work of a family, roughly: the R of each L that is run (not counted)."""
+    runs = sum(applicable_l(k, a, L) for L, _st in l_orbits(k, a))
+    return runs * len(structures(k + b))
+
+
 def census_jobs(
     max_nodes: int = 3,
     max_darts: int = 8,
@@ -423,7 +429,8 @@ def census_jobs(
     shortcut: bool = True,
     mirror: bool = True,
 ) -> list[Any]:
-    """The campaign jobs of the census (smallest families first).
+    """The campaign jobs of the census (the families of least solver work first, so
+    that a run stopped early has finished as many families as it could).
 
     With *mirror*, one job per pair {L, its 0↔2 mirror}: exchanging labels 0 and 2 maps
     2-G-maps to 2-G-maps, derivations to derivations and Thm 1's conditions to
@@ -432,7 +439,7 @@ def census_jobs(
     from gmaprewrite.smt.campaign import Job
 
     chosen = list(fams) if fams is not None else families(max_nodes)
-    chosen.sort(key=lambda f: (max(f[0] + f[1], f[0] + f[2]), f[0] + f[1] + f[2], f))
+    chosen.sort(key=lambda f: (_work(*f), f))  # the cheapest families finish first
     jobs = []
     for k, a, b in chosen:
         for i, m in enumerate(mirrors(k, a)):
