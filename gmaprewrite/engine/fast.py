@@ -168,7 +168,35 @@ def _meet_pair(wa, mine: tuple, wb, other: tuple) -> bool:
 
 
 def _meets2_pair(Ai, Aj, d: int, mine: tuple, e: int, other: tuple) -> bool:
-    """:func:`_meet_pair` on ⟨i j⟩-orbits."""
+    """:func:`_meet_pair` on ⟨i j⟩-orbits; an orbit of d of at most 32 darts (the common
+    case: a face, an edge, a vertex) is walked directly."""
+    x = d
+    a, b = Ai, Aj
+    n = 0
+    while n < 32:
+        y = a[x]
+        if y == x:
+            break
+        if y == d:
+            return False
+        if y in other:
+            return True
+        x = y
+        a, b = b, a
+        n += 1
+    else:
+        return _meet_pair(_walk2(Ai, Aj, d), mine, _walk2(Ai, Aj, e), other)
+    x = d
+    a, b = Aj, Ai
+    while n < 32:
+        y = a[x]
+        if y == x:
+            return False
+        if y in other:
+            return True
+        x = y
+        a, b = b, a
+        n += 1
     return _meet_pair(_walk2(Ai, Aj, d), mine, _walk2(Ai, Aj, e), other)
 
 

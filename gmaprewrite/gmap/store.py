@@ -1753,7 +1753,7 @@ class GMap:
         small = len(ds) <= 16
         if E is not None:
             E.append(
-                ("sslots", Journal.small_state(self, ds))
+                ("dslots", Journal.deletion_state(self, ds))
                 if small
                 else ("slots", Journal.slot_state(self, ds))
             )

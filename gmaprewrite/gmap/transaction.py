@@ -147,6 +147,41 @@ class Journal:
         return out
 
     @staticmethod
+    def deletion_state(M: GMap, slots: Sequence[int]) -> tuple:
+        """What deleting the live darts *slots* changes — α, masks, the values of object
+        columns, names; a deletion leaves numeric values in place (entry ``("dslots",
+        state)``)."""
+        A = M._rows_mv()
+        cv = M._colviews()
+        masks = [mk for _n, mk, _r, _o in cv[3]]
+        objs = [(name, o) for name, _m, _r, o in cv[3] if o is not None]
+        names = M._names
+        return (
+            list(slots),
+            [[a[s] for a in A] for s in slots],
+            [[mk[s] for mk in masks] for s in slots],
+            [[o[s] for _n, o in objs] for s in slots] if objs else None,
+            [n for n, _o in objs],
+            None if names is None else [names[s] for s in slots],
+        )
+
+    @classmethod
+    def _restore_deletion(cls, M: GMap, state: tuple) -> None:
+        slots, alphas, masks, objs, obj_names, names = state
+        cols = list(M._cols.values())
+        for k, s in enumerate(slots):
+            for i, a in enumerate(alphas[k]):
+                M._alpha[i, s] = a
+            M._alive[s] = True
+            for c, mk in zip(cols, masks[k]):
+                c.mask[s] = mk
+            if objs is not None:
+                for name, v in zip(obj_names, objs[k]):
+                    M._cols[name].data[s] = v
+        if names is not None:
+            cls._restore_names(M, slots, names)
+
+    @staticmethod
     def cells_entry(M: GMap, name: str, darts: Any) -> tuple:
         """The entry ``("cells", …)`` saving column *name* at *darts* (mask, data and the
         storage, which a write may convert)."""
@@ -220,8 +255,9 @@ class Journal:
         - ``("raw", name, darts, masks, rows)``: a float column's masks and rows (tuples);
         - ``("cells", name, darts, masks, data, codec, storage)``: :meth:`cells_entry`;
         - ``("objs", name, [(d, mask, value), …])``: an object column dart by dart;
-        - ``("slots", state)`` / ``("sslots", state)``: :meth:`slot_state` /
-          :meth:`small_state` of slots about to be reused or deleted;
+        - ``("slots", state)`` / ``("sslots", state)`` / ``("dslots", state)``:
+          :meth:`slot_state` / :meth:`small_state` of slots about to be reused or
+          deleted, :meth:`deletion_state` of a few live darts about to be deleted;
         - ``("fresh", lo, hi)``: slots above the old high-water mark, back to never used;
         - ``("free_push", k)`` / ``("free_pop", popped, old_size)``: the free list and
           the high-water mark; ``("count", delta)``: the number of live darts; their
@@ -270,6 +306,8 @@ class Journal:
                 self._restore_slots(M, e[1])
             elif op == "sslots":
                 self._restore_small(M, e[1])
+            elif op == "dslots":
+                self._restore_deletion(M, e[1])
             elif op == "fresh":
                 _, lo, hi = e
                 M._alpha[:, lo:hi] = np.arange(lo, hi, dtype=np.int32)
