@@ -180,3 +180,18 @@ def test_a_file_size_limit_leaves_the_previous_file_intact(tmp_path, ext):
     assert out.returncode == 1 and "refused" in out.stdout, (out.stdout, out.stderr)
     assert target.read_bytes() == previous
     assert sorted(os.listdir(tmp_path)) == [target.name]  # no temporary file left
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "where"),
+    [
+        ("4 0 1 2 3", "4 0 " + "9" * 5000 + " 2 3", (7, 5)),  # a face index
+        ("4 1 4", "9" * 5000 + " 1 4", (2, 1)),  # a count
+    ],
+)
+def test_off_integers_with_too_many_digits_are_located(old, new, where):
+    """Python's int() refuses > 4300 digits with a ValueError: the reader refuses above
+    the digit limit first, at the culprit (found by the fuzz suite)."""
+    e = _err(read_off, SQUARE.replace(old, new))
+    assert (e.line, e.column) == where
+    assert "digits, above the limit" in str(e)

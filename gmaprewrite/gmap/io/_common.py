@@ -13,7 +13,7 @@ import numpy as np
 
 from ..._files import write_text_atomic
 from ...errors import EmbeddingError, FileFormatError, NotAGMapError
-from ...limits import read_text_file
+from ...limits import current, read_text_file
 from .. import _store_kernels as K
 from ..orbit_type import OrbitType
 from ..store import GMap
@@ -138,6 +138,15 @@ def parse_int(tok: str, path: str, line: int, col: int, what: str) -> int:
     if not _INT_TEXT.match(tok):
         raise FileFormatError(
             f"{what}: {shown(tok)} is not an integer{_ascii_hint(tok, '12')}",
+            path=path,
+            line=line,
+            column=col,
+        )
+    lim = current().max_digits
+    if len(tok.lstrip("+-")) > lim:
+        raise FileFormatError(
+            f"{what}: {shown(tok)} has {len(tok.lstrip('+-'))} digits, above the limit {lim}"
+            " (gmaprewrite.limits)",
             path=path,
             line=line,
             column=col,
