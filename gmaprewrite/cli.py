@@ -1574,18 +1574,16 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
                 for k, cp in enumerate(cps, 1):
                     print(f"\n#{k} {cp.describe()}")
     if args.out:
-        from .draw._common import save_figure
-        from .draw.conflicts import draw_conflict_matrix, draw_critical_pair
+        from .draw.conflicts import draw_conflict_matrix, draw_critical_pair, save_picture
 
         out = Path(args.out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        save_figure(draw_conflict_matrix(cm), out)
+        save_picture(draw_conflict_matrix(cm), out)
         written = [out]
         if len(names) <= 2:
             for (a, b), cps in cm.pairs.items():
                 for k, cp in enumerate(cps, 1):
                     q = out.with_name(f"{out.stem}-{a}-{b}-{k}{out.suffix}")
-                    save_figure(draw_critical_pair(cp), q)
+                    save_picture(draw_critical_pair(cp), q)
                     written.append(q)
         print(f"wrote {', '.join(map(str, written))}", file=sys.stderr)
     return EXIT_OK

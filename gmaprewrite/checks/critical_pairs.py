@@ -96,7 +96,7 @@ Dart = Hashable
 
 def generic_value(sort: str, k: int) -> Any:
     """The k-th generic value of a sort of the paper's signature (distinct for distinct
-    k ≥ 1): points ``(k, k²)``, vectors ``(k, 1)``, colours with components k/(k+1)
+    k ≥ 1): points ``(k, k² mod 7)``, vectors ``(k, 1)``, colours with components k/(k+1)
     and 1/(k+1), reals k; any other sort: k.
 
     Examples
@@ -105,7 +105,7 @@ def generic_value(sort: str, k: int) -> Any:
     (Point(2, 4), Color(Fraction(1, 2), Fraction(1, 2), 0), 3)
     """
     if sort in ("point2D", "point3D"):
-        return Point(k, k * k) if sort == "point2D" else Point(k, k * k, 1)
+        return Point(k, k * k % 7) if sort == "point2D" else Point(k, k * k % 7, 1)
     if sort in ("vector2D", "vector3D"):
         return Vector(k, 1) if sort == "vector2D" else Vector(k, 1, 0)
     if sort == "color":

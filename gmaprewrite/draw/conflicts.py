@@ -9,7 +9,7 @@ Examples
 >>> cp = critical_pairs(lib["translate_vertex"], lib["fold_edge"], 3)[0]
 >>> fig = draw_critical_pair(cp)
 >>> [ax.get_title() for ax in fig.axes]
-['translate_vertex at {a↦i}', 'fold_edge at {i↦i, k↦k}', 'translate_vertex, then fold_edge', 'fold_edge, then translate_vertex']
+['translate_vertex at {a↦i}', 'fold_edge at {i↦i}', 'translate_vertex, then fold_edge', 'fold_edge, then translate_vertex']
 >>> cm = conflict_matrix(lib, 2, names=["translate_vertex", "red_face"])
 >>> len(draw_conflict_matrix(cm).axes[0].texts)          # one per cell
 4
@@ -22,18 +22,13 @@ from typing import Any
 from ._common import new_figure
 from .gmap import draw_gmap
 
-__all__ = ["draw_conflict_matrix", "draw_critical_pair"]
+__all__ = ["draw_conflict_matrix", "draw_critical_pair", "draw_pair", "save_picture"]
 
 _COLOURS = {
     "independent": (0.80, 0.93, 0.80),
     "commute": (1.00, 0.93, 0.70),
     "conflict": (0.98, 0.75, 0.72),
 }
-
-
-def _layout_key(cp: Any) -> str:
-    # Generic values place vertices on a parabola; the layout of the map reads better.
-    return "__layout__"
 
 
 def draw_critical_pair(cp: Any) -> Any:
@@ -46,35 +41,91 @@ def draw_critical_pair(cp: Any) -> Any:
     >>> from gmaprewrite.schemes.library import load_library
     >>> lib = load_library()
     >>> cp = critical_pairs(lib["fold_edge"], lib["fold_edge"], 2)[0]      # one edge split twice
-    >>> draw_critical_pair(cp).axes[3].texts[-1].get_text()[:30]
-    'fold_edge after fold_edge: not'
+    >>> draw_critical_pair(cp).axes[0].get_title()            # the hooks of the match
+    'fold_edge at {i↦i}'
     """
+    why = "; ".join(dict.fromkeys(str(v.clause) for v in cp.violations))
+    return draw_pair(
+        cp.first,
+        cp.second,
+        replay=cp.replay,
+        title=f"{cp.first.name} × {cp.second.name}: {cp.kind}, {cp.outcome} ({why})",
+    )
+
+
+def draw_pair(first: Any, second: Any, *, replay: Any = None, title: str | None = None) -> Any:
+    """Two scheme applications on one map (:class:`~gmaprewrite.schemes.independence.SchemeStep`)
+    and both orders: four panels, the two matches highlighted, then each order's result
+    (or why it is impossible).
+
+    Examples
+    --------
+    >>> from gmaprewrite.data import Vector
+    >>> from gmaprewrite.examples.objects import COL, POS, two_faces
+    >>> from gmaprewrite.gmap import GMapGraph
+    >>> from gmaprewrite.schemes.independence import scheme_step
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> lib, G = load_library(), GMapGraph(two_faces(), 2, (POS, COL))
+    >>> t = scheme_step(lib["translate_vertex"], G, {"a": "e"}, {"v": Vector(1, 0)})
+    >>> r = scheme_step(lib["red_face"], G, {"a": "a"})
+    >>> draw_pair(t, r).axes[2].get_title()
+    'translate_vertex, then red_face'
+    """
+    from ..schemes.independence import independence_violations
+    from ..schemes.independence import replay as replay_of
+
     fig = new_figure(16, 4.6)
     axes = [fig.add_subplot(1, 4, k + 1) for k in range(4)]
-    a, b = cp.first, cp.second
-    key = _layout_key(cp)
+    a, b = first, second
+    rp = replay if replay is not None else replay_of(a, b)
 
-    def at(st: Any) -> str:
-        return "{" + ", ".join(f"{x}↦{d}" for x, d in st.node_map.items()) + "}"
+    def at(st: Any) -> str:  # the hooks determine the match (G-map regularity)
+        hooks = [h for h in st.scheme.hooks if h in st.node_map] or list(st.node_map)
+        return "{" + ", ".join(f"{x}↦{st.node_map[x]}" for x in hooks) + "}"
 
-    draw_gmap(a.G, axes[0], title=f"{a.name} at {at(a)}", highlight=a.node_map.values(), pos=key)
-    draw_gmap(b.G, axes[1], title=f"{b.name} at {at(b)}", highlight=b.node_map.values(), pos=key)
-    rp = cp.replay
+    draw_gmap(a.G, axes[0], title=f"{a.name} at {at(a)}", highlight=a.node_map.values())
+    draw_gmap(b.G, axes[1], title=f"{b.name} at {at(b)}", highlight=b.node_map.values())
     fails = list(rp.failures)
-    for ax, H, title in (
+    for ax, H, sub in (
         (axes[2], rp.H12, f"{a.name}, then {b.name}"),
         (axes[3], rp.H21, f"{b.name}, then {a.name}"),
     ):
         if H is not None:
-            draw_gmap(H, ax, title=title, pos=key)
+            draw_gmap(H, ax, title=sub, names=False)
         else:
-            ax.set_title(title)
+            ax.set_title(sub)
             ax.axis("off")
             msg = fails.pop(0) if fails else "impossible"
-            ax.text(0.5, 0.5, _wrap(msg, 34), ha="center", va="center", fontsize=9, wrap=True)
-    why = "; ".join(dict.fromkeys(str(v.clause) for v in cp.violations))
-    fig.suptitle(f"{a.name} × {b.name}: {cp.kind}, {cp.outcome} ({why})", fontsize=12, y=0.99)
+            ax.text(0.5, 0.5, _wrap(msg, 34), ha="center", va="center", fontsize=9)
+    if title is None:
+        verdict = "independent" if not independence_violations(a, b) else "not independent"
+        title = f"{a.name} × {b.name}: {verdict}, {rp.outcome}"
+    fig.suptitle(title, fontsize=12, y=0.99)
     return fig
+
+
+def save_picture(fig: Any, path: Any) -> Any:
+    """Write a figure of this module to *path* (``.svg``, ``.png``, ``.pdf``; folders
+    created); return the path.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from gmaprewrite.checks.critical_pairs import conflict_matrix
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> cm = conflict_matrix(load_library(), 1, names=["red_face"])
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     save_picture(draw_conflict_matrix(cm), os.path.join(tmp, "m", "m.png")).name
+    'm.png'
+    """
+    from pathlib import Path
+
+    from . import _common
+
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    _common.save_figure(fig, p)
+    return p
 
 
 def _wrap(text: str, width: int) -> str:
