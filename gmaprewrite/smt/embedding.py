@@ -45,7 +45,7 @@ from ..errors import GmapRewriteError, SolverError
 from ..gmap.constraints import _as_embedding
 from ..gmap.embedding import embedded_gmap_violations
 from ..gmap.orbit_type import Embedding
-from .encoding import BoundedGMap, Values
+from .encoding import BoundedGMap, Values, _raw_eq, _raw_implies
 from .limits import check_clock
 from .model import Sym
 from .results import Counterexample, Proved, Unknown, Verdict, with_note
@@ -108,7 +108,7 @@ class EmbeddingEncoding:
                 for u in range(M.N):
                     check_clock()
                     for v in range(u + 1, M.N):
-                        self._constraints.append(z3.Implies(M.E(i, u, v), p[u] == p[v]))
+                        self._constraints.append(_raw_implies(M.E(i, u, v), _raw_eq(p[u], p[v])))
         else:
             f = z3.Function(f"lab_{name}_{id(self)}", M.sort, S)
             d = z3.Const("d", M.sort)

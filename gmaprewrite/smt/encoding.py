@@ -146,6 +146,44 @@ def _axioms_small(N: int, n: int, width: int) -> tuple[tuple, dict, dict, dict]:
     return _axioms(N, n, width)
 
 
+# -- raw constructors: the axioms are tens of thousands of terms, and z3's Python
+# operators coerce and sort-check each argument (two thirds of the building time)
+def _raw_eq(a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef:
+    ctx = a.ctx
+    return z3.BoolRef(z3.Z3_mk_eq(ctx.ref(), a.as_ast(), b.as_ast()), ctx)
+
+
+def _raw_implies(a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef:
+    ctx = a.ctx
+    return z3.BoolRef(z3.Z3_mk_implies(ctx.ref(), a.as_ast(), b.as_ast()), ctx)
+
+
+def _raw_and(xs: list[z3.BoolRef]) -> z3.BoolRef:
+    ctx = xs[0].ctx
+    arr = (z3.Ast * len(xs))(*(x.as_ast() for x in xs))
+    return z3.BoolRef(z3.Z3_mk_and(ctx.ref(), len(xs), arr), ctx)
+
+
+def _raw_or(xs: list[z3.BoolRef]) -> z3.BoolRef:
+    ctx = xs[0].ctx
+    arr = (z3.Ast * len(xs))(*(x.as_ast() for x in xs))
+    return z3.BoolRef(z3.Z3_mk_or(ctx.ref(), len(xs), arr), ctx)
+
+
+def _raw_ult(a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef:
+    ctx = a.ctx
+    return z3.BoolRef(z3.Z3_mk_bvult(ctx.ref(), a.as_ast(), b.as_ast()), ctx)
+
+
+def _raw_exactly_one(xs: list[z3.BoolRef]) -> z3.BoolRef:
+    import ctypes
+
+    ctx = xs[0].ctx
+    arr = (z3.Ast * len(xs))(*(x.as_ast() for x in xs))
+    ones = (ctypes.c_int * len(xs))(*([1] * len(xs)))
+    return z3.BoolRef(z3.Z3_mk_pbeq(ctx.ref(), len(xs), arr, ones, 1), ctx)
+
+
 def _axioms(N: int, n: int, width: int) -> tuple[tuple, dict, dict, dict]:
     E: dict[tuple[int, int, int], z3.BoolRef] = {}
     P: dict[tuple[int, int], z3.BitVecRef] = {}
@@ -163,9 +201,9 @@ def _axioms(N: int, n: int, width: int) -> tuple[tuple, dict, dict, dict]:
             p = z3.BitVec(f"P{i}_{u}", width)
             P[i, u] = p
             row = [E[i, u, v] for v in range(N)]
-            out.append(z3.PbEq([(b, 1) for b in row], 1))
+            out.append(_raw_exactly_one(row))
             for v in range(N):
-                out.append(row[v] == (p == bv(v, width)))
+                out.append(_raw_eq(row[v], _raw_eq(p, bv(v, width))))
     for i in range(n + 1):
         for j in range(i + 2, n + 1):
             for u in range(N):
@@ -173,9 +211,9 @@ def _axioms(N: int, n: int, width: int) -> tuple[tuple, dict, dict, dict]:
                 q = z3.BitVec(f"Q{i}{j}_{u}", width)
                 Q[i, j, u] = q
                 for v in range(N):
-                    out.append(z3.Implies(E[j, u, v], q == P[i, v]))
-                    out.append(z3.Implies(E[i, u, v], q == P[j, v]))
-    return (z3.And(out),), E, P, Q
+                    out.append(_raw_implies(E[j, u, v], _raw_eq(q, P[i, v])))
+                    out.append(_raw_implies(E[i, u, v], _raw_eq(q, P[j, v])))
+    return (_raw_and(out),), E, P, Q
 
 
 class BoundedGMap:

@@ -182,7 +182,15 @@ def run_each(
     >>> [(k, r) for k, r, _ in run_each([lambda: 1, lambda: time.sleep(5), lambda: 3], timeout=0.5)]
     [(0, 1), (1, Stopped(reason='time-out', seconds=0.5, detail='')), (2, 3)]
     """
-    ctx = multiprocessing.get_context("fork")
+    try:
+        ctx = multiprocessing.get_context("fork")
+    except ValueError:  # no fork (Windows): in this process, the encodings' clock only
+        for k, job in enumerate(jobs):
+            t0 = time.perf_counter()
+            with encoding_deadline(timeout):
+                value = job()
+            yield k, value, time.perf_counter() - t0
+        return
     k = 0
     while k < len(jobs):
         recv, send = ctx.Pipe(duplex=False)

@@ -62,6 +62,11 @@ from .encoding import (
     _disj_raw,
     _not_raw,
     _or_raw,
+    _raw_and,
+    _raw_eq,
+    _raw_implies,
+    _raw_or,
+    _raw_ult,
     _xor_raw,
     select,
 )
@@ -227,7 +232,7 @@ class SchemeEncoding:
                 check_clock()
                 for v in range(M.N):
                     if v != u:
-                        self.cons.append(z3.Implies(M.E(i, u, v), p[u] == p[v]))
+                        self.cons.append(_raw_implies(M.E(i, u, v), _raw_eq(p[u], p[v])))
         return p
 
     def _labels(self, emb: Embedding) -> None:
@@ -256,13 +261,14 @@ class SchemeEncoding:
         rank = {d: z3.BitVec(f"{prefix}_rank_{d}", w) for d in darts}
         inc: dict[int, list[tuple[int, Any]]] = {d: [] for d in darts}
         for (a, b), conds in edges.items():
-            c = conds[0] if len(conds) == 1 else z3.Or(conds)
-            self.cons.append(z3.Implies(c, cls[a] == cls[b]))
+            c = conds[0] if len(conds) == 1 else _raw_or(conds)
+            self.cons.append(_raw_implies(c, _raw_eq(cls[a], cls[b])))
             inc[a].append((b, c))
             inc[b].append((a, c))
         for d in darts:
-            opts = [z3.And(c, z3.ULT(rank[e], rank[d])) for e, c in inc[d]]
-            self.cons.append(z3.Or(cls[d] == M.val(d), *opts))
+            check_clock()
+            opts = [_raw_and([c, _raw_ult(rank[e], rank[d])]) for e, c in inc[d]]
+            self.cons.append(_raw_or([_raw_eq(cls[d], M.val(d)), *opts]))
         return cls
 
     def outside_ids(self, dims: tuple[int, ...]) -> dict[int, z3.ExprRef]:
