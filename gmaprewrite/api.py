@@ -55,7 +55,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import GmapRewriteError, MatchError, RuleError
+from .errors import GmapRewriteError, MatchError, RuleError, UnknownNameError, UnsafeRuleError
 from .gmap.store import GMap
 
 __all__ = [
@@ -223,7 +223,7 @@ def load_rules(spec: str | os.PathLike[str]) -> dict[str, Any]:
     ------
     FileFormatError
         A malformed file, with its line and column.
-    GmapRewriteError
+    UnknownNameError
         Neither a file nor a library name; the message lists the library files.
 
     Examples
@@ -261,7 +261,12 @@ def load_rules(spec: str | os.PathLike[str]) -> dict[str, Any]:
     for name in (text, text + ORULE_SUFFIX):
         if name in ofiles:
             return dict(load_orbit_library_file(name))
-    raise GmapRewriteError(
+    if text.endswith(ORULE_SUFFIX):
+        raise UnknownNameError(
+            f"{text}: no such orbit-rule file (nor a library file: {', '.join(ofiles)}, or "
+            f"'{ORBIT_LIBRARY}' for all)"
+        )
+    raise UnknownNameError(
         f"{text}: no such rule file (nor a library file: {', '.join(files)}, or "
         f"'{LIBRARY}' for all; orbit-rule files: {', '.join(ofiles)}, or "
         f"'{ORBIT_LIBRARY}' for all)"
@@ -426,10 +431,10 @@ def _names(M: GMap, hooks: Mapping[Hashable, int]) -> dict[Hashable, Hashable]:
     return {h: M.name(d) for h, d in hooks.items()}
 
 
-def _unsafe_message(name: str, exc: GmapRewriteError) -> RuleError:
-    return RuleError(
-        f"{name} was not applied: the rule breaks the conditions of Theorem 1 for orbit "
-        "variables (check=False applies it anyway; the result is then validated)",
+def _unsafe_message(name: str, exc: GmapRewriteError) -> UnsafeRuleError:
+    return UnsafeRuleError(
+        f"orbit rule {name!r} breaks the conditions of Theorem 1 for orbit variables; "
+        "applied unchecked, its result is validated and refused if it is not a G-map",
         exc.violations,
     )
 
@@ -445,9 +450,9 @@ def _require_safe_orbit_rule(rule: Any) -> None:
     rep = _orbit_report(rule)
     if not rep.safe:
         failed = sorted({v.label for v in rep.verdicts if not v.ok})
-        raise RuleError(
-            f"{rule.name} was not applied: the rule fails {', '.join(failed)} "
-            "(check=False applies it anyway; the result is then validated)",
+        raise UnsafeRuleError(
+            f"orbit rule {rule.name!r} fails {', '.join(failed)}; applied unchecked, its "
+            "result is validated and refused if it is not a G-map",
             rep.violations,
         )
 
@@ -532,16 +537,45 @@ def apply(
             rule, M, at=_names(M, hooks), created=a.added.tolist(),
             deleted=a.deleted.tolist(), undo=undo,
         )  # fmt: skip
-    from .engine import Engine
 
-    eng = Engine(M, history=1, checks=check, check_overlap=check)
-    a = eng.apply(rule, hooks, P)
+    eng, a = _engine_apply(rule, M, hooks, P, check)
     if not check:
         _refuse_broken(rule, M, lambda: eng.undo(1))
     return Application(
         rule, M, at=_names(M, hooks), created=a.created, deleted=a.deleted,
         relabelled=a.relabelled, undo=lambda: eng.undo(1),
     )  # fmt: skip
+
+
+def _engine_apply(
+    rule: Any, M: GMap, hooks: Mapping[Hashable, int], P: Mapping[str, Any], check: bool
+) -> tuple[Any, Any]:
+    """One application of a rule scheme by the engine, with the front door's checks:
+    the rule must pass Theorems 1 and 4, and an overlapping match is refused only when
+    the overlap is harmful (:func:`gmaprewrite.checks.is_safe_match`, as the literal
+    :func:`~gmaprewrite.checks.apply_checked` decides); a harmless overlap is applied
+    with the literal propagation of Defs 10–11 (clashes detected)."""
+    from .engine import Engine, OverlapError
+    from .errors import UnsafeRuleError
+
+    eng = Engine(M, history=1, checks=check, check_overlap=check)
+    try:
+        return eng, eng.apply(rule, hooks, P)
+    except UnsafeRuleError as exc:
+        raise UnsafeRuleError(
+            f"{exc.message.split(';')[0]}; applied unchecked it runs in safe mode (a clash "
+            "is refused per application)",
+            exc.violations,
+        ) from None
+    except OverlapError:
+        from .checks import is_safe_match
+        from .gmap import GMapGraph
+
+        G = GMapGraph(M.to_graph(), M.n, M.embeddings)
+        if not is_safe_match(rule, G, _names(M, hooks)):
+            raise
+    eng = Engine(M, history=1, checks=True, check_overlap=False)
+    return eng, eng.apply(rule, hooks, P)
 
 
 def _refuse_broken(rule: Any, M: GMap, undo: Callable[[], Any]) -> None:

@@ -28,13 +28,23 @@ all). ``check``, ``apply``, ``verify`` and ``draw`` dispatch on the kind.
 reads (with the ``mesh`` extra), or a built-in object ``example:two_faces``,
 ``example:four_faces``, ``example:two_triangles``, ``example:springs``.
 
+Every command takes ``--json`` (real JSON values: numbers, lists, dart names) except
+``verify``, whose report is text.  Output files (``-o``, ``verify --out``) are written to
+a temporary file beside the target and renamed over it when complete: a failure leaves
+the previous file intact; replacing an existing file is said on stdout; an empty ``-o``
+is refused.  A closed pipe (``gmaprewrite … | head -1``) ends the command quietly.
+Meshes are read as they are: non-orientable and bordered surfaces are G-maps
+(``info --orientable`` requires orientability).
+
 Exit codes
 ----------
 0
     ok (the rules are safe, the application succeeded, the map is valid);
 1
-    a condition is violated: a check fails, a counterexample was found, the rule cannot
-    be applied at that match, the result or the object is not a valid embedded G-map;
+    a condition is violated: a check fails, a counterexample was found, the rule does
+    not match at the darts given (the message says why: e.g. two nodes would be one
+    dart, a dart is on a border) or cannot be applied there, the result or the object
+    is not a valid embedded G-map;
 2
     bad input: unreadable file (the message names file, line and column), unknown rule,
     dart or parameter, bad option;
@@ -53,7 +63,6 @@ from __future__ import annotations
 import argparse
 import difflib
 import json
-import re
 import sys
 from collections.abc import Callable, Hashable, Mapping, Sequence
 from fractions import Fraction
@@ -109,37 +118,39 @@ class CommandError(Exception):
 
 # -- inputs ----------------------------------------------------------------------------------
 def load_rules_arg(spec: str) -> tuple[dict[str, Any], str]:
-    """The rule schemes of a ``.rules`` path or of a library file name, and its label.
+    """The rules of *spec* — a ``.rules`` or ``.orules`` path, or a library file name —
+    and its label (:func:`gmaprewrite.load_rules`: both kinds of rules alike).
 
     Examples
     --------
     >>> rules, label = load_rules_arg("springs")            # a library file, suffix optional
     >>> label, list(rules)[:2]
     ('library springs.rules', ['stretch_spring', 'shear_spring_isotropic'])
-    >>> len(load_rules_arg("library")[0])
-    32
+    >>> rules, label = load_rules_arg("modeller2d")
+    >>> label, list(rules)[:2]
+    ('library modeller2d.orules', ['triangulate', 'triangulate_color'])
+    >>> len(load_rules_arg("library")[0]), len(load_rules_arg("orbit-library")[0])
+    (32, 33)
     """
-    from .schemes.library import library_files, load_library, load_library_file
-    from .schemes.rulefile import load_rules_file
+    from . import api
+    from .errors import UnknownNameError
 
     p = Path(spec)
-    if p.exists():
-        if p.is_dir():
-            raise CommandError(f"{spec}: is a folder, not a rule file")
-        return load_rules_file(p), str(p)
-    files = library_files()
-    if spec == "library":
-        return load_library(), "library"
-    for name in (spec, spec + RULE_SUFFIX):
-        if name in files:
-            return load_library_file(name), f"library {name}"
-    known = ", ".join(files)
+    if spec and p.exists():
+        return api.load_rules(spec), str(p)
+    try:
+        rules = api.load_rules(spec)
+    except UnknownNameError as exc:
+        raise CommandError(exc.message) from None
+    if spec in (api.LIBRARY, api.ORBIT_LIBRARY):
+        return rules, spec
     from .orbitrules.library import library_files as orbit_files
+    from .schemes.library import library_files
 
-    raise CommandError(
-        f"{spec}: no such rule file (nor a library file: {known}, or 'library' for all; "
-        f"orbit-rule files: {', '.join(orbit_files())}, or '{ORBIT_LIBRARY}' for all)"
-    )
+    for name in (spec, spec + RULE_SUFFIX, spec + ORULE_SUFFIX):
+        if name in library_files() or name in orbit_files():
+            return rules, f"library {name}"
+    return rules, spec  # pragma: no cover - load_rules refused anything else
 
 
 def is_orules_arg(spec: str) -> bool:
@@ -151,54 +162,17 @@ def is_orules_arg(spec: str) -> bool:
     >>> is_orules_arg("modeller2d"), is_orules_arg("x.orules"), is_orules_arg("paper.rules")
     (True, True, False)
     """
-    if spec.endswith(ORULE_SUFFIX) or spec == ORBIT_LIBRARY:
-        return True
-    if Path(spec).exists():
-        return False
-    from .orbitrules.library import library_files
+    from . import api
 
-    files = library_files()
-    return spec in files or spec + ORULE_SUFFIX in files
-
-
-def load_orules_arg(spec: str) -> tuple[dict[str, Any], str]:
-    """The orbit rules of a ``.orules`` path or of an orbit-library file name, and its label.
-
-    Examples
-    --------
-    >>> rules, label = load_orules_arg("modeller2d")
-    >>> label, list(rules)[:2]
-    ('library modeller2d.orules', ['triangulate', 'triangulate_color'])
-    >>> len(load_orules_arg("orbit-library")[0])
-    33
-    """
-    from .orbitrules.library import library_files, load_orbit_library, load_orbit_library_file
-    from .orbitrules.text import load_orules_file
-
-    p = Path(spec)
-    if p.exists():
-        if p.is_dir():
-            raise CommandError(f"{spec}: is a folder, not a rule file")
-        return load_orules_file(p), str(p)
-    if spec == ORBIT_LIBRARY:
-        return dict(load_orbit_library()), ORBIT_LIBRARY
-    files = library_files()
-    for name in (spec, spec + ORULE_SUFFIX):
-        if name in files:
-            return dict(load_orbit_library_file(name)), f"library {name}"
-    raise CommandError(
-        f"{spec}: no such orbit-rule file (nor a library file: {', '.join(files)}, "
-        f"or '{ORBIT_LIBRARY}' for all)"
-    )
+    return api._is_orules_spec(spec)
 
 
 def load_any_rules_arg(spec: str) -> tuple[dict[str, Any], str, bool]:
-    """``(rules, label, orbit)``: the rules of *spec*, dispatching on its kind —
-    :func:`load_orules_arg` for orbit-rule files (``orbit`` is True), else
-    :func:`load_rules_arg`."""
-    if is_orules_arg(spec):
-        return (*load_orules_arg(spec), True)
-    return (*load_rules_arg(spec), False)
+    """``(rules, label, orbit)``: :func:`load_rules_arg` and whether they are orbit rules."""
+    rules, label = load_rules_arg(spec)
+    from . import api
+
+    return rules, label, any(api.is_orbit_rule(r) for r in rules.values())
 
 
 def pick_rule(rules: Mapping[str, Any], name: str | None, where: str) -> Any:
@@ -365,26 +339,26 @@ def _params(scheme: Any, given: Sequence[str]) -> dict[str, Any]:
     return out
 
 
-def _dart(G: Any, text: str) -> Hashable:
-    if G.has_node(text):
-        return text
-    if text.lstrip("-").isdigit() and G.has_node(int(text)):
+def _dart(M: Any, text: str) -> int:
+    """The dart of ``--at``: a dart name of the object, else a dart index."""
+    try:
+        return M.dart(text)
+    except GmapRewriteError:
+        pass
+    if text.isdigit() and M.is_dart(int(text)):
         return int(text)
-    sample = ", ".join(str(d) for d in list(G.nodes)[:8])
+    sample = ", ".join(str(M.name(d)) for d in M.darts()[:8].tolist())
     raise CommandError(f"--at {text}: the object has no dart {text!r} (its darts: {sample}, …)")
 
 
-def _hooks(
-    scheme: Any,
-    G: Any,
-    given: Sequence[str],
-    is_node: Callable[[str], bool] | None = None,
-) -> dict[Hashable, Hashable]:
-    """The hook darts of ``--at`` (*G* the literal graph of the object); *is_node* tells
-    the nodes of L (default: ``scheme.L.has_node``)."""
-    is_node = is_node or scheme.L.has_node
-    hooks = list(scheme.hooks)
-    named: dict[Hashable, Hashable] = {}
+def _hooks(rule: Any, M: Any, given: Sequence[str]) -> dict[Hashable, int]:
+    """The hook darts of ``--at`` as ``{hook node: dart index}``, for both kinds of rules
+    (``NODE=DART`` names a node of the rule's left-hand side)."""
+    from . import api
+
+    left = rule.left if api.is_orbit_rule(rule) else rule.L.nodes
+    hooks = list(rule.hooks)
+    named: dict[Hashable, int] = {}
     plain: list[str] = []
     for item in given:
         for piece in item.split(","):
@@ -393,24 +367,24 @@ def _hooks(
                 continue
             node, eq, dart = piece.partition("=")
             if eq:
-                if not is_node(node):
+                if node not in left:
                     raise CommandError(
-                        f"--at {piece}: {node!r} is not a node of L of {scheme.name!r}"
+                        f"--at {piece}: {node!r} is not a node of L of {rule.name!r}"
                     )
-                named[node] = _dart(G, dart)
+                named[node] = _dart(M, dart)
             else:
                 plain.append(piece)
     free = [h for h in hooks if h not in named]
     if plain and len(plain) != len(free):
         raise CommandError(
-            f"rule {scheme.name!r} has hook(s) {', '.join(map(str, hooks))}: give one dart per "
+            f"rule {rule.name!r} has hook(s) {', '.join(map(str, hooks))}: give one dart per "
             f"hook with --at (or NODE=DART); {len(plain)} given"
         )
     for h, d in zip(free, plain):
-        named[h] = _dart(G, d)
+        named[h] = _dart(M, d)
     if not named:
         raise CommandError(
-            f"say where to apply {scheme.name!r}: --at DART for its hook(s) "
+            f"say where to apply {rule.name!r}: --at DART for its hook(s) "
             f"{', '.join(map(str, hooks))}"
         )
     return named
@@ -421,6 +395,20 @@ def _cmd_tour(args: argparse.Namespace) -> int:
     from .tour import run_tour
 
     report = run_tour(args.out)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "verdicts": dict(report.verdicts),
+                    "failures": list(report.failures()),
+                    "report": str(report.report),
+                    "html": str(report.html),
+                },
+                indent=2,
+                ensure_ascii=False,
+            )
+        )
+        return EXIT_OK if not report.failures() else EXIT_VIOLATION
     width = max((len(k) for k in report.verdicts), default=10)
     for item, verdict in report.verdicts.items():
         print(f"{item:{width}s}  {verdict}")
@@ -429,154 +417,144 @@ def _cmd_tour(args: argparse.Namespace) -> int:
     return EXIT_OK if not report.failures() else EXIT_VIOLATION
 
 
-def check_rules_report(rules: Mapping[str, Any]) -> Any:
-    """The :class:`gmaprewrite.checks.Report` on these rules (Theorems 1, 2, 4, Lemma 2)."""
-    from .checks import check_rules
-
-    return check_rules(rules)
-
-
-def check_orules_report(rules: Mapping[str, Any]) -> Any:
-    """The :class:`gmaprewrite.checks.Report` on these orbit rules: per rule, the
-    orbit-variable conditions implying Theorem 1 (the published conditions, decided by
-    symbolic walks), the expression-consistency conditions E1–E4 per embedding, and a
-    warning for explicit L arcs that only special orbits match.
-
-    Examples
-    --------
-    >>> rep = check_orules_report(load_orules_arg("modeller2d")[0])
-    >>> rep.safe, str(rep["triangulate"]).splitlines()[:3]
-    (True, ['triangulate: safe (dimension 2; pos, col)', '  Thm 1 orbit words     pass', '  E1-E4 pos             pass'])
-    """
-    from .checks.report import Report, RuleReport, Verdict
-    from .orbitrules.conditions import matching_violations, topological_violations
-    from .orbitrules.consistency import embedding_violations
-
-    out = []
-    for name, rule in rules.items():
-        top = tuple(topological_violations(rule))
-        verdicts = [Verdict("Thm 1 orbit words", None, "fail" if top else "pass", top)]
-        emb = embedding_violations(rule)
-        names = [e.name for e in rule.embeddings]
-        for e in names:
-            mine = tuple(v for v in emb if dict(v.details).get("embedding") == e)
-            verdicts.append(Verdict("E1-E4", e, "fail" if mine else "pass", mine))
-        rest = tuple(v for v in emb if dict(v.details).get("embedding") not in names)
-        if rest:
-            verdicts.append(Verdict("E1-E4", None, "fail", rest))
-        if not names:
-            verdicts.append(Verdict("E1-E4", None, "skip", note="no embedding"))
-        match = tuple(matching_violations(rule))
-        if match:
-            verdicts.append(
-                Verdict("L matching", None, "warn", match, note="L matches special orbits only")
-            )
-        out.append(RuleReport(name, "orbit rule", rule.dimension, tuple(names), tuple(verdicts)))
-    return Report(tuple(out))
-
-
 def _cmd_check(args: argparse.Namespace) -> int:
+    from . import api
+
     # file errors first: exit 2 with file:line:col
-    rules, where, orbit = load_any_rules_arg(args.rules)
+    rules, where = load_rules_arg(args.rules)
     if args.rule:
         rules = {name: pick_rule(rules, name, where) for name in args.rule}
-    report = check_orules_report(rules) if orbit else check_rules_report(rules)
+    report = api.check(rules)
     print(report.to_json() if args.json else str(report))
     return EXIT_OK if report.safe else EXIT_VIOLATION
 
 
 def _cmd_apply(args: argparse.Namespace) -> int:
-    from .checks import apply_checked
-    from .errors import DerivationError, InstantiationError, MatchError, UnsafeRuleError
-    from .gmap.store import GMap
+    """``apply``: :func:`gmaprewrite.apply` for both kinds of rules (``--unchecked`` is
+    ``check=False``), in place on the object's store; the input is validated once."""
+    from . import api
+    from .errors import MatchError, NotAGMapError, UnsafeRuleError
 
-    if args.output:
-        output_kind(Path(args.output))  # a bad -o is bad input: exit 2 before any work
-    rules, where, orbit = load_any_rules_arg(args.rules)
-    scheme = pick_rule(rules, args.rule, where)
-    if orbit:
-        return _apply_orbit_rule(args, scheme)
+    out = _output_path(args.output)  # a bad -o is bad input: exit 2 before any work
+    rules, where, _orbit = load_any_rules_arg(args.rules)
+    rule = pick_rule(rules, args.rule, where)
+    orbit = api.is_orbit_rule(rule)
     M = load_object(args.object)
-    _same_dimension(args, scheme, M.n, "rule")
+    _same_dimension(args, rule, M.n, "orbit rule" if orbit else "rule")
+    broken = M.validate(limit=20)
+    if broken:
+        raise CommandError(
+            f"{args.object}: not a valid embedded G-map: "
+            + str(NotAGMapError("Def 4 / Def 5 fail", broken))
+        )
+    if orbit:
+        from .orbitrules import for_map
+
+        typed = for_map(rule, M.embeddings)  # parameters in the map's sorts (point3D on 3D maps)
+    else:
+        typed = rule
+    params = _params(typed, args.param)
+    hooks = _hooks(rule, M, args.at)
+    at = _at({h: M.name(d) for h, d in hooks.items()})
+    squares = None
+    if out is not None and args.squares and output_kind(out) == "picture":
+        # the two DPO squares exist only for the literal construction: built first
+        squares = _squares(rule, M, hooks, params)
+    darts_before = len(M)
     try:
-        G = literal_map(M)
-    except GmapRewriteError as exc:
-        raise CommandError(f"{args.object}: not a valid embedded G-map: {exc}") from None
-    params = _params(scheme, args.param)
-    hooks = _hooks(scheme, G.graph, args.at)
-    try:
-        checked = apply_checked(scheme, G, hooks, params=params, unchecked=args.unchecked)
-        app = checked.application
-        if checked.broken:
-            print(
-                f"gmaprewrite: unchecked application of {scheme.name} broke the map:\n"
-                + "\n".join(f"  - {v}" for v in checked.broken),
-                file=sys.stderr,
-            )
-            return EXIT_VIOLATION
+        app = api.apply(rule, M, hooks, params, check=not args.unchecked)
     except MatchError as exc:
-        raise CommandError(f"{scheme.name} does not match there: {exc}") from None
-    except (InstantiationError, DerivationError, UnsafeRuleError) as exc:
-        text, hint = str(exc), ""
-        if isinstance(exc, UnsafeRuleError):
-            # the library's message names the Python keyword; on the command line only
-            # the option means anything
-            text = str(UnsafeRuleError(_API_HINT.sub("", exc.message), exc.violations))
-            hint = "\n(use --unchecked to apply it anyway)"
+        print(f"gmaprewrite: {rule.name} does not match at {at}: {exc}", file=sys.stderr)
+        return EXIT_VIOLATION
+    except UnsafeRuleError as exc:  # refused by the checks: the option that skips them
         print(
-            f"gmaprewrite: {scheme.name} cannot be applied at {_at(hooks)}: {text}{hint}",
+            f"gmaprewrite: {rule.name} cannot be applied at {at}: {exc}\n"
+            "(use --unchecked to apply it anyway)",
             file=sys.stderr,
         )
         return EXIT_VIOLATION
-    try:
-        H = app.result()
     except GmapRewriteError as exc:
-        print(
-            f"gmaprewrite: the result of {scheme.name} is not a valid embedded G-map: {exc}",
-            file=sys.stderr,
-        )
+        print(f"gmaprewrite: {rule.name} cannot be applied at {at}: {exc}", file=sys.stderr)
         return EXIT_VIOLATION
-    _report_application(args, scheme.name, hooks, G, H, lambda: app.derivation)
-    if args.output and output_kind(Path(args.output)) != "picture":
-        _write_object(GMap.from_graph(H.graph, H.dimension, H.embeddings), Path(args.output))
-        print(f"written to {args.output}")
+    facts = {
+        "rule": rule.name,
+        "at": {str(h): _jsonable(M.name(d)) for h, d in hooks.items()},
+        "darts": len(M),
+        "cells": [int(c) for c in M.cell_counts()],
+        "added": len(app.created),
+        "removed": len(app.deleted),
+        "relabelled": app.relabelled,
+    }
+    if not args.json:
+        parts = [f"{facts['darts']} darts", f"cells {tuple(facts['cells'])}"]
+        if app.created:
+            parts.append(f"{len(app.created)} added")
+        if app.deleted:
+            parts.append(f"{len(app.deleted)} removed")
+        if app.relabelled is not None:
+            parts.append(f"{app.relabelled} darts relabelled")
+        print(f"{rule.name} applied at {at}: " + ", ".join(parts))
+    del darts_before
+    if out is not None:
+        facts["written"] = _write_output(args, M if squares is None else squares, out)
+    if args.json:
+        print(json.dumps(facts, indent=2, ensure_ascii=False))
     return EXIT_OK
 
 
-def _report_application(
-    args: argparse.Namespace,
-    name: str,
-    hooks: Mapping[Hashable, Hashable],
-    G: Any,
-    H: Any,
-    derivation: Callable[[], Any],
-) -> None:
-    """Print what an application of *name* changed from *G* to *H* (literal G-maps) and,
-    with a picture ``-o``, draw H (or the DPO squares: ``derivation()``)."""
-    from .gmap.topological import cell_counts
+def _jsonable(x: Any) -> Any:
+    """A dart name as JSON: ints and strings as they are, anything else as its text."""
+    if isinstance(x, (int, str)) and not isinstance(x, bool):
+        return x
+    return str(x)
 
-    old = G.graph
-    changed = sum(
-        1 for d in H.graph.nodes if old.has_node(d) and H.graph.node_label(d) != old.node_label(d)
-    )
-    added = sum(1 for d in H.graph.nodes if not old.has_node(d))
-    removed = sum(1 for d in old.nodes if not H.graph.has_node(d))
-    parts = [f"{len(H.graph.nodes)} darts", f"cells {cell_counts(H.graph, H.dimension)}"]
-    if added:
-        parts.append(f"{added} added")
-    if removed:
-        parts.append(f"{removed} removed")
-    parts.append(f"{changed} darts relabelled")
-    print(f"{name} applied at {_at(hooks)}: " + ", ".join(parts))
-    if args.output:
-        out = Path(args.output)
-        if output_kind(out) == "picture":
-            from . import draw
 
-            draw.save(
-                derivation() if args.squares else H, out, dpi=args.dpi, width=args.size
-            )
-            print(f"written to {out}")
+def _squares(rule: Any, M: Any, hooks: Mapping[Hashable, int], params: Mapping[str, Any]) -> Any:
+    """The literal derivation (two DPO squares) of *rule* at *hooks* on *M* (unchanged)."""
+    from . import api
+    from .gmap import GMapGraph
+
+    G = GMapGraph(M.to_graph(), M.n, M.embeddings)
+    named = {h: M.name(d) for h, d in hooks.items()}
+    if api.is_orbit_rule(rule):
+        from .orbitrules import apply_unfolded
+
+        return apply_unfolded(rule, G, named, params).derivation
+    from .checks import apply_checked
+
+    return apply_checked(rule, G, named, params, unchecked=True).application.derivation
+
+
+def _output_path(text: str | None) -> Path | None:
+    """``-o``: ``None`` when absent; the empty name and unknown formats are bad input."""
+    if text is None:
+        return None
+    if not text.strip():
+        raise CommandError("-o '': the output file name is empty")
+    out = Path(text)
+    output_kind(out)
+    if out.is_dir():
+        raise CommandError(f"-o {text}: is a folder, not a file to write")
+    return out
+
+
+def _write_output(args: argparse.Namespace, obj: Any, out: Path) -> str:
+    """Write *obj* (the map, or a derivation for ``--squares``) to *out* atomically —
+    an object file or a picture by the extension; say so, and say when an existing file
+    was replaced."""
+    from . import api
+
+    existed = out.exists()
+    if output_kind(out) == "picture":
+        from . import draw
+
+        draw.save(obj, out, dpi=args.dpi, width=args.size)
+    else:
+        api.write(obj, out)
+    note = " (replaced the previous file)" if existed else ""
+    if not getattr(args, "json", False):
+        print(f"written to {out}{note}")
+    return str(out)
 
 
 def _same_dimension(args: argparse.Namespace, rule: Any, n: int, kind: str) -> None:
@@ -587,67 +565,6 @@ def _same_dimension(args: argparse.Namespace, rule: Any, n: int, kind: str) -> N
         check_dimension(rule.name, rule.dimension, n, kind=kind)
     except DimensionError as exc:
         raise CommandError(f"{args.object}: {exc.message}") from None
-
-
-_ORBIT_API_HINT = re.compile(r"\s*\(pass unsafe=True[^)]*\)")
-
-
-def _apply_orbit_rule(args: argparse.Namespace, rule: Any) -> int:
-    """``apply`` for an orbit rule: one application by :func:`gmaprewrite.orbitrules.apply`
-    on the fast store (which undoes its writes when it fails)."""
-    from .errors import MatchError, RuleError
-    from .orbitrules import apply, for_map
-
-    M = load_object(args.object)
-    _same_dimension(args, rule, M.n, "orbit rule")
-    try:
-        G = literal_map(M)
-    except GmapRewriteError as exc:
-        raise CommandError(f"{args.object}: not a valid embedded G-map: {exc}") from None
-    typed = for_map(rule, M.embeddings)  # parameters in the map's sorts (point3D on 3D maps)
-    params = _params(typed, args.param)
-    hooks = _hooks(rule, G.graph, args.at, is_node=rule.left.__contains__)
-    try:
-        app = apply(
-            rule, M, {h: M.dart(d) for h, d in hooks.items()}, params, unsafe=args.unchecked
-        )
-    except MatchError as exc:
-        raise CommandError(f"{rule.name} does not match there: {exc}") from None
-    except GmapRewriteError as exc:
-        text, hint = str(exc), ""
-        if isinstance(exc, RuleError) and exc.violations:
-            msg = _ORBIT_API_HINT.sub("", exc.message).replace("; the engine refuses it", "")
-            text = str(RuleError(msg, exc.violations))
-            hint = "\n(use --unchecked to apply it anyway)"
-        print(
-            f"gmaprewrite: {rule.name} cannot be applied at {_at(hooks)}: {text}{hint}",
-            file=sys.stderr,
-        )
-        return EXIT_VIOLATION
-    del app
-    broken = M.validate()
-    if broken:
-        print(
-            f"gmaprewrite: unchecked application of {rule.name} broke the map:\n"
-            + "\n".join(f"  - {v}" for v in broken[:50]),
-            file=sys.stderr,
-        )
-        return EXIT_VIOLATION
-    H = literal_map(M)
-
-    def squares() -> Any:
-        from .orbitrules import apply_unfolded
-
-        return apply_unfolded(rule, G, hooks, params).derivation
-
-    _report_application(args, rule.name, hooks, G, H, squares)
-    if args.output and output_kind(Path(args.output)) != "picture":
-        _write_object(M, Path(args.output))
-        print(f"written to {args.output}")
-    return EXIT_OK
-
-
-_API_HINT = re.compile(r";?\s*pass unchecked=True to apply it anyway")
 
 
 def _at(hooks: Mapping[Hashable, Hashable]) -> str:
@@ -703,17 +620,6 @@ def output_kind(out: Path) -> str:
         f"-o {out}: {what}; accepted: {' '.join(OBJECT_OUTPUTS)} (objects), "
         f"{' '.join(PICTURE_OUTPUTS)} (pictures), {mesh_text}"
     )
-
-
-def _write_object(M: Any, out: Path) -> None:
-    from .gmap import io as gio
-
-    if output_kind(out) == "object":
-        gio.write(M, out)
-        return
-    from .interop import write_mesh
-
-    write_mesh(M, out)
 
 
 def _cmd_verify(args: argparse.Namespace) -> int:
@@ -1121,43 +1027,39 @@ def _positive_float(text: str) -> float:
 
 
 def _cmd_draw(args: argparse.Namespace) -> int:
-    from . import draw
+    from . import api, draw
 
-    out = Path(args.output)
+    out = _output_path(args.output)
+    assert out is not None
     draw._common.picture_format(out)  # bad extension: exit 2 before any work
     target = args.file
-    is_rules = target.endswith(RULE_SUFFIX) or (
+    is_rules = target.endswith((RULE_SUFFIX, ORULE_SUFFIX)) or (
         not Path(target).exists() and not target.startswith("example:")
     )
     opts: dict[str, Any] = {}
-    if (args.on or args.at) and not is_orules_arg(target):
-        raise CommandError("--on and --at only go with an orbit-rule file (.orules)")
-    if is_orules_arg(target):
-        rules, where = load_orules_arg(target)
-        rule = pick_rule(rules, args.rule, where)
-        if not args.on:
-            raise CommandError(
-                f"{rule.name!r} is an orbit rule: its nodes stand for whole orbits, so it is "
-                "drawn through its unfolding at a match — add --on OBJECT_FILE --at DART "
-                f"(e.g. draw {target} {rule.name} --on example:two_faces --at a -o x.svg); "
-                "objects and rule schemes (.rules) are drawn as they are"
-            )
-        from .orbitrules import unfold
-
-        M = load_object(args.on)
-        try:
-            G = literal_map(M)
-        except GmapRewriteError as exc:
-            raise CommandError(f"{args.on}: not a valid embedded G-map: {exc}") from None
-        hooks = _hooks(rule, G.graph, args.at, is_node=rule.left.__contains__)
-        fig = draw.draw_rule(unfold(rule, G, hooks).scheme, names=not args.no_names)
-    elif is_rules:
+    if is_rules:
         rules, where = load_rules_arg(target)
-        scheme = pick_rule(rules, args.rule, where)
-        fig = draw.draw_rule(scheme, names=not args.no_names)
+        rule = pick_rule(rules, args.rule, where)
+        if not api.is_orbit_rule(rule):
+            if args.on or args.at:
+                raise CommandError("--on and --at only go with an orbit-rule file (.orules)")
+            fig = api.draw(rule, names=not args.no_names)
+        else:
+            if not args.on:
+                raise CommandError(
+                    f"{rule.name!r} is an orbit rule: its nodes stand for whole orbits, so it "
+                    "is drawn through its unfolding at a match — add --on OBJECT_FILE --at DART "
+                    f"(e.g. draw {target} {rule.name} --on example:two_faces --at a -o x.svg); "
+                    "objects and rule schemes (.rules) are drawn as they are"
+                )
+            M = load_object(args.on)
+            hooks = _hooks(rule, M, args.at)
+            fig = api.draw(rule, on=M, at=hooks, names=not args.no_names)
     else:
         if args.rule:
             raise CommandError(f"{target} is an object: RULE only goes with a rule file")
+        if args.on or args.at:
+            raise CommandError("--on and --at only go with an orbit-rule file (.orules)")
         M = load_object(target)
         G = M.to_graph()
         if args.quotient:
@@ -1175,38 +1077,76 @@ def _cmd_draw(args: argparse.Namespace) -> int:
             fig = draw.draw_gmap(G, names=not args.no_names, **opts)
     if args.size is not None:
         draw.display.resize(fig, args.size)
+    existed = out.exists()
     draw._common.save_figure(fig, out, dpi=args.dpi)
-    print(f"written to {out}")
+    if args.json:
+        print(json.dumps({"written": str(out), "replaced": existed}))
+    else:
+        print(f"written to {out}" + (" (replaced the previous file)" if existed else ""))
     return EXIT_OK
 
 
+def _distinct_values(M: Any, name: str) -> tuple[int, int]:
+    """``(labelled darts, distinct values)`` of one embedding, on the raw columns
+    (numeric storage: ``numpy.unique`` on the columns; objects: a set of the values)."""
+    import numpy as np
+
+    data, defined = M.values(name)
+    live = np.zeros(defined.shape[0], dtype=bool)
+    live[M.darts()] = True
+    sel = defined & live
+    labelled = int(sel.sum())
+    if data.ndim == 2:
+        cols = data[:, sel]
+        distinct = int(np.unique(cols.T, axis=0).shape[0]) if labelled else 0
+    else:
+        distinct = len({repr(v) for v in data[sel].tolist()})
+    return labelled, distinct
+
+
 def map_info(M: Any) -> dict[str, Any]:
-    """The facts ``info`` prints, as a JSON-friendly dict."""
+    """The facts ``info`` prints, as a JSON-friendly dict (numbers, lists, booleans).
+
+    Examples
+    --------
+    >>> from gmaprewrite.gmap.build import mobius
+    >>> info = map_info(mobius(5))
+    >>> info["euler characteristic"], info["orientable"], info["border edges"], info["valid"]
+    (0, False, 10, True)
+    """
+    import numpy as np
+
     n = M.n
     counts = M.cell_counts()
     names = ["vertices", "edges", "faces", "volumes"]
     cells = {names[i] if i < len(names) else f"{i}-cells": int(c) for i, c in enumerate(counts)}
     violations = M.validate(total=False)
     embs = []
-    live = M.darts()
+    storage = M.storage()
     for e in M.embeddings:
-        labelled = sum(1 for d in live.tolist() if M.is_labelled(d, e.name))
-        values = {repr(M.label(d, e.name)) for d in live.tolist() if M.is_labelled(d, e.name)}
+        labelled, distinct = _distinct_values(M, e.name)
         embs.append(
             {
                 "name": e.name,
                 "orbit": str(e.orbit),
                 "sort": e.sort,
-                "storage": M.storage().get(e.name),
+                "storage": storage.get(e.name),
                 "labelled darts": labelled,
                 "total": labelled == len(M),
-                "distinct values": len(values),
+                "distinct values": distinct,
             }
         )
     try:
         orientable: bool | None = bool(M.is_orientable())
     except GmapRewriteError:
         orientable = None
+    border = M.border_darts(n) if n >= 1 else np.zeros(0, dtype=np.int64)
+    if n >= 1 and border.size:
+        ids = M.orbit_ids((*range(n - 1), n))  # the (n-1)-cells: ⟨0 … n−2, n⟩
+        border_cells = int(np.unique(ids[border]).size)
+    else:
+        border_cells = 0
+    key = f"border {names[n - 1] if 1 <= n <= len(names) else f'{n - 1}-cells'}"
     return {
         "dimension": n,
         "darts": len(M),
@@ -1214,6 +1154,7 @@ def map_info(M: Any) -> dict[str, Any]:
         "euler characteristic": int(M.euler_characteristic()) if n >= 2 else None,
         "components": int(M.component_count()),
         "border darts": {f"α{i}": int(M.border_darts(i).size) for i in range(n + 1)},
+        key: border_cells,
         "closed": bool(M.is_closed()),
         "orientable": orientable,
         "valid": not violations,
@@ -1225,6 +1166,12 @@ def map_info(M: Any) -> dict[str, Any]:
 def _cmd_info(args: argparse.Namespace) -> int:
     M = load_object(args.object)
     info = map_info(M)
+    if args.orientable and info["orientable"] is False:
+        print(
+            f"gmaprewrite info: {args.object} is not orientable (--orientable requires it)",
+            file=sys.stderr,
+        )
+        return EXIT_VIOLATION
     if args.json:
         print(json.dumps({"object": args.object, **info}, indent=2, ensure_ascii=False))
     else:
@@ -1236,6 +1183,9 @@ def _cmd_info(args: argparse.Namespace) -> int:
         print(f"  connected components: {info['components']}")
         border = ", ".join(f"{k}: {v}" for k, v in info["border darts"].items())
         print(f"  border darts: {border}{' (closed)' if info['closed'] else ''}")
+        for k, v in info.items():
+            if k.startswith("border ") and k != "border darts" and v:
+                print(f"  {k}: {v}")
         if info["orientable"] is not None:
             print(f"  orientable: {'yes' if info['orientable'] else 'no'}")
         if info["embeddings"]:
@@ -1320,6 +1270,7 @@ def build_parser() -> argparse.ArgumentParser:
         ["gmaprewrite tour", "gmaprewrite tour --out /tmp/tour"],
     )
     tour.add_argument("--out", default="tour-report", help="output folder (default: tour-report)")
+    tour.add_argument("--json", action="store_true", help="print the verdicts as JSON")
     tour.set_defaults(func=_cmd_tour)
 
     check = add(
@@ -1396,6 +1347,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="with a picture output, draw the two DPO squares instead of H",
     )
     _picture_options(apply)
+    apply.add_argument(
+        "--json", action="store_true", help="print what changed as JSON (and no other text)"
+    )
     apply.set_defaults(func=_cmd_apply)
 
     verify = add(
@@ -1505,6 +1459,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="darts as segments (default) or darts as nodes",
     )
     _picture_options(drw)
+    drw.add_argument("--json", action="store_true", help="print the file written as JSON")
     drw.set_defaults(func=_cmd_draw)
 
     info = add(
@@ -1516,7 +1471,13 @@ def build_parser() -> argparse.ArgumentParser:
         ["gmaprewrite info mesh.off", "gmaprewrite info example:four_faces --json"],
     )
     info.add_argument("object", metavar="OBJECT_FILE")
-    info.add_argument("--json", action="store_true")
+    info.add_argument("--json", action="store_true", help="print the facts as JSON")
+    info.add_argument(
+        "--orientable",
+        action="store_true",
+        help="require an orientable object (exit 1 otherwise); non-orientable surfaces "
+        "such as a Möbius strip are G-maps too and are accepted without it",
+    )
     info.set_defaults(func=_cmd_info)
     _add_conflicts(add)
     return parser
@@ -1589,6 +1550,18 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null so that the interpreter's final flush does not fail
+    again on the closed pipe."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # pragma: no cover - stdout replaced
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code.
 
@@ -1612,7 +1585,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     try:
         with _limits.using(_limits.from_args(args)):
-            return int(args.func(args))
+            code = int(args.func(args))
+        sys.stdout.flush()
+        return code
+    except BrokenPipeError:
+        # the reader went away (``gmaprewrite … | head -1``): end quietly, as cat does
+        _quiet_stdout()
+        return EXIT_OK
     except CommandError as exc:
         print(f"gmaprewrite {args.command}: error: {exc.message}", file=sys.stderr)
         return exc.code

@@ -10,7 +10,7 @@ import pytest
 
 import gmaprewrite as gr
 from gmaprewrite.data import Vector
-from gmaprewrite.errors import GmapRewriteError, MatchError, NotAGMapError, RuleError
+from gmaprewrite.errors import GmapRewriteError, MatchError, NotAGMapError, UnsafeRuleError
 from gmaprewrite.gmap.build import grid_quads
 
 PAPER = gr.load_rules("paper")
@@ -146,7 +146,7 @@ def test_check_flag_refuses_unsafe_rules_of_both_kinds():
     assert not gr.check(rule).safe
     P = grid_quads(2, 2)
     saved = P.copy()
-    with pytest.raises(RuleError, match="check=False"):
+    with pytest.raises(UnsafeRuleError, match="applied unchecked"):
         gr.apply(rule, P, 2)
     assert saved == P
     with pytest.raises((NotAGMapError, GmapRewriteError)):

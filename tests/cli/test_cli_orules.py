@@ -125,7 +125,7 @@ def test_apply_refuses_a_broken_orbit_rule_unless_unchecked(run, broken):
     assert "unsafe=True" not in err  # the option, not the Python keyword
     assert not Path("out.gmap").exists()
     code, out, err = run(*argv, "--unchecked", "-o", "out.gmap")
-    assert code == EXIT_VIOLATION and "unchecked application of half_sew broke the map" in err
+    assert code == EXIT_VIOLATION and "unchecked application of half_sew does not give" in err
     assert "[Def 4 cycle / 0202]" in err and not Path("out.gmap").exists()
 
 
@@ -140,7 +140,8 @@ def test_apply_orbit_rule_bad_inputs(run):
     code, _, err = run("apply", "modeller2d", "extrude_face", "example:two_faces", "--at", "a")
     assert code == EXIT_BAD_INPUT and "needs v: vector2D" in err
     code, _, err = run("apply", "modeller2d", "sew_a2", "example:two_faces", "--at", "a,a")
-    assert code == EXIT_BAD_INPUT and "does not match there" in err
+    # no match at those darts: exit 1 (a condition), with the reason
+    assert code == EXIT_VIOLATION and "does not match at n0=a, n1=a" in err
     code, _, err = run("apply", "modeller3d", "sew_a3_3d", "example:two_faces", "--at", "a,b")
     assert code == EXIT_BAD_INPUT and "has dimension 3" in err
     code, _, err = run(*base, "--at", "a", "-o", "x.weird")
