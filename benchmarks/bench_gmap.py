@@ -1,6 +1,7 @@
 """Timing and memory of the fast G-map store at 10⁴, 10⁵, 10⁶ darts.
 
-Run: ``python benchmarks/bench_gmap.py [--sizes 10000 100000 1000000] [--repeat 3]``.
+Run: ``python benchmarks/bench_gmap.py [--sizes 10000 100000 1000000] [--repeat 3]
+[--io-darts 1000000] [--no-store]``.
 
 Workload: a square grid of quads (8 darts per quad) as a 2-G-map with a 2D position
 ``pos: ⟨1 2⟩ → point2D`` and a face colour ``col: ⟨0 1⟩ → color`` (float columns).
@@ -19,14 +20,24 @@ and prints darts/s, ns/dart and bytes/dart of the store (:meth:`GMap.nbytes`).  
 (issue 3): validation ≥ 10⁷ darts/s, all-vertex-orbit traversal ≥ 5·10⁶ darts/s,
 ≤ 64 bytes/dart.  CGAL's GMap<2> on this kind of machine (``shared/notes/peers.md``):
 40 bytes/dart, is_valid 15 ns/dart, one-dart-per-vertex traversal 18 ns/dart.
+
+Mesh input/output and start-up (issue 14), each the best of *repeat* runs, with the
+load average printed beside it (the machine is shared): read a ~10⁶-dart OFF quad grid
+(target ≤ 1.5 s), write it (≤ 1 s), meshio's read of the same file side by side,
+``gmaprewrite info`` on it as a command (≤ 3 s wall), ``python -c "import
+gmaprewrite"`` (≤ 0.3 s) and ``gmaprewrite --help`` (≤ 0.5 s).  Each row ends with its
+verdict.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -88,6 +99,67 @@ def run(sizes: list[int], repeat: int, walk_limit: int) -> list[dict[str, object
     return rows
 
 
+def best(fn: Callable[[], object], repeat: int) -> float:
+    """The best wall time of *repeat* runs of *fn*."""
+    out = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        out.append(time.perf_counter() - t0)
+    return min(out)
+
+
+def _command(argv: list[str]) -> Callable[[], object]:
+    def go() -> object:
+        return subprocess.run(argv, check=True, capture_output=True)
+
+    return go
+
+
+def io_rows(darts: int, repeat: int) -> list[tuple[str, float, float | None, str]]:
+    """``(what, best seconds, target or None, load average when measured)`` rows."""
+    from gmaprewrite.gmap.io import read_off, write_off
+
+    w, h = grid_for(darts)
+    M = grid_quads(w, h)
+    rows: list[tuple[str, float, float | None, str]] = []
+
+    def load() -> str:
+        return "{:.2f} {:.2f} {:.2f}".format(*os.getloadavg())
+
+    with tempfile.TemporaryDirectory() as tmp:
+        p = os.path.join(tmp, "grid.off")
+        t = best(lambda: write_off(M, p), repeat)
+        rows.append((f"write OFF, {len(M):,} darts", t, 1.0, load()))
+        t = best(lambda: read_off(p), repeat)
+        rows.append((f"read OFF, {len(M):,} darts", t, 1.5, load()))
+        try:
+            import meshio
+        except ImportError:  # pragma: no cover - the mesh extra is absent
+            meshio = None
+        if meshio is not None:
+            t = best(lambda: meshio.read(p), repeat)
+            rows.append(("meshio.read of the same file (no G-map built)", t, None, load()))
+        exe = [sys.executable, "-m", "gmaprewrite"]
+        t = best(_command([*exe, "info", p]), repeat)
+        rows.append((f"gmaprewrite info on it (wall, {len(M):,} darts)", t, 3.0, load()))
+    t = best(_command([sys.executable, "-c", "import gmaprewrite"]), repeat)
+    rows.append(('python -c "import gmaprewrite"', t, 0.3, load()))
+    t = best(_command([sys.executable, "-m", "gmaprewrite", "--help"]), repeat)
+    rows.append(("gmaprewrite --help", t, 0.5, load()))
+    return rows
+
+
+def print_io(rows: list[tuple[str, float, float | None, str]], repeat: int) -> None:
+    print(f"\nmesh input/output and start-up (best of {repeat}; load average 1/5/15 min)\n")
+    print("| what | best (s) | target (s) | verdict | load |")
+    print("|---|---:|---:|---|---|")
+    for what, t, target, load in rows:
+        verdict = "—" if target is None else ("met" if t <= target else "MISSED")
+        tgt = "—" if target is None else f"{target:g}"
+        print(f"| {what} | {t:.3f} | {tgt} | {verdict} | {load} |")
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000, 1_000_000])
@@ -98,7 +170,15 @@ def main(argv: list[str] | None = None) -> None:
         default=1_000_000,
         help="largest map for the Python per-vertex walk",
     )
+    ap.add_argument(
+        "--io-darts", type=int, default=1_000_000, help="darts of the OFF grid (0: skip)"
+    )
+    ap.add_argument("--no-store", action="store_true", help="only the input/output rows")
     args = ap.parse_args(argv)
+    if args.io_darts:
+        print_io(io_rows(args.io_darts, args.repeat), args.repeat)
+    if args.no_store:
+        return
     rows = run(args.sizes, args.repeat, args.walk_limit)
     ops = ["build", "validate", "cells", "vertex orbits", "vertex walk (py)"]
     print("fast G-map store: quad grid, 2-G-map with pos (point2D) and col (color)\n")
