@@ -461,6 +461,8 @@ def _run_dask(
     cex_dir: str | None,
     finish: Callable[..., None],
 ) -> None:
+    from concurrent.futures import CancelledError
+
     from distributed import wait
 
     client, close = _client(scheduler, workers)
@@ -468,7 +470,10 @@ def _run_dask(
     starts: dict[str, list[tuple[str, float]]] = {}
 
     def poll_starts() -> None:
-        evs = client.get_events(START_TOPIC)
+        try:
+            evs = client.get_events(START_TOPIC)
+        except Exception:  # the scheduler is gone: the starts seen so far stay recorded
+            return
         for _t, msg in list(evs)[seen_events[0] :]:
             if msg.get("run") != run or msg["key"] not in keyed:
                 continue
@@ -490,6 +495,19 @@ def _run_dask(
                 finished, pending = wait(pending, timeout=1.0, return_when="FIRST_COMPLETED")
             except TimeoutError:  # nothing finished within the tick
                 finished = set()
+            except CancelledError as exc:  # the cluster went away (connection lost…)
+                for fut in pending:
+                    job = keyed[futures[fut]]
+                    lost = Row(
+                        job.ref,
+                        job.check,
+                        job.bound,
+                        "lost",
+                        0.0,
+                        f"not finished: {type(exc).__name__} (the cluster was lost)"[:80],
+                    )
+                    finish(futures[fut], lost, keep=False)
+                break
             now = time.time()
             if finished or now - last_poll > 1.0:
                 poll_starts()

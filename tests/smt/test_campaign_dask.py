@@ -69,3 +69,25 @@ def test_a_worker_killed_mid_job_is_retried_and_recorded(client, tmp_path):
         # results already read are not recomputed when their worker dies
         assert all(len(st.attempts(o.key)) == 1 for o in others)
     client.wait_for_workers(2, timeout=60)  # the nanny restarted it
+
+
+def test_a_lost_cluster_gives_lost_rows_not_an_exception(tmp_path):
+    import threading
+
+    cluster = distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None, silence_logs=50
+    )
+    c = distributed.Client(cluster)
+    jobs = [
+        Job("py:tests.smt._campaign_jobs:slow", "call", 0, 10.0, (("k", k), ("sleep", 0.3)))
+        for k in range(12)
+    ]
+    threading.Timer(1.5, cluster.close).start()
+    try:
+        rows = run_campaign(jobs, scheduler=c, store=tmp_path / "c.sqlite")
+    finally:
+        c.close()
+    verdicts = {r.verdict for r in rows}
+    assert "lost" in verdicts and verdicts <= {"proved", "lost"}
+    with ResultStore(tmp_path / "c.sqlite") as st:  # the finished ones are kept
+        assert len(st.rows()) == sum(r.verdict == "proved" for r in rows)
