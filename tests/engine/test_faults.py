@@ -97,3 +97,21 @@ def test_undo_after_a_fault_is_exact(monkeypatch):
         eng.apply(LIB["remove_edge"], 1)
     assert eng.undo() == 1
     assert same_snapshot(snapshot(before), snapshot(M))
+
+
+def test_strategies_roll_back_at_every_write(monkeypatch):
+    # apply_all and apply_once_everywhere are one transaction each
+    from gmaprewrite.engine.strategies import apply_all, apply_once_everywhere
+
+    def make():
+        M = grid()
+        return M, Engine(M)
+
+    def run_all(state):
+        apply_all(state[1], LIB["remove_edge"], max_steps=3)
+
+    def run_once(state):
+        apply_once_everywhere(state[1], LIB["fold_edge"], {"w": Vector(0, 1)}, orbit="<0 2>")
+
+    assert check_every_position(monkeypatch, make, run_all) > 4
+    assert check_every_position(monkeypatch, make, run_once, max_positions=120) > 4
