@@ -1527,6 +1527,7 @@ def _spread_all(
 
 
 _NUMPY_WRITES = 128  # from this many darts, one numpy write is cheaper than memoryviews
+_NUMPY_JOURNAL = 24  # above this many darts, the journal copies the old values with numpy
 
 
 def _write_objects(
@@ -1586,7 +1587,7 @@ def _write_rows(
     groups += [(out_d[a:b], vals[k]) for k, a, b in out_k]
     n = len(flat) + len(out_d)
     ds = old + out_d if out_d else old
-    if len(ds) >= _NUMPY_WRITES:
+    if len(ds) > _NUMPY_JOURNAL:
         E.append(Journal.cells_entry(M, name, ds))
     elif ds:
         mvs, mk, _rd = _views(col)
