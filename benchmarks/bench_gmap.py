@@ -138,8 +138,21 @@ def io_rows(darts: int, repeat: int) -> list[tuple[str, float, float | None, str
         except ImportError:  # pragma: no cover - the mesh extra is absent
             meshio = None
         if meshio is not None:
-            t = best(lambda: meshio.read(p), repeat)
-            rows.append(("meshio.read of the same file (no G-map built)", t, None, load()))
+            try:
+                t = best(lambda: meshio.read(p), repeat)
+                rows.append(("meshio.read of the same file (no G-map built)", t, None, load()))
+            except (Exception, SystemExit) as exc:  # meshio reads triangle OFF only
+                why = (str(exc).splitlines() or ["it exits"])[0][:60]
+                rows.append((f"meshio.read of the same file: refused ({why})", math.nan, None, load()))
+        from gmaprewrite.gmap.io import read_obj, write_obj
+
+        q = os.path.join(tmp, "grid.obj")
+        write_obj(M, q)
+        t = best(lambda: read_obj(q), repeat)
+        rows.append((f"read OBJ, {len(M):,} darts", t, None, load()))
+        if meshio is not None:
+            t = best(lambda: meshio.read(q), repeat)
+            rows.append(("meshio.read of the same OBJ (no G-map built)", t, None, load()))
         exe = [sys.executable, "-m", "gmaprewrite"]
         t = best(_command([*exe, "info", p]), repeat)
         rows.append((f"gmaprewrite info on it (wall, {len(M):,} darts)", t, 3.0, load()))
@@ -156,6 +169,9 @@ def print_io(rows: list[tuple[str, float, float | None, str]], repeat: int) -> N
     print("|---|---:|---:|---|---|")
     for what, t, target, load in rows:
         verdict = "—" if target is None else ("met" if t <= target else "MISSED")
+        if math.isnan(t):
+            print(f"| {what} | — | — | — | {load} |")
+            continue
         tgt = "—" if target is None else f"{target:g}"
         print(f"| {what} | {t:.3f} | {tgt} | {verdict} | {load} |")
 

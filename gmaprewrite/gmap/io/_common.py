@@ -357,10 +357,32 @@ def coords_of(value: Any) -> tuple[Any, ...]:
 
 def xyz_lines(P: np.ndarray) -> list[str]:
     """One ``x y z`` text per row of the positions *P* (planar rows get z = 0)."""
+    P = np.asarray(P, dtype=np.float64)
+    if P.ndim == 2 and P.shape[1] == 2:
+        P = np.column_stack([P, np.zeros(P.shape[0])])
+    # repr: the shortest text that reads back to the same float (exact round trip)
+    return [" ".join(map(repr, row)) for row in P.tolist()]
+
+
+def face_lines(flat: np.ndarray, sizes: np.ndarray, base: int, lead: str | None) -> list[str]:
+    """One text per face: its vertex numbers (+ *base*), after its size (OFF, *lead*
+    ``None``) or after *lead* (OBJ ``"f"``)."""
+    F = len(sizes)
+    if not F:
+        return []
+    vals = (np.asarray(flat, dtype=np.int64) + base).tolist()
+    if bool((sizes == sizes[0]).all()):
+        k = int(sizes[0])
+        head = str(k) if lead is None else lead
+        return [
+            head + " " + " ".join(map(str, vals[i : i + k])) for i in range(0, len(vals), k)
+        ]
     out = []
-    for row in P.tolist():
-        xyz = [*row, 0.0][:3] if len(row) == 2 else row
-        out.append(" ".join(format_number(x) for x in xyz))
+    at = 0
+    for k in sizes.tolist():
+        head = str(k) if lead is None else lead
+        out.append(head + " " + " ".join(map(str, vals[at : at + k])))
+        at += k
     return out
 
 
@@ -411,13 +433,9 @@ def mesh_to_gmap(
         raise FileFormatError(f"not a manifold mesh: {msg}", path=path, line=line) from None
 
 
-def gmap_to_mesh(M: GMap, pos: str = "pos") -> tuple[np.ndarray, list[np.ndarray]]:
-    """``(positions (V, c), faces)`` of a 2-G-map whose faces are closed polygons.
-
-    Vertices are the ⟨1 2⟩-orbits (numbered by smallest dart), faces the ⟨0 1⟩-orbits;
-    each face is listed along one of its two φ-cycles (φ = α1∘α0), the consistent
-    orientation when the map is orientable.
-    """
+def gmap_to_mesh_flat(M: GMap, pos: str = "pos") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`gmap_to_mesh` as ``(positions, every face's vertices one face after the
+    other, face sizes)`` (what the writers use: no per-face arrays)."""
     if M.n < 2:
         raise NotAGMapError(f"a polygon mesh is a 2-G-map; this map has dimension {M.n}")
     Mc, _ = M.compacted()
@@ -465,5 +483,19 @@ def gmap_to_mesh(M: GMap, pos: str = "pos") -> tuple[np.ndarray, list[np.ndarray
     ds = ds[order]
     starts = cmin[ds]
     cut = np.flatnonzero(starts[1:] != starts[:-1]) + 1
-    faces = np.split(vnum[ds], cut) if ds.size else []
-    return P, faces
+    flat = vnum[ds].astype(np.int64)
+    if not ds.size:
+        return P, flat, np.zeros(0, np.int64)
+    sizes = np.diff(np.concatenate(([0], cut, [ds.size]))).astype(np.int64)
+    return P, flat, sizes
+
+
+def gmap_to_mesh(M: GMap, pos: str = "pos") -> tuple[np.ndarray, list[np.ndarray]]:
+    """``(positions (V, c), faces)`` of a 2-G-map whose faces are closed polygons.
+
+    Vertices are the ⟨1 2⟩-orbits (numbered by smallest dart), faces the ⟨0 1⟩-orbits;
+    each face is listed along one of its two φ-cycles (φ = α1∘α0), the consistent
+    orientation when the map is orientable.
+    """
+    P, flat, sizes = gmap_to_mesh_flat(M, pos)
+    return P, (np.split(flat, np.cumsum(sizes)[:-1]) if sizes.size else [])

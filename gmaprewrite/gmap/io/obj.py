@@ -45,7 +45,8 @@ from ._common import (
     _TOKEN,
     PathLike,
     Tokens,
-    gmap_to_mesh,
+    face_lines,
+    gmap_to_mesh_flat,
     mesh_to_gmap,
     parse_float,
     parse_int,
@@ -292,9 +293,8 @@ def write_obj(M: GMap, dest: PathLike | Any, *, pos: str = "pos") -> None:
     >>> read_obj(io.StringIO(buf.getvalue())).cell_counts()
     (6, 7, 2)
     """
-    P, faces = gmap_to_mesh(M, pos)
+    P, flat, sizes = gmap_to_mesh_flat(M, pos)
     out = ["# written by gmaprewrite"]
     out.extend("v " + xyz for xyz in xyz_lines(P))
-    for f in faces:
-        out.append("f " + " ".join(str(i + 1) for i in f.tolist()))
+    out.extend(face_lines(flat, sizes, 1, "f"))
     write_text(dest, "\n".join(out) + "\n")

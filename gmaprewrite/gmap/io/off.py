@@ -55,7 +55,8 @@ from ..store import GMap
 from ._common import (
     PathLike,
     Tokens,
-    gmap_to_mesh,
+    face_lines,
+    gmap_to_mesh_flat,
     mesh_to_gmap,
     parse_float,
     parse_int,
@@ -322,9 +323,8 @@ def write_off(M: GMap, dest: PathLike | Any, *, pos: str = "pos") -> None:
     >>> read_off(io.StringIO(buf.getvalue())).cell_counts()
     (6, 7, 2)
     """
-    P, faces = gmap_to_mesh(M, pos)
-    out = ["OFF", "# written by gmaprewrite", f"{len(P)} {len(faces)} {M.orbit_count((0, 2))}"]
+    P, flat, sizes = gmap_to_mesh_flat(M, pos)
+    out = ["OFF", "# written by gmaprewrite", f"{len(P)} {len(sizes)} {M.orbit_count((0, 2))}"]
     out.extend(xyz_lines(P))
-    for f in faces:
-        out.append(" ".join([str(len(f)), *map(str, f.tolist())]))
+    out.extend(face_lines(flat, sizes, 0, None))
     write_text(dest, "\n".join(out) + "\n")
