@@ -495,7 +495,7 @@ def summarise(
 ) -> str:
     """The census table (Markdown): per family and in all, rules, accepted by the
     conditions, consistent up to the bound, and the differences."""
-    head = "| family (k, a, b) | jobs | rules | accepted | consistent | accepted but inconsistent | consistent but rejected (never applicable / applicable) | unknown |"
+    head = "| family (k, a, b) | jobs | rules | accepted | consistent | accepted but inconsistent | consistent but rejected (static: never applicable / solver: no counterexample) | unknown |"
     lines = [head, "|" + "---|" * 8]
     tot: Counter[str] = Counter()
     for fam in sorted(per_family):
@@ -545,7 +545,12 @@ def differences(per_family: dict[tuple[int, int, int], dict], *, listed: int | N
         out.append("")
     for why in sorted(groups, key=lambda w: (not w.startswith("applicable"), -len(groups[w]), w)):
         codes = sorted(groups[why])
-        out.append(f"### Consistent but rejected — {why}: {len(codes)}\n")
+        shown_why = (
+            why.replace("applicable:", "solver, no counterexample:", 1)
+            if why.startswith("applicable")
+            else why
+        )
+        out.append(f"### Consistent but rejected — {shown_why}: {len(codes)}\n")
         shown = codes if listed is None else codes[:listed]
         out += [f"- `{c}` — {describe(c)}" for c in shown]
         if len(shown) < len(codes):
@@ -608,9 +613,13 @@ def page(
         "conditions hold; *consistent*: the solver proves every derivation from a 2-G-map of",
         f"at most {max_darts} darts gives a 2-G-map.  The conditions are sufficient, so",
         "*accepted but inconsistent* must be 0 (it would refute Theorem 1 or the checker);",
-        "*consistent but rejected* shows how far from necessary they are — *never applicable*",
-        "rules (no G-map admits a derivation: dangling) and *applicable* ones (derivations",
-        "exist and always give G-maps).",
+        "*consistent but rejected* shows how far from necessary they are: *static* — no",
+        "G-map admits a derivation (dangling: a removed node lacks an arc label), decided",
+        "without the solver — and *solver* — the solver found no counterexample.  The",
+        "solver group holds rules that do derive and always give G-maps (e.g. unsewing a",
+        "0-link whose darts' 2-loops the G-map constraints force, `2,0,0|1,0;-1,1;-1,1|…`)",
+        "and rules whose L no 2-G-map contains (e.g. an L breaking the 0202 cycle), which the",
+        "static analysis does not exclude; the census does not separate the two.",
         "",
         summarise({f: per_family[f] for f in done}, expected_jobs),
         "",
@@ -639,6 +648,7 @@ def page(
         "",
         "## The differences",
         "",
+        "Over every job done, in the finished families and the others.  "
         f"At most {listed} rules per group here; every one is in "
         "[census-differences.txt](census-differences.txt) (code and description).",
         "A code `k,a,b|L|R` gives, per label 0;1;2, each node's partner (−1: no arc; itself:",
