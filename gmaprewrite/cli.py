@@ -1098,7 +1098,11 @@ def _distinct_values(M: Any, name: str) -> tuple[int, int]:
     labelled = int(sel.sum())
     if data.ndim == 2:
         cols = data[:, sel]
-        distinct = int(np.unique(cols.T, axis=0).shape[0]) if labelled else 0
+        if labelled:  # sort the columns (lexsort: much faster than unique(axis=0))
+            srt = cols[:, np.lexsort(cols[::-1])]
+            distinct = 1 + int(np.any(srt[:, 1:] != srt[:, :-1], axis=0).sum())
+        else:
+            distinct = 0
     else:
         distinct = len({repr(v) for v in data[sel].tolist()})
     return labelled, distinct
