@@ -109,11 +109,12 @@ def _meshio() -> Any:
 _POLYGONS = {"triangle": 3, "quad": 4, "polygon": None}
 
 
-def read_mesh(path: str | Path, *, pos_sort: str | None = None, orientable: bool = True):
+def read_mesh(path: str | Path, *, pos_sort: str | None = None, orientable: bool = False):
     """Read a polygon mesh in any format meshio reads, as a 2-G-map with ``pos``.
 
     Surface cells (triangles, quads, polygons) become faces; other cells (lines,
-    vertices, volumes) are ignored.  ``pos_sort`` is ``"point2D"`` when every z is 0
+    vertices, volumes) are ignored.  Non-orientable surfaces are read (G-maps represent
+    them); ``orientable=True`` requires an orientable one.  ``pos_sort`` is ``"point2D"`` when every z is 0
     (default) or ``"point3D"``.
 
     Raises

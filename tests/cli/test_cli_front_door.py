@@ -132,3 +132,14 @@ def test_broken_pipe_ends_quietly(argv):
     assert p.returncode == 0
     assert q.returncode in (0, 1) and "Traceback" not in q.stderr and "Broken" not in q.stderr
     assert q.stderr == ""
+
+
+def test_meshio_formats_read_non_orientable_meshes_by_default(run, tmp_path):
+    pytest.importorskip("meshio")
+    from gmaprewrite.interop import write_mesh
+
+    write_mesh(mobius(5), tmp_path / "m.vtk")
+    code, out, err = run("info", "m.vtk", "--json")
+    assert code == EXIT_OK, err
+    info = json.loads(out)
+    assert info["orientable"] is False and info["border edges"] == 10
