@@ -448,6 +448,7 @@ def _dpo_section(doc: _Doc) -> None:
             )
         )
         doc.picture(der, f"{ex.name}-squares", f"{ex.name}: L ← K → R over G ← D → H")
+        _construction_pictures(doc, ex, der)
         doc.p(
             f"Both squares are natural pushouts: {natural}; D and H are the paper's: "
             f"{as_expected} → **{verdict}**"
@@ -478,6 +479,31 @@ def _dpo_section(doc: _Doc) -> None:
     )
     doc.picture(ex.scheme, "fig10-scheme", "fig10: the scheme L ← K → R (labels are terms)")
     doc.p(f"The instance for σ is the Fig 8 rule: {same} → **{verdict}**")
+
+
+def _construction_pictures(doc: _Doc, ex: Any, der: Any) -> None:
+    """The constructions behind a derivation, each drawn (gmaprewrite.draw)."""
+    from . import draw
+    from .category import pushout, pushout_complement
+
+    if ex.name == "fig7":
+        doc.picture(
+            pushout_complement(ex.rule.l, ex.match),
+            "fig7-complement",
+            "fig7, square (1): the pushout complement D of K → L → G (the loops deleted)",
+        )
+        doc.picture(
+            draw.universal(pushout(der.k, ex.rule.r), der.h, der.comatch),
+            "fig7-universal",
+            "fig7, square (2): the pushout of D ← K → R, and the mediating morphism u to "
+            "the derivation's H (dashed): H is that pushout",
+        )
+    else:
+        doc.picture(
+            der.left_square(),
+            f"{ex.name}-natural",
+            f"{ex.name}, square (1) decided: a pushout and a pullback — a natural pushout",
+        )
 
 
 def _object_section(doc: _Doc) -> None:
@@ -539,8 +565,16 @@ def _negative_section(doc: _Doc) -> None:
         ok = ex.condition in named and not rep.safe
         reasons = derivation_violations(ex.G, ex.rule, ex.match)
         if reasons:
+            from . import draw
+            from .category.derivation import as_match
+
             what = f"the DPO step is refused: {reasons[0]}"
             doc.picture(ex.rule, f"negative-{fname}-rule", f"Fig {ex.figure}: the rule")
+            doc.picture(
+                draw.complement(ex.rule.l, as_match(ex.rule.L, ex.G, ex.match)),
+                f"negative-{fname}-refused",
+                f"Fig {ex.figure}: no pushout complement — the arcs that would dangle, orange",
+            )
         else:
             der = derive(ex.G, ex.rule, ex.match)
             broken = gmap_violations(der.H, ex.dimension)

@@ -337,12 +337,14 @@ def _diagram(
     *,
     title: str,
     notes: Iterable[str] = (),
-    size: float = 2.9,
+    size: float | None = None,
     mappings: bool | None = None,
 ) -> Any:
     rows = 1 + max(p.cell[0] for p in panels)
     cols = 1 + max(p.cell[1] for p in panels)
     graphs = [p.graph for p in panels if p.graph is not None]
+    if size is None:  # larger graphs, larger panels
+        size = min(6.0, 2.9 + 0.12 * max((len(G.nodes) for G in graphs), default=0))
     if mappings is None:
         mappings = sum(len(G.nodes) for G in graphs) <= 60
     width = cols * size
@@ -561,7 +563,7 @@ def _props(f: Morphism) -> str:
     )
 
 
-def draw_construction(obj: Any, *, title: str | None = None, size: float = 2.9) -> Any:
+def draw_construction(obj: Any, *, title: str | None = None, size: float | None = None) -> Any:
     """The Figure of a morphism, span, cospan, square, pushout, pullback, pushout
     complement, universal property or failure (see the module's table).
 
@@ -711,7 +713,7 @@ def draw_construction(obj: Any, *, title: str | None = None, size: float = 2.9) 
     raise DrawError(f"no construction picture for a {type(obj).__name__}")
 
 
-def _mediation(obj: Mediation, title: str | None, size: float) -> Any:
+def _mediation(obj: Mediation, title: str | None, size: float | None) -> Any:
     c = obj.construction
     u = obj.mediating
     reason = "; ".join(v.message for v in obj.violations[:2]) or "no mediating morphism"

@@ -137,7 +137,21 @@ def draw_derivation(
         _draw_graphs(axes, der, names, labels)
     for ax, t in zip(axes, titles):
         ax.set_title(t, fontsize=11)
-    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.03, top=0.88, wspace=0.3, hspace=0.3)
+    # rows as flat as the graphs (one scale for the six panels): no empty bands
+    x0, x1 = axes[0].get_xlim()
+    y0, y1 = axes[0].get_ylim()
+    ratio = (y1 - y0) / (x1 - x0) if x1 > x0 else 1.0
+    row = size * min(1.0, max(0.5, ratio))
+    height = 2 * row + 1.3
+    fig.set_size_inches(3 * size, height)
+    fig.subplots_adjust(
+        left=0.02,
+        right=0.98,
+        bottom=0.1 / height,
+        top=1 - 0.6 / height,
+        wspace=0.3,
+        hspace=0.55 / (row / height) / 2 if row < size else 0.3,
+    )
     _arrows(fig, axes)
     if title is None:
         name = getattr(rule, "name", None)
@@ -269,7 +283,7 @@ def _draw_graphs(axes: list[Any], der: Any, names: bool, labels: bool | None) ->
             radius=r,
             topological=topo,
             arc_labels=not topo,
-            fontsize=8,
+            fontsize=9.5,
         )
     for ax in axes:
         finish_axes(ax, pts or list(allpos.values()) or [(0.0, 0.0)], 0.35 * scale)
