@@ -780,6 +780,7 @@ def _verify_in_worker(
         wall += took
         if isinstance(res, Stopped):
             print(f"{rule.name}: {res}")
+            print(f"  time: stopped, {took:.2f} s wall")
             worst = max(worst, EXIT_VIOLATION)  # inconclusive is never a pass
             continue
         text, err, code, seconds = res

@@ -3,9 +3,15 @@ is estimated above ``--max-memory`` is refused first (issue 20 item 3)."""
 
 from __future__ import annotations
 
+import re
 import time
 
 from gmaprewrite.cli import EXIT_BAD_INPUT, EXIT_VIOLATION
+
+
+def _rule_wall(out: str) -> float:
+    """The wall seconds ``verify`` spent on the (one) rule, start-up and parsing apart."""
+    return float(re.search(r"time: .*?([0-9.]+) s wall", out).group(1))
 
 
 def test_timeout_bounds_the_encoding_of_a_large_bound(run) -> None:
@@ -13,7 +19,8 @@ def test_timeout_bounds_the_encoding_of_a_large_bound(run) -> None:
     code, out, _ = run("verify", "paper.rules", "red_face", "--max-darts", "200", "--timeout", "2")
     took = time.perf_counter() - t0
     assert code == EXIT_VIOLATION and "red_face: Unknown" in out and "Proved" not in out
-    assert took < 2 + 1.0, took
+    assert _rule_wall(out) < 2 + 1.0, out
+    assert took < 2 + 6.0, took  # the command, start-up and parsing included (loaded CI)
 
 
 def test_timeout_stops_an_orbit_rule_with_a_large_max_orbit(run) -> None:
@@ -24,7 +31,8 @@ def test_timeout_stops_an_orbit_rule_with_a_large_max_orbit(run) -> None:
     took = time.perf_counter() - t0
     assert code == EXIT_VIOLATION and "dual: Unknown (stopped at the time-out" in out
     assert "grow exponentially" in err  # said up front
-    assert took < 2 + 1.0, took
+    assert _rule_wall(out) < 2 + 1.0, out
+    assert took < 2 + 6.0, took
 
 
 def test_a_bound_estimated_above_the_memory_limit_is_refused_with_the_figure(run) -> None:
