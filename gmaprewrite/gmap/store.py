@@ -70,9 +70,10 @@ from ..category.graph import Graph
 from ..category.labels import Labels
 from ..category.notation import fmt_element as _fmt
 from ..errors import EmbeddingError, InvalidGraphError, NotAGMapError, SewingError, Violation
+from ..limits import current as current_limits
 from . import _store_kernels as K
 from .classes import class_values
-from .codecs import Codec, choose_codec
+from .codecs import Codec, choose_codec, is_exact_sort, sort_problem
 from .orbit_type import Embedding, OrbitType, _as_embedding
 from .transaction import Journal, StoreView, Transaction
 
@@ -145,15 +146,20 @@ class _Column:
                     self.codec = other
                     self.data = np.zeros((other.width, len(self.mask)), dtype=np.float64)
                     row = other.try_encode(value)
-            if row is None:
-                self.to_object()
-            else:
+            if row is not None:
                 if isinstance(ds, (int, np.integer)):
                     self.data[:, ds] = row
                 else:
                     self.data[:, ds] = np.asarray(row, dtype=np.float64)[:, None]
                 self.mask[ds] = True
                 return
+        # a value no codec represents: it must still be a value of the declared sort
+        # (a point2D is a Point with two finite coordinates, never 'hello' or NaN)
+        problem = sort_problem(self.emb.sort, value)
+        if problem:
+            raise EmbeddingError(f"{self.emb.name} ({self.emb.sort}): {problem}")
+        if self.codec is not None:
+            self.to_object()
         box = np.empty(1, dtype=object)
         box[0] = value
         if isinstance(ds, (int, np.integer)):
@@ -803,6 +809,12 @@ class GMap:
                 raise EmbeddingError(
                     f"values of shape {values.shape} for {len(ds)} darts of width {col.codec.width}"
                 )
+            if not current_limits().allow_nonfinite and not bool(np.isfinite(values).all()):
+                k = int(np.flatnonzero(~np.isfinite(values).all(axis=1))[0])
+                raise EmbeddingError(
+                    f"{name} ({col.emb.sort}): row {k} {values[k].tolist()} is not finite "
+                    "(gmaprewrite.limits.limits(allow_nonfinite=True) allows NaN and ±inf)"
+                )
             if self._tx is not None:
                 self._tx.entries.append(Journal.cells_entry(self, name, ds))
             col.data[:, ds] = values.T
@@ -811,6 +823,11 @@ class GMap:
         vals = list(values)
         if len(vals) != len(ds):
             raise EmbeddingError(f"{len(vals)} values for {len(ds)} darts")
+        sort = col.emb.sort
+        for k, v in enumerate(vals):  # all checked before any is written
+            problem = sort_problem(sort, v)
+            if problem:
+                raise EmbeddingError(f"{name} ({sort}): value {k}: {problem}")
         if self._tx is not None:
             self._tx.entries.append(Journal.cells_entry(self, name, ds))
         for d, v in zip(ds.tolist(), vals):
@@ -1197,7 +1214,48 @@ class GMap:
                         out.append(self._cycle_violation(d, i, j))
         for col in self._cols.values():
             out.extend(self._embedding_violations(col, total, limit))
+            out.extend(self._sort_violations(col, limit))
         return out
+
+    def _sort_violations(self, col: _Column, limit: int | None) -> list[Violation]:
+        """Values of an exact sort that are no value of it: NaN / ±inf in a numeric
+        column, an ill-typed object (``'hello'`` as a point) in an object column."""
+        emb = col.emb
+        if not is_exact_sort(emb.sort):
+            return []
+        N = self._size
+        live = self.darts()
+        defined = live[col.mask[live]] if N else live
+        bad: list[tuple[int, str]] = []
+        if col.codec is not None:
+            if current_limits().allow_nonfinite or not defined.size:
+                return []
+            data = col.data[:, defined]
+            ok = np.isfinite(data).all(axis=0)
+            for d in defined[~ok][: limit or None].tolist():
+                bad.append((d, f"{col.get(d)!r} is not finite"))
+        else:
+            judged: dict[int, str | None] = {}
+            for d in defined.tolist():
+                v = col.data[d]
+                p = judged.get(id(v), "?")
+                if p == "?":
+                    p = judged[id(v)] = sort_problem(emb.sort, v)
+                if p:
+                    bad.append((d, p))
+                    if limit is not None and len(bad) >= limit:
+                        break
+        nm = self._label_of_dart
+        return [
+            Violation(
+                "value sort",
+                f"dart {nm(d)} has the {emb.name} value: {p}; a {emb.sort} value is needed "
+                "(gmaprewrite.limits.limits(allow_nonfinite=True) allows NaN and ±inf)",
+                (self.name(d),),
+                clause=emb.name,
+            )
+            for d, p in bad
+        ]
 
     def _cycle_violation(self, d: int, i: int, j: int) -> Violation:
         nm = self._label_of_dart

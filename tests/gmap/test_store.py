@@ -17,6 +17,8 @@ from gmaprewrite.gmap.orbit_type import Embedding, OrbitType
 from gmaprewrite.gmap.store import GMap, is_isomorphic
 from gmaprewrite.strategies.gmaps import embedded_gmaps, gmaps
 
+from ._kit import unseen_value
+
 # -- storage ---------------------------------------------------------------------------------
 
 
@@ -319,8 +321,44 @@ def test_isomorphism_survives_renumbering(M, data):
 def test_isomorphism_sees_value_changes(M, data):
     e = data.draw(st.sampled_from(M.embeddings))
     P = M.copy()
-    P.set_orbit_label(0, e.name, "changed")
+    P.set_orbit_label(0, e.name, unseen_value(e.sort))
     assert not is_isomorphic(M, P)
+
+
+def test_store_refuses_values_of_another_sort():
+    """Issue 19: a value of an exact sort is a value of that sort, finite (the Python API
+    as the readers: set_label, set_labels, set_values)."""
+    from gmaprewrite.data.paper import Point
+    from gmaprewrite.errors import EmbeddingError
+    from gmaprewrite.limits import limits
+
+    P = polygon(3)
+    before = P.copy()
+    nan, inf = float("nan"), float("inf")
+    for bad in ("hello", Point(nan, 0), Point(0, inf), -inf, Point(1, 2, 3), (1.0, 2.0)):
+        with pytest.raises(EmbeddingError, match="pos"):
+            P.set_label(0, "pos", bad)
+        with pytest.raises(EmbeddingError, match="pos"):
+            P.set_labels([0, 1], "pos", bad)
+        with pytest.raises(EmbeddingError, match="value 1"):
+            P.set_values([0, 1], "pos", [Point(0, 0), bad])
+    with pytest.raises(EmbeddingError, match="not finite"):
+        P.set_values([0, 1], "pos", np.array([[0.0, 1.0], [nan, 1.0]]))
+    assert before == P and P.validate() == []
+    with limits(allow_nonfinite=True):
+        P.set_orbit_label(0, "pos", Point(nan, 0.0))
+        assert P.validate() == []
+    assert [v.condition for v in P.validate()] == ["value sort"] * 2
+
+
+def test_validate_reports_nonfinite_values_written_behind_the_api():
+    """Issue 20.4: a non-finite value that reached a numeric column directly (as an
+    engine write would) is a violation of validate()."""
+    P = polygon(3)
+    P._col("pos").data[0, 2] = float("inf")
+    found = [v for v in P.validate() if v.condition == "value sort"]
+    assert len(found) == 1 and "not finite" in found[0].message
+    assert found[0].elements == (P.name(2),)
 
 
 def test_isomorphism_distinguishes_topology():

@@ -17,6 +17,8 @@ from gmaprewrite.gmap.store import GMap, is_isomorphic
 from gmaprewrite.gmap.topological import cell_counts, connected_components, orbit, orbit_classes
 from gmaprewrite.strategies.gmaps import broken_gmaps, embedded_gmaps, gmaps, surfaces
 
+from ._kit import unseen_value
+
 
 def _all_orbit_types(n: int):
     for r in range(n + 2):
@@ -91,7 +93,7 @@ def test_inconsistency_is_found_by_both(M, data):
     if not big:
         return
     r = data.draw(st.sampled_from(big))
-    M.set_label(r, e.name, "odd one out")
+    M.set_label(r, e.name, unseen_value(e.sort))
     G = M.to_graph()
     lit = embedding_violations(G, e)
     fast = [v for v in M.validate() if v.condition == "Def 5 consistency"]
