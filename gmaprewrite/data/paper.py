@@ -72,6 +72,7 @@ from fractions import Fraction
 from typing import Any
 
 from ..errors import DataError
+from ..limits import current as current_limits
 from .algebra import Algebra, Carrier
 from .multiset import Multiset
 from .signature import FunctionSymbol, Signature
@@ -582,19 +583,42 @@ def spring_force_numpy(pos_a: Any, m_a: Any, pos_b: Any, m_b: Any, k: Any, l0: A
 # -- the signature and algebra ---------------------------------------------------------
 
 
+def _finite(xs: Iterable[Any]) -> bool:
+    """Every number of *xs* finite — or NaN / ±inf allowed by
+    :func:`gmaprewrite.limits.limits` ``(allow_nonfinite=True)``."""
+    for x in xs:
+        if isinstance(x, float) and not math.isfinite(x):
+            return current_limits().allow_nonfinite
+    return True
+
+
+def _is_real_value(v: Any) -> bool:
+    return is_real(v) and _finite((v,))
+
+
+_is_real_value.__name__ = "finite real number"
+
+
+def _is_color_value(v: Any) -> bool:
+    return isinstance(v, Color) and _finite((v.r, v.g, v.b))
+
+
+_is_color_value.__name__ = "Color"
+
+
 def _is_point(dim: int) -> Any:
     def pred(v: Any) -> bool:
-        return isinstance(v, Point) and v.dim == dim
+        return isinstance(v, Point) and v.dim == dim and _finite(v.coords)
 
-    pred.__name__ = f"Point with {dim} coordinates"
+    pred.__name__ = f"Point with {dim} finite coordinates"
     return pred
 
 
 def _is_vector(dim: int) -> Any:
     def pred(v: Any) -> bool:
-        return isinstance(v, Vector) and v.dim == dim
+        return isinstance(v, Vector) and v.dim == dim and _finite(v.coords)
 
-    pred.__name__ = f"Vector with {dim} coordinates"
+    pred.__name__ = f"Vector with {dim} finite coordinates"
     return pred
 
 
@@ -689,12 +713,12 @@ def _sum_vectors(vs: Multiset) -> Vector:
 
 
 _CARRIERS: dict[str, Carrier] = {
-    "real": is_real,
+    "real": _is_real_value,
     "point2D": _is_point(2),
     "vector2D": _is_vector(2),
     "point3D": _is_point(3),
     "vector3D": _is_vector(3),
-    "color": Color,
+    "color": _is_color_value,
 }
 
 _FUNCTIONS: dict[str | FunctionSymbol, Any] = {

@@ -62,8 +62,10 @@ from ..errors import (
     Violation,
     check_dimension,
 )
+from ..gmap.codecs import sort_problem
 from ..gmap.store import GMap
 from ..gmap.transaction import Journal, Transaction, TransactionError
+from ..limits import current as current_limits
 from ..schemes.scheme import RuleScheme
 from ..schemes.terms import LabelOf, NodeVar
 from .errors import (
@@ -165,6 +167,19 @@ def _raw_ok(v: Any) -> bool:
                 return False
         return True
     return False
+
+
+def _value_ok(v: Any, israw: bool, sort: str) -> bool:
+    """A value to write is one of its sort: raw floats finite (x − x == 0 fails exactly
+    for NaN and ±inf), an object value passing :func:`~gmaprewrite.gmap.codecs.sort_problem`."""
+    if israw:
+        if type(v) is tuple:
+            for x in v:  # noqa: SIM110 (hot path)
+                if x - x != 0:
+                    return False
+            return True
+        return v - v == 0
+    return sort_problem(sort, v) is None
 
 
 # -- bound rules ----------------------------------------------------------------------------------
@@ -715,11 +730,14 @@ class Engine:
             for i, r, t in plan.relinks:
                 ov[i][D[r]] = D[t] if t >= 0 else _NO
         writes: list[tuple[str, list[int], int]] = []
+        finite_only = not current_limits().allow_nonfinite
         for emb, classes in b.all_classes if safe else b.active:
             done: dict[int, int] | None = None
             sort = b.sorts[emb]
             for c in classes:
                 j = c.term
+                if finite_only and not _value_ok(values[j], israw[j], sort):
+                    raise self._not_a_value(plan, c, emb, values[j], israw[j], sort, hooks)
                 if not c.uniform:
                     for r, j2 in c.labelled:
                         if j2 != j and not self._values_equal(values, israw, j, j2, sort):
@@ -786,6 +804,21 @@ class Engine:
                 )
             seen[d] = k
         raise AssertionError("injective")  # pragma: no cover
+
+    def _not_a_value(self, plan, c, emb, v, israw, sort, hooks) -> EvaluationFailed:
+        """A written value that is no value of its sort: NaN / ±inf (or ill-typed)."""
+        r, j = c.labelled[0]
+        node, term = plan.names[r], plan.terms[j]
+        shown = self._show(v, israw, sort)
+        why = "it is not finite" if israw else sort_problem(sort, v)
+        return EvaluationFailed(
+            f"{plan.name!r}: the {emb} value of node {_fmt(node)} in R, {term} = {shown}, is "
+            f"not a {sort} value ({why}); nothing was changed "
+            "(gmaprewrite.limits.limits(allow_nonfinite=True) allows NaN and ±inf)",
+            [Violation("value sort", f"{term} = {shown}", (node,), clause=emb)],
+            rule=plan.name,
+            hooks=hooks,
+        )
 
     @staticmethod
     def _evaluation_failed(plan, exc: BaseException, hooks) -> EngineError:

@@ -544,6 +544,13 @@ class _Gen:
         E("except Exception:")
         E("return None", 3)
         vals = {j: self.cache[plan.terms[j]] for j in needed}
+        # a value to write must be finite (x - x != 0 exactly for NaN and ±inf): else
+        # decline, and the generic path raises the precise error (issue 20 item 4)
+        written = {j for c in plan.classes for _r, j in c.labelled}
+        comps = [x for j in sorted(written & needed) for x in vals[j][1]]
+        if comps:
+            E(f"if {' or '.join(f'{x} - {x} != 0' for x in comps)}:")
+            E("return None", 3)
 
         # m* (Def 12)
         for k, emb, j in plan.mstar:

@@ -52,6 +52,7 @@ import numpy as np
 from ..data.terms import App, Term
 from ..errors import (
     EmbeddingError,
+    EvaluationError,
     GmapRewriteError,
     MatchError,
     RuleError,
@@ -59,9 +60,11 @@ from ..errors import (
     check_dimension,
 )
 from ..gmap import _store_kernels as K
+from ..gmap.codecs import sort_problem
 from ..gmap.orbit_type import Embedding
 from ..gmap.store import GMap
 from ..gmap.transaction import Journal
+from ..limits import current as current_limits
 from ..schemes.terms import Collect, Param
 from .local import apply_local, plan_for, uses_stock
 from .rule import OrbitRule
@@ -549,11 +552,13 @@ def _evaluate(
                 C, M, D, N, emb, cls, roots, first, expressed, texpr, params, L_nodes, vectorise
             )
         if fast is not None:
+            _refuse_non_values(C, D, N, emb, fast, first, expressed)
             out[emb.name] = (cls, roots, fast)
             continue
         for k in expressed.tolist():
             values[k] = value_at(int(first[k]))
             have[k] = True
+        _refuse_non_values(C, D, N, emb, values, first, expressed)
         if verify or not C.consistent:
             for r, _t in exprs:
                 ks = np.searchsorted(roots, cls[r * N : (r + 1) * N])
@@ -645,6 +650,50 @@ def _inherit_raw(
     if not col.mask[ds].all():
         return None
     return col.data[:, ds].T.copy()
+
+
+def _refuse_non_values(
+    C: Compiled,
+    D: Mapping[str, np.ndarray],
+    N: int,
+    emb: Embedding,
+    values: np.ndarray | list[Any],
+    first: np.ndarray,
+    expressed: np.ndarray,
+) -> None:
+    """Raise an :class:`~gmaprewrite.errors.EvaluationError` (naming the rule, the node,
+    its expression and the hook dart) when an expression's value is no value of its
+    sort: NaN / ±inf, or ill-typed (issue 20 item 4); before any write."""
+    if current_limits().allow_nonfinite and isinstance(values, np.ndarray):
+        return
+    bad_k = None
+    why = ""
+    if isinstance(values, np.ndarray):
+        rows = values[expressed]
+        bad = ~np.isfinite(rows).all(axis=1)
+        if bad.any():
+            bad_k = int(expressed[np.flatnonzero(bad)[0]])
+            why = "it is not finite"
+            shown = repr(values[bad_k].tolist())
+    else:
+        for k in expressed.tolist():
+            p = sort_problem(emb.sort, values[k])
+            if p:
+                bad_k, why, shown = k, p, repr(values[k])
+                break
+    if bad_k is None:
+        return
+    rule = C.rule
+    r, m = divmod(int(first[bad_k]), N)
+    node = C.R_nodes[r]
+    term = rule.expression(node, emb.name)
+    dart = int(D[rule.hooks[0]][m])
+    raise EvaluationError(
+        f"{rule.name!r}: the {emb.name} value of node {node} at hook dart {dart}, {term} = "
+        f"{shown}, is not a {emb.sort} value ({why}); nothing was changed "
+        "(gmaprewrite.limits.limits(allow_nonfinite=True) allows NaN and ±inf)",
+        [Violation("value sort", f"{term} = {shown}", (node,), clause=emb.name)],
+    )
 
 
 def _vectorised(

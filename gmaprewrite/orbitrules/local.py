@@ -56,8 +56,9 @@ from typing import Any
 import numpy as np
 
 from ..data.terms import App, Const, Term
-from ..errors import EmbeddingError, GmapRewriteError, MatchError, Violation
+from ..errors import EmbeddingError, EvaluationError, GmapRewriteError, MatchError, Violation
 from ..gmap.classes import class_values
+from ..gmap.codecs import sort_problem
 from ..gmap.store import GMap
 from ..gmap.transaction import Journal
 from ..schemes.terms import Collect, LabelOf
@@ -1242,8 +1243,19 @@ def _algebra_values(
             E.exprs[r], assignment=asg, view=M, algebra=rule.algebra, params=params
         )
 
+    sort = M._col(name).emb.sort
     for kk in ES.expressed:
         vals[kk] = value_at(ES.eval_at[kk])
+        problem = sort_problem(sort, vals[kk])
+        if problem:  # NaN / ±inf or ill-typed: refused before any write (issue 20 item 4)
+            r, m = divmod(ES.eval_at[kk], N)
+            node = P.R_nodes[r]
+            raise EvaluationError(
+                f"{rule.name!r}: the {name} value of node {node} at hook dart {D[P.first][m]}, "
+                f"{E.exprs[r]} = {vals[kk]!r}, is not a {sort} value ({problem}); nothing was "
+                "changed (gmaprewrite.limits.limits(allow_nonfinite=True) allows NaN and ±inf)",
+                [Violation("value sort", f"{E.exprs[r]} = {vals[kk]!r}", (node,), clause=name)],
+            )
     if not check_all:
         return
     for r in E.exprs:

@@ -52,6 +52,7 @@ from ..category.notation import fmt_label as _fmt_label
 from ..category.pushout import Pushout, pushout
 from ..category.rule import Rule
 from ..errors import (
+    EvaluationError,
     GmapRewriteError,
     InstantiationError,
     MatchError,
@@ -246,14 +247,23 @@ def match_from_hooks(
 
 
 # -- Def 9 ----------------------------------------------------------------------------------------
-def _evaluate_graph(S: Graph, A_G: AlgebraExtension, assignment: Mapping[str, Dart]) -> Graph:
+def _evaluate_graph(
+    S: Graph, A_G: AlgebraExtension, assignment: Mapping[str, Dart], where: str = ""
+) -> Graph:
     labels: dict[Hashable, Any] = {}
     for v, lab in S.node_items():
-        labels[v] = (
-            None
-            if lab is None
-            else Labels({k: A_G.evaluate(t, assignment) for k, t in lab.items()})
-        )
+        if lab is None:
+            labels[v] = None
+            continue
+        out = {}
+        for k, t in lab.items():
+            try:
+                out[k] = A_G.evaluate(t, assignment)
+            except EvaluationError as exc:  # say which rule, side and node (issue 20.4)
+                raise EvaluationError(
+                    f"{where}node {v}, {k} = {t}: {exc.message}", exc.violations
+                ) from None
+        labels[v] = Labels(out)
     return S.with_node_labels(labels)
 
 
@@ -282,9 +292,9 @@ def evaluate_rule(
     assignment = {str(v): m.node(v) for v in scheme.L.nodes}
     A_G = AlgebraExtension(G, scheme.algebra, pvals)  # Def 8
     return Rule(
-        _evaluate_graph(scheme.L, A_G, assignment),
-        _evaluate_graph(scheme.K, A_G, assignment),
-        _evaluate_graph(scheme.R, A_G, assignment),
+        _evaluate_graph(scheme.L, A_G, assignment, f"rule {scheme.name!r}, L, "),
+        _evaluate_graph(scheme.K, A_G, assignment, f"rule {scheme.name!r}, K, "),
+        _evaluate_graph(scheme.R, A_G, assignment, f"rule {scheme.name!r}, R, "),
         name=scheme.name,
     )
 
