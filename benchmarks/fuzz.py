@@ -8,7 +8,8 @@ It draws random cases the way ``tests/fuzz`` does (a seed file of the format and
 four mutations of :mod:`tests.fuzz.harness`: byte flips, truncation, duplicated /
 deleted / swapped lines, huge numbers, Unicode digits, deep nesting, non-finite values,
 binary garbage, long lines), runs the command line in-process on each (``info`` for
-objects, ``check`` for rule files) under a 10 s alarm, and prints one table: per format,
+objects, ``check`` for rule files — "read" —, or ``apply`` / ``draw``, drawn per case by
+``--commands``) under a 10 s alarm, and prints one table: per format,
 the number of cases and how many ended with exit 0 (read, valid), 1 (read, a condition
 violated), 2 (refused, with a located message), 3 (internal error), hang (> 10 s), and
 ill-typed values accepted; then the slowest cases.  Every case that breaks a property
@@ -36,7 +37,7 @@ sys.path.insert(0, str(ROOT))
 from tests.fuzz.harness import COMMANDS, MUTATORS, mutate, run_case, seeds  # noqa: E402
 
 
-def campaign(minutes: float, seed: int, formats: list[str], keep: Path) -> int:
+def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands: list[str]) -> int:
     rnd = random.Random(seed)
     names = sorted(MUTATORS)
     counts: dict[str, Counter] = {ext: Counter() for ext in formats}
@@ -53,12 +54,14 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path) -> int:
             name, data = rnd.choice(seeds()[ext])
             ops = [(rnd.choice(names), rnd.randrange(2**32)) for _ in range(rnd.randint(1, 4))]
             case = mutate(data, ops)
-            out = run_case(ext, case, folder)
+            command = rnd.choice(commands)
+            out = run_case(ext, case, folder, command=None if command == "read" else command)
             c = counts[ext]
             c["cases"] += 1
             c["hang" if out.code == -1 else f"exit {out.code}"] += 1
             if out.ill_typed:
                 c["ill-typed"] += 1
+            c[command] += 1
             slow.append((out.seconds, ext, name, out.code))
             slow = sorted(slow, reverse=True)[:8]
             if out.bad:
@@ -67,12 +70,14 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path) -> int:
                 keep.mkdir(parents=True, exist_ok=True)
                 (keep / f"{ext[1:]}-{h}{ext}").write_bytes(case)
                 (keep / f"{ext[1:]}-{h}.txt").write_text(
-                    f"seed file {name}, mutations {ops}\n{out.bad}\n", encoding="utf-8"
+                    f"seed file {name}, mutations {ops}, command {command}\n{out.bad}\n",
+                    encoding="utf-8",
                 )
                 print(f"  crasher {ext[1:]}-{h}{ext}: {out.bad}", file=sys.stderr)
     elapsed = time.monotonic() - t_start
     load = os.getloadavg()[0]
-    cols = ["cases", "exit 0", "exit 1", "exit 2", "exit 3", "hang", "ill-typed"]
+    cols = ["cases", "read", "apply", "draw", "exit 0", "exit 1", "exit 2", "exit 3", "hang"]
+    cols.append("ill-typed")
     print(
         f"fuzz campaign: {elapsed / 60:.1f} min, seed {seed}, load average {load:.1f} "
         f"on {os.cpu_count()} cores"
@@ -100,8 +105,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--formats", nargs="+", default=sorted(COMMANDS), choices=sorted(COMMANDS))
     ap.add_argument("--keep", type=Path, default=ROOT / "tests" / "fuzz" / "regressions")
+    ap.add_argument(
+        "--commands",
+        nargs="+",
+        default=["read", "read", "apply", "draw"],
+        choices=["read", "apply", "draw"],
+        help="commands drawn per case ('read' = info / check; repeat one to weight it)",
+    )
     args = ap.parse_args(argv)
-    return campaign(args.minutes, args.seed, args.formats, args.keep)
+    return campaign(args.minutes, args.seed, args.formats, args.keep, args.commands)
 
 
 if __name__ == "__main__":

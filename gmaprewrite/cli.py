@@ -258,11 +258,10 @@ def literal_map(M: Any) -> Any:
 
 
 def _number(text: str) -> int | Fraction:
-    try:
-        q = Fraction(text.strip())
-    except (ValueError, ZeroDivisionError):
-        raise DataError(f"{text.strip()!r} is not a number") from None
-    return int(q) if q.denominator == 1 else q
+    try:  # ASCII only, within the digit and exponent limits (Fraction("1e50000000") hangs)
+        return _limits.exact_number(text.strip())
+    except (ValueError, ZeroDivisionError) as exc:
+        raise DataError(f"{_limits.clip(text.strip())!r} is not a number ({exc})") from None
 
 
 def parse_param(text: str, sort: str) -> Any:

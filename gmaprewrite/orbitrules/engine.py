@@ -538,12 +538,19 @@ def _evaluate(
         _first_slots(first, roots, cls, [r for r, _t in exprs], N)
         texpr = dict(exprs)
 
-        def value_at(slot: int, texpr: dict = texpr) -> Any:
+        def value_at(slot: int, texpr: dict = texpr, emb: Embedding = emb) -> Any:
             r, m = divmod(int(slot), N)
             asg = {b: int(D[b][m]) for b in L_nodes}
-            return evaluate_expression(
-                texpr[r], assignment=asg, view=M, algebra=rule.algebra, params=params
-            )
+            try:
+                return evaluate_expression(
+                    texpr[r], assignment=asg, view=M, algebra=rule.algebra, params=params
+                )
+            except EvaluationError as exc:  # say which rule and node (issue 20 item 4)
+                raise EvaluationError(
+                    f"{rule.name!r}: the {emb.name} value of node {nodes[r]} at hook dart "
+                    f"{int(D[rule.hooks[0]][m])}: {exc.message}",
+                    exc.violations,
+                ) from None
 
         expressed = np.flatnonzero(first < S)
         fast = None
@@ -746,7 +753,8 @@ def _vectorised(
             ks = expressed[sel]
             ms = m_of[sel]
             env = {b: D[b][ms] for b in L_nodes}
-            vals = compile_expression(texpr[r])(M, rule.algebra, params, env)
+            with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+                vals = compile_expression(texpr[r])(M, rule.algebra, params, env)
             if vals.shape != (len(ks), width):
                 return None
             out[ks] = vals

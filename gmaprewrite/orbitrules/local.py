@@ -1239,9 +1239,16 @@ def _algebra_values(
     def value_at(s: int) -> Any:
         r, m = divmod(s, N)
         asg = {b: D[b][m] for b in L_nodes}
-        return evaluate_expression(
-            E.exprs[r], assignment=asg, view=M, algebra=rule.algebra, params=params
-        )
+        try:
+            return evaluate_expression(
+                E.exprs[r], assignment=asg, view=M, algebra=rule.algebra, params=params
+            )
+        except EvaluationError as exc:  # say which rule and node (issue 20 item 4)
+            raise EvaluationError(
+                f"{rule.name!r}: the {name} value of node {P.R_nodes[r]} at hook dart "
+                f"{D[P.first][m]}: {exc.message}",
+                exc.violations,
+            ) from None
 
     sort = M._col(name).emb.sort
     for kk in ES.expressed:

@@ -378,8 +378,33 @@ def _terms_of(rule: object) -> list:
     return out
 
 
-def run_case(ext: str, data: bytes, folder: Path, *, name: str = "case") -> Outcome:
-    """Write *data* as ``folder/name<ext>`` and run its command on it (see module).
+def argv_for(ext: str, path: Path, command: str | None = None) -> list[str]:
+    """The command line run on a case: ``info`` / ``check`` (default), ``apply`` (a rule
+    file's ``translate_vertex`` on a built-in object; the paper's ``red_face`` on an
+    object file) or ``draw`` (an SVG beside the case).
+
+    Examples
+    --------
+    >>> argv_for(".rules", Path("c.rules"), "apply")[:3]
+    ['apply', 'c.rules', 'translate_vertex']
+    """
+    command = command or COMMANDS[ext]
+    p = str(path)
+    if command == "apply":
+        if ext in (".rules", ".orules"):
+            rule = "translate_vertex" if ext == ".rules" else "cone_face"
+            return ["apply", p, rule, "example:two_faces", "--at", "a", "--param", "v=1,0"]
+        return ["apply", "paper.rules", "red_face", p, "--at", "0"]
+    if command == "draw":
+        return ["draw", p, "-o", str(path.with_suffix(".svg"))]
+    return [command, p]
+
+
+def run_case(
+    ext: str, data: bytes, folder: Path, *, name: str = "case", command: str | None = None
+) -> Outcome:
+    """Write *data* as ``folder/name<ext>`` and run *command* on it (see
+    :func:`argv_for`; by default the format's command of :data:`COMMANDS`).
 
     Examples
     --------
@@ -401,13 +426,13 @@ def run_case(ext: str, data: bytes, folder: Path, *, name: str = "case") -> Outc
             contextlib.redirect_stderr(err),
             contextlib.redirect_stdout(io.StringIO()),
         ):
-            code = main([COMMANDS[ext], str(path)])
+            code = main(argv_for(ext, path, command))
     except Hang:
         return Outcome(-1, time.perf_counter() - t0, "hang")
     seconds = time.perf_counter() - t0
     text = err.getvalue().strip()
     message = text.splitlines()[0][:300] if text else ""
     ill = None
-    if code in (0, 1):
+    if code in (0, 1) and (command or COMMANDS[ext]) in ("info", "check"):
         ill = _ill_typed_rules(path) if ext in (".rules", ".orules") else _ill_typed_map(path)
     return Outcome(code, seconds, message, ill)
