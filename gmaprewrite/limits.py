@@ -13,6 +13,8 @@ max_nesting       100      the depth of a term (brackets, unary minus, operator 
 max_digits        1000     the digits of one number literal (ints, Fractions, decimals)
 max_exponent      1000     the exponent of a decimal literal read exactly (``1e50``)
 max_value_chars   100000   the characters of one value text (``.gmap`` values, params)
+max_rule_size     1000     node names written in the sides of one rule (a rule is a
+                           small pattern; its checks grow with its size)
 max_line_chars    100000   the characters of one line of a ``.rules`` / ``.orules`` /
                            ``.gmap`` / ``.jba`` file
 max_darts         None     darts a file may declare (``None``: only the file-size bound:
@@ -96,6 +98,7 @@ class Limits:
     max_exponent: int = 1000
     max_value_chars: int = 100_000
     max_line_chars: int = 100_000
+    max_rule_size: int = 1000
     max_darts: int | None = None
     max_memory: int | None = None
     allow_nonfinite: bool = False
@@ -282,7 +285,7 @@ def from_args(args: Any) -> Limits:
     >>> import argparse
     >>> from_args(argparse.Namespace(limit_max_darts=10, limit_max_memory=1,
     ...                              limit_allow_nonfinite=True))
-    Limits(max_dimension=32, max_nesting=100, max_digits=1000, max_exponent=1000, max_value_chars=100000, max_line_chars=100000, max_darts=10, max_memory=1000000, allow_nonfinite=True)
+    Limits(max_dimension=32, max_nesting=100, max_digits=1000, max_exponent=1000, max_value_chars=100000, max_line_chars=100000, max_rule_size=1000, max_darts=10, max_memory=1000000, allow_nonfinite=True)
     """
     return replace(
         current(),

@@ -94,6 +94,7 @@ __all__ = ["dump_rules", "load_rules", "load_rules_file", "scheme_to_text"]
 
 _NAME = r"[A-Za-z_][A-Za-z_0-9]*"
 _LINK_RE = re.compile(rf"^{_NAME}(\s*-\s*[0-9]{{1,6}}\s*-\s*{_NAME})+$")
+_NAME_RE = re.compile(_NAME)
 _NODES_RE = re.compile(rf"^({_NAME}(\s*,\s*{_NAME})*)\s*(\[(.*)\])?$")
 
 _Built = TypeVar("_Built")
@@ -201,6 +202,8 @@ class _RuleLexer:
         side: str | None = None
         explicit_embs = False
         refuse_long_lines(text, self.source)
+        max_size = current_limits().max_rule_size
+        size = 0
         self.lines = text.splitlines()
         for lineno, raw in enumerate(self.lines, start=1):
             line = _strip(raw)
@@ -221,6 +224,7 @@ class _RuleLexer:
                             rest_col,
                         )
                     cur = self.rule_type(rest, lineno)
+                    size = 0
                     cur.at["rule"] = (lineno, rest_col)
                     side = None
                     explicit_embs = False
@@ -267,6 +271,14 @@ class _RuleLexer:
                 cur.at[("side", side)] = (lineno, col)
                 continue
             if side is not None:
+                size += len(_NAME_RE.findall(body.split("[", 1)[0]))
+                if size > max_size:
+                    raise err(
+                        f"rule {cur.name!r} names more than {max_size} nodes in its sides "
+                        "(gmaprewrite.limits: max_rule_size)",
+                        lineno,
+                        col,
+                    )
                 self.item(cur, side, body, lineno, col)
             elif word == "dimension":
                 cur.dimension = self.natural(rest, lineno, rest_col)

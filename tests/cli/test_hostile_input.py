@@ -61,6 +61,10 @@ def _write(tmp: Path, name: str, data: str | bytes) -> Path:
 
 
 _RULE = "rule r\n  dimension 2\n  embedding pos: <1 2> -> point2D\n  L:\n    a [pos = a.pos]\n"
+_MOVE = (
+    "rule move\n  dimension 2\n  embedding pos: <1 2> -> point2D\n  param v: vector2D\n"
+    "  L:\n    a [pos = a.pos]\n  R:\n    a [pos = a.pos + $v]\nend\n"
+)
 _GMAP2 = "gmap 2\nembedding pos: <1 2> -> point2D\ndarts 2\n0 1 0 0\n1 0 1 1\nvalues pos\n"
 
 # (name, file name, contents, command, expected "line:col" or "line", words in the message)
@@ -199,6 +203,14 @@ ROWS = [
         "max_line_chars",
     ),
     (
+        "a rule of 1 200 nodes",
+        "huge.rules",
+        _RULE + "".join(f"    n{k} -0- n{k + 1}\n" for k in range(600)) + "  R:\n    a\nend\n",
+        "check",
+        "505:5",
+        "max_rule_size",
+    ),
+    (
         "10 MB bad token echoed (issue 20.5)",
         "token.gmap",
         "gmap 1\ndarts 1\n0 " + "x" * 10_000_000 + " 0\nend\n",
@@ -235,24 +247,33 @@ def test_hostile_file_is_refused_quickly_at_its_place(table, row):
 def test_8000_repeated_links_allow_nonfinite_and_max_darts(tmp_path):
     """Issue 20.5: 8 000 repeated links ``a -0- a`` took 8.4 s (a counter loop in
     ``Graph.undirected``); ``--allow-nonfinite`` lets NaN in; ``--max-darts`` and
-    ``--max-memory`` refuse a file before reading its darts."""
+    ``--max-memory`` refuse a file before reading its darts; a parameter
+    ``1e50000000`` is refused (``Fraction`` would compute 10^50000000)."""
     _write(
         tmp_path, "links.rules", _RULE + "    a -0- a\n" * 8000 + "  R:\n    a [pos = a.pos]\nend\n"
     )
     _write(tmp_path, "nan.gmap", _GMAP2 + "0 1 : Point(nan, inf)\nend\n")
     darts = "".join(f"{d} {d ^ 1} {d}\n" for d in range(1000))
     _write(tmp_path, "m.gmap", "gmap 1\ndarts 1000\n" + darts + "end\n")
-    links, nan, few, small, default = run_bounded(
+    _write(tmp_path, "move.rules", _MOVE)
+    links, nan, few, small, default, param = run_bounded(
         [
             ["check", "links.rules"],
             ["info", "--allow-nonfinite", "nan.gmap"],
             ["info", "--max-darts", "999", "m.gmap"],
             ["info", "--max-memory", "0", "m.gmap"],
             ["info", "m.gmap"],
+            [
+                *("apply", "move.rules", "move", "example:two_faces"),
+                *("--at", "a", "--param", "v=1e50000000,0"),
+            ],
         ],
         tmp_path,
     )
-    assert links["code"] in (0, 1) and links["seconds"] < SECONDS, links
+    assert param["code"] == 2 and "exponent 50000000" in param["stderr"], param
+    assert param["seconds"] < SECONDS, param
+    assert links["code"] in (0, 1, 2) and links["seconds"] < SECONDS, links
+    assert "internal error" not in links["stderr"]
     assert nan["code"] == 0, nan
     assert few["code"] == 2 and "m.gmap:2:7" in few["stderr"] and "--max-darts" in few["stderr"]
     assert small["code"] == 2 and "--max-memory" in small["stderr"], small
