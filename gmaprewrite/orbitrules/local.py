@@ -1250,7 +1250,7 @@ def _algebra_values(
                 exc.violations,
             ) from None
 
-    sort = M._col(name).emb.sort
+    sort = M.embedding(name).sort
     for kk in ES.expressed:
         vals[kk] = value_at(ES.eval_at[kk])
         problem = sort_problem(sort, vals[kk])
