@@ -103,16 +103,33 @@ def colour_faces(M: GMap, palette: list[Color], seed: int = 0) -> GMap:
     return M
 
 
+def flatten_positions(M: GMap) -> GMap:
+    """A map with ``pos: point3D`` gets ``pos: point2D`` (x, y): the paper's 2D rules
+    read and write 2D points, and the store refuses a 2D point in a point3D embedding."""
+    e = M.embedding("pos")
+    if e.sort != "point3D":
+        return M
+    reps = M.representatives(e.orbit).tolist()
+    xy = [M.label(r, "pos").coords[:2] for r in reps]
+    M.remove_embedding("pos")
+    M.add_embedding(f"pos: {e.orbit.ascii()} -> point2D")
+    for r, c in zip(reps, xy):
+        M.set_orbit_label(r, "pos", Point(*c))
+    return M
+
+
 def jitter_positions(M: GMap, seed: int = 0, exact: bool = False) -> GMap:
     """Move every vertex a little (so no two vertices coincide and springs are loaded)."""
     rng = np.random.default_rng(seed)
     for r in M.representatives("<1 2>").tolist():
         p = M.label(r, "pos")
+        # the point keeps its dimension (a point3D embedding holds 3D points only)
         if exact:
             q = Point(int(rng.integers(-20, 20)), Fraction(int(rng.integers(0, 7)), 2))
-            q = Point(q.x + round(p.x * 50), q.y + round(p.y * 50))
+            xy = (q.x + round(p.x * 50), q.y + round(p.y * 50))
+            q = Point(*xy, *(round(z * 50) for z in p.coords[2:]))
         else:
-            q = Point(p.x + float(rng.uniform(-0.2, 0.2)), p.y + float(rng.uniform(-0.2, 0.2)))
+            q = Point(*(c + float(rng.uniform(-0.2, 0.2)) for c in p.coords))
         M.set_orbit_label(r, "pos", q)
     return M
 

@@ -21,6 +21,7 @@ from ._kit import (
     PALETTE_EXACT,
     PALETTE_FLOAT,
     colour_faces,
+    flatten_positions,
     isomorphic,
     jitter_positions,
     literal,
@@ -64,6 +65,7 @@ def paper_maps(draw) -> GMap:
     seed = draw(st.integers(0, 5))
     if "col" in M._cols:
         M.remove_embedding("col")
+    M = flatten_positions(M)
     return colour_faces(jitter_positions(M, seed), PALETTE_EXACT if exact else PALETTE_FLOAT, seed)
 
 
