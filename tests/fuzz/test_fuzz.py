@@ -72,3 +72,14 @@ def test_kept_crashers_stay_fixed(path, tmp_path):
     """Every crasher a campaign found (``benchmarks/fuzz.py``) is replayed."""
     out = run_case(path.suffix, path.read_bytes(), tmp_path)
     assert out.bad is None, f"{path.name}: {out.bad}"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="OFF reader (helper frontdoor's area) tokenises a 1 MB count line for ~10 s before "
+    "refusing it; found by benchmarks/fuzz.py, see /work/coord/hostile-offobj-crashers.md",
+)
+def test_off_long_header_line_is_refused_quickly(tmp_path):
+    out = run_case(".off", b"OFF\n" + b"4 64 " * 200_000 + b"\n", tmp_path)
+    assert out.code == 2 and out.bad is None
+    assert out.seconds < 2.0, out
