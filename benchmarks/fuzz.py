@@ -43,10 +43,15 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands
     counts: dict[str, Counter] = {ext: Counter() for ext in formats}
     slow: list[tuple[float, str, str, int]] = []
     found = 0
-    deadline = time.monotonic() + 60 * minutes
-    t_start = time.monotonic()
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
+        # the first draw / apply / check imports matplotlib, z3 …: not a case's time
+        for ext in formats:
+            for command in {c for c in commands if c != "read"} | {None}:
+                run_case(ext, seeds()[ext][0][1], folder, command=command)
+        t_start = time.monotonic()
+        deadline = t_start + 60 * minutes
+        next_report = t_start + 120
         k = 0
         while time.monotonic() < deadline:
             ext = formats[k % len(formats)]
@@ -73,14 +78,24 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands
                     f"seed file {name}, mutations {ops}, command {command}\n{out.bad}\n",
                     encoding="utf-8",
                 )
-                print(f"  crasher {ext[1:]}-{h}{ext}: {out.bad}", file=sys.stderr)
+                print(f"  crasher {ext[1:]}-{h}{ext}: {out.bad}", file=sys.stderr, flush=True)
+            if time.monotonic() > next_report:
+                report(counts, slow, found, keep, t_start, seed, formats, final=False)
+                next_report += 120
+    report(counts, slow, found, keep, t_start, seed, formats, final=True)
+    return 1 if found else 0
+
+
+def report(counts, slow, found, keep, t_start, seed, formats, *, final: bool) -> None:
+    """Print the table (every two minutes while running, so a killed run still says
+    what it found, and at the end)."""
     elapsed = time.monotonic() - t_start
     load = os.getloadavg()[0]
     cols = ["cases", "read", "apply", "draw", "exit 0", "exit 1", "exit 2", "exit 3", "hang"]
     cols.append("ill-typed")
     print(
-        f"fuzz campaign: {elapsed / 60:.1f} min, seed {seed}, load average {load:.1f} "
-        f"on {os.cpu_count()} cores"
+        f"fuzz campaign{'' if final else ' (running)'}: {elapsed / 60:.1f} min, seed {seed}, "
+        f"load average {load:.1f} on {os.cpu_count()} cores"
     )
     print()
     print("| format | " + " | ".join(cols) + " |")
@@ -95,8 +110,7 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands
         "slowest cases: "
         + ", ".join(f"{ext} from {n} {s:.2f} s (exit {c})" for s, ext, n, c in slow)
     )
-    print(f"crashers kept: {found} (in {keep})")
-    return 1 if found else 0
+    print(f"crashers kept: {found} (in {keep})", flush=True)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -3,7 +3,8 @@ tables as a regression test.
 
 Each file is small; the command runs in a subprocess under an address-space limit
 (``RLIMIT_AS``), and the command itself (after the imports, which the commands do lazily)
-must finish in under 2 s with exit 2 and a message located at ``file:line:column``.
+must finish in under 2 s of CPU time (load-independent; a hang is caught by the
+subprocess time-out) with exit 2 and a message located at ``file:line:column``.
 """
 
 from __future__ import annotations
@@ -31,10 +32,10 @@ _RUNNER = textwrap.dedent(
     out = []
     for argv in {argvs!r}:
         err = io.StringIO()
-        t0 = time.perf_counter()
+        t0 = time.process_time()  # CPU time: the work done, whatever the machine's load
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
             code = cli.main(argv)
-        out.append({{"code": code, "seconds": time.perf_counter() - t0, "stderr": err.getvalue()}})
+        out.append({{"code": code, "seconds": time.process_time() - t0, "stderr": err.getvalue()}})
     print(json.dumps(out))
     """
 )
@@ -285,9 +286,9 @@ def test_graph_undirected_repeated_edges_are_linear():
 
     from gmaprewrite.category.graph import Graph
 
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     G = Graph.undirected(["a", "b"], [("a", "b", 0)] * 8000 + [("a", "a", 1)] * 8000)
-    assert time.perf_counter() - t0 < SECONDS
+    assert time.process_time() - t0 < SECONDS
     assert len(G.arcs) == 24_000
     assert ("a", 0, "b", 7999) in G.arcs and ("b", 0, "a", 7999) in G.arcs
     assert ("a", 1, "a", 7999) in G.arcs

@@ -24,7 +24,7 @@ from .harness import COMMANDS, MUTATORS, mutate, run_case, seeds
 REGRESSIONS = Path(__file__).parent / "regressions"
 
 #: cases per format in CI (the ci profile's derandomised examples)
-EXAMPLES = {".gmap": 60, ".jba": 60, ".off": 40, ".obj": 40, ".rules": 40, ".orules": 30}
+EXAMPLES = {".gmap": 80, ".jba": 80, ".off": 50, ".obj": 50, ".rules": 60, ".orules": 50}
 
 _ops = st.lists(
     st.tuples(st.sampled_from(sorted(MUTATORS)), st.integers(0, 2**32 - 1)),
