@@ -56,6 +56,7 @@ import numpy as np
 
 from ..category.notation import fmt_element as _fmt
 from ..errors import (
+    EmbeddingError,
     EvaluationError,
     GmapRewriteError,
     InstantiationError,
@@ -434,6 +435,16 @@ class Engine:
         if hit is not None and hit[0] is rule:
             return hit[1]
         check_dimension(rule.name, rule.dimension, self.M.n)
+        ours = {e.name: e for e in self.M.embeddings}
+        for e in rule.embeddings:
+            m = ours.get(e.name)
+            if m is not None and (m.sort != e.sort or m.orbit != e.orbit):
+                raise EmbeddingError(
+                    f"rule {rule.name!r} declares the embedding {e} but this map's {e.name} is "
+                    f"{m}: a rule applies only to maps whose embeddings have its sorts and orbit "
+                    f"types (read or build the map with {e.name} of sort {e.sort}, or write the "
+                    f"rule for {m.sort})"
+                )
         plan = compile_rule(rule, self.M.embeddings, checks=self.checks)
         declared = [e.name for e in self.M.embeddings]
         missing = [e.name for e in plan.embeddings if e.name not in declared]

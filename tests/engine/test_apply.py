@@ -162,3 +162,22 @@ def test_relabel_cost_is_bounded_by_the_touched_orbits():
     app = Engine(M).apply(LIB["fold_edge"], 1, {"w": Vector(0, 0)})
     assert len(M) == n0 + 2 and app.relabelled == 2
     assert np.count_nonzero(M._alive) == len(M)
+
+
+def test_a_rule_of_another_embedding_sort_is_refused_with_a_typed_error():
+    """A point2D rule on a map whose pos is point3D used to fail inside the generated
+    code with a bare ValueError ("too many values to unpack"); the engine refuses it at
+    compile time, naming both sorts, and the map is untouched."""
+    from gmaprewrite.errors import EmbeddingError
+    from gmaprewrite.gmap.build import tetrahedron
+
+    M = tetrahedron(dim=2)
+    assert M.embedding("pos").sort == "point3D"
+    before = snapshot(M)
+    for fast in (True, False):
+        eng = Engine(M, fast=fast)
+        with pytest.raises(EmbeddingError) as ei:
+            eng.apply(load_library()["translate_vertex"], [0], {"v": Vector(1, 0)})
+        msg = str(ei.value)
+        assert "point2D" in msg and "point3D" in msg and "translate_vertex" in msg
+        assert same_snapshot(before, snapshot(M))
