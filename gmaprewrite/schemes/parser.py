@@ -448,6 +448,15 @@ class _Parser:
                 related=(open_tok,),
             )
         self.advance()
+        for tk in parts:
+            if not separated and len(parts) == 1:
+                break  # ⟨012⟩: one digit per dimension
+            if len(tk.text) > 6:  # no dimension needs more digits (the cap is far below)
+                raise self.error(
+                    f"an orbit-type dimension of {len(tk.text)} digits: dimensions are small "
+                    "integers, e.g. ⟨0 1⟩",
+                    tk,
+                )
         if len(parts) == 1 and not separated and len(parts[0].text) > 1:
             return OrbitType(int(c) for c in parts[0].text)
         return OrbitType(int(p.text) for p in parts)
