@@ -22,7 +22,8 @@ from typing import Any
 from gmaprewrite.category import Graph, Labels
 from gmaprewrite.data.algebra import Algebra
 from gmaprewrite.data.signature import as_sort
-from gmaprewrite.gmap.topological import gmap_graph, orbit_classes
+from gmaprewrite.gmap.enumeration import completions
+from gmaprewrite.gmap.topological import orbit_classes
 
 __all__ = [
     "Free",
@@ -233,101 +234,7 @@ def free_labels(G: Graph, embeddings: Sequence[Any]) -> Graph:
     return G.with_node_labels({v: Labels(r) for v, r in recs.items()})
 
 
-# -- exhaustive enumeration --------------------------------------------------------------------
-def completions(L: Graph, n: int, max_darts: int, *, limit: int | None = None) -> Iterator[Graph]:
-    """Every n-G-map containing L at the identity (L's nodes are darts 0..|L|−1) whose
-    darts number at most *max_darts* and whose every component meets L — one per
-    isomorphism class fixing L's darts.
-
-    Enough for "every kernel match into every map of at most N darts": restricting G to
-    the components that meet m(L) changes neither the instantiation nor the result
-    near the match, and renaming darts makes m the identity.  New darts are numbered
-    when first reached, in a fixed slot order, so each class comes out once.
-    """
-    order = list(L.nodes)
-    idx = {x: k for k, x in enumerate(order)}
-    alpha: list[dict[int, int]] = [{} for _ in range(n + 1)]
-    for _e, s, t, lab in L.arc_items():
-        i = int(lab)
-        a, b = idx[s], idx[t]
-        for x, y in ((a, b), (b, a)):
-            if alpha[i].get(x, y) != y:
-                return
-            alpha[i][x] = y
-    count = [len(order)]
-    produced = [0]
-    taken = {str(x) for x in order}
-    fresh: list[str] = []
-    k = 0
-    while len(fresh) < max(0, max_darts - len(order)):
-        if f"z{k}" not in taken:
-            fresh.append(f"z{k}")
-        k += 1
-
-    def consistent() -> bool:
-        for i in range(n + 1):
-            for j in range(i + 2, n + 1):
-                ai, aj = alpha[i], alpha[j]
-                for d, x in ai.items():
-                    y = aj.get(x)
-                    if y is None:
-                        continue
-                    z = ai.get(y)
-                    if z is None:
-                        continue
-                    w = aj.get(d)
-                    if w is not None and w != z:
-                        return False
-        return True
-
-    def slots() -> tuple[int, int] | None:
-        for d in range(count[0]):
-            for i in range(n + 1):
-                if d not in alpha[i]:
-                    return d, i
-        return None
-
-    def go() -> Iterator[Graph]:
-        if limit is not None and produced[0] >= limit:
-            return
-        s = slots()
-        if s is None:
-            darts = list(range(count[0]))
-            pairs = {i: [(u, v) for u, v in alpha[i].items() if u <= v] for i in range(n + 1)}
-            names = [*order, *fresh[: count[0] - len(order)]]
-            G = gmap_graph(
-                n,
-                names,
-                {i: [(names[u], names[v]) for u, v in pairs[i]] for i in pairs},
-                check=False,
-            )
-            from gmaprewrite.gmap.constraints import is_gmap
-
-            if is_gmap(G, n):
-                produced[0] += 1
-                yield G
-            del darts
-            return
-        d, i = s
-        options = [d]
-        options += [e for e in range(count[0]) if e != d and e not in alpha[i]]
-        if count[0] < max_darts:
-            options.append(count[0])
-        for e in options:
-            new = e == count[0]
-            if new:
-                count[0] += 1
-            alpha[i][d] = e
-            alpha[i][e] = d
-            if consistent():
-                yield from go()
-            del alpha[i][d]
-            if e != d:
-                del alpha[i][e]
-            if new:
-                count[0] -= 1
-
-    yield from go()
+# -- exhaustive enumeration: gmaprewrite.gmap.enumeration.completions (imported above) ---------
 
 
 # -- generated rules ----------------------------------------------------------------------------
