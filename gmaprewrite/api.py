@@ -55,7 +55,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import GmapRewriteError, MatchError, RuleError, UnknownNameError, UnsafeRuleError
+from .errors import GmapRewriteError, MatchError, UnknownNameError, UnsafeRuleError
 from .gmap.store import GMap
 
 __all__ = [
@@ -431,14 +431,6 @@ def _names(M: GMap, hooks: Mapping[Hashable, int]) -> dict[Hashable, Hashable]:
     return {h: M.name(d) for h, d in hooks.items()}
 
 
-def _unsafe_message(name: str, exc: GmapRewriteError) -> UnsafeRuleError:
-    return UnsafeRuleError(
-        f"orbit rule {name!r} breaks the conditions of Theorem 1 for orbit variables; "
-        "applied unchecked, its result is validated and refused if it is not a G-map",
-        exc.violations,
-    )
-
-
 @functools.lru_cache(maxsize=256)
 def _orbit_report(rule: Any) -> Any:
     return _orbit_rule_report(rule)
@@ -455,6 +447,31 @@ def _require_safe_orbit_rule(rule: Any) -> None:
             "result is validated and refused if it is not a G-map",
             rep.violations,
         )
+
+
+def _apply_orbit_rule(
+    rule: Any,
+    M: GMap,
+    check: bool,
+    run: Callable[[bool], Any],
+    at: Mapping[Hashable, Hashable] | None = None,
+) -> Application:
+    """The one orbit-rule path of :func:`apply`, :func:`apply_batch` and
+    :func:`apply_everywhere`: ``check=True`` requires the rule's report to be safe
+    (so the engine's own refusal, :class:`~gmaprewrite.errors.UnsafeOrbitRuleError`,
+    cannot arise); ``run(unsafe)`` applies in one store transaction (rolled back on any
+    error, undone by :meth:`Application.undo`); ``check=False`` refuses and undoes a
+    result that is not a G-map."""
+    if check:
+        _require_safe_orbit_rule(rule)
+    with M.transaction(rule.name) as tx:
+        a = run(not check)
+    if not check:
+        _refuse_broken(rule, M, tx.undo)
+    return Application(
+        rule, M, at=at, created=a.added.tolist(), deleted=a.deleted.tolist(),
+        applied=a.instances, undo=tx.undo,
+    )  # fmt: skip
 
 
 # -- applying -----------------------------------------------------------------------------------------
@@ -521,21 +538,9 @@ def apply(
     if is_orbit_rule(rule):
         from .orbitrules import apply as orbit_apply
 
-        if check:
-            _require_safe_orbit_rule(rule)
-        try:
-            with M.transaction(rule.name) as tx:  # undone by Application.undo
-                a = orbit_apply(rule, M, hooks, P, unsafe=not check)
-        except RuleError as exc:
-            if check and exc.violations and "Theorem 1" in exc.message:
-                raise _unsafe_message(rule.name, exc) from None
-            raise
-        undo = tx.undo
-        if not check:
-            _refuse_broken(rule, M, undo)
-        return Application(
-            rule, M, at=_names(M, hooks), created=a.added.tolist(),
-            deleted=a.deleted.tolist(), undo=undo,
+        return _apply_orbit_rule(
+            rule, M, check, lambda unsafe: orbit_apply(rule, M, hooks, P, unsafe=unsafe),
+            at=_names(M, hooks),
         )  # fmt: skip
 
     eng, a = _engine_apply(rule, M, hooks, P, check)
@@ -556,7 +561,6 @@ def _engine_apply(
     :func:`~gmaprewrite.checks.apply_checked` decides); a harmless overlap is applied
     with the literal propagation of Defs 10–11 (clashes detected)."""
     from .engine import Engine, OverlapError
-    from .errors import UnsafeRuleError
 
     eng = Engine(M, history=1, checks=check, check_overlap=check)
     try:
@@ -647,22 +651,9 @@ def apply_batch(
     if is_orbit_rule(rule):
         from .orbitrules import apply_batch as orbit_batch
 
-        if check:
-            _require_safe_orbit_rule(rule)
-        try:
-            with M.transaction(rule.name) as tx:  # undone by Application.undo
-                a = orbit_batch(rule, M, places, P, unsafe=not check)
-        except RuleError as exc:
-            if check and exc.violations and "Theorem 1" in exc.message:
-                raise _unsafe_message(rule.name, exc) from None
-            raise
-        undo = tx.undo
-        if not check:
-            _refuse_broken(rule, M, undo)
-        return Application(
-            rule, M, created=a.added.tolist(), deleted=a.deleted.tolist(),
-            applied=a.instances, undo=undo,
-        )  # fmt: skip
+        return _apply_orbit_rule(
+            rule, M, check, lambda unsafe: orbit_batch(rule, M, places, P, unsafe=unsafe)
+        )
     from .engine import Engine
     from .engine import apply_batch as engine_batch
 
@@ -722,22 +713,9 @@ def apply_everywhere(
                 f"orbit rule {rule.name!r} applies at every orbit of its own type "
                 f"{rule.orbit}; orbit= is for rule schemes"
             )
-        if check:
-            _require_safe_orbit_rule(rule)
-        try:
-            with M.transaction(rule.name) as tx:  # undone by Application.undo
-                a = orbit_everywhere(rule, M, P, unsafe=not check)
-        except RuleError as exc:
-            if check and exc.violations and "Theorem 1" in exc.message:
-                raise _unsafe_message(rule.name, exc) from None
-            raise
-        undo = tx.undo
-        if not check:
-            _refuse_broken(rule, M, undo)
-        return Application(
-            rule, M, created=a.added.tolist(), deleted=a.deleted.tolist(),
-            applied=a.instances, undo=undo,
-        )  # fmt: skip
+        return _apply_orbit_rule(
+            rule, M, check, lambda unsafe: orbit_everywhere(rule, M, P, unsafe=unsafe)
+        )
     from .engine import Engine, apply_once_everywhere
 
     eng = Engine(M, history=1, checks=check, check_overlap=check)

@@ -45,6 +45,7 @@ __all__ = [
     "TermError",
     "TypeCheckError",
     "UnknownNameError",
+    "UnsafeOrbitRuleError",
     "UnsafeRuleError",
     "Violation",
     "check_dimension",
@@ -376,6 +377,16 @@ def check_dimension(
 
 class UnsafeRuleError(GmapRewriteError):
     """A rule fails the conditions of Theorems 1, 2 or 4 and was not applied."""
+
+
+class UnsafeOrbitRuleError(UnsafeRuleError, RuleError):
+    """An orbit rule breaks the orbit-variable conditions implying Theorem 1
+    (:func:`gmaprewrite.orbitrules.topological_violations`) and the orbit-rule engine
+    refuses it (``unsafe=True`` tries anyway); nothing was applied.
+
+    An :class:`UnsafeRuleError` and, as before it had a type of its own, a
+    :class:`RuleError`; carries the violations.
+    """
 
 
 class SolverError(GmapRewriteError):

@@ -55,7 +55,7 @@ from ..errors import (
     EvaluationError,
     GmapRewriteError,
     MatchError,
-    RuleError,
+    UnsafeOrbitRuleError,
     Violation,
     check_dimension,
 )
@@ -1087,7 +1087,7 @@ def _prepare(rule: OrbitRule, M: GMap, unsafe: bool) -> Compiled:
             cache.clear()
         C = cache[embs] = compile_rule(for_map(rule, embs))
     if C.violations and not unsafe:
-        raise RuleError(
+        raise UnsafeOrbitRuleError(
             f"orbit rule {rule.name!r} breaks the conditions of Theorem 1 for orbit variables; "
             "the engine refuses it (pass unsafe=True to try anyway, or use the literal "
             "unfolding to see what happens)",

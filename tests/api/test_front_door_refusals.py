@@ -1,0 +1,87 @@
+"""The front door's refusals: one orbit-rule path for apply / apply_batch /
+apply_everywhere, typed errors, and the lazy export list."""
+
+from __future__ import annotations
+
+import pytest
+
+import gmaprewrite as gr
+from gmaprewrite import api
+from gmaprewrite.errors import (
+    NotAGMapError,
+    RuleError,
+    UnsafeOrbitRuleError,
+    UnsafeRuleError,
+)
+from gmaprewrite.gmap.build import grid_quads
+from gmaprewrite.orbitrules import apply as orbit_apply
+from gmaprewrite.orbitrules import load_orules
+
+#: breaks the orbit-variable conditions of Theorem 1: it renames the 0-arc of an edge's
+#: darts to a 1-arc, so the old 1-neighbours keep an arc without reverse
+UNSAFE = load_orules(
+    "dimension 2\nembedding pos: <1 2> -> point2D\n"
+    "rule r\n orbit <0>\n L:\n  n0 <0>\n R:\n  n0 <1>\nend"
+)["r"]
+
+VERBS = {
+    "apply": lambda rule, M, **kw: gr.apply(rule, M, 2, **kw),
+    "apply_batch": lambda rule, M, **kw: gr.apply_batch(rule, M, [2, 8], **kw),
+    "apply_everywhere": lambda rule, M, **kw: gr.apply_everywhere(rule, M, **kw),
+}
+
+
+def test_the_lazy_export_list_is_the_front_doors():
+    """``gmaprewrite._API`` (names loaded lazily, so that ``import gmaprewrite`` stays
+    cheap) lists exactly ``api.__all__`` (``draw`` is the pictures package, made callable)."""
+    assert sorted([*gr._API, "draw"]) == sorted(api.__all__)
+    assert sorted(gr.__all__) == sorted([*api.__all__, "__version__"])
+    for name in api.__all__:
+        assert getattr(gr, name) is not None
+
+
+def test_the_engine_refuses_an_unsafe_orbit_rule_with_a_typed_error():
+    M = grid_quads(2, 2)
+    before = M.copy()
+    with pytest.raises(UnsafeOrbitRuleError) as info:
+        orbit_apply(UNSAFE, M, 2)
+    err = info.value
+    assert isinstance(err, UnsafeRuleError) and isinstance(err, RuleError)
+    assert err.violations and "'r'" in err.message
+    assert before == M
+
+
+@pytest.mark.parametrize("verb", sorted(VERBS))
+def test_every_orbit_verb_refuses_the_unsafe_rule_checked(verb):
+    M = grid_quads(2, 2)
+    before = M.copy()
+    with pytest.raises(UnsafeRuleError, match="applied unchecked") as info:
+        VERBS[verb](UNSAFE, M)
+    assert info.value.violations
+    assert before == M
+
+
+@pytest.mark.parametrize("verb", sorted(VERBS))
+def test_every_orbit_verb_refuses_a_broken_result_unchecked(verb):
+    M = grid_quads(2, 2)
+    before = M.copy()
+    with pytest.raises(NotAGMapError, match="left unchanged") as info:
+        VERBS[verb](UNSAFE, M, check=False)
+    assert info.value.violations
+    assert before == M
+
+
+@pytest.mark.parametrize("verb", sorted(VERBS))
+def test_every_orbit_verb_undoes(verb):
+    tri = gr.load_rules("modeller2d")["triangulate"]
+    M = grid_quads(3, 2)
+    before = M.copy()
+    hooks = {"apply": 2, "apply_batch": [0, 8]}.get(verb)
+    if verb == "apply_everywhere":
+        app = gr.apply_everywhere(tri, M)
+    else:
+        app = getattr(gr, verb)(tri, M, hooks)
+    assert app.applied == {"apply": 1, "apply_batch": 2}.get(verb, 6)
+    assert len(app.created) > 0 and before != M
+    app.undo()
+    assert before == M
