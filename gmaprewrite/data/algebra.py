@@ -40,9 +40,53 @@ from .multiset import Multiset
 from .signature import FunctionSymbol, MultisetSort, Signature, Sort, as_sort
 from .terms import App, Const, Term, Var
 
-__all__ = ["Algebra", "Carrier"]
+__all__ = ["Algebra", "Carrier", "rows_kernel", "with_rows_kernel"]
 
 Carrier = type | tuple[type, ...] | Callable[[Any], bool]
+
+
+def with_rows_kernel(
+    kernel: Callable[..., Any],
+) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """Attach *kernel*, the float specialisation of an implementation, to it.
+
+    A *rows kernel* computes an implementation on its values' float rows — a ``float``
+    for a number, a tuple of floats for a point, vector or colour, a list of rows in
+    the multiset's canonical (sorted) order for a multiset — with the *same
+    floating-point operations in the same order*, so that its result is the rows of
+    the implementation's result bit for bit whenever the arguments' coordinates are
+    floats; where the implementation raises, the kernel raises (an ``ArithmeticError``,
+    ``ValueError`` or :class:`~gmaprewrite.errors.GmapRewriteError`).  The fast paths
+    (the engine's compiled terms, the orbit rules' local path) use the kernel of
+    :meth:`Algebra.rows_kernel`; the definition stays the implementation, the kernel
+    sits beside it and is property-tested equal to it (``tests/data/test_kernels.py``).
+
+    Examples
+    --------
+    >>> @with_rows_kernel(lambda a, b: a + b)
+    ... def plus(a, b):
+    ...     return a + b
+    >>> rows_kernel(plus)(0.5, 0.25)
+    0.75
+    """
+
+    def attach(fn: Callable[..., Any]) -> Callable[..., Any]:
+        fn.rows_kernel = kernel  # type: ignore[attr-defined]
+        return fn
+
+    return attach
+
+
+def rows_kernel(implementation: Any) -> Callable[..., Any] | None:
+    """The rows kernel attached to *implementation* by :func:`with_rows_kernel`, or
+    ``None``.
+
+    Examples
+    --------
+    >>> rows_kernel(len) is None
+    True
+    """
+    return getattr(implementation, "rows_kernel", None)
 
 
 def _short(value: Any, limit: int = 60) -> str:
@@ -190,6 +234,28 @@ class Algebra:
         if impl is _MISSING:
             raise DataError(f"{symbol} is not implemented by this algebra")
         return impl
+
+    def rows_kernel(self, name: str) -> Callable[..., Any] | None:
+        """The float specialisation of *name* (:func:`with_rows_kernel`) when every
+        profile of *name* is implemented by one callable that has one, else ``None``
+        (a user's own implementation, or one that overrides a stock function, has none
+        unless it attaches one).
+
+        Examples
+        --------
+        >>> from gmaprewrite.data.paper import PAPER_ALGEBRA
+        >>> PAPER_ALGEBRA.rows_kernel("vec")((0.0, 1.0), (2.0, 3.0))
+        (2.0, 2.0)
+        >>> PAPER_ALGEBRA.extend(functions={"vec": lambda p, q: q - p}).rows_kernel("vec") is None
+        True
+        """
+        syms = self._signature.profiles(name)
+        if not syms:
+            return None
+        impls = {id(self.implementation(s)): self.implementation(s) for s in syms}
+        if len(impls) != 1:
+            return None
+        return rows_kernel(next(iter(impls.values())))
 
     def contains(self, sort: Sort | str, value: Any) -> bool:
         """Whether *value* lies in the carrier A_s (multiset carriers derived, §3.4).

@@ -73,7 +73,7 @@ from typing import Any
 
 from ..errors import DataError
 from ..limits import current as current_limits
-from .algebra import Algebra, Carrier
+from .algebra import Algebra, Carrier, with_rows_kernel
 from .multiset import Multiset
 from .signature import FunctionSymbol, Signature
 
@@ -453,9 +453,101 @@ COLOR_NAMES: dict[str, Color] = {
 _NAME_OF: dict[Color, str] = {c: n for n, c in COLOR_NAMES.items()}
 
 
+# -- rows kernels: the float specialisations of the functions below ----------------------
+# (gmaprewrite.data.algebra.with_rows_kernel: the same float operations in the same
+# order as the implementation on float coordinates; property-tested equal to it in
+# tests/data/test_kernels.py).  A point, vector or colour is a tuple of floats, a
+# multiset a list of them in its canonical (sorted) order.
+
+
+def _r_plus(a: Any, b: Any) -> Any:
+    if type(a) is tuple:
+        return tuple([x + y for x, y in zip(a, b)])
+    return a + b
+
+
+def _r_minus(*args: Any) -> Any:
+    if len(args) == 1:
+        a = args[0]
+        return tuple([-x for x in a]) if type(a) is tuple else -a
+    a, b = args
+    if type(a) is tuple:
+        return tuple([x - y for x, y in zip(a, b)])
+    return a - b
+
+
+def _r_times(a: Any, b: Any) -> Any:
+    if type(a) is tuple:
+        return tuple([x * b for x in a])
+    if type(b) is tuple:
+        return tuple([a * x for x in b])
+    return a * b
+
+
+def _r_divide(a: Any, b: Any) -> Any:
+    if b == 0:
+        raise ZeroDivisionError("division by zero")
+    if type(a) is tuple:
+        return tuple([x / b for x in a])
+    return a / b
+
+
+def _r_vec(p: Any, q: Any) -> Any:
+    return tuple([b - a for a, b in zip(p, q)])
+
+
+def _r_center(p: Any, q: Any) -> Any:
+    return tuple([a + (b - a) / 2 for a, b in zip(p, q)])
+
+
+def _r_bary(ms: Any) -> Any:
+    n = len(ms)
+    if not n:
+        raise DataError("bary of the empty multiset ⟦⟧ is undefined")
+    return tuple([sum([p[k] for p in ms], 0) / n for k in range(len(ms[0]))])
+
+
+def _r_mix(a: Any, b: Any) -> Any:
+    out = tuple([(x + y) / 2 for x, y in zip(a, b)])
+    for v in out:
+        if not 0 <= v <= 1:
+            raise DataError(f"mix: component {v} outside [0, 1]")
+    return out
+
+
+def _r_dot(a: Any, b: Any) -> Any:
+    return sum([x * y for x, y in zip(a, b)], 0)
+
+
+def _r_norm(a: Any) -> Any:
+    n2 = _r_dot(a, a)
+    if n2 < 0:
+        raise DataError(f"square root of the negative number {n2}")
+    return math.sqrt(n2)
+
+
+def _r_sprF(pa: Any, ma: Any, pb: Any, mb: Any, k: Any, l0: Any) -> Any:
+    d = tuple([x - y for x, y in zip(pb, pa)])
+    length = _r_norm(d)
+    if length == 0:
+        raise DataError("sprF: the particles coincide; the spring direction is undefined")
+    scale = k * (length - l0) / length
+    return tuple([x * scale for x in d])
+
+
+def _r_sum(vs: Any) -> Any:
+    if not vs:
+        raise DataError("sum of the empty multiset ⟦⟧: its dimension is unknown")
+    total = vs[0]
+    for v in vs[1:]:
+        total = tuple([x + y for x, y in zip(total, v)])
+    return total
+
+
 # -- the paper's functions -------------------------------------------------------------
 
 
+@with_rows_kernel(_r_vec)
 def vec(p: Point, q: Point) -> Vector:
     """``vec(p, q) = q − p``: the vector from *p* to *q* (Fig 43's order).
 
@@ -469,6 +561,7 @@ def vec(p: Point, q: Point) -> Vector:
     return q - p
 
 
+@with_rows_kernel(_r_center)
 def center(p: Point, q: Point) -> Point:
     """The midpoint of *p* and *q* (``center`` of §3.4, Figs 24b, 42, 45).
 
@@ -483,6 +576,7 @@ def center(p: Point, q: Point) -> Point:
     return p + vec(p, q) / 2
 
 
+@with_rows_kernel(_r_bary)
 def bary(points: Multiset) -> Point:
     """The barycentre of a non-empty multiset of points, multiplicities counted (§3.4).
 
@@ -505,6 +599,7 @@ def bary(points: Multiset) -> Point:
     return Point(*(_div(t, len(pts)) for t in total))
 
 
+@with_rows_kernel(_r_mix)
 def mix(c1: Color, c2: Color) -> Color:
     """The average colour of *c1* and *c2*, component-wise (§3.4, Figs 2, 26, 31).
 
@@ -518,6 +613,7 @@ def mix(c1: Color, c2: Color) -> Color:
     return Color(_div(c1.r + c2.r, 2), _div(c1.g + c2.g, 2), _div(c1.b + c2.b, 2))
 
 
+@with_rows_kernel(_r_sprF)
 def sprF(pos_a: Point, m_a: Number, pos_b: Point, m_b: Number, k: Number, l0: Number) -> Vector:
     """The stretch-spring force on particle a from the spring a–b (Hooke; paper §9.2).
 
@@ -679,10 +775,12 @@ def paper_signature(
     return Signature(_SORTS, _profiles()).extend(extra_sorts, extra_functions)
 
 
+@with_rows_kernel(_r_plus)
 def _plus(a: Any, b: Any) -> Any:
     return _norm_exact(a + b) if is_real(a) and is_real(b) else a + b
 
 
+@with_rows_kernel(_r_minus)
 def _minus(*args: Any) -> Any:
     if len(args) == 1:
         return -args[0]
@@ -690,10 +788,12 @@ def _minus(*args: Any) -> Any:
     return _norm_exact(a - b) if is_real(a) and is_real(b) else a - b
 
 
+@with_rows_kernel(_r_times)
 def _times(a: Any, b: Any) -> Any:
     return _norm_exact(a * b) if is_real(a) and is_real(b) else a * b
 
 
+@with_rows_kernel(_r_divide)
 def _divide(a: Any, b: Any) -> Any:
     if isinstance(a, Vector):
         return a / b
@@ -702,6 +802,7 @@ def _divide(a: Any, b: Any) -> Any:
     return _div(a, b)
 
 
+@with_rows_kernel(_r_sum)
 def _sum_vectors(vs: Multiset) -> Vector:
     items = list(vs)
     if not items:
@@ -710,6 +811,16 @@ def _sum_vectors(vs: Multiset) -> Vector:
     for v in items[1:]:
         total = total + v
     return total
+
+
+@with_rows_kernel(_r_norm)
+def _norm(v: Vector) -> Number:
+    return v.norm()
+
+
+@with_rows_kernel(_r_dot)
+def _dot(u: Vector, v: Vector) -> Number:
+    return u.dot(v)
 
 
 _CARRIERS: dict[str, Carrier] = {
@@ -730,8 +841,8 @@ _FUNCTIONS: dict[str | FunctionSymbol, Any] = {
     "center": center,
     "bary": bary,
     "sprF": sprF,
-    "norm": lambda v: v.norm(),
-    "dot": lambda u, v: u.dot(v),
+    "norm": _norm,
+    "dot": _dot,
     "sum": _sum_vectors,
     "point2D": Point,
     "vector2D": Vector,

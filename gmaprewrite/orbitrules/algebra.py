@@ -34,10 +34,20 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
+from ..data.algebra import Algebra, with_rows_kernel
 from ..data.multiset import Multiset
 from ..data.paper import Point, bary, paper_algebra
+from ..errors import DataError
 
-__all__ = ["COMMUTATIVE", "MODELLER_ALGEBRA", "cc_vertex", "center", "loop_beta", "loop_vertex"]
+__all__ = [
+    "COMMUTATIVE",
+    "MODELLER_ALGEBRA",
+    "cc_vertex",
+    "center",
+    "loop_beta",
+    "loop_vertex",
+    "uses_stock",
+]
 
 _SORTS = ("real", "point2D", "vector2D", "point3D", "vector3D", "color")
 
@@ -66,6 +76,16 @@ def cc_vertex(S: Point, faces: Multiset, mids: Multiset) -> Point:
     return S + ((Q - S) + (R - S) * 2) / k
 
 
+def _r_center(p: Any, q: Any) -> Any:
+    # center's float specialisation (gmaprewrite.data.algebra.with_rows_kernel)
+    if len(p) == 3:
+        a0, a1, a2 = p
+        b0, b1, b2 = q
+        return ((a0 + b0) / 2, (a1 + b1) / 2, (a2 + b2) / 2)
+    return tuple([(a + b) / 2 for a, b in zip(p, q)])
+
+
+@with_rows_kernel(_r_center)
 def center(p: Point, q: Point) -> Point:
     """The midpoint (p + q)/2, computed coordinate-wise so that it is *exactly*
     commutative in floating point too (the paper's ``p + vec(p, q)/2`` is the same
@@ -121,3 +141,23 @@ MODELLER_ALGEBRA = paper_algebra(
         "loop_vertex": loop_vertex,
     },
 )
+
+
+def uses_stock(algebra: Algebra, name: str) -> bool:
+    """Every profile of *name* is implemented by the stock function of
+    :data:`MODELLER_ALGEBRA` (whose numpy versions the vectorised paths compute).
+
+    Examples
+    --------
+    >>> uses_stock(MODELLER_ALGEBRA, "center")
+    True
+    >>> uses_stock(MODELLER_ALGEBRA.extend(functions={"center": lambda p, q: p}), "center")
+    False
+    """
+    syms = algebra.signature.profiles(name)
+    if not syms:
+        return False
+    try:
+        return all(algebra.implementation(s) is MODELLER_ALGEBRA.implementation(s) for s in syms)
+    except DataError:  # a profile MODELLER_ALGEBRA does not have
+        return False

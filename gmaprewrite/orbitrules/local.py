@@ -29,14 +29,16 @@ docstring of :mod:`.engine`), property-tested against it and the literal unfoldi
 Values: ``vectorise=False`` or ``verify=True`` evaluate each class's expression with the
 rule's algebra (:func:`~gmaprewrite.orbitrules.terms.evaluate_expression`), as the
 literal application does.  Otherwise, on float columns, an expression built from labels,
-collects under ``bary``, constants, parameters and the stock ``+ - * / vec center mix``
-of :data:`~gmaprewrite.orbitrules.algebra.MODELLER_ALGEBRA` (checked to be the rule
-algebra's implementations) is computed on the stored floats with the float arithmetic
-those functions reduce to when an operand is a float (their exact branches and
-normalisations need non-floats; subterms without map reads are evaluated by the algebra
-and converted as Python's mixed arithmetic converts them; collects are summed from 0 in
-the multiset's canonical order): the same floats as the algebra.  Anything else (a
-user's function, a gather, an unlabelled read, a non-finite result) falls back to the
+collects under ``bary``, constants, parameters and functions whose implementation in the
+rule's algebra has a rows kernel (:meth:`~gmaprewrite.data.algebra.Algebra.rows_kernel`:
+the float specialisation defined beside the implementation, the same float operations in
+the same order, property-tested equal to it; the stock ``+ - * / vec center mix bary``
+… of :data:`~gmaprewrite.orbitrules.algebra.MODELLER_ALGEBRA` have one, a user's
+function has none) is computed on the stored floats by those kernels (subterms without
+map reads are evaluated by the algebra and converted as Python's mixed arithmetic
+converts them; collects are rows in the multiset's canonical order): the same floats as
+the algebra.  Anything else (a user's function, a gather, an unlabelled read, a
+non-finite result) falls back to the
 algebra for that embedding.
 
 Transactional: everything that can fail on the match, the values or a missing value
@@ -62,6 +64,7 @@ from ..gmap.codecs import sort_problem
 from ..gmap.store import GMap
 from ..gmap.transaction import Journal
 from ..schemes.terms import Collect, LabelOf
+from .algebra import uses_stock
 from .terms import dart_path, evaluate_expression
 
 __all__ = ["LIMIT", "Plan", "apply_local", "plan_for", "uses_stock"]
@@ -476,82 +479,6 @@ def _exact(t: Term, algebra: Any, params: Mapping[str, Any]) -> Any:
     raise _Unsupported
 
 
-# float arithmetic of the stock functions on float operands (the algebra's own
-# arithmetic reduces to it: its exact branches and normalisations need non-floats)
-def _g_plus(a: Any, b: Any) -> Any:
-    if isinstance(a, tuple):
-        return tuple([x + y for x, y in zip(a, b)])
-    return a + b
-
-
-def _g_minus(*args: Any) -> Any:
-    if len(args) == 1:
-        a = args[0]
-        return tuple([-x for x in a]) if isinstance(a, tuple) else -a
-    a, b = args
-    if isinstance(a, tuple):
-        return tuple([x - y for x, y in zip(a, b)])
-    return a - b
-
-
-def _g_times(a: Any, b: Any) -> Any:
-    if isinstance(a, tuple):
-        return tuple([x * b for x in a])
-    if isinstance(b, tuple):
-        return tuple([a * x for x in b])
-    return a * b
-
-
-def _g_divide(a: Any, b: Any) -> Any:
-    if b == 0:
-        raise _Unsupported  # the algebra raises its ZeroDivisionError
-    if isinstance(a, tuple):
-        return tuple([x / b for x in a])
-    return a / b
-
-
-def _g_vec(p: Any, q: Any) -> Any:
-    return tuple([b - a for a, b in zip(p, q)])
-
-
-def _g_half(p: Any, q: Any) -> Any:  # center (orbitrules.algebra) and mix (paper)
-    if len(p) == 3:
-        a0, a1, a2 = p
-        b0, b1, b2 = q
-        return ((a0 + b0) / 2, (a1 + b1) / 2, (a2 + b2) / 2)
-    return tuple([(a + b) / 2 for a, b in zip(p, q)])
-
-
-def _g_bary(ms: Any) -> Any:  # paper.bary: sum in the multiset's order, from 0
-    n = len(ms)
-    return tuple([sum([p[k] for p in ms], 0) / n for k in range(len(ms[0]))])
-
-
-_FLOAT_FUNCTIONS: dict[str, Callable[..., Any]] = {
-    "+": _g_plus,
-    "-": _g_minus,
-    "*": _g_times,
-    "/": _g_divide,
-    "vec": _g_vec,
-    "center": _g_half,
-    "mix": _g_half,
-}
-
-
-def uses_stock(algebra: Any, name: str) -> bool:
-    """Every profile of *name* is implemented by the stock function of the modeller's
-    algebra (whose float arithmetic the row functions are)."""
-    from .algebra import MODELLER_ALGEBRA
-
-    syms = algebra.signature.profiles(name)
-    if not syms:
-        return False
-    try:
-        return all(algebra.implementation(s) is MODELLER_ALGEBRA.implementation(s) for s in syms)
-    except Exception:
-        return False
-
-
 def _dart_fn(root: str, path: tuple[int, ...]) -> Callable[[_Ctx, int], int]:
     def go(ctx: _Ctx, m: int) -> int:
         d = ctx.D[root][m]
@@ -607,7 +534,8 @@ def _fast(
         return label, True
     if isinstance(t, App) and t.name == "bary" and len(t.args) == 1:
         c = t.args[0]
-        if not isinstance(c, Collect) or not uses_stock(algebra, "bary"):
+        k_bary = algebra.rows_kernel("bary")
+        if not isinstance(c, Collect) or k_bary is None:
             return None, True
         root, path = dart_path(c.node)
         dart = _dart_fn(root, path)
@@ -623,7 +551,7 @@ def _fast(
                     raise _Unsupported
                 S = ctx.S
                 groups = S.groups(ctx.M.lowlevel().column(name).emb.orbit.dims)
-                return _g_bary(_hook_collect(ctx.D[root], groups, rd, mk))
+                return k_bary(_hook_collect(ctx.D[root], groups, rd, mk))
 
             return bary_hook, True
 
@@ -642,7 +570,7 @@ def _fast(
             if d < 0 or scalar:
                 raise _Unsupported
             ms, order = _raw_collect(ctx, d, outer, name, rd, mk)
-            v = _g_bary(ms)
+            v = k_bary(ms)
             for x in order:
                 memo[x] = v
             return v
@@ -657,8 +585,8 @@ def _fast(
             return None, False
         return (lambda ctx, m: v), False
     if isinstance(t, App):
-        g = _FLOAT_FUNCTIONS.get(t.name)
-        if g is None or not uses_stock(algebra, t.name):
+        g = algebra.rows_kernel(t.name)
+        if g is None:
             return None, True
         parts = [_fast(a, algebra, hooks, orbit) for a in t.args]
         if any(f is None for f, _fl in parts):
@@ -667,8 +595,10 @@ def _fast(
         if len(fs) == 1:
             (f0,) = fs
             return (lambda ctx, m: g(f0(ctx, m))), True
-        f0, f1 = fs
-        return (lambda ctx, m: g(f0(ctx, m), f1(ctx, m))), True
+        if len(fs) == 2:
+            f0, f1 = fs
+            return (lambda ctx, m: g(f0(ctx, m), f1(ctx, m))), True
+        return (lambda ctx, m: g(*[f(ctx, m) for f in fs])), True
     return None, True  # gathers, collects elsewhere, node terms as values, variables
 
 
@@ -1146,9 +1076,8 @@ def _values_source(
         "_U": _Unsupported,
         "_isfinite": _isfinite,
         "_as_floats": _as_floats,
-        **{f"_g_{k}": g for k, g in enumerate(_FLOAT_FUNCTIONS.values())},
     }
-    g_name = {name: f"_g_{k}" for k, name in enumerate(_FLOAT_FUNCTIONS)}
+    g_name: dict[str, str] = {}  # function name -> the name of its rows kernel in ns
     head: list[str] = ["    D = ctx.D", "    rows = ctx.rows", "    cols = ctx.cols"]
     seen: dict[str, str] = {}  # hoisted names (node darts, rows, columns)
     body: list[str] = []
@@ -1181,8 +1110,11 @@ def _values_source(
         generic = (isinstance(t, App) and t.name == "bary" and len(t.args) == 1) or (
             isinstance(t, Const) or not isinstance(t, App) or not _reads(t)
         )
-        g = None if generic else _FLOAT_FUNCTIONS.get(t.name)  # type: ignore[union-attr]
-        if g is not None and uses_stock(rule.algebra, t.name) and len(t.args) in (1, 2):  # type: ignore[union-attr]
+        g = None if generic else rule.algebra.rows_kernel(t.name)  # type: ignore[union-attr]
+        if g is not None and len(t.args) in (1, 2):  # type: ignore[union-attr]
+            if t.name not in g_name:  # type: ignore[union-attr]
+                g_name[t.name] = f"_g_{len(g_name)}"  # type: ignore[union-attr]
+                ns[g_name[t.name]] = g  # type: ignore[union-attr]
             parts = []
             for a in t.args:  # type: ignore[union-attr]
                 got = emit(a, m)
