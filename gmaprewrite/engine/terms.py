@@ -123,21 +123,20 @@ class Reader:
     False
     """
 
-    __slots__ = ("A", "M", "alive", "alive_ref", "alpha_ref", "colkey", "cols", "num", "raw")
+    __slots__ = ("A", "M", "alive", "cols", "gen", "layout", "num", "raw")
 
     def __init__(self, M: GMap) -> None:
         self.M = M
         V = M.lowlevel()
+        self.layout = V.layout
+        self.gen = self.layout[0]
         self.A = [memoryview(V.alpha[i]) for i in range(M.n + 1)]
         self.alive = memoryview(V.alive)
-        self.alpha_ref = V.alpha
-        self.alive_ref = V.alive
         self.raw: dict[str, tuple[memoryview, tuple[memoryview, ...]] | None] = {}
         self.num: dict[str, tuple[memoryview, Any]] = {}
         """Every column: (mask view, tuple of row views) when numeric, (mask view, the
         object array) otherwise."""
         self.cols = V.columns
-        self.colkey = tuple((c, c.data, c.mask, c.codec) for c in self.cols.values())
         for name, c in self.cols.items():
             if c.codec is not None:
                 views = (
@@ -152,17 +151,9 @@ class Reader:
 
     def valid(self) -> bool:
         """Whether the views still point into the store's arrays (they are replaced when
-        the store grows or a column switches storage)."""
-        V = self.M.lowlevel()
-        if self.alpha_ref is not V.alpha or self.alive_ref is not V.alive:
-            return False
-        cols = V.columns
-        if cols is not self.cols or len(cols) != len(self.colkey):
-            return False
-        for c2, (c, data, mask, codec) in zip(cols.values(), self.colkey):
-            if c2 is not c or c.data is not data or c.mask is not mask or c.codec is not codec:
-                return False
-        return True
+        the store grows or a column switches storage): the store's layout generation
+        (:attr:`~gmaprewrite.gmap.transaction.StoreView.layout`) has not moved, O(1)."""
+        return self.layout[0] == self.gen
 
     def storage_signature(self) -> tuple:
         return tuple((n, self.raw[n] is not None) for n in self.cols)

@@ -165,7 +165,7 @@ def polygon(
         from .codecs import choose_codec
 
         col_ = _Column(emb, choose_codec(emb.sort, pts), M.capacity)
-        M._cols["pos"] = col_
+        M._put_column("pos", col_)
         for dd, v in enumerate(vertex.tolist()):
             col_.set(dd, pts[v])
     if col is not None:
@@ -666,7 +666,7 @@ def disjoint_union(*maps: GMap) -> GMap:
             col = _Column(e, src.codec, U.capacity)
         else:
             col = _Column(e, None, U.capacity)
-        U._cols[name] = col
+        U._put_column(name, col)
         off = 0
         for p, _ in parts:
             k = len(p)

@@ -75,7 +75,7 @@ from . import _store_kernels as K
 from .classes import class_values
 from .codecs import Codec, choose_codec, is_exact_sort, sort_problem
 from .orbit_type import Embedding, OrbitType, _as_embedding
-from .transaction import Journal, StoreView, Transaction
+from .transaction import LAYOUT, Journal, StoreView, Transaction
 
 __all__ = ["GMap", "is_isomorphic"]
 
@@ -131,6 +131,7 @@ class _Column:
             data[d] = codec.decode(self.data[:, d].tolist())
         self.data = data
         self.codec = None
+        LAYOUT[0] += 1
 
     def set(self, ds: np.ndarray | int, value: Any) -> None:
         if value is None:
@@ -145,6 +146,7 @@ class _Column:
                 if other is not None:
                     self.codec = other
                     self.data = np.zeros((other.width, len(self.mask)), dtype=np.float64)
+                    LAYOUT[0] += 1
                     row = other.try_encode(value)
             if row is not None:
                 if isinstance(ds, (int, np.integer)):
@@ -369,6 +371,7 @@ class GMap:
         if self._names is not None:
             self._names.extend([None] * (cap - old))
         self._mv = None
+        LAYOUT[0] += 1
 
     def clear_caches(self) -> None:
         """Forget cached orbit labellings (they are recomputed on demand; mutations clear
@@ -524,16 +527,14 @@ class GMap:
 
     def _colviews(self) -> tuple:
         """Memoryviews of the columns for dart-by-dart writers, cached while the arrays
-        live: ``(key, alive, [(name, mask, rows or None, objects or None)])`` — *rows*
-        the row views of a numeric column, *objects* the array of an object column."""
+        live: ``(key, alive, alive view, [(name, mask, rows or None, objects or None)])``
+        — *key* the layout generation (:data:`~.transaction.LAYOUT`) they were read at,
+        *rows* the row views of a numeric column, *objects* the array of an object
+        column."""
         cv = self._cv
+        if cv is not None and cv[0] == LAYOUT[0] and cv[1] is self._alive:
+            return cv
         cols = self._cols
-        if cv is not None and cv[1] is self._alive and len(cv[0]) == len(cols):
-            for (c, data, mask), c2 in zip(cv[0], cols.values()):
-                if c is not c2 or c.data is not data or c.mask is not mask:
-                    break
-            else:
-                return cv
         views = []
         for name, c in cols.items():
             if c.codec is not None:
@@ -541,7 +542,7 @@ class GMap:
             else:
                 views.append((name, memoryview(c.mask), None, c.data))
         cv = self._cv = (
-            tuple((c, c.data, c.mask) for c in cols.values()),
+            LAYOUT[0],
             self._alive,
             memoryview(self._alive),
             views,
@@ -660,8 +661,13 @@ class GMap:
         col = _Column(e, codec, self.capacity)
         if self._tx is not None:
             self._tx.entries.append(("emb_add", e.name))
-        self._cols[e.name] = col
+        self._put_column(e.name, col)
         return e
+
+    def _put_column(self, name: str, col: _Column) -> None:
+        """Declare column *col* as *name* (raw views read before are stale)."""
+        self._cols[name] = col
+        LAYOUT[0] += 1
 
     def remove_embedding(self, name: str) -> None:
         """Forget the embedding *name* and its values.
@@ -678,6 +684,7 @@ class GMap:
         if self._tx is not None:
             self._tx.entries.append(("emb_del", name, col, list(self._cols)))
         del self._cols[name]
+        LAYOUT[0] += 1
 
     def storage(self) -> dict[str, str]:
         """``{embedding name: codec name or "object"}``.
@@ -1597,7 +1604,7 @@ class GMap:
             codec = choose_codec(e.sort, vals.values())
             M._dims(e.orbit)
             col = _Column(e, codec, M.capacity)
-            M._cols[e.name] = col
+            M._put_column(e.name, col)
             if not vals:
                 continue
             ds = np.fromiter(vals.keys(), dtype=np.int64, count=len(vals))
@@ -1667,7 +1674,7 @@ class GMap:
             nc = _Column(c.emb, c.codec, M.capacity)
             nc.mask[: len(live)] = c.mask[live]
             nc.data[..., : len(live)] = c.data[..., live]
-            M._cols[k] = nc
+            M._put_column(k, nc)
         if self._names is not None:
             for d in live.tolist():
                 nm = self._names[d]

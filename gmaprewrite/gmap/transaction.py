@@ -59,7 +59,20 @@ from ..errors import GmapRewriteError
 if TYPE_CHECKING:  # pragma: no cover
     from .store import GMap
 
-__all__ = ["Journal", "StoreView", "Transaction", "TransactionError"]
+__all__ = ["LAYOUT", "Journal", "StoreView", "Transaction", "TransactionError", "bump_layout"]
+
+LAYOUT: list[int] = [0]
+"""The layout generation of the stores, one cell shared by all of them: it changes
+whenever a store replaces an array that raw views may point into (α and liveness when
+the store grows, a column's mask or data when it grows or switches storage, a column
+added, removed or put back).  Views read while it held a value stay valid while it
+still holds it (:meth:`StoreView.layout`); a change in another map only costs a
+re-read."""
+
+
+def bump_layout() -> None:
+    """Record that some store's arrays were replaced (see :data:`LAYOUT`)."""
+    LAYOUT[0] += 1
 
 
 class TransactionError(GmapRewriteError):
@@ -198,6 +211,7 @@ class Journal:
             # when the store grew since; a growth alone copies, so the current arrays
             # of the same storage hold everything written before)
             c.data, c.codec = _grown(ref, len(c.mask)), codec
+            LAYOUT[0] += 1
         return c
 
     @staticmethod
@@ -350,12 +364,14 @@ class Journal:
                 M._index = None
             elif op == "emb_add":
                 M._cols.pop(e[1], None)
+                LAYOUT[0] += 1
             elif op == "emb_del":
                 _, name, col, order = e
                 M._cols[name] = col
                 for k in order:  # the declaration order
                     if k in M._cols:
                         M._cols[k] = M._cols.pop(k)
+                LAYOUT[0] += 1
             else:  # pragma: no cover
                 raise AssertionError(op)
         M._mv = None
@@ -514,6 +530,23 @@ class StoreView:
     def valid(self, alpha: np.ndarray) -> bool:
         """Whether *alpha* (read earlier) is still the store's α array."""
         return alpha is self.M._alpha
+
+    @property
+    def layout(self) -> list[int]:
+        """The layout generation cell :data:`LAYOUT`: views read from this store while
+        ``layout[0]`` held a value still point into its arrays while it holds it.
+
+        Examples
+        --------
+        >>> from gmaprewrite.gmap.build import polygon
+        >>> P = polygon(3)
+        >>> cell = P.lowlevel().layout; g = cell[0]
+        >>> P.link(0, 0, 1); cell[0] == g              # a write: same arrays
+        True
+        >>> _ = P.add_darts(100); cell[0] == g         # the arrays grew
+        False
+        """
+        return LAYOUT
 
     def reserve(self, extra: int) -> bool:
         """Make room for *extra* more fresh slots; True when the arrays were replaced."""

@@ -192,3 +192,46 @@ def test_one_undo_log():
                 found.append((p.name, line.strip()))
     assert found == [("transaction.py", "class Journal:")], found
     assert Journal.entries_factory is list
+
+
+def _arrays(M):
+    """Identities of every array a raw view may point into."""
+    V = M.lowlevel()
+    return (
+        id(V.alpha),
+        id(V.alive),
+        tuple((k, id(c), id(c.data), id(c.mask), c.codec) for k, c in V.columns.items()),
+    )
+
+
+@settings(max_examples=60)
+@given(ops=OPS, undo=st.sampled_from(["keep", "rollback", "undo"]))
+def test_layout_generation_moves_whenever_an_array_is_replaced(ops, undo):
+    """Raw views (the engine's readers, the store's memoryview caches) trust
+    ``lowlevel().layout``: whenever a write, a rollback or an undo replaces α, liveness,
+    a column or its storage, the generation moves (it may move without a replacement)."""
+    M = base()
+    cell = M.lowlevel().layout
+    seen = [(cell[0], _arrays(M))]
+
+    def step():
+        g, key = seen[-1]
+        now = _arrays(M)
+        assert cell[0] != g or now == key
+        seen.append((cell[0], now))
+
+    tx = M.transaction()
+    try:
+        for op, r in ops:
+            run_ops(M, [(op, r)])
+            step()
+        if undo == "rollback":
+            raise KeyboardInterrupt
+    except KeyboardInterrupt:
+        tx.rollback()
+    else:
+        tx.commit()
+        if undo == "undo":
+            tx.undo()
+    step()
+    assert cell[0] != seen[0][0] or _arrays(M) == seen[0][1]
