@@ -10,6 +10,12 @@ For every unordered pair of rules of the file (or of ``--names``) it enumerates 
 R; the table prints the number of critical pairs by outcome and the time, then the
 total.  ``os.getloadavg()`` is printed before and after: the machine is shared, and a
 loaded machine makes every row slower.  ``--matrix`` also prints the conflict matrix.
+
+``--batch W`` instead measures what the analysis buys the batch engine: a simultaneous
+batch of ``triangulate`` at every triangle of a W × W triangle grid on the per-match
+path (``vectorise=False``), with and without the rule's
+:func:`~gmaprewrite.checks.critical_pairs.independence_certificate` (which skips the
+orbit-sharing check), CPU time best of R, the maps compared bit for bit.
 """
 
 from __future__ import annotations
@@ -23,8 +29,68 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from gmaprewrite.checks.critical_pairs import ConflictMatrix, critical_pairs
+import numpy as np
+
+from gmaprewrite.checks.critical_pairs import (
+    ConflictMatrix,
+    critical_pairs,
+    independence_certificate,
+)
+from gmaprewrite.data import BLUE
+from gmaprewrite.engine import Engine, apply_batch
+from gmaprewrite.engine import batch as batch_module
+from gmaprewrite.gmap.build import grid_triangles
 from gmaprewrite.schemes.library import load_library_file
+
+
+def _arrays(M):
+    low = M.lowlevel()
+    out = [np.asarray(low.alive), np.asarray(low.alpha)]
+    for _k, c in sorted(low.columns.items()):
+        out += [np.asarray(c.mask), np.asarray(c.data)]
+    return out
+
+
+def bench_batch(w: int, repeat: int) -> int:
+    """Simultaneous per-match batches with and without the certificate."""
+    rule = load_library_file("triangulation.rules")["triangulate"]
+    t = time.process_time()
+    cert = independence_certificate(rule)
+    t_cert = time.process_time() - t
+    print(f"load average before: {os.getloadavg()}")
+    print(f"certificate of {rule.name!r}: {cert!r}, {t_cert:.2f} s CPU (once per rule)")
+    print(f"{'batch (' + str(2 * w * w) + ' triangles)':40} {'total s':>9} {'check s':>9}")
+    results = {}
+    for label, c in (("without certificate", None), ("with certificate", cert)):
+        best = best_fp = float("inf")
+        for _ in range(repeat):
+            M = grid_triangles(w, w, col=BLUE)
+            hooks = M.representatives("<0 1>")
+            spent = [0.0]
+            real = batch_module._footprints
+
+            def timed(*args, _real=real, _spent=spent):
+                t0 = time.process_time()
+                try:
+                    return _real(*args)
+                finally:
+                    _spent[0] += time.process_time() - t0
+
+            batch_module._footprints = timed
+            try:
+                t0 = time.process_time()
+                apply_batch(Engine(M), rule, hooks, mode="simultaneous", vectorise=False,
+                            certificate=c)  # fmt: skip
+                best = min(best, time.process_time() - t0)
+            finally:
+                batch_module._footprints = real
+            best_fp = min(best_fp, spent[0])
+            results[label] = _arrays(M)
+        print(f"{label:40} {best:>9.3f} {best_fp:>9.4f}", flush=True)
+    same = all(np.array_equal(a, b, equal_nan=True) for a, b in zip(*results.values()))
+    print(f"maps bit-identical: {same}")
+    print(f"load average after: {os.getloadavg()}")
+    return 0 if same else 1
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -35,7 +101,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--margin", type=int, default=0, help="darts beyond the larger pattern")
     ap.add_argument("--repeat", type=int, default=1, help="best of R runs per pair")
     ap.add_argument("--matrix", action="store_true", help="print the conflict matrix too")
+    ap.add_argument(
+        "--batch",
+        type=int,
+        default=0,
+        metavar="W",
+        help="measure the certificate's saving on a W x W triangle grid instead",
+    )
     args = ap.parse_args(argv)
+    if args.batch:
+        return bench_batch(args.batch, args.repeat)
     lib = load_library_file(args.file)
     names = args.names.split(",") if args.names else list(lib)
     print(f"load average before: {os.getloadavg()}")

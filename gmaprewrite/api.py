@@ -629,6 +629,7 @@ def apply_batch(
     *,
     check: bool = True,
     mode: str = "sequential",
+    certificate: Any = None,
 ) -> Application:
     """Apply *rule* at each place of *at* (as for :func:`apply`), all or nothing.
 
@@ -636,6 +637,8 @@ def apply_batch(
     skipping places where the rule no longer matches (``.skipped`` says why);
     ``"simultaneous"`` takes every match on the initial map and refuses overlaps.  Orbit
     rules: the matches must be pairwise disjoint and are rewritten in one pass.
+    *certificate* (rule schemes, from ``checks.critical_pairs.independence_certificate``)
+    lets a simultaneous batch skip the orbit-sharing check it proves redundant.
 
     Examples
     --------
@@ -648,6 +651,8 @@ def apply_batch(
     """
     P = dict(params or {})
     places = [hooks_at(rule, M, h) for h in at]
+    if is_orbit_rule(rule) and certificate is not None:
+        raise GmapRewriteError(f"{rule.name!r}: certificates are for rule schemes")
     if is_orbit_rule(rule):
         from .orbitrules import apply_batch as orbit_batch
 
@@ -663,7 +668,9 @@ def apply_batch(
         len(places), len(hooks)
     )
     before = M.darts()
-    r = engine_batch(eng, rule, rows[:, 0] if len(hooks) == 1 else rows, P, mode=mode)
+    r = engine_batch(
+        eng, rule, rows[:, 0] if len(hooks) == 1 else rows, P, mode=mode, certificate=certificate
+    )
     return _batch_application(rule, M, eng, r, before, check)
 
 

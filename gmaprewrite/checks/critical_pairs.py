@@ -79,15 +79,18 @@ from ..schemes.independence import (
     scheme_step,
 )
 from ..schemes.instantiate import find_kernel_matches
-from ..schemes.scheme import RuleScheme
+from ..schemes.scheme import RuleScheme, complete_scheme
 
 __all__ = [
     "ConflictMatrix",
     "CriticalPair",
+    "IndependenceCertificate",
     "conflict_matrix",
     "critical_pairs",
     "generic_value",
+    "independence_certificate",
     "label_map",
+    "orbit_closed",
     "overlap_graph",
 ]
 
@@ -574,3 +577,149 @@ def conflict_matrix(
                 )
             )
     return ConflictMatrix(tuple(chosen), max_darts, pairs, margin)
+
+
+# -- certificates for the batch engine ---------------------------------------------------------------
+_TOKEN = object()
+
+
+def orbit_closed(L: Graph, dims: Iterable[int]) -> bool:
+    """Whether every node of the pattern *L* has an i-arc (or i-loop) for every i of
+    *dims*: then the ⟨dims⟩-orbit of a matched dart in any map is the image of its orbit
+    in L (a match preserves α-arcs), so it lies inside the match.
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library_file
+    >>> tri = load_library_file("triangulation.rules")["triangulate_color"]
+    >>> orbit_closed(tri.L, (0, 1)), orbit_closed(tri.L, (1, 2))   # a whole face, not its vertices
+    (True, False)
+    """
+    o = set(dims)
+    return all(o <= {L.arc_label(a) for a in L.out_arcs(x)} for x in L.nodes)
+
+
+@dataclass(frozen=True, eq=False)
+class IndependenceCertificate:
+    """What the critical-pair analysis proves about two applications of one scheme at
+    kernel matches that **share no dart**: for each embedding of :attr:`embeddings` they
+    never touch one orbit of that embedding, on **every** map (not only up to the bound),
+    so the batch engine's run-time orbit-sharing check of simultaneous batches cannot
+    fire after its dart check passed and may be skipped
+    (:func:`gmaprewrite.engine.apply_batch`, ``certificate=``).
+
+    Made only by :func:`independence_certificate` (constructing one directly raises), so
+    a claim cannot be passed by hand; the engine refuses a certificate made for another
+    scheme (:meth:`violations`).
+
+    Attributes
+    ----------
+    scheme
+        The scheme it is about (compared with ``==``: literal structure).
+    embeddings
+        The embeddings whose orbit check is redundant (each orbit closed in L:
+        :func:`orbit_closed`).
+    max_darts
+        The bound of the enumeration that confirmed it.
+    critical_pairs
+        The critical pairs of the scheme with itself at that bound: every one is a
+        *kernel overlap* as far as these embeddings go (the dart check sees them).
+    """
+
+    scheme: RuleScheme
+    embeddings: frozenset[str]
+    max_darts: int
+    critical_pairs: tuple[CriticalPair, ...]
+    _token: object = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        if self._token is not _TOKEN:
+            raise GmapRewriteError(
+                "an IndependenceCertificate is made by independence_certificate(scheme), "
+                "which proves it; it cannot be constructed by hand"
+            )
+
+    def violations(self, scheme: RuleScheme) -> list[Violation]:
+        """Empty when the certificate is about *scheme* (or *scheme* is its completion
+        to more embeddings, as the engine compiles it: the proof reads L's arcs only);
+        else why not.
+
+        Examples
+        --------
+        >>> from gmaprewrite.schemes.library import load_library_file
+        >>> lib = load_library_file("triangulation.rules")
+        >>> cert = independence_certificate(lib["triangulate_color"])
+        >>> cert.violations(lib["triangulate_color"])
+        []
+        >>> print(cert.violations(lib["triangulate_color_4"])[0])
+        [certificate] the certificate is about 'triangulate_color', not 'triangulate_color_4'
+        """
+        if scheme is self.scheme or scheme == self.scheme:
+            return []
+        if scheme.name == self.scheme.name:
+            try:
+                if complete_scheme(self.scheme, scheme.embeddings) == scheme:
+                    return []
+            except GmapRewriteError:
+                pass
+        what = (
+            f"{self.scheme.name!r}, not {scheme.name!r}"
+            if scheme.name != self.scheme.name
+            else f"another scheme named {scheme.name!r}"
+        )
+        return [Violation("certificate", f"the certificate is about {what}")]
+
+    def __repr__(self) -> str:
+        return (
+            f"<IndependenceCertificate {self.scheme.name!r}: orbits of "
+            f"{', '.join(sorted(self.embeddings)) or 'no embedding'} never shared by "
+            f"dart-disjoint matches (enumeration up to {self.max_darts} darts agrees)>"
+        )
+
+
+def independence_certificate(
+    scheme: RuleScheme,
+    max_darts: int | None = None,
+    *,
+    margin: int = 0,
+    params: Mapping[str, Any] | None = None,
+) -> IndependenceCertificate:
+    """Prove, for each embedding of *scheme*, that two of its applications at kernel
+    matches sharing no dart never touch one orbit of that embedding, and confirm it with
+    the critical pairs of the scheme with itself (maps of at most *max_darts* darts,
+    default ``|L| + margin``).
+
+    The proof is structural and holds on maps of every size: when every node of L has
+    an i-arc for each i of the embedding's orbit (:func:`orbit_closed`), a match maps
+    the L-orbit of each dart onto its map orbit, so the orbits a match touches lie inside
+    its darts and two dart-disjoint matches touch disjoint orbits.  The enumeration is
+    the cross-check: a critical pair of kind ``"orbit overlap"`` whose violations name
+    a proved embedding would contradict the proof (then :class:`GmapRewriteError`,
+    a bug).  Embeddings not closed in L are left out (their orbits reach outside the
+    match: two translations of one vertex, two recolourings of one face), even when
+    the enumeration finds no orbit conflict at the bound — a bound is not a proof.
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library, load_library_file
+    >>> cert = independence_certificate(load_library_file("triangulation.rules")["triangulate_color"])
+    >>> sorted(cert.embeddings), cert.max_darts, {cp.kind for cp in cert.critical_pairs}
+    (['col'], 6, {'kernel overlap'})
+    >>> independence_certificate(load_library()["red_face"]).embeddings   # a face from one dart
+    frozenset()
+    """
+    N = max_darts if max_darts is not None else len(scheme.L.nodes) + margin
+    cps = tuple(critical_pairs(scheme, scheme, N, params=params))
+    closed = {e.name for e in scheme.embeddings if orbit_closed(scheme.L, e.orbit.dims)}
+    for cp in cps:
+        if cp.kind != "orbit overlap":
+            continue
+        named = {dict(v.details).get("embedding") for v in cp.violations}
+        bad = sorted(closed & named)
+        if bad:  # pragma: no cover - the structural argument excludes it
+            raise GmapRewriteError(
+                f"{scheme.name!r}: the {', '.join(bad)} orbits are closed in L, yet two "
+                f"dart-disjoint applications conflict through them:\n{cp.describe()}",
+                list(cp.violations),
+            )
+    return IndependenceCertificate(scheme, frozenset(closed), N, cps, _TOKEN)

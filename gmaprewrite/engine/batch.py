@@ -69,6 +69,7 @@ from typing import Any
 
 import numpy as np
 
+from ..checks.critical_pairs import IndependenceCertificate
 from ..errors import GmapRewriteError, Violation
 from ..schemes.terms import LabelOf, NodeVar
 from .core import Application, BoundRule, Engine, Journal, Prepared
@@ -146,6 +147,7 @@ def apply_batch(
     skip: Iterable[str] = DEFAULT_SKIP,
     progress: Progress | None = None,
     progress_every: int = 1000,
+    certificate: IndependenceCertificate | None = None,
 ) -> BatchResult:
     """Apply *rule* at every hook of *hooks* (see the module docstring).
 
@@ -164,6 +166,13 @@ def apply_batch(
         Failure reasons that skip a hook instead of aborting the batch.
     progress
         ``progress(done, total)``, called every *progress_every* hooks and at the end.
+    certificate
+        An :class:`~gmaprewrite.checks.critical_pairs.IndependenceCertificate` of the
+        rule (from ``independence_certificate(rule)``): a ``simultaneous`` batch on the
+        per-match path then skips its orbit-sharing check for the certified embeddings
+        once the dart check has passed (it provably finds nothing; with shared darts
+        every check runs, so the error is the same).  A certificate of another rule is
+        refused (:class:`~.errors.EngineError`, nothing written).
 
     The batch is one entry of the engine's undo history.
 
@@ -185,6 +194,12 @@ def apply_batch(
     b = engine.bind(rule, R)
     plan = b.plan
     rows = _hook_rows(plan, hooks)
+    trusted: frozenset[str] = frozenset()
+    if certificate is not None:
+        bad = certificate.violations(rule.scheme if hasattr(rule, "scheme") else rule)
+        if bad:
+            raise EngineError(f"{plan.name!r}: {bad[0].message}", bad, rule=plan.name)
+        trusted = certificate.embeddings
     P = dict(params or {})
     skip = frozenset(skip)
     res = BatchResult(plan.name, mode, len(rows))
@@ -200,7 +215,7 @@ def apply_batch(
         if mode == "sequential":
             _sequential(engine, rule, rows, P, skip, res, journal, progress, progress_every)
         else:
-            _simultaneous(engine, b, rows, P, skip, res, journal, progress, progress_every)
+            _simultaneous(engine, b, rows, P, skip, res, journal, progress, progress_every, trusted)
     return res
 
 
@@ -262,12 +277,12 @@ def _sequential(engine, rule, rows, P, skip, res, journal, progress, every) -> N
         progress(total, total)
 
 
-def _footprints(engine: Engine, b: BoundRule, preps: list[tuple[int, Prepared]]):
-    """Per embedding: the map-orbit ids each match touches and, if the rule rewrites
-    values of that embedding, which matches rewrite them."""
+def _footprints(engine: Engine, b: BoundRule, preps: list[tuple[int, Prepared]], trusted=()):
+    """Per embedding the rule rewrites (except those in *trusted*): the map-orbit ids
+    each match touches."""
     M = engine.M
     plan = b.plan
-    rewrites = {c.emb for c in plan.classes if c.mode == "traverse"}
+    rewrites = {c.emb for c in plan.classes if c.mode == "traverse"} - set(trusted)
     out = {}
     for e in plan.embeddings:
         if e.name not in rewrites:
@@ -277,7 +292,7 @@ def _footprints(engine: Engine, b: BoundRule, preps: list[tuple[int, Prepared]])
     return out
 
 
-def _simultaneous(engine, b, rows, P, skip, res, journal, progress, every) -> None:
+def _simultaneous(engine, b, rows, P, skip, res, journal, progress, every, trusted=()) -> None:
     R = engine.reader()
     preps: list[tuple[int, Prepared]] = []
     total = len(rows)
@@ -297,7 +312,8 @@ def _simultaneous(engine, b, rows, P, skip, res, journal, progress, every) -> No
             if o is not None and o != n:
                 conflicts.append((o, n, f"dart {engine.M.name(d)!r}"))
             owner[d] = n
-    for emb, fp in _footprints(engine, b, preps).items():
+    # certified embeddings: dart-disjoint matches touch disjoint orbits (checks.critical_pairs)
+    for emb, fp in _footprints(engine, b, preps, () if conflicts else trusted).items():
         seen: dict[int, int] = {}
         for n, orbits in fp:
             for o in orbits:
