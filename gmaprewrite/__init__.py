@@ -4,7 +4,8 @@ The front door (:mod:`gmaprewrite.api`): ``import gmaprewrite as gr`` gives the
 user's verbs, for rule schemes (``.rules``) and orbit rules (``.orules``) alike —
 :func:`read`, :func:`write`, :func:`example`, :func:`load_rules`, :func:`apply`,
 :func:`apply_batch`, :func:`apply_everywhere`, :func:`check`, :func:`verify`,
-:func:`find_counterexample`, :func:`find_overlap`, :func:`draw` — with one argument
+:func:`find_counterexample`, :func:`find_overlap`, :func:`draw`,
+:func:`precondition_violations` — with one argument
 order (rule, map, where), one flag ``check=`` and one result type
 :class:`Application`.  They are loaded on first use: ``import gmaprewrite`` imports
 neither numpy, sympy, matplotlib nor z3.
@@ -43,6 +44,8 @@ _API = (
     "find_overlap",
     "is_orbit_rule",
     "load_rules",
+    "meets_preconditions",
+    "precondition_violations",
     "read",
     "verify",
     "write",

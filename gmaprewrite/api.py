@@ -16,6 +16,7 @@ verb                            what
 :func:`apply_batch`             one rule at many places, all or nothing
 :func:`apply_everywhere`        one rule once at every orbit / dart where it matches
 :func:`check`                   the static report: Theorems 1, 2, 4 (orbit rules: their conditions)
+:func:`precondition_violations` what a rule's pre-conditions (``requires triangles``) say of a map
 :func:`verify`                  Z3: proved up to a bound, or a counterexample
 :func:`find_counterexample`     Z3 search for a map on which the rule breaks the G-map
 :func:`find_overlap`            Z3 search for an overlapping match that breaks it (Lemma 2)
@@ -49,13 +50,20 @@ from __future__ import annotations
 
 import functools
 import os
+import sys
 from collections.abc import Callable, Hashable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .errors import GmapRewriteError, MatchError, UnknownNameError, UnsafeRuleError
+from .errors import (
+    ArgumentTypeError,
+    GmapRewriteError,
+    MatchError,
+    UnknownNameError,
+    UnsafeRuleError,
+)
 from .gmap.store import GMap
 
 __all__ = [
@@ -70,6 +78,8 @@ __all__ = [
     "find_overlap",
     "is_orbit_rule",
     "load_rules",
+    "meets_preconditions",
+    "precondition_violations",
     "read",
     "verify",
     "write",
@@ -115,6 +125,7 @@ def read(path: str | os.PathLike[str], dim: int | None = None, *, orientable: bo
     """
     from .gmap import io as gio
 
+    _require_path(path, "read")
     p = Path(path)
     if not p.exists():
         from .errors import FileFormatError
@@ -152,6 +163,8 @@ def write(M: GMap, path: str | os.PathLike[str]) -> Path:
     from ._files import check_output_path
     from .gmap import io as gio
 
+    _require_map(M, "write")
+    _require_path(path, "write")
     p = check_output_path(path)
     ext = p.suffix.lower()
     if ext in (".gmap", ".jba", ".off", ".obj"):
@@ -180,6 +193,12 @@ def example(name: str) -> GMap:
     """
     from .tour import EXAMPLE_OBJECTS
 
+    if not isinstance(name, str):
+        raise ArgumentTypeError(
+            f"gr.example: name must be the name of a built-in object (a str such as "
+            f"'two_faces'), not {_shown(name)}",
+            argument="name",
+        )
     if name not in EXAMPLE_OBJECTS:
         raise GmapRewriteError(f"no built-in object {name!r}; known: {', '.join(EXAMPLE_OBJECTS)}")
     obj = EXAMPLE_OBJECTS[name]()
@@ -187,17 +206,95 @@ def example(name: str) -> GMap:
 
 
 # -- rules --------------------------------------------------------------------------------------------
+def _instance(x: Any, module: str, cls: str) -> bool:
+    """``isinstance(x, module.cls)`` without importing *module*: an instance exists only
+    once its module is loaded."""
+    mod = sys.modules.get(module)
+    return mod is not None and isinstance(x, getattr(mod, cls))
+
+
 def is_orbit_rule(rule: Any) -> bool:
     """True for an orbit rule (:class:`~gmaprewrite.orbitrules.OrbitRule`), False for a
-    rule scheme.
+    rule scheme (or anything else).
 
     Examples
     --------
     >>> import gmaprewrite as gr
     >>> gr.is_orbit_rule(gr.load_rules("modeller2d")["triangulate"])
     True
+    >>> gr.is_orbit_rule(gr.load_rules("paper")["red_face"])
+    False
     """
-    return type(rule).__name__ == "OrbitRule"
+    return _instance(rule, "gmaprewrite.orbitrules.rule", "OrbitRule")
+
+
+def _shown(x: Any) -> str:
+    text = repr(x)
+    return f"{type(x).__name__} {text if len(text) <= 60 else text[:57] + '...'}"
+
+
+def _require_rule(rule: Any, verb: str, arg: str = "rule") -> None:
+    """A typed error naming the argument and the fix unless *rule* is a rule scheme or
+    an orbit rule."""
+    if is_orbit_rule(rule) or _instance(rule, "gmaprewrite.schemes.scheme", "RuleScheme"):
+        return
+    if isinstance(rule, GMap):
+        fix = f"the rule comes first: gr.{verb}(rule, M, …)"
+    elif isinstance(rule, str):
+        fix = f"look it up by name: gr.load_rules(FILE)[{rule!r}] (e.g. gr.load_rules('paper'))"
+    elif isinstance(rule, Mapping):
+        names = ", ".join(map(str, list(rule)[:3]))
+        fix = f"pick one rule of the mapping: rules[NAME] ({names}{' …' if len(rule) > 3 else ''})"
+    else:
+        fix = "rules come from gr.load_rules(FILE_OR_LIBRARY)[NAME]"
+    raise ArgumentTypeError(
+        f"gr.{verb}: {arg} must be a rule (a rule scheme or an orbit rule), not "
+        f"{_shown(rule)}; {fix}",
+        argument=arg,
+    )
+
+
+def _require_map(M: Any, verb: str, arg: str = "M") -> None:
+    """A typed error naming the argument and the fix unless *M* is a
+    :class:`~gmaprewrite.gmap.GMap`."""
+    if isinstance(M, GMap):
+        return
+    if verb == "write" and isinstance(M, (str, os.PathLike)):
+        fix = "the map comes first: gr.write(M, PATH)"
+    elif isinstance(M, (str, os.PathLike)):
+        fix = f"read the file first: gr.read({os.fspath(M)!r})"
+    elif _instance(M, "gmaprewrite.gmap.constraints", "GMapGraph"):
+        fix = "convert it: GMap.from_graph(G.graph, G.dimension, G.embeddings)"
+    elif _instance(M, "gmaprewrite.category.graph", "Graph"):
+        fix = "convert it: GMap.from_graph(G, n, embeddings)"
+    else:
+        fix = "maps come from gr.read(PATH), gr.example(NAME) or gmaprewrite.gmap.build"
+    raise ArgumentTypeError(
+        f"gr.{verb}: {arg} must be a G-map (gmaprewrite.gmap.GMap), not {_shown(M)}; {fix}",
+        argument=arg,
+    )
+
+
+def _require_path(path: Any, verb: str, arg: str = "path") -> None:
+    """A typed error unless *path* is a ``str`` or an ``os.PathLike``."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise ArgumentTypeError(
+            f"gr.{verb}: {arg} must be a file name (str or pathlib.Path), not {_shown(path)}",
+            argument=arg,
+        )
+
+
+def _require_params(params: Any, verb: str) -> dict[str, Any]:
+    """``dict(params)``, or a typed error unless *params* is ``None`` or a mapping."""
+    if params is None:
+        return {}
+    if not isinstance(params, Mapping):
+        raise ArgumentTypeError(
+            f"gr.{verb}: params must be a mapping {{name: value}} of the rule's parameters "
+            f"(e.g. {{'v': Vector(1, 0)}}), not {_shown(params)}",
+            argument="params",
+        )
+    return dict(params)
 
 
 def _is_orules_spec(spec: str) -> bool:
@@ -242,6 +339,7 @@ def load_rules(spec: str | os.PathLike[str]) -> dict[str, Any]:
     from .schemes.library import library_files, load_library, load_library_file
     from .schemes.rulefile import load_rules_file
 
+    _require_path(spec, "load_rules", "spec")
     text = os.fspath(spec)
     p = Path(text)
     if text and p.exists():
@@ -531,8 +629,10 @@ def apply(
     >>> lit.result.label(lit.result.dart("e"), "pos"), M.label(M.dart("e"), "pos")
     (Point(2, 1), Point(1, 1))
     """
+    _require_rule(rule, "apply")
+    _require_map(M, "apply")
+    P = _require_params(params, "apply")
     hooks = hooks_at(rule, M, at)
-    P = dict(params or {})
     if literal:
         return _apply_literal(rule, M, hooks, P, check)
     if is_orbit_rule(rule):
@@ -649,7 +749,15 @@ def apply_batch(
     >>> gr.apply_batch(tri, M, M.representatives("<0 1>")).applied, M.cell_counts()
     (4, (13, 28, 16))
     """
-    P = dict(params or {})
+    _require_rule(rule, "apply_batch")
+    _require_map(M, "apply_batch")
+    P = _require_params(params, "apply_batch")
+    if isinstance(at, (str, bytes)) or not isinstance(at, Iterable):
+        raise ArgumentTypeError(
+            f"gr.apply_batch: at must be a sequence of places (one per application: a dart, "
+            f"darts in hook order or {{hook: dart}}), not {_shown(at)}; for one place use gr.apply",
+            argument="at",
+        )
     places = [hooks_at(rule, M, h) for h in at]
     if is_orbit_rule(rule) and certificate is not None:
         raise GmapRewriteError(f"{rule.name!r}: certificates are for rule schemes")
@@ -711,7 +819,9 @@ def apply_everywhere(
     >>> gr.apply_everywhere(gr.load_rules("modeller2d")["triangulate"], M).applied
     2
     """
-    P = dict(params or {})
+    _require_rule(rule, "apply_everywhere")
+    _require_map(M, "apply_everywhere")
+    P = _require_params(params, "apply_everywhere")
     if is_orbit_rule(rule):
         from .orbitrules import apply_everywhere as orbit_everywhere
 
@@ -729,6 +839,58 @@ def apply_everywhere(
     before = M.darts()
     r = apply_once_everywhere(eng, rule, P, orbit=orbit)
     return _batch_application(rule, M, eng, r, before, check)
+
+
+# -- pre-conditions ------------------------------------------------------------------------------
+def precondition_violations(rule: Any, M: GMap, at: Any = None) -> list[Any]:
+    """What *rule*'s stated pre-conditions (``rule.requires``: ``triangles``,
+    ``faces K``, ``closed`` …, :mod:`gmaprewrite.orbitrules.preconditions`) say of *M*
+    where the rule would be applied: at *at* (as for :func:`apply`) or, with ``None``,
+    everywhere (as :func:`apply_everywhere`).  One
+    :class:`~gmaprewrite.errors.Violation` per offending face or dart; empty when
+    :func:`apply` would not refuse for that reason.  Every application checks them
+    first and raises :class:`~gmaprewrite.errors.PreconditionError` (whatever
+    ``check=`` says).  Rule schemes state none: their L is a fixed pattern, which is
+    their pre-condition.
+
+    Examples
+    --------
+    >>> import gmaprewrite as gr
+    >>> from gmaprewrite.gmap.build import grid_quads, grid_triangles
+    >>> loop = gr.load_rules("modeller2d")["loop_subdivision"]
+    >>> [p.text() for p in loop.requires]
+    ['triangles']
+    >>> gr.precondition_violations(loop, grid_triangles(2, 1))
+    []
+    >>> print(gr.precondition_violations(loop, grid_quads(2, 1), at=0)[0])
+    [pre-condition / triangles] the face of dart 0 has 4 sides, not 3
+    >>> gr.apply(loop, grid_quads(2, 1), 0)
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.PreconditionError: orbit rule 'loop_subdivision' requires triangles (every face it meets is a closed triangle); 2 faces are not, e.g. the face of dart 0 has 4 sides, not 3; nothing was applied
+      - [pre-condition / triangles] the face of dart 0 has 4 sides, not 3
+      - [pre-condition / triangles] the face of dart 8 has 4 sides, not 3
+    """
+    _require_rule(rule, "precondition_violations")
+    _require_map(M, "precondition_violations")
+    if not is_orbit_rule(rule):
+        return []
+    from .orbitrules.preconditions import precondition_violations as violations
+
+    return violations(rule, M, None if at is None else hooks_at(rule, M, at))
+
+
+def meets_preconditions(rule: Any, M: GMap, at: Any = None) -> bool:
+    """True when :func:`precondition_violations` is empty.
+
+    Examples
+    --------
+    >>> import gmaprewrite as gr
+    >>> from gmaprewrite.gmap.build import grid_triangles
+    >>> gr.meets_preconditions(gr.load_rules("modeller2d")["loop_subdivision"], grid_triangles(1, 1))
+    True
+    """
+    return not precondition_violations(rule, M, at)
 
 
 # -- checking and verifying ----------------------------------------------------------------------
@@ -779,7 +941,15 @@ def check(rules: Any) -> Any:
     from .checks import check_rules
     from .checks.report import Report
 
+    if isinstance(rules, (str, os.PathLike)):
+        raise ArgumentTypeError(
+            f"gr.check: rules must be a rule or {{name: rule}}, not {_shown(rules)}; load "
+            f"them first: gr.check(gr.load_rules({os.fspath(rules)!r}))",
+            argument="rules",
+        )
     if not isinstance(rules, Mapping):
+        if not isinstance(getattr(rules, "name", None), str):
+            _require_rule(rules, "check", "rules")
         rules = {rules.name: rules}
     out = []
     schemes: dict[str, Any] = {}
@@ -813,6 +983,7 @@ def find_counterexample(rule: Any, max_darts: int = 16, *, timeout: float = 60.0
     >>> v.kind, bool(v)
     ('counterexample', False)
     """
+    _require_rule(rule, "find_counterexample")
     if is_orbit_rule(rule):
         return _verify_orbit_rule(rule, max_darts, timeout, **kw)
     from .smt import find_counterexample as smt_find
@@ -834,6 +1005,7 @@ def verify(rule: Any, max_darts: int = 16, *, timeout: float = 60.0, **kw: Any) 
     >>> v.kind
     'proved'
     """
+    _require_rule(rule, "verify")
     return find_counterexample(rule, max_darts, timeout=timeout, **kw)
 
 
@@ -889,6 +1061,7 @@ def find_overlap(rule: Any, max_darts: int = 16, *, timeout: float = 60.0, **kw:
     >>> gr.find_overlap(gr.load_rules("paper")["translate_vertex"], 8, timeout=30).kind
     'proved'
     """
+    _require_rule(rule, "find_overlap")
     if is_orbit_rule(rule):
         raise GmapRewriteError(
             f"{rule.name!r} is an orbit rule: its matches are whole orbits and Lemma 2's "

@@ -456,11 +456,11 @@ def _cmd_apply(args: argparse.Namespace) -> int:
     hooks = _hooks(rule, M, args.at)
     at = _at({h: M.name(d) for h, d in hooks.items()})
     squares = None
-    if out is not None and args.squares and output_kind(out) == "picture":
-        # the two DPO squares exist only for the literal construction: built first
-        squares = _squares(rule, M, hooks, params)
     darts_before = len(M)
     try:
+        if out is not None and args.squares and output_kind(out) == "picture":
+            # the two DPO squares exist only for the literal construction: built first
+            squares = _squares(rule, M, hooks, params)
         app = api.apply(rule, M, hooks, params, check=not args.unchecked)
     except MatchError as exc:
         print(f"gmaprewrite: {rule.name} does not match at {at}: {exc}", file=sys.stderr)

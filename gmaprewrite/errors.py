@@ -23,6 +23,7 @@ from typing import Any
 
 __all__ = [
     "ApplicationError",
+    "ArgumentTypeError",
     "DataError",
     "DerivationError",
     "DimensionError",
@@ -38,6 +39,7 @@ __all__ = [
     "NotAGMapError",
     "NotAMorphismError",
     "ParseError",
+    "PreconditionError",
     "PushoutComplementError",
     "RuleError",
     "SewingError",
@@ -114,6 +116,22 @@ class GmapRewriteError(Exception):
             return self.message
         lines = [self.message] + [f"  - {v}" for v in self.violations]
         return "\n".join(lines)
+
+
+class ArgumentTypeError(GmapRewriteError, TypeError):
+    """A front-door verb (``gr.apply`` …) was given an argument of the wrong type; the
+    message names the argument, what it got and the fix (``argument``: its name).
+
+    Examples
+    --------
+    >>> err = ArgumentTypeError("gr.apply: M must be a G-map, not str 'x.off'", argument="M")
+    >>> err.argument, isinstance(err, TypeError)
+    ('M', True)
+    """
+
+    def __init__(self, message: str, *, argument: str | None = None) -> None:
+        super().__init__(message)
+        self.argument = argument
 
 
 class InvalidGraphError(GmapRewriteError, ValueError):
@@ -356,6 +374,31 @@ class DimensionError(ApplicationError, ValueError):
         self.rule = rule
         self.rule_dimension = r
         self.map_dimension = m
+
+
+class PreconditionError(ApplicationError):
+    """A rule's stated pre-condition (``requires triangles`` …) fails where it was to be
+    applied; nothing was done.  Names the rule and the condition; one violation per
+    offending face or dart (:mod:`gmaprewrite.orbitrules.preconditions`).
+
+    Examples
+    --------
+    >>> err = PreconditionError("no", [], rule="loop_subdivision", condition="triangles")
+    >>> err.rule, err.condition, isinstance(err, ApplicationError)
+    ('loop_subdivision', 'triangles', True)
+    """
+
+    def __init__(
+        self,
+        message: str,
+        violations: Iterable[Violation] = (),
+        *,
+        rule: str | None = None,
+        condition: str | None = None,
+    ) -> None:
+        super().__init__(message, violations)
+        self.rule = rule
+        self.condition = condition
 
 
 def check_dimension(

@@ -67,6 +67,7 @@ from ..gmap.transaction import Journal
 from ..limits import current as current_limits
 from ..schemes.terms import Collect, Param
 from .local import apply_local, plan_for, uses_stock
+from .preconditions import require_preconditions
 from .rule import OrbitRule
 from .terms import evaluate_expression
 from .unfold import hooks_of
@@ -129,6 +130,7 @@ def _for_map(rule: OrbitRule, embeddings: tuple[Embedding, ...]) -> OrbitRule:
         algebra=rule.algebra,
         params=params,
         doc=rule.doc,
+        requires=rule.requires,
     )
 
 
@@ -1126,6 +1128,7 @@ def apply(
         hs = {names[0]: hooks}
     else:
         hs = hooks_of(C.rule, hooks)
+    require_preconditions(rule, M, hs)  # before any write (pre-conditions)
     local = apply_local(plan_for(C), M, hs, params, verify, vectorise)
     if local is not None:
         DR, added, deleted, touched = local
@@ -1170,6 +1173,7 @@ def apply_batch(
         sets = {h: np.array([d[h] for d in dicts], dtype=np.int64) for h in hs}
     if not len(sets[hs[0]]):
         return OrbitApplication(C.rule, {}, np.zeros(0, np.int64), np.zeros(0, np.int64), 0)
+    require_preconditions(rule, M, sets)  # before any write (pre-conditions)
     X, steps, D, sizes = _aligned(C, M, sets)
     return _core(C, M, X, steps, D, len(sizes), params, verify, vectorise)
 
@@ -1188,5 +1192,6 @@ def apply_everywhere(
     C = _prepare(rule, M, unsafe)
     if len(C.rule.hooks) != 1:
         raise MatchError(f"{rule.name!r} has {len(C.rule.hooks)} hooks; apply_everywhere needs one")
+    require_preconditions(rule, M, None)  # before any write (pre-conditions)
     X, steps, D, sizes = _whole(C, M, None)
     return _core(C, M, X, steps, D, len(sizes), params, verify, vectorise)

@@ -48,6 +48,7 @@ from ..data.algebra import Algebra
 from ..data.terms import Term
 from ..errors import GmapRewriteError, RuleError, TypeCheckError, Violation
 from ..gmap.orbit_type import Embedding
+from .preconditions import Precondition, as_precondition
 from .terms import check_expression, parse_expression
 from .words import Word, format_word, parse_word, word_dims
 
@@ -112,6 +113,10 @@ class OrbitRule:
         Rule parameters ``{name: sort}`` (``$name`` in expressions).
     doc
         What the rule does.
+    requires
+        Pre-conditions on the matched map (:mod:`.preconditions`: ``"triangles"``,
+        ``"faces K"``, ``"closed"`` … or :class:`~.preconditions.Precondition` values),
+        checked before every application.
 
     Raises
     ------
@@ -133,6 +138,7 @@ class OrbitRule:
         "name",
         "orbit",
         "params",
+        "requires",
         "right",
         "right_arcs",
     )
@@ -153,6 +159,7 @@ class OrbitRule:
         algebra: Algebra | None = None,
         params: Mapping[str, str] | None = None,
         doc: str = "",
+        requires: Iterable[Precondition | str] = (),
     ) -> None:
         if algebra is None:
             from .algebra import MODELLER_ALGEBRA
@@ -177,6 +184,17 @@ class OrbitRule:
             )
         embs = tuple(Embedding.parse(e) if isinstance(e, str) else e for e in embeddings)
         pars = dict(params or {})
+        reqs: list[Precondition] = []
+        for k, p in enumerate(requires):
+            try:
+                pre = as_precondition(p)
+            except RuleError as exc:
+                problems.append(Violation("requires", exc.message, (), details=(("requires", k),)))
+                continue
+            for why in pre.problems(dimension):
+                problems.append(Violation("requires", why, (), details=(("requires", k),)))
+            if pre not in reqs:
+                reqs.append(pre)
         L = {str(k): _as_word(w, f"L node {k}") for k, w in left.items()}
         R = {str(k): _as_word(w, f"R node {k}") for k, w in right.items()}
         la = _arcs(left_arcs, "L")
@@ -358,6 +376,7 @@ class OrbitRule:
         self.algebra = algebra
         self.params: dict[str, str] = pars
         self.doc = doc
+        self.requires: tuple[Precondition, ...] = tuple(reqs)
         # the engine's compiled forms, per map embeddings (not part of the value)
         self._engine: dict[Any, Any] = {}
         self._key = (
@@ -372,6 +391,7 @@ class OrbitRule:
             tuple(sorted((v, k, t) for v, kk in exprs.items() for k, t in kk.items())),
             embs,
             tuple(sorted(pars.items())),
+            self.requires,
         )
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -464,6 +484,8 @@ class OrbitRule:
         head = f"rule {self.name} (dimension {self.dimension}, orbit {format_word(self.orbit)}"
         if self.embeddings:
             head += "; " + ", ".join(str(e) for e in self.embeddings)
+        if self.requires:
+            head += "; requires " + ", ".join(p.text() for p in self.requires)
         if self.params:
             head += "; parameters " + ", ".join(f"${k} : {s}" for k, s in self.params.items())
         head += ")"

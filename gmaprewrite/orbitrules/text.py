@@ -23,12 +23,19 @@ Grammar (one item per line)::
 
     rule      := "rule" NAME NL directive* "end"
     directive := "dimension" INT | "embedding" NAME ":" ORBIT "->" SORT
-               | "orbit" WORD | "param" NAME ":" SORT | "hook" NAME+ | "doc" STRING
-               | "L:" | "R:" | item
+               | "orbit" WORD | "requires" CONDITION | "param" NAME ":" SORT
+               | "hook" NAME+ | "doc" STRING | "L:" | "R:" | item
     item      := NAME ("," NAME)* [WORD] ["[" label (";" label)* "]"]
                | NAME ("-" INT "-" NAME)+
     WORD      := "<" (INT | "_")* ">"       (Jerboa's -1 is accepted for _)
     label     := NAME "=" EXPRESSION        (R only; parse_expression, with gathers)
+    CONDITION := "triangles" | "quads" | "faces" INT | "closed" INT*
+
+``requires`` states a pre-condition on the matched map (one per line, any number):
+``triangles`` / ``quads`` / ``faces K`` — every face meeting the matched orbits is a
+closed triangle / quad / K-gon; ``closed`` — no dart of the matched orbits is free
+(``closed 2``: not 2-free).  Every application checks it before any write and refuses
+with :class:`~gmaprewrite.errors.PreconditionError` (:mod:`.preconditions`).
 
 A node is declared once per side with its word; a later item without a word adds
 labels (one per embedding).  Expressions belong to R.  Errors are
@@ -93,6 +100,7 @@ from ..schemes.rulefile import (
     _text_head,
 )
 from ..schemes.terms import NodeVar, Param, _hint
+from .preconditions import Precondition
 from .rule import OrbitRule
 from .terms import Gather, scan_gather
 from .words import Word, format_word
@@ -127,6 +135,9 @@ class _RuleText(_RuleBlock):
     orbit: Word | None = None
     #: where the orbit type is written: its start and its letters
     orbit_at: tuple[tuple[int, int], _Letters] | None = None
+    #: the pre-conditions (``requires`` lines) and where each is written
+    requires: list[Precondition] = field(default_factory=list)
+    requires_at: list[tuple[int, int]] = field(default_factory=list)
 
 
 def _read_word(
@@ -167,14 +178,27 @@ class _ORulesLexer(_RuleLexer):
     side_type = _Side
     sides = "LR"
     refused_sides = {"K": "orbit rules have no K side: the interface is the nodes of both L and R"}
-    expected = "dimension, embedding, orbit, param, hook, doc, 'L:' or 'R:'"
+    expected = "dimension, embedding, orbit, requires, param, hook, doc, 'L:' or 'R:'"
 
     def directive(
         self, rule: _RuleText, word: str, rest: str, body: str, line: int, col: int
     ) -> bool:
-        if word != "orbit":
+        if word not in ("orbit", "requires"):
             return False
         rest_col = col + body.index(rest, len(word)) if rest else col + len(body) + 1
+        if word == "requires":
+            if not rest:
+                raise self.error(
+                    "write what the rule requires of the map, e.g. 'requires triangles'",
+                    line,
+                    col,
+                )
+            try:
+                rule.requires.append(Precondition.parse(rest))
+            except RuleError as exc:
+                raise self.error(exc.message, line, rest_col) from None
+            rule.requires_at.append((line, rest_col))
+            return True
         if rule.orbit_at is not None:
             raise self.error(
                 f"rule {rule.name!r} has two orbit types (first at line "
@@ -415,6 +439,8 @@ def _build(
 
     def locate(v: Violation) -> tuple[int, int] | None:
         d = dict(v.details)
+        if v.condition == "requires" and isinstance(d.get("requires"), int):
+            return rt.requires_at[d["requires"]]
         side = d.get("side")
         node = (v.elements or (None,))[0]
         if v.condition == "orbit type" and rt.orbit_at is not None:
@@ -465,6 +491,7 @@ def _build(
             algebra=algebra,
             params=rt.params,
             doc=rt.doc,
+            requires=rt.requires,
         )
     except (RuleError, GmapRewriteError) as exc:
         raise lexer.invalid(rt, "orbit rule", exc, locate) from None
@@ -493,7 +520,10 @@ def rule_to_text(rule: OrbitRule) -> str:
         rule.dimension,
         rule.embeddings,
         rule.params,
-        between=[f"  orbit {format_word(rule.orbit)}"],
+        between=[
+            f"  orbit {format_word(rule.orbit)}",
+            *(f"  requires {p.text()}" for p in rule.requires),
+        ],
     )
     lines.append(f"  hook {' '.join(rule.hooks)}")
     for side in ("L", "R"):

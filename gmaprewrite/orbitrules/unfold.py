@@ -55,6 +55,7 @@ from ..schemes.instantiate import SchemeApplication, apply_scheme, instantiate
 from ..schemes.scheme import RuleScheme, scheme_graph
 from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar
 from .algebra import COMMUTATIVE
+from .preconditions import require_preconditions
 from .rule import OrbitRule
 from .terms import (
     Gather,
@@ -423,7 +424,9 @@ def apply_unfolded(
     hooks: Mapping[str, Dart] | Sequence[Dart] | Dart,
     params: Mapping[str, Any] | None = None,
 ) -> SchemeApplication:
-    """Unfold *rule* at the hooks and apply the unfolding literally (Defs 9–12)."""
+    """Unfold *rule* at the hooks and apply the unfolding literally (Defs 9–12), after
+    checking its pre-conditions (:mod:`.preconditions`) there."""
+    require_preconditions(rule, G, hooks_of(rule, hooks))
     return unfold(rule, G, hooks, params).apply()
 
 

@@ -8,6 +8,7 @@ import pytest
 import gmaprewrite as gr
 from gmaprewrite import api
 from gmaprewrite.errors import (
+    ArgumentTypeError,
     NotAGMapError,
     RuleError,
     UnsafeOrbitRuleError,
@@ -85,3 +86,37 @@ def test_every_orbit_verb_undoes(verb):
     assert len(app.created) > 0 and before != M
     app.undo()
     assert before == M
+
+
+# -- wrong argument types: typed, naming the argument and the fix -------------------------------
+M0 = gr.example("two_faces")
+RED = gr.load_rules("paper")["red_face"]
+WRONG = [
+    (lambda: gr.apply("red_face", M0, "h"), "rule", "gr.load_rules(FILE)['red_face']"),
+    (lambda: gr.apply(gr.load_rules("paper"), M0, "h"), "rule", "pick one rule of the mapping"),
+    (lambda: gr.apply(M0, RED, "h"), "rule", "the rule comes first"),
+    (lambda: gr.apply(RED, "x.off", "h"), "M", "gr.read('x.off')"),
+    (lambda: gr.apply(RED, M0.to_graph(), "h"), "M", "GMap.from_graph(G, n, embeddings)"),
+    (lambda: gr.apply(RED, M0, "h", [1]), "params", "{name: value}"),
+    (lambda: gr.apply_batch(RED, M0, "h"), "at", "for one place use gr.apply"),
+    (lambda: gr.apply_everywhere("triangulate", M0), "rule", "gr.load_rules"),
+    (lambda: gr.check("paper"), "rules", "gr.check(gr.load_rules('paper'))"),
+    (lambda: gr.verify("red_face"), "rule", "gr.load_rules"),
+    (lambda: gr.find_overlap(3), "rule", "gr.load_rules"),
+    (lambda: gr.read(3), "path", "str or pathlib.Path"),
+    (lambda: gr.write("x.off", M0), "M", "the map comes first"),
+    (lambda: gr.example(3), "name", "'two_faces'"),
+    (lambda: gr.load_rules(None), "spec", "str or pathlib.Path"),
+    (lambda: gr.precondition_violations(RED, "m.off"), "M", "gr.read('m.off')"),
+]
+
+
+@pytest.mark.parametrize(("call", "argument", "fix"), WRONG)
+def test_wrong_argument_types_are_typed_errors_with_the_fix(call, argument, fix):
+    with pytest.raises(ArgumentTypeError) as info:
+        call()
+    err = info.value
+    assert err.argument == argument
+    assert isinstance(err, TypeError)
+    assert err.message.startswith("gr.") and f"{argument} must be" in err.message
+    assert fix in err.message

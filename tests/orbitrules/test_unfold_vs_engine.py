@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.build import cube, grid_quads, grid_triangles, polygon
 from gmaprewrite.orbitrules import apply, apply_batch, apply_everywhere
+from gmaprewrite.orbitrules.preconditions import meets_preconditions
 from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
 
 from ._kit import EMB, LIB, LOCAL_2D, WHOLE_2D, both, params_for, same_map
@@ -62,14 +63,17 @@ def test_surfaces_and_hooks(data):
 
 
 def test_whole_map_rules_on_small_surfaces():
+    """Both apply, unless the rule's pre-condition fails (Loop on a non-triangle face):
+    then both refuse."""
     for name in WHOLE_2D:
         for M in (polygon(3), polygon(5), grid_quads(2, 1), grid_triangles(1, 1)):
-            assert agree(LIB[name], M, 0), name
+            assert agree(LIB[name], M, 0) == meets_preconditions(LIB[name], M, [0]), name
 
 
 def test_whole_map_rules_on_the_cube():
     for name in ["catmull_clark", "loop_subdivision", "dual"]:
-        assert agree(LIB[name], cube(dim=2), 5), name
+        expected = name != "loop_subdivision"  # the cube's faces are quads
+        assert agree(LIB[name], cube(dim=2), 5) == expected, name
 
 
 def test_3d_rules_on_the_cube():
