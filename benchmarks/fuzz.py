@@ -1,8 +1,8 @@
 """A fuzzing campaign over the file formats (issue 19): counts per exit code, the slowest
 inputs, and every crasher kept as a regression file.
 
-Run: ``python benchmarks/fuzz.py [--minutes 10] [--seed 0] [--formats .gmap .rules …]
-[--keep tests/fuzz/regressions]``.
+Run: ``nice -n 19 python benchmarks/fuzz.py [--minutes 10] [--seed 0] [--formats .gmap
+.rules …] [--keep /tmp/fuzz-keep]``; ``python benchmarks/fuzz.py --replay TXT …``.
 
 It draws random cases the way ``tests/fuzz`` does (a seed file of the format and one to
 four mutations of :mod:`tests.fuzz.harness`: byte flips, truncation, duplicated /
@@ -15,8 +15,9 @@ violated), 2 (refused, with a located message), 3 (internal error), hang (> 10 s
 ill-typed values accepted; then the slowest cases.  Every case that breaks a property
 (exit 3, a hang, an ill-typed value accepted, exit ≥ 4) is written to ``--keep``
 (``<format>-<hash><ext>``, with a ``.txt`` saying how it was made and what happened),
-where ``tests/fuzz/test_fuzz.py`` replays it.  The exit status is 1 when any such case
-was found.
+where ``tests/fuzz/test_fuzz.py`` replays it; a case above 50 kB is kept as its ``.txt``
+only (its recipe: ``--replay TXT …`` makes it again and runs it).  The exit status is 1
+when any such case was found.
 """
 
 from __future__ import annotations
@@ -34,7 +35,37 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from tests.fuzz.harness import COMMANDS, MUTATORS, mutate, run_case, seeds  # noqa: E402
+from tests.fuzz.harness import (  # noqa: E402
+    COMMANDS,
+    MUTATORS,
+    from_recipe,
+    mutate,
+    recipe_text,
+    run_case,
+    seeds,
+)
+
+#: crashers larger than this are kept as their recipe only (the ``.txt``)
+KEEP_BYTES = 50_000
+
+
+def replay(paths: list[Path]) -> int:
+    """Make each recipe (the first line of a crasher's ``.txt``) again and run it; print
+    one line per recipe (size, exit code, time, what broke)."""
+    bad = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        for p in paths:
+            ext, case, command = from_recipe(p.read_text(encoding="utf-8").split("\n")[0])
+            out = run_case(ext, case, Path(tmp), command=command)
+            bad += out.bad is not None
+            print(
+                f"{p.name}: {len(case)} bytes, {command or 'read'}, exit {out.code}, "
+                f"{out.seconds:.2f} s, load {os.getloadavg()[0]:.1f}: {out.bad or 'fine'} "
+                f"({out.message[:160]})",
+                flush=True,
+            )
+            del case
+    return 1 if bad else 0
 
 
 def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands: list[str]) -> int:
@@ -73,11 +104,12 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands
                 found += 1
                 h = hashlib.sha1(case).hexdigest()[:12]
                 keep.mkdir(parents=True, exist_ok=True)
-                (keep / f"{ext[1:]}-{h}{ext}").write_bytes(case)
-                (keep / f"{ext[1:]}-{h}.txt").write_text(
-                    f"seed file {name}, mutations {ops}, command {command}\n{out.bad}\n",
-                    encoding="utf-8",
-                )
+                note = f"{recipe_text(name, ops, command)}\n{out.bad}\n"
+                if len(case) <= KEEP_BYTES:
+                    (keep / f"{ext[1:]}-{h}{ext}").write_bytes(case)
+                else:  # only the recipe: --replay makes the case again
+                    note += f"({len(case)} bytes, not kept: benchmarks/fuzz.py --replay this file)\n"
+                (keep / f"{ext[1:]}-{h}.txt").write_text(note, encoding="utf-8")
                 print(f"  crasher {ext[1:]}-{h}{ext}: {out.bad}", file=sys.stderr, flush=True)
             if time.monotonic() > next_report:
                 report(counts, slow, found, keep, t_start, seed, formats, final=False)
@@ -118,7 +150,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--minutes", type=float, default=10.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--formats", nargs="+", default=sorted(COMMANDS), choices=sorted(COMMANDS))
-    ap.add_argument("--keep", type=Path, default=ROOT / "tests" / "fuzz" / "regressions")
+    ap.add_argument(
+        "--keep",
+        type=Path,
+        default=Path(tempfile.gettempdir()) / "fuzz-keep",
+        help="where crashers go (default: the temporary directory's fuzz-keep; copy the "
+        "fixed small ones into tests/fuzz/regressions)",
+    )
     ap.add_argument(
         "--commands",
         nargs="+",
@@ -126,7 +164,16 @@ def main(argv: list[str] | None = None) -> int:
         choices=["read", "apply", "draw"],
         help="commands drawn per case ('read' = info / check; repeat one to weight it)",
     )
+    ap.add_argument(
+        "--replay",
+        nargs="+",
+        type=Path,
+        metavar="TXT",
+        help="make the cases of these recipes (crashers' .txt files) again and run them",
+    )
     args = ap.parse_args(argv)
+    if args.replay:
+        return replay(args.replay)
     return campaign(args.minutes, args.seed, args.formats, args.keep, args.commands)
 
 

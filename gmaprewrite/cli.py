@@ -1262,7 +1262,9 @@ def build_parser() -> argparse.ArgumentParser:
             epilog="examples:\n" + "\n".join(f"  {e}" for e in examples) + "\n\n" + _EXIT_TEXT,
         )
         if name in ("apply", "draw", "info"):  # they read object files
-            _limits.add_arguments(p)  # --max-darts, --max-memory, --allow-nonfinite
+            _limits.add_arguments(p)  # --max-darts, --max-memory, --max-file-size …
+        elif name in ("check", "verify", "conflicts"):  # rule files only
+            _limits.add_file_size_argument(p)
         return p
 
     tour = add(

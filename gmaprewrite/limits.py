@@ -16,7 +16,10 @@ max_value_chars   100000   the characters of one value text (``.gmap`` values, p
 max_rule_size     1000     node names written in the sides of one rule (a rule is a
                            small pattern; its checks grow with its size)
 max_line_chars    100000   the characters of one line of a ``.rules`` / ``.orules`` /
-                           ``.gmap`` / ``.jba`` file
+                           ``.gmap`` / ``.jba`` / ``.obj`` file
+max_file_bytes    256 MB   the bytes of one input file, checked before it is read or
+                           tokenised (a regular file's size; a pipe, a device or a
+                           stream is read up to the limit and no further)
 max_darts         None     darts a file may declare (``None``: only the file-size bound:
                            a count no file of this size can hold is refused anyway)
 max_memory        None     bytes the store of a read map may take (estimated before
@@ -27,8 +30,9 @@ allow_nonfinite   False    accept NaN / ±inf in the exact numeric sorts (``real
 
 The limits in force are a context (:func:`current`); :func:`limits` overrides some of
 them for a block, e.g. ``with limits(max_dimension=64): read_gmap(...)``.  The command
-line sets ``max_darts`` and ``max_memory`` from ``--max-darts`` / ``--max-memory``
-(safe defaults there) and ``allow_nonfinite`` from ``--allow-nonfinite``.
+line sets ``max_darts``, ``max_memory`` and ``max_file_bytes`` from ``--max-darts`` /
+``--max-memory`` / ``--max-file-size`` (safe defaults there) and ``allow_nonfinite`` from
+``--allow-nonfinite``.
 
 Only ASCII digits are digits here (``²`` or ``٣`` are not numbers), and numbers never
 contain ``_``: :func:`natural`, :func:`exact_number` and :func:`finite_float` are the
@@ -54,7 +58,9 @@ ValueError: '1e50000000': exponent 50000000 is above the limit 1000 (gmaprewrite
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from collections.abc import Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -68,14 +74,18 @@ from .errors import FileFormatError
 __all__ = [
     "Limits",
     "add_arguments",
+    "add_file_size_argument",
     "clip",
     "current",
     "decode_text",
     "exact_number",
+    "file_size_problem",
     "finite_float",
     "from_args",
     "limits",
     "natural",
+    "read_file_bytes",
+    "read_stream",
     "read_text_file",
     "refuse_long_lines",
     "using",
@@ -99,6 +109,7 @@ class Limits:
     max_value_chars: int = 100_000
     max_line_chars: int = 100_000
     max_rule_size: int = 1000
+    max_file_bytes: int | None = 256_000_000
     max_darts: int | None = None
     max_memory: int | None = None
     allow_nonfinite: bool = False
@@ -143,20 +154,37 @@ class Limits:
 
 def long_line(text: str) -> tuple[int, int] | None:
     """``(line number, length)`` of the first line of *text* longer than
-    ``max_line_chars``, or ``None`` (a linear scan, before any parsing).
+    ``max_line_chars``, or ``None``.
+
+    A linear scan before any parsing that copies nothing: from the start of a line it
+    looks for the last newline among the next ``max_line_chars + 1`` characters (every
+    line starting before it is short enough) and jumps past it; each character is
+    looked at once at most.  Line numbers are those of ``str.splitlines``.
 
     Examples
     --------
     >>> with limits(max_line_chars=5):
-    ...     long_line("ok\\nabcdefgh\\n")
-    (2, 8)
+    ...     long_line("ok\\nabcdefgh\\n"), long_line("abcde\\n\\nabcde\\nab")
+    ((2, 8), None)
+    >>> with limits(max_line_chars=5):
+    ...     long_line("abcd\\rabcd\\n"), long_line("ab\\x0babcdefg")   # other line breaks
+    (None, (2, 7))
     """
     lim = current().max_line_chars
-    if len(text) <= lim:
-        return None
-    for k, line in enumerate(text.splitlines(), start=1):
-        if len(line) > lim:
-            return k, len(line)
+    n = len(text)
+    p = 0  # the start of a line ('\n'-separated)
+    while p + lim < n:
+        q = text.rfind("\n", p, p + lim + 1)
+        if q >= 0:
+            p = q + 1
+            continue
+        # the '\n'-line at p is longer than lim; other line breaks may cut it
+        e = text.find("\n", p)
+        e = n if e < 0 else e
+        for k, piece in enumerate(text[p:e].splitlines()):
+            if len(piece) > lim:
+                return len(text[:p].splitlines()) + k + 1, len(piece)
+        p = e + 1
     return None
 
 
@@ -235,13 +263,14 @@ def limits(**changes: Any) -> Iterator[Limits]:
 #: Defaults of the command line, meant for untrusted files (the library has none).
 CLI_MAX_DARTS = 10_000_000
 CLI_MAX_MEMORY_MB = 4096
+CLI_MAX_FILE_MB = 256
 
 
 def add_arguments(parser: Any) -> None:
-    """Add ``--max-darts``, ``--max-memory`` and ``--allow-nonfinite`` to an
-    :mod:`argparse` parser (the commands of :mod:`gmaprewrite.cli` that read object
-    files have them; commands without them run with :data:`CLI_MAX_DARTS` and
-    :data:`CLI_MAX_MEMORY_MB`).
+    """Add ``--max-darts``, ``--max-memory``, ``--max-file-size`` and
+    ``--allow-nonfinite`` to an :mod:`argparse` parser (the commands of
+    :mod:`gmaprewrite.cli` that read object files have them; commands without them run
+    with :data:`CLI_MAX_DARTS`, :data:`CLI_MAX_MEMORY_MB` and :data:`CLI_MAX_FILE_MB`).
 
     Examples
     --------
@@ -249,8 +278,10 @@ def add_arguments(parser: Any) -> None:
     >>> p = argparse.ArgumentParser(); add_arguments(p)
     >>> from_args(p.parse_args(["--max-darts", "5"])).max_darts
     5
-    >>> from_args(p.parse_args([])).max_memory
-    4096000000
+    >>> from_args(p.parse_args([])).max_memory, from_args(p.parse_args([])).max_file_bytes
+    (4096000000, 256000000)
+    >>> from_args(p.parse_args(["--max-file-size", "1"])).max_file_bytes
+    1000000
     """
     parser.add_argument(
         "--max-darts",
@@ -269,11 +300,33 @@ def add_arguments(parser: Any) -> None:
         help="refuse object files whose map would take more than MB megabytes "
         f"(estimated before reading; default {CLI_MAX_MEMORY_MB})",
     )
+    add_file_size_argument(parser)
     parser.add_argument(
         "--allow-nonfinite",
         dest="limit_allow_nonfinite",
         action="store_true",
         help="accept NaN and ±inf in numeric embeddings (refused by default)",
+    )
+
+
+def add_file_size_argument(parser: Any) -> None:
+    """Add ``--max-file-size MB`` alone (for the commands that read rule files only).
+
+    Examples
+    --------
+    >>> import argparse
+    >>> p = argparse.ArgumentParser(); add_file_size_argument(p)
+    >>> p.parse_args(["--max-file-size", "3"]).limit_max_file_mb
+    3
+    """
+    parser.add_argument(
+        "--max-file-size",
+        dest="limit_max_file_mb",
+        type=int,
+        default=CLI_MAX_FILE_MB,
+        metavar="MB",
+        help="refuse input files of more than MB megabytes, before reading them "
+        f"(default {CLI_MAX_FILE_MB})",
     )
 
 
@@ -284,13 +337,14 @@ def from_args(args: Any) -> Limits:
     --------
     >>> import argparse
     >>> from_args(argparse.Namespace(limit_max_darts=10, limit_max_memory=1,
-    ...                              limit_allow_nonfinite=True))
-    Limits(max_dimension=32, max_nesting=100, max_digits=1000, max_exponent=1000, max_value_chars=100000, max_line_chars=100000, max_rule_size=1000, max_darts=10, max_memory=1000000, allow_nonfinite=True)
+    ...                              limit_max_file_mb=2, limit_allow_nonfinite=True))
+    Limits(max_dimension=32, max_nesting=100, max_digits=1000, max_exponent=1000, max_value_chars=100000, max_line_chars=100000, max_rule_size=1000, max_file_bytes=2000000, max_darts=10, max_memory=1000000, allow_nonfinite=True)
     """
     return replace(
         current(),
         max_darts=getattr(args, "limit_max_darts", CLI_MAX_DARTS),
         max_memory=getattr(args, "limit_max_memory", CLI_MAX_MEMORY_MB) * 10**6,
+        max_file_bytes=getattr(args, "limit_max_file_mb", CLI_MAX_FILE_MB) * 10**6,
         allow_nonfinite=bool(getattr(args, "limit_allow_nonfinite", False)),
     )
 
@@ -454,8 +508,107 @@ def decode_text(data: bytes, path: str) -> str:
     return text.removeprefix("\ufeff")
 
 
+def file_size_problem(size: int, exact: bool = True) -> str | None:
+    """Why an input of *size* bytes (``exact``: its whole size; else "more than") is
+    refused (``max_file_bytes``), or ``None``.
+
+    Examples
+    --------
+    >>> file_size_problem(10) is None
+    True
+    >>> with limits(max_file_bytes=1000):
+    ...     file_size_problem(1601618103)
+    'the file has 1601618103 bytes, above the limit of 1000 bytes (gmaprewrite.limits: max_file_bytes; --max-file-size raises it)'
+    """
+    lim = current().max_file_bytes
+    if lim is None or size <= lim:
+        return None
+    has = f"has {size} bytes" if exact else f"has more than {lim} bytes"
+    return (
+        f"the file {has}, above the limit of {lim} bytes "
+        "(gmaprewrite.limits: max_file_bytes; --max-file-size raises it)"
+    )
+
+
+def _where_byte(head: bytes, offset: int) -> tuple[int, int]:
+    """``(line, column)`` (1-based, columns in bytes) of byte *offset* of a file whose
+    first bytes are *head* (``len(head) >= offset``)."""
+    nl = head.rfind(b"\n", 0, offset)
+    return head.count(b"\n", 0, offset) + 1, offset - nl
+
+
+def read_file_bytes(path: str | Path) -> bytes:
+    """The bytes of the file *path*, at most ``max_file_bytes`` of them.
+
+    A regular file's size is checked before anything is read (a
+    :class:`~gmaprewrite.errors.FileFormatError` naming the file and its size); a pipe
+    or a device (``/dev/zero``) is read up to the limit and no further (the error is
+    then at the line and column where the limit is crossed).  ``OSError`` (a missing
+    file, a directory …) as is.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     p = os.path.join(tmp, "a.rules")
+    ...     _ = open(p, "wb").write(b"ab\\ncdef\\n")
+    ...     with limits(max_file_bytes=5):
+    ...         read_file_bytes(p)
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.FileFormatError: ...a.rules: the file has 8 bytes, above the limit of 5 bytes (gmaprewrite.limits: max_file_bytes; --max-file-size raises it)
+    """
+    p = Path(path)
+    lim = current().max_file_bytes
+    with open(p, "rb") as f:
+        if lim is None:
+            return f.read()
+        st = os.fstat(f.fileno())
+        if stat.S_ISREG(st.st_mode) and st.st_size > lim:
+            raise FileFormatError(file_size_problem(st.st_size) or "", path=str(p))
+        data = f.read(lim + 1)
+    if len(data) > lim:
+        line, column = _where_byte(data, lim)
+        raise FileFormatError(
+            file_size_problem(len(data), exact=False) or "",
+            path=str(p),
+            line=line,
+            column=column,
+        )
+    return data
+
+
+def read_stream(stream: Any, path: str) -> Any:
+    """What ``stream.read()`` gives (text or bytes), at most ``max_file_bytes``
+    characters or bytes of it (a :class:`~gmaprewrite.errors.FileFormatError` above).
+
+    Examples
+    --------
+    >>> import io
+    >>> with limits(max_file_bytes=4):
+    ...     read_stream(io.StringIO("abcd"), "<stream>")
+    ...     read_stream(io.StringIO("ab\\ncde"), "<stream>")
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.FileFormatError: <stream>:2:2: the file has more than 4 bytes, above the limit of 4 bytes (gmaprewrite.limits: max_file_bytes; --max-file-size raises it)
+    """
+    lim = current().max_file_bytes
+    if lim is None:
+        return stream.read()
+    data = stream.read(lim + 1)
+    if len(data) > lim:
+        newline = "\n" if isinstance(data, str) else b"\n"
+        line = data.count(newline, 0, lim) + 1
+        column = lim - data.rfind(newline, 0, lim)
+        raise FileFormatError(
+            file_size_problem(len(data), exact=False) or "", path=path, line=line, column=column
+        )
+    return data
+
+
 def read_text_file(path: str | Path) -> str:
-    """The UTF-8 text of the file *path* (see :func:`decode_text`); ``OSError`` as is.
+    """The UTF-8 text of the file *path* (see :func:`decode_text`), at most
+    ``max_file_bytes`` bytes (see :func:`read_file_bytes`); ``OSError`` as is.
 
     Examples
     --------
@@ -467,4 +620,4 @@ def read_text_file(path: str | Path) -> str:
     'ok\\n'
     """
     p = Path(path)
-    return decode_text(p.read_bytes(), str(p))
+    return decode_text(read_file_bytes(p), str(p))

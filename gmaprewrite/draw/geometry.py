@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..category.graph import Graph
+from ..errors import EmbeddingError
 from ..gmap.orbit_type import OrbitType
 from ..gmap.topological import orbit_representatives
 from ._common import colour_of, is_dim_label, point_of
@@ -337,6 +338,38 @@ def _spread(known: Mapping[Hashable, Point]) -> float | None:
     return d if d > 0 else None
 
 
+#: positions farther from the origin than this are scaled down before drawing (the page
+#: transforms multiply them: 1e308 overflows to inf)
+DRAWABLE = 1e100
+
+
+def drawable_positions(known: Mapping[Hashable, Point]) -> dict[Hashable, Point]:
+    """*known* positions ready for the page: an :class:`~gmaprewrite.errors.EmbeddingError`
+    naming the dart when a position is not finite (NaN, ±inf: no picture has them);
+    all scaled by one factor when some coordinate is above :data:`DRAWABLE` (the
+    picture has no axes, so it is the same picture).
+
+    Examples
+    --------
+    >>> drawable_positions({"a": (0.0, 1.0)})
+    {'a': (0.0, 1.0)}
+    >>> drawable_positions({"a": (0.0, 1.7e308), "b": (-1.7e308, 0.0)})
+    {'a': (0.0, 1.0), 'b': (-1.0, 0.0)}
+    >>> drawable_positions({"a": (float("-inf"), 0.5)})
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.EmbeddingError: cannot draw dart a: its position (-inf, 0.5) is not a finite point
+    """
+    top = 0.0
+    for d, p in known.items():
+        if not all(math.isfinite(c) for c in p):
+            raise EmbeddingError(f"cannot draw dart {d}: its position {p} is not a finite point")
+        top = max(top, abs(p[0]), abs(p[1]))
+    if top <= DRAWABLE:
+        return dict(known)
+    return {d: (p[0] / top, p[1] / top) for d, p in known.items()}
+
+
 def _is_cycle(g: Any) -> bool:
     return g.number_of_nodes() >= 3 and all(d == 2 for _, d in g.degree())
 
@@ -409,6 +442,7 @@ def map_geometry(
         p = point_of(G.node_label(d), pos)
         if p is not None:
             known.setdefault(r, p)
+    known = drawable_positions(known)
     reps = list(dict.fromkeys(vrep[d] for d in darts))
     if darts and not known:
         from .maplayout import free_geometry

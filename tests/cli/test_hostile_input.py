@@ -292,3 +292,63 @@ def test_graph_undirected_repeated_edges_are_linear():
     assert len(G.arcs) == 24_000
     assert ("a", 0, "b", 7999) in G.arcs and ("b", 0, "a", 7999) in G.arcs
     assert ("a", 1, "a", 7999) in G.arcs
+
+
+def _sparse(path: Path, head: bytes, size: int) -> Path:
+    """A file of *size* bytes starting with *head*, the rest a hole (nothing written)."""
+    with open(path, "wb") as f:
+        f.write(head)
+        f.truncate(size)
+    return path
+
+
+def test_whole_file_limit_on_every_command(tmp_path):
+    """The closing 10-minute campaign's hangs (seed 7): a 1.6 GB rule file on ``check``
+    and a 160 MB OBJ on ``apply`` (multi-MB lines duplicated) are refused before they
+    are read or tokenised (``max_file_bytes``, 256 MB on the command line,
+    ``--max-file-size MB`` raises or lowers it); the files here are sparse."""
+    _sparse(tmp_path / "big.rules", b"rule fold_edge\n", 1_601_618_103)
+    _sparse(tmp_path / "big.obj", b"# written by gmaprewrite\nv 0 0 0\n", 160_174_072)
+    _write(tmp_path, "move.rules", _MOVE * 9_000)  # 1.02 MB
+    big, obj, info, small, raised = run_bounded(
+        [
+            ["check", "big.rules"],
+            ["apply", "paper.rules", "red_face", "big.obj", "--at", "0"],
+            ["info", "--max-file-size", "100", "big.obj"],
+            ["check", "--max-file-size", "1", "move.rules"],
+            ["check", "--max-file-size", "2", "move.rules"],
+        ],
+        tmp_path,
+    )
+    assert big["code"] == 2 and "big.rules: the file has 1601618103 bytes" in big["stderr"], big
+    assert "above the limit of 256000000 bytes" in big["stderr"], big
+    assert obj["code"] == 2 and "big.obj:3:100001: line 3" in obj["stderr"], obj
+    assert info["code"] == 2 and "above the limit of 100000000 bytes" in info["stderr"], info
+    assert small["code"] == 2 and "move.rules:" in small["stderr"], small
+    assert "--max-file-size" in small["stderr"]
+    assert "max_file_bytes" not in raised["stderr"], raised  # read (duplicate names refused)
+    for res in (big, obj, info, small):
+        assert res["seconds"] < SECONDS, res
+        assert "internal error" not in res["stderr"]
+
+
+def test_draw_refuses_non_finite_positions_and_scales_huge_ones(tmp_path):
+    """Found by the campaign (tests/fuzz/regressions/fuzz-draw-inf.gmap): a flipped byte
+    made the sort ``poinT2D`` (not an exact sort, so ``-0.1e50000000`` read as -inf) and
+    ``draw`` ended in matplotlib's "Axis limits cannot be NaN or Inf" (exit 3); a finite
+    1.7e308 did the same (the page transform overflowed)."""
+    tri = "darts 6\n0 1 5 0\n1 0 2 1\n2 3 1 2\n3 2 4 3\n4 5 3 4\n5 4 0 5\nvalues pos\n"
+    for name, sort, x in (("inf", "poinT2D", "-0.1e50000000"), ("huge", "point2D", "-1.7e308")):
+        _write(
+            tmp_path,
+            f"{name}.gmap",
+            f"gmap 2\nembedding pos: <1 2> -> {sort}\n{tri}0 5 : Point(1.0, 0.0)\n"
+            f"1 2 : Point({x}, 0.8)\n3 4 : Point(-0.5, -0.8)\nend\n",
+        )
+    inf, huge = run_bounded(
+        [["draw", "inf.gmap", "-o", "inf.svg"], ["draw", "huge.gmap", "-o", "huge.svg"]], tmp_path
+    )
+    assert inf["code"] == 2, inf
+    assert "cannot draw dart 1: its position (-inf, 0.8) is not a finite point" in inf["stderr"]
+    assert huge["code"] == 0, huge
+    assert (tmp_path / "huge.svg").stat().st_size > 1000

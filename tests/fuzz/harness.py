@@ -21,10 +21,12 @@ deterministic given both, so a case is reproduced by ``(seed name, [(mutator, in
 
 from __future__ import annotations
 
+import ast
 import contextlib
 import io
 import math
 import random
+import re
 import signal
 import time
 from collections.abc import Callable
@@ -265,6 +267,51 @@ def mutate(data: bytes, ops: list[tuple[str, int]]) -> bytes:
     for name, seed in ops:
         data = MUTATORS[name](data, random.Random(seed))
     return data
+
+
+# -- recipes ---------------------------------------------------------------------------------------
+
+_RECIPE = re.compile(r"seed file (\S+), mutations (\[.*\]), command (\w+)\s*$")
+
+
+def recipe_text(name: str, ops: list[tuple[str, int]], command: str) -> str:
+    """The first line of a crasher's ``.txt``: how to make the case again.
+
+    Examples
+    --------
+    >>> recipe_text("grid.obj", [("truncate", 5)], "apply")
+    "seed file grid.obj, mutations [('truncate', 5)], command apply"
+    """
+    return f"seed file {name}, mutations {ops}, command {command}"
+
+
+def parse_recipe(line: str) -> tuple[str, str, list[tuple[str, int]], str]:
+    """``(extension, seed file name, mutations, command)`` of a recipe line
+    (:func:`recipe_text`); ``ValueError`` when it is not one.
+
+    Examples
+    --------
+    >>> parse_recipe("seed file grid.obj, mutations [('truncate', 5)], command apply")
+    ('.obj', 'grid.obj', [('truncate', 5)], 'apply')
+    """
+    m = _RECIPE.match(line.strip())
+    if not m:
+        raise ValueError(f"not a recipe: {line[:200]!r}")
+    name, ops_text, command = m.groups()
+    ops = [(str(a), int(b)) for a, b in ast.literal_eval(ops_text)]
+    ext = Path(name).suffix
+    if name not in dict(seeds().get(ext, [])):
+        raise ValueError(f"unknown seed file {name!r}")
+    unknown = [a for a, _ in ops if a not in MUTATORS]
+    if unknown or command not in ("read", "apply", "draw"):
+        raise ValueError(f"unknown mutators {unknown} or command {command!r}")
+    return ext, name, ops, command
+
+
+def from_recipe(line: str) -> tuple[str, bytes, str | None]:
+    """``(extension, case, command for run_case)`` made again from a recipe line."""
+    ext, name, ops, command = parse_recipe(line)
+    return ext, mutate(dict(seeds()[ext])[name], ops), None if command == "read" else command
 
 
 # -- judging ---------------------------------------------------------------------------------------

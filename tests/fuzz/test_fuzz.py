@@ -13,13 +13,14 @@ replayed here.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from .harness import COMMANDS, MUTATORS, mutate, run_case, seeds
+from .harness import COMMANDS, MUTATORS, mutate, parse_recipe, run_case, seeds
 
 REGRESSIONS = Path(__file__).parent / "regressions"
 
@@ -67,11 +68,49 @@ def _regression_files() -> list[Path]:
     return sorted(p for p in REGRESSIONS.iterdir() if p.suffix in COMMANDS)
 
 
+def recorded_command(path: Path) -> str | None:
+    """The command a crasher was found with (``command X`` on the first line of its
+    ``.txt``, as ``benchmarks/fuzz.py`` writes it; ``read`` = the format's default)."""
+    for txt in (path.with_name(path.name + ".txt"), path.with_suffix(".txt")):
+        if txt.is_file():
+            m = re.search(r"command (\w+)\s*$", txt.read_text(encoding="utf-8").split("\n")[0])
+            if m and m.group(1) != "read":
+                return m.group(1)
+    return None
+
+
 @pytest.mark.parametrize("path", _regression_files(), ids=lambda p: p.name)
 def test_kept_crashers_stay_fixed(path, tmp_path):
-    """Every crasher a campaign found (``benchmarks/fuzz.py``) is replayed."""
-    out = run_case(path.suffix, path.read_bytes(), tmp_path)
-    assert out.bad is None, f"{path.name}: {out.bad}"
+    """Every crasher a campaign found (``benchmarks/fuzz.py``) is replayed, with the
+    format's read command and with the command it was found with."""
+    for command in dict.fromkeys([None, recorded_command(path)]):
+        out = run_case(path.suffix, path.read_bytes(), tmp_path, command=command)
+        assert out.bad is None, f"{path.name} ({command or 'read'}): {out.bad}"
+
+
+def _recipes_only() -> list[Path]:
+    """The ``.txt`` of crashers too large to keep: no case file beside them."""
+    if not REGRESSIONS.is_dir():
+        return []
+    cases = {p.name for p in REGRESSIONS.iterdir() if p.suffix in COMMANDS}
+    stems = [p.name[: -len(".txt")] for p in REGRESSIONS.glob("*.txt")]
+    return sorted(
+        REGRESSIONS / f"{stem}.txt"
+        for stem in stems
+        if stem not in cases and not any(stem + ext in cases for ext in COMMANDS)
+    )
+
+
+@pytest.mark.parametrize("path", _recipes_only(), ids=lambda p: p.name)
+def test_recipes_of_huge_crashers_can_be_replayed(path):
+    """A crasher above 50 kB is kept as its recipe (``benchmarks/fuzz.py --replay``
+    makes it again: too large for CI; its shape has a small test of its own)."""
+    ext, name, ops, command = parse_recipe(path.read_text(encoding="utf-8").split("\n")[0])
+    assert name in dict(seeds()[ext]) and ops and command in ("read", "apply", "draw")
+
+
+def test_the_draw_crasher_is_replayed_with_draw():
+    assert recorded_command(REGRESSIONS / "fuzz-draw-inf.gmap") == "draw"
 
 
 def test_off_long_header_line_is_refused_not_hung(tmp_path):

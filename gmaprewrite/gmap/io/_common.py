@@ -13,7 +13,7 @@ import numpy as np
 
 from ..._files import write_text_atomic
 from ...errors import EmbeddingError, FileFormatError, NotAGMapError
-from ...limits import current, read_text_file
+from ...limits import current, read_file_bytes, read_stream, read_text_file
 from .. import _store_kernels as K
 from ..orbit_type import OrbitType
 from ..store import GMap
@@ -24,22 +24,26 @@ _TOKEN = re.compile(r"\S+")
 
 
 def read_text(source: PathLike | Any) -> tuple[str, str]:
-    """``(text, shown path)`` from a path or a text stream."""
+    """``(text, shown path)`` from a path or a text stream (at most
+    ``limits.max_file_bytes``, checked before reading)."""
     if hasattr(source, "read"):
-        return source.read(), getattr(source, "name", "<stream>")
+        name = str(getattr(source, "name", "<stream>"))
+        return read_stream(source, name), name
     p = Path(source)
     return read_text_file(p), str(p)
 
 
 def read_bytes(source: PathLike | Any) -> tuple[bytes, str]:
-    """``(bytes, shown path)`` from a path or a stream (text streams are encoded)."""
+    """``(bytes, shown path)`` from a path or a stream (text streams are encoded; at
+    most ``limits.max_file_bytes``, checked before reading)."""
     if hasattr(source, "read"):
-        data = source.read()
+        name = str(getattr(source, "name", "<stream>"))
+        data = read_stream(source, name)
         if isinstance(data, str):
             data = data.encode("utf-8", "surrogateescape")
-        return data, getattr(source, "name", "<stream>")
+        return data, name
     p = Path(source)
-    return p.read_bytes(), str(p)
+    return read_file_bytes(p), str(p)
 
 
 def write_text(dest: PathLike | Any, text: str) -> None:

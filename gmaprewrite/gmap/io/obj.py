@@ -11,7 +11,9 @@ Statements used (one per line, ``#`` starts a comment)::
 
 Ignored: ``vt vn vp g o s usemtl mtllib``.  Any other statement (``l``, ``p``,
 free-form curves…) is refused with its line, as are malformed numbers and references
-(with the column).  Faces are sewn along shared edges exactly as for OFF
+(with the column); then a line longer than ``limits.max_line_chars`` is refused
+before the numbers are tokenised (the whole file's ``max_file_bytes`` is checked before
+it is read).  Faces are sewn along shared edges exactly as for OFF
 (:mod:`gmaprewrite.gmap.io.off`), with the same non-manifold refusals and the same
 ``orientable`` and ``pos_sort`` options.
 
@@ -40,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from ...errors import FileFormatError
+from ...limits import refuse_long_lines
 from ..store import GMap
 from ._common import (
     _TOKEN,
@@ -116,6 +119,8 @@ def read_obj(
                 line=ln,
                 column=body.find(kw) + 1,
             )
+    # before tokenising (a 160 MB file of 160 kB vertex lines took > 10 s to refuse)
+    refuse_long_lines(text, path)
     lines_ = _RawLines(text)
     P = _obj_vertices(vrows, vlines, lines_, path)
     flat, sizes = _obj_faces(frows, flines, fbase, len(vrows), nvt, nvn, lines_, path)
