@@ -308,7 +308,7 @@ def test_whole_file_limit_on_every_command(tmp_path):
     are read or tokenised (``max_file_bytes``, 256 MB on the command line,
     ``--max-file-size MB`` raises or lowers it); the files here are sparse."""
     _sparse(tmp_path / "big.rules", b"rule fold_edge\n", 1_601_618_103)
-    _sparse(tmp_path / "big.obj", b"# written by gmaprewrite\nv 0 0 0\n", 160_174_072)
+    _sparse(tmp_path / "big.obj", b"# written by gmaprewrite\nv 0 0 0\nv ", 160_174_072)
     _write(tmp_path, "move.rules", _MOVE * 9_000)  # 1.02 MB
     big, obj, info, small, raised = run_bounded(
         [
