@@ -38,7 +38,7 @@ from typing import Any
 from ..errors import DataError, EvaluationError, GmapRewriteError
 from .multiset import Multiset
 from .signature import FunctionSymbol, MultisetSort, Signature, Sort, as_sort
-from .terms import App, Const, Term, Var
+from .terms import DATA_CASES, App, Const, Term, TermVisitor, Var
 
 __all__ = ["Algebra", "Carrier", "rows_kernel", "with_rows_kernel"]
 
@@ -393,30 +393,7 @@ class Algebra:
         return self._eval(term, assignment or {})[0]
 
     def _eval(self, t: Term, asg: Mapping[Any, Any]) -> tuple[Any, Sort]:
-        if isinstance(t, Var):
-            if t in asg:
-                v = asg[t]
-            elif t.name in asg:
-                v = asg[t.name]
-            else:
-                raise EvaluationError(
-                    f"variable {t.name} : {t.sort} has no value in the assignment; "
-                    f"give it one, e.g. {{{t.name!r}: ...}}"
-                )
-            self._check(t.sort, v, f"the value of variable {t.name}")
-            return v, t.sort
-        if isinstance(t, Const):
-            self._check(t.sort, t.value, f"constant {t}")
-            return t.value, t.sort
-        if isinstance(t, App):
-            pairs = [self._eval(a, asg) for a in t.args]
-            sorts = tuple(s for _, s in pairs)
-            sym = self._signature.lookup(t.name, sorts)
-            return self.apply(t.name, tuple(v for v, _ in pairs), sorts), sym.result_sort
-        raise EvaluationError(
-            f"{t} is a {type(t).__name__}, not a data term; evaluate node terms with "
-            "gmaprewrite.schemes.evaluate_node_term"
-        )
+        return _Evaluate(self, asg).visit(t)
 
     # -- building -----------------------------------------------------------------------
     def extend(
@@ -455,6 +432,47 @@ class Algebra:
         return (
             f"<Algebra over {len(self._signature.sorts)} sorts and "
             f"{len(self._signature.functions)} profiles>"
+        )
+
+
+class _Evaluate(TermVisitor):
+    """σ̄ of §3.4 (:meth:`Algebra.evaluate`): (value, sort) of a data term."""
+
+    cases = DATA_CASES
+
+    def __init__(self, algebra: Algebra, asg: Mapping[Any, Any]) -> None:
+        self.algebra = algebra
+        self.asg = asg
+
+    def visit_var(self, t: Var) -> tuple[Any, Sort]:
+        asg = self.asg
+        if t in asg:
+            v = asg[t]
+        elif t.name in asg:
+            v = asg[t.name]
+        else:
+            raise EvaluationError(
+                f"variable {t.name} : {t.sort} has no value in the assignment; "
+                f"give it one, e.g. {{{t.name!r}: ...}}"
+            )
+        self.algebra._check(t.sort, v, f"the value of variable {t.name}")
+        return v, t.sort
+
+    def visit_const(self, t: Const) -> tuple[Any, Sort]:
+        self.algebra._check(t.sort, t.value, f"constant {t}")
+        return t.value, t.sort
+
+    def visit_app(self, t: App) -> tuple[Any, Sort]:
+        pairs = [self.visit(a) for a in t.args]
+        sorts = tuple(s for _, s in pairs)
+        alg = self.algebra
+        sym = alg.signature.lookup(t.name, sorts)
+        return alg.apply(t.name, tuple(v for v, _ in pairs), sorts), sym.result_sort
+
+    def visit_other(self, t: Term) -> tuple[Any, Sort]:
+        raise EvaluationError(
+            f"{t} is a {type(t).__name__}, not a data term; evaluate node terms with "
+            "gmaprewrite.schemes.evaluate_node_term"
         )
 
 

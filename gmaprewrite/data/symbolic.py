@@ -44,7 +44,7 @@ from typing import Any
 
 from ..errors import GmapRewriteError
 from .signature import INFIX_OPERATORS, Signature, Sort
-from .terms import App, Const, Term, sort_of
+from .terms import DATA_CASES, App, Const, Term, TermVisitor, sort_of
 
 __all__ = ["DEFAULT_NUMERIC_SORTS", "terms_equal_symbolically", "to_sympy"]
 
@@ -70,7 +70,9 @@ DEFAULT_NUMERIC_SORTS: frozenset[str] = frozenset(
 _OP_NAMES = {"+": "add", "-": "sub", "*": "mul", "/": "div"}
 
 
-class _Context:
+class _Context(TermVisitor):
+    cases = DATA_CASES
+
     def __init__(self, sorts: Callable[[Term], Sort] | None, numeric: frozenset[str]):
         self.sorts = sorts
         self.numeric = numeric
@@ -105,34 +107,42 @@ class _Context:
             return False
 
     def convert(self, t: Term) -> Any:
-        if isinstance(t, Const):
-            v = t.value
-            if isinstance(v, bool):
-                return self.atom(t)
-            if isinstance(v, int):
-                return sympy.Integer(v)
-            if isinstance(v, Fraction):
-                return sympy.Rational(v.numerator, v.denominator)
-            if isinstance(v, float):
-                return sympy.Rational(v) if v == v and abs(v) != float("inf") else self.atom(t)
-            return self.atom(t)
-        if isinstance(t, App):
-            if not t.args:
-                return self.atom(t)
-            args = [self.convert(a) for a in t.args]
-            if self.interpreted(t):
-                if len(args) == 1:
-                    return -args[0]
-                a, b = args
-                if t.name == "+":
-                    return a + b
-                if t.name == "-":
-                    return a - b
-                if t.name == "*":
-                    return a * b
-                return a / b
-            return self.function(t.name)(*args)
+        return self.visit(t)
+
+    def visit_var(self, t: Term) -> Any:
         return self.atom(t)
+
+    def visit_other(self, t: Term) -> Any:  # node terms, parameters, gathers: opaque
+        return self.atom(t)
+
+    def visit_const(self, t: Const) -> Any:
+        v = t.value
+        if isinstance(v, bool):
+            return self.atom(t)
+        if isinstance(v, int):
+            return sympy.Integer(v)
+        if isinstance(v, Fraction):
+            return sympy.Rational(v.numerator, v.denominator)
+        if isinstance(v, float):
+            return sympy.Rational(v) if v == v and abs(v) != float("inf") else self.atom(t)
+        return self.atom(t)
+
+    def visit_app(self, t: App) -> Any:
+        if not t.args:
+            return self.atom(t)
+        args = [self.convert(a) for a in t.args]
+        if self.interpreted(t):
+            if len(args) == 1:
+                return -args[0]
+            a, b = args
+            if t.name == "+":
+                return a + b
+            if t.name == "-":
+                return a - b
+            if t.name == "*":
+                return a * b
+            return a / b
+        return self.function(t.name)(*args)
 
 
 def to_sympy(

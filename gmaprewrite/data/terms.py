@@ -45,18 +45,22 @@ import math
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import Any, ClassVar
 
 from ..errors import TermError, TypeCheckError
 from .signature import INFIX_OPERATORS, Signature, Sort, as_sort
 
 __all__ = [
+    "DATA_CASES",
     "App",
     "Const",
+    "SortOf",
     "Term",
+    "TermVisitor",
     "Var",
     "format_number",
     "sort_of",
+    "term_constructors",
 ]
 
 #: Precedence levels used by the printers (and mirrored by the parser).
@@ -86,6 +90,26 @@ class Term:
     """
 
     __slots__ = ()
+
+    #: The name of this constructor's case in a :class:`TermVisitor` (``"app"`` →
+    #: ``visit_app``); every concrete constructor class sets it, which registers it
+    #: (:func:`term_constructors`).
+    case: ClassVar[str] = ""
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        case = cls.__dict__.get("case")
+        if case:
+            if not (isinstance(case, str) and case.isidentifier()):
+                raise TermError(f"term constructor {cls.__name__}: case {case!r} is no identifier")
+            old = _CONSTRUCTORS.get(case)
+            if old is not None and old.__qualname__ != cls.__qualname__:
+                raise TermError(
+                    f"term constructors {old.__qualname__} and {cls.__qualname__} both take "
+                    f"the visitor case {case!r}; give one another name"
+                )
+            # (a slots dataclass is a second class of the same name: it replaces the first)
+            _CONSTRUCTORS[case] = cls
 
     # -- structure ------------------------------------------------------------------
     def children(self) -> tuple[Term, ...]:
@@ -213,6 +237,96 @@ class Term:
         return self._format("ascii")
 
 
+_CONSTRUCTORS: dict[str, type[Term]] = {}
+
+
+def term_constructors() -> dict[str, type[Term]]:
+    """Every term constructor class registered so far, by its visitor case.
+
+    The data terms register here; :mod:`gmaprewrite.schemes.terms` (node terms, Def 7)
+    and :mod:`gmaprewrite.orbitrules.terms` (gathers) add theirs when imported.
+
+    Examples
+    --------
+    >>> sorted(c for c in term_constructors() if c in DATA_CASES)
+    ['app', 'const', 'var']
+    """
+    return dict(_CONSTRUCTORS)
+
+
+class TermVisitor:
+    """One traversal of the term classes: one method ``visit_<case>`` per constructor.
+
+    Every evaluator of terms — the literal evaluation (Def 8), the type checks, the
+    compilers of the engine, the vectorised and generated paths, the Z3 encoding — is a
+    subclass; :meth:`visit` dispatches on the constructor's :attr:`Term.case`, so adding a
+    constructor means adding one method to each visitor, and a visitor that lacks one
+    is found by :meth:`missing_cases` (a test walks every visitor of the package) and,
+    at run time, by a :class:`~gmaprewrite.errors.TermError` naming the visitor and the
+    method to add.
+
+    A visitor defined on a part of the term language sets :attr:`cases` to the cases it
+    handles (e.g. :data:`DATA_CASES`) and defines ``visit_other``, which receives every
+    other term (typically to raise the visitor's own typed error); with :attr:`cases`
+    ``None`` (the default) it must handle every registered constructor.  Methods take
+    the term first, then whatever the visitor passes down (``visit(t, *args)``).
+    Visitors are used to *compile* terms on the fast paths (the compiled closures and
+    generated sources do no dispatch per application).
+
+    Examples
+    --------
+    >>> class Size(TermVisitor):
+    ...     cases = DATA_CASES
+    ...     def visit_var(self, t): return 1
+    ...     def visit_const(self, t): return 1
+    ...     def visit_app(self, t): return 1 + sum(self.visit(a) for a in t.args)
+    ...     def visit_other(self, t): raise TermError(f"{t} is not a data term")
+    >>> Size().visit(App("+", (Var("x", "real"), Const(1, "real"))))
+    3
+    >>> Size.missing_cases()
+    []
+    >>> class Broken(TermVisitor):
+    ...     cases = DATA_CASES
+    ...     def visit_var(self, t): return 1
+    ...     def visit_other(self, t): return 0
+    >>> Broken.missing_cases()
+    ['visit_app', 'visit_const']
+    >>> Broken().visit(Const(1, "real"))
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.TermError: Broken has no case for Const terms (1): define Broken.visit_const
+    """
+
+    #: The cases this visitor handles (``None``: every registered constructor); the
+    #: others go to ``visit_other``.
+    cases: ClassVar[frozenset[str] | None] = None
+
+    def visit(self, t: Term, /, *args: Any) -> Any:
+        """The visitor's method for *t*'s constructor, applied to *t* and *args*."""
+        case = t.case
+        method = getattr(self, "visit_" + case, None) if case else None
+        if method is None:
+            cases = self.cases
+            if cases is not None and case not in cases:
+                return self.visit_other(t, *args)  # type: ignore[attr-defined]
+            raise TermError(
+                f"{type(self).__name__} has no case for {type(t).__name__} terms ({t}): "
+                f"define {type(self).__name__}.visit_{case or type(t).__name__.lower()}"
+            )
+        return method(t, *args)
+
+    @classmethod
+    def missing_cases(cls) -> list[str]:
+        """The ``visit_<case>`` methods this visitor lacks among the cases it must handle
+        (every registered constructor, or :attr:`cases`), plus ``visit_other`` when it
+        handles only some; ``[]`` for a complete visitor."""
+        need = set(_CONSTRUCTORS) if cls.cases is None else set(cls.cases)
+        out = sorted(f"visit_{c}" for c in need if not callable(getattr(cls, f"visit_{c}", None)))
+        if cls.cases is not None and not callable(getattr(cls, "visit_other", None)):
+            out.append("visit_other")
+        return out
+
+
 def _as_term(value: Any, replaced: Term) -> Term:
     if isinstance(value, Term):
         return value
@@ -260,6 +374,7 @@ class Var(Term):
 
     name: str
     sort: Sort
+    case: ClassVar[str] = "var"
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.isidentifier():
@@ -288,6 +403,7 @@ class Const(Term):
 
     value: Any
     sort: Sort
+    case: ClassVar[str] = "const"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "sort", as_sort(self.sort))
@@ -335,6 +451,7 @@ class App(Term):
 
     name: str
     args: tuple[Term, ...] = ()
+    case: ClassVar[str] = "app"
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not (
@@ -405,6 +522,10 @@ class App(Term):
 LeafSort = Callable[[Term, Callable[[Term], Sort]], Sort]
 
 
+#: The cases of the data terms of this module (§3.4).
+DATA_CASES: frozenset[str] = frozenset({"var", "const", "app"})
+
+
 def sort_of(
     term: Term,
     signature: Signature,
@@ -441,33 +562,58 @@ def sort_of(
     gmaprewrite.errors.TypeCheckError: in mix(red, 1): argument 2 of 'mix' has sort real, but 'mix' expects color there (profile mix : color × color → color)
     """
 
-    def go(t: Term) -> Sort:
-        if isinstance(t, Var):
-            if not signature.has_sort(t.sort):
-                raise TypeCheckError(
-                    f"in {term}: variable {t.name} has the undeclared sort {t.sort}; "
-                    f"declare {str(t.sort).rstrip('•')!r} in the signature"
-                )
-            return t.sort
-        if isinstance(t, Const):
-            if not signature.has_sort(t.sort):
-                raise TypeCheckError(
-                    f"in {term}: constant {t} has the undeclared sort {t.sort}; "
-                    f"declare {str(t.sort).rstrip('•')!r} in the signature"
-                )
-            return t.sort
-        if isinstance(t, App):
-            arg_sorts = [go(a) for a in t.args]
-            try:
-                return signature.lookup(t.name, arg_sorts).result_sort
-            except TypeCheckError as exc:
-                where = f"in {term}: " if t == term else f"in {term}, at {t}: "
-                raise TypeCheckError(where + exc.message) from None
-        if other is not None:
-            return other(t, go)
+    return SortOf(term, signature, other).visit(term)
+
+
+class SortOf(TermVisitor):
+    """The traversal of :func:`sort_of` for the data terms of *term*; terms of other
+    constructors go to *other* (``other(t, recurse)``), or are refused.
+    :func:`gmaprewrite.schemes.terms.check_term` extends it to the node terms (Def 7).
+
+    Examples
+    --------
+    >>> sig = Signature(["real"], ["+ : real × real → real"])
+    >>> t = App("+", (Var("x", "real"), Const(1, "real")))
+    >>> SortOf(t, sig).visit(t)
+    'real'
+    """
+
+    cases = DATA_CASES
+
+    def __init__(self, term: Term, signature: Signature, other: LeafSort | None = None) -> None:
+        self.term = term
+        self.signature = signature
+        self.other = other
+
+    def visit_var(self, t: Var) -> Sort:
+        if not self.signature.has_sort(t.sort):
+            raise TypeCheckError(
+                f"in {self.term}: variable {t.name} has the undeclared sort {t.sort}; "
+                f"declare {str(t.sort).rstrip('•')!r} in the signature"
+            )
+        return t.sort
+
+    def visit_const(self, t: Const) -> Sort:
+        if not self.signature.has_sort(t.sort):
+            raise TypeCheckError(
+                f"in {self.term}: constant {t} has the undeclared sort {t.sort}; "
+                f"declare {str(t.sort).rstrip('•')!r} in the signature"
+            )
+        return t.sort
+
+    def visit_app(self, t: App) -> Sort:
+        arg_sorts = [self.visit(a) for a in t.args]
+        try:
+            return self.signature.lookup(t.name, arg_sorts).result_sort
+        except TypeCheckError as exc:
+            term = self.term
+            where = f"in {term}: " if t == term else f"in {term}, at {t}: "
+            raise TypeCheckError(where + exc.message) from None
+
+    def visit_other(self, t: Term) -> Sort:
+        if self.other is not None:
+            return self.other(t, self.visit)
         raise TypeCheckError(
             f"{t} is a {type(t).__name__}, not a data term; check node terms with "
             "gmaprewrite.schemes.check_term"
         )
-
-    return go(term)

@@ -40,7 +40,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Hashable, Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 from ..data.algebra import Algebra
 from ..data.multiset import Multiset
@@ -103,6 +103,7 @@ class Gather(Term):
     classes: OrbitType
     node: Term
     template: Term
+    case: ClassVar[str] = "gather"
 
     def __post_init__(self) -> None:
         if not isinstance(self.orbit, OrbitType):

@@ -45,20 +45,22 @@ import difflib
 import re
 from collections.abc import Hashable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
 from ..data.algebra import Algebra
 from ..data.multiset import Multiset
 from ..data.signature import MultisetSort, Signature, Sort, as_sort
-from ..data.terms import App, Const, Term, Var, sort_of
+from ..data.terms import DATA_CASES, App, Const, SortOf, Term, TermVisitor, Var, term_constructors
 from ..errors import EvaluationError, GmapRewriteError, TermError, TypeCheckError, Violation
 from ..gmap.orbit_type import Embedding, OrbitType
 
 __all__ = [
+    "MAP_CASES",
     "NODE_SORT",
     "AlgebraExtension",
     "Collect",
     "LabelOf",
+    "LiteralEvaluation",
     "MapView",
     "Neighbour",
     "NodeVar",
@@ -115,6 +117,7 @@ class NodeVar(Term):
     """
 
     name: str
+    case: ClassVar[str] = "node_var"
 
     def __post_init__(self) -> None:
         _check_identifier(self.name, "node variable")
@@ -140,6 +143,7 @@ class Neighbour(Term):
 
     node: Term
     i: int
+    case: ClassVar[str] = "neighbour"
 
     def __post_init__(self) -> None:
         _check_node_arg(self.node, f".α{self.i}")
@@ -191,6 +195,7 @@ class LabelOf(Term):
 
     node: Term
     embedding: str
+    case: ClassVar[str] = "label_of"
 
     def __post_init__(self) -> None:
         _check_node_arg(self.node, f".{self.embedding}")
@@ -238,6 +243,7 @@ class Collect(Term):
     embedding: str
     orbit: OrbitType
     node: Term
+    case: ClassVar[str] = "collect"
 
     def __post_init__(self) -> None:
         _check_identifier(self.embedding, "embedding name")
@@ -272,6 +278,7 @@ class Param(Term):
 
     name: str
     sort: Sort | None = None
+    case: ClassVar[str] = "param"
 
     def __post_init__(self) -> None:
         _check_identifier(self.name, "parameter name")
@@ -284,6 +291,12 @@ class Param(Term):
     def _format(self, style: str) -> str:
         return f"${self.name}"
 
+
+#: The cases of the terms of T_ΩMap(V_L) (Def 7): the data terms and the node terms of
+#: this module (what the literal evaluation and the type check handle).
+MAP_CASES: frozenset[str] = DATA_CASES | frozenset(
+    c for c, cls in term_constructors().items() if cls.__module__ == __name__
+)
 
 # -- helpers ---------------------------------------------------------------------------
 
@@ -486,77 +499,16 @@ def check_term(
                     f"e.g. {sub.name}.{emb}",
                 )
 
-    def other(t: Term, go: Any) -> Sort:
-        if isinstance(t, NodeVar):
-            if t.name not in node_names:
-                known = ", ".join(sorted(node_names)) or "none"
-                raise _fail(
-                    term,
-                    t,
-                    f"{t.name} is not a node of L (nodes of L: {known}); node variables are "
-                    f"the node names of the left-hand side{_hint(t.name, node_names)}",
-                )
-            return NODE_SORT
-        if isinstance(t, Neighbour):
-            go(t.node)
-            if t.i > dimension:
-                raise _fail(
-                    term,
-                    t,
-                    f"α{t.i} does not exist in dimension {dimension}; use α0 … α{dimension}",
-                )
-            return NODE_SORT
-        if isinstance(t, (LabelOf, Collect)):
-            go(t.node)
-            emb = table.get(t.embedding)
-            if emb is None:
-                known = ", ".join(sorted(table)) or "none"
-                raise _fail(
-                    term,
-                    t,
-                    f"unknown embedding {t.embedding!r} (embeddings: {known})"
-                    f"{_hint(t.embedding, table)}; declare it, e.g. Embedding.parse("
-                    f"'{t.embedding}: <1 2> -> point2D')",
-                )
-            if isinstance(t, LabelOf):
-                return emb.sort
-            if t.orbit.max_dim() > dimension:
-                raise _fail(
-                    term,
-                    t,
-                    f"the orbit type {t.orbit} has dimension {t.orbit.max_dim()} > "
-                    f"{dimension}; a collect orbit is a subset of [0, {dimension}]",
-                )
-            return MultisetSort(emb.sort)
-        if isinstance(t, Param):
-            s = param_sorts.get(t.name)
-            if s is None:
-                example = f"{str(t.sort)!r}" if t.sort is not None else "'vector2D'"
-                raise _fail(
-                    term,
-                    t,
-                    f"parameter ${t.name} is not declared; declare the rule's parameters, "
-                    f"e.g. params={{{t.name!r}: {example}}}{_hint(t.name, param_sorts)}",
-                )
-            if t.sort is not None and t.sort != s:
-                raise _fail(
-                    term,
-                    t,
-                    f"parameter ${t.name} is written with sort {t.sort} but declared "
-                    f"with sort {s}; make them agree",
-                )
-            return s
-        raise _fail(term, t, f"{type(t).__name__} is not a term of Ω_Map (Def 7)")
-
+    checker = _CheckTerm(term, signature, node_names, table, dimension, param_sorts)
     try:
-        sort = sort_of(term, signature, other=other)
+        sort = checker.visit(term)
     except TypeCheckError as exc:
         if exc.subterm is not None:
             raise
         # sort_of's own error (a function, a variable, a constant) names no subterm: the
         # first subterm, children before parents, that fails alone is the one it met
         culprit = next(
-            (s for s in _postorder(term) if s is not term and not _sorts(s, signature, other)),
+            (s for s in _postorder(term) if s is not term and not _sorts(s, checker)),
             term,
         )
         raise TypeCheckError(exc.message, term=term, subterm=culprit) from None
@@ -578,12 +530,124 @@ def _postorder(term: Term) -> Iterator[Term]:
     yield term
 
 
-def _sorts(term: Term, signature: Signature, other: Any) -> bool:
+def _sorts(term: Term, checker: _CheckTerm) -> bool:
     try:
-        sort_of(term, signature, other=other)
+        checker.at(term).visit(term)
     except TypeCheckError:
         return False
     return True
+
+
+class _CheckTerm(SortOf):
+    """The traversal of :func:`check_term`: :class:`SortOf` on the data terms, Def 7's
+    rules on the node terms; the error names the whole term and the subterm."""
+
+    cases = MAP_CASES
+
+    def __init__(
+        self,
+        term: Term,
+        signature: Signature,
+        node_names: set[str],
+        table: Mapping[str, Embedding],
+        dimension: int,
+        param_sorts: Mapping[str, Sort],
+        root: Term | None = None,
+    ) -> None:
+        super().__init__(term, signature)
+        self.node_names = node_names
+        self.table = table
+        self.dimension = dimension
+        self.param_sorts = param_sorts
+        self.root = term if root is None else root  # the term the errors name
+
+    def at(self, sub: Term) -> _CheckTerm:
+        """The same checks, on the subterm *sub* (errors still name the whole term)."""
+        return _CheckTerm(
+            sub,
+            self.signature,
+            self.node_names,
+            self.table,
+            self.dimension,
+            self.param_sorts,
+            self.root,
+        )
+
+    def visit_node_var(self, t: NodeVar) -> Sort:
+        node_names = self.node_names
+        if t.name not in node_names:
+            known = ", ".join(sorted(node_names)) or "none"
+            raise _fail(
+                self.root,
+                t,
+                f"{t.name} is not a node of L (nodes of L: {known}); node variables are "
+                f"the node names of the left-hand side{_hint(t.name, node_names)}",
+            )
+        return NODE_SORT
+
+    def visit_neighbour(self, t: Neighbour) -> Sort:
+        self.visit(t.node)
+        dimension = self.dimension
+        if t.i > dimension:
+            raise _fail(
+                self.root,
+                t,
+                f"α{t.i} does not exist in dimension {dimension}; use α0 … α{dimension}",
+            )
+        return NODE_SORT
+
+    def _embedding(self, t: LabelOf | Collect) -> Embedding:
+        self.visit(t.node)
+        table = self.table
+        emb = table.get(t.embedding)
+        if emb is None:
+            known = ", ".join(sorted(table)) or "none"
+            raise _fail(
+                self.root,
+                t,
+                f"unknown embedding {t.embedding!r} (embeddings: {known})"
+                f"{_hint(t.embedding, table)}; declare it, e.g. Embedding.parse("
+                f"'{t.embedding}: <1 2> -> point2D')",
+            )
+        return emb
+
+    def visit_label_of(self, t: LabelOf) -> Sort:
+        return self._embedding(t).sort
+
+    def visit_collect(self, t: Collect) -> Sort:
+        emb = self._embedding(t)
+        dimension = self.dimension
+        if t.orbit.max_dim() > dimension:
+            raise _fail(
+                self.root,
+                t,
+                f"the orbit type {t.orbit} has dimension {t.orbit.max_dim()} > "
+                f"{dimension}; a collect orbit is a subset of [0, {dimension}]",
+            )
+        return MultisetSort(emb.sort)
+
+    def visit_param(self, t: Param) -> Sort:
+        param_sorts = self.param_sorts
+        s = param_sorts.get(t.name)
+        if s is None:
+            example = f"{str(t.sort)!r}" if t.sort is not None else "'vector2D'"
+            raise _fail(
+                self.root,
+                t,
+                f"parameter ${t.name} is not declared; declare the rule's parameters, "
+                f"e.g. params={{{t.name!r}: {example}}}{_hint(t.name, param_sorts)}",
+            )
+        if t.sort is not None and t.sort != s:
+            raise _fail(
+                self.root,
+                t,
+                f"parameter ${t.name} is written with sort {t.sort} but declared "
+                f"with sort {s}; make them agree",
+            )
+        return s
+
+    def visit_other(self, t: Term) -> Sort:
+        raise _fail(self.root, t, f"{type(t).__name__} is not a term of Ω_Map (Def 7)")
 
 
 # -- evaluation (Def 8) ----------------------------------------------------------------
@@ -722,10 +786,45 @@ def evaluate_node_term(
     gmaprewrite.errors.EvaluationError: in center(a.pos, a.α0.pos): a.α0.pos reads the pos label of dart 2, which has none (⊥); label the pos-orbit of 2 or read another node
       - [Def 8] dart 2 is unlabelled for pos
     """
-    pvals = params or {}
-    vvals = variables or {}
+    return LiteralEvaluation(term, assignment, view, algebra, params, variables).visit(term)
 
-    def from_view(what: str, call: Any) -> Any:
+
+class LiteralEvaluation(TermVisitor):
+    """The traversal of :func:`evaluate_node_term` (Def 8): the reference every other
+    evaluator of node terms (compiled, vectorised, generated, Z3) is tested against.
+
+    Examples
+    --------
+    >>> from gmaprewrite.data.paper import PAPER_ALGEBRA, Point
+    >>> class One:
+    ...     def alpha(self, d, i): return d
+    ...     def label(self, d, emb): return Point(1, 2)
+    ...     def collect(self, d, orbit, emb): return Multiset([Point(1, 2)])
+    >>> t = LabelOf(NodeVar("a"), "pos")
+    >>> LiteralEvaluation(t, {"a": 0}, One(), PAPER_ALGEBRA).visit(t)
+    Point(1, 2)
+    """
+
+    cases = MAP_CASES
+
+    def __init__(
+        self,
+        term: Term,
+        assignment: Mapping[str, Any],
+        view: MapView,
+        algebra: Algebra,
+        params: Mapping[str, Any] | None = None,
+        variables: Mapping[Any, Any] | None = None,
+    ) -> None:
+        self.term = term
+        self.assignment = assignment
+        self.view = view
+        self.algebra = algebra
+        self.pvals = params or {}
+        self.vvals = variables or {}
+
+    @staticmethod
+    def _from_view(what: str, call: Any) -> Any:
         try:
             return call()
         except GmapRewriteError:
@@ -735,59 +834,69 @@ def evaluate_node_term(
                 f"the map view failed on {what}: {type(exc).__name__}: {exc}"
             ) from exc
 
-    def go(t: Term) -> Any:
-        if isinstance(t, NodeVar):
-            if t.name not in assignment:
-                raise EvaluationError(
-                    f"in {term}: node variable {t.name} has no dart in the assignment; the "
-                    "kernel match must map every node of L used by the term"
-                )
-            return assignment[t.name]
-        if isinstance(t, Neighbour):
-            d = go(t.node)
-            return from_view(f"{t} (α{t.i} of dart {d!r})", lambda: view.alpha(d, t.i))
-        if isinstance(t, LabelOf):
-            d = go(t.node)
-            v = from_view(f"{t} (label of dart {d!r})", lambda: view.label(d, t.embedding))
-            if v is None:
-                raise EvaluationError(
-                    f"in {term}: {t} reads the {t.embedding} label of dart {d!r}, which has "
-                    f"none (⊥); label the {t.embedding}-orbit of {d!r} or read another node",
-                    [Violation("Def 8", f"dart {d!r} is unlabelled for {t.embedding}", (d,))],
-                )
-            return v
-        if isinstance(t, Collect):
-            d = go(t.node)
-            ms = from_view(
-                f"{t} (collect at dart {d!r})", lambda: view.collect(d, t.orbit, t.embedding)
+    def visit_node_var(self, t: NodeVar) -> Any:
+        if t.name not in self.assignment:
+            raise EvaluationError(
+                f"in {self.term}: node variable {t.name} has no dart in the assignment; the "
+                "kernel match must map every node of L used by the term"
             )
-            if not isinstance(ms, Multiset):
-                raise EvaluationError(
-                    f"in {term}: the map view's collect returned {ms!r} for {t}; "
-                    "MapView.collect must return a Multiset"
-                )
-            return ms
-        if isinstance(t, Param):
-            if t.name not in pvals:
-                raise EvaluationError(
-                    f"in {term}: parameter ${t.name} has no value; pass params="
-                    f"{{{t.name!r}: ...}} when applying the rule"
-                )
-            return pvals[t.name]
-        if isinstance(t, Var):
-            if t in vvals:
-                return vvals[t]
-            if t.name in vvals:
-                return vvals[t.name]
-            raise EvaluationError(f"in {term}: variable {t.name} : {t.sort} has no value")
-        if isinstance(t, Const):
-            return t.value
-        if isinstance(t, App):
-            vals = tuple(go(a) for a in t.args)
-            try:
-                return algebra.apply(t.name, vals)
-            except EvaluationError as exc:
-                raise EvaluationError(f"in {term}, at {t}: {exc.message}") from exc
-        raise EvaluationError(f"in {term}: {type(t).__name__} is not a term of Ω_Map (Def 7)")
+        return self.assignment[t.name]
 
-    return go(term)
+    def visit_neighbour(self, t: Neighbour) -> Any:
+        d = self.visit(t.node)
+        view = self.view
+        return self._from_view(f"{t} (α{t.i} of dart {d!r})", lambda: view.alpha(d, t.i))
+
+    def visit_label_of(self, t: LabelOf) -> Any:
+        d = self.visit(t.node)
+        view = self.view
+        v = self._from_view(f"{t} (label of dart {d!r})", lambda: view.label(d, t.embedding))
+        if v is None:
+            raise EvaluationError(
+                f"in {self.term}: {t} reads the {t.embedding} label of dart {d!r}, which has "
+                f"none (⊥); label the {t.embedding}-orbit of {d!r} or read another node",
+                [Violation("Def 8", f"dart {d!r} is unlabelled for {t.embedding}", (d,))],
+            )
+        return v
+
+    def visit_collect(self, t: Collect) -> Any:
+        d = self.visit(t.node)
+        view = self.view
+        ms = self._from_view(
+            f"{t} (collect at dart {d!r})", lambda: view.collect(d, t.orbit, t.embedding)
+        )
+        if not isinstance(ms, Multiset):
+            raise EvaluationError(
+                f"in {self.term}: the map view's collect returned {ms!r} for {t}; "
+                "MapView.collect must return a Multiset"
+            )
+        return ms
+
+    def visit_param(self, t: Param) -> Any:
+        if t.name not in self.pvals:
+            raise EvaluationError(
+                f"in {self.term}: parameter ${t.name} has no value; pass params="
+                f"{{{t.name!r}: ...}} when applying the rule"
+            )
+        return self.pvals[t.name]
+
+    def visit_var(self, t: Var) -> Any:
+        vvals = self.vvals
+        if t in vvals:
+            return vvals[t]
+        if t.name in vvals:
+            return vvals[t.name]
+        raise EvaluationError(f"in {self.term}: variable {t.name} : {t.sort} has no value")
+
+    def visit_const(self, t: Const) -> Any:
+        return t.value
+
+    def visit_app(self, t: App) -> Any:
+        vals = tuple([self.visit(a) for a in t.args])
+        try:
+            return self.algebra.apply(t.name, vals)
+        except EvaluationError as exc:
+            raise EvaluationError(f"in {self.term}, at {t}: {exc.message}") from exc
+
+    def visit_other(self, t: Term) -> Any:
+        raise EvaluationError(f"in {self.term}: {type(t).__name__} is not a term of Ω_Map (Def 7)")
