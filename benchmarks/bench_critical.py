@@ -7,8 +7,9 @@ For every unordered pair of rules of the file (or of ``--names``) it enumerates 
 2-G-map of at most N darts around the larger pattern (``--max-darts``; by default
 ``max(|L1|, |L2|) + margin`` per pair) and applies both rules literally
 (:func:`gmaprewrite.checks.critical_pairs.critical_pairs`).  Each pair is timed best of
-R; the table prints the number of critical pairs by outcome and the time, then the
-total.  ``os.getloadavg()`` is printed before and after: the machine is shared, and a
+R; the table prints the number of critical pairs by outcome, how many are essential
+(:func:`~gmaprewrite.checks.critical_pairs.essential_pairs`, with the time the reduction
+took) and the time, then the total.  ``os.getloadavg()`` is printed before and after: the machine is shared, and a
 loaded machine makes every row slower.  ``--matrix`` also prints the conflict matrix.
 
 ``--batch W`` instead measures what the analysis buys the batch engine: a simultaneous
@@ -34,6 +35,7 @@ import numpy as np
 from gmaprewrite.checks.critical_pairs import (
     ConflictMatrix,
     critical_pairs,
+    essential_pairs,
     independence_certificate,
 )
 from gmaprewrite.data import BLUE
@@ -120,7 +122,10 @@ def main(argv: list[str] | None = None) -> int:
         else f"max(|L1|, |L2|) + {args.margin} darts"
     )
     print(f"{args.file}: {len(names)} rules, maps of {bound}, best of {args.repeat}")
-    print(f"{'pair':48} {'N':>3} {'pairs':>5} {'D':>4} {'V':>4} {'C':>4} {'s':>8}")
+    print(
+        f"{'pair':48} {'N':>3} {'pairs':>5} {'D':>4} {'V':>4} {'C':>4} {'ess':>4} {'s':>8} "
+        f"{'ess s':>6}"
+    )
     total = 0.0
     pairs = {}
     for i, a in enumerate(names):
@@ -135,9 +140,12 @@ def main(argv: list[str] | None = None) -> int:
             pairs[(a, b)] = tuple(cps)
             n = args.max_darts or max(len(lib[a].L.nodes), len(lib[b].L.nodes)) + args.margin
             c = Counter(cp.outcome for cp in cps)
+            t = time.perf_counter()
+            ess = essential_pairs(cps)
+            t_ess = time.perf_counter() - t
             print(
                 f"{a + ' × ' + b:48} {n:>3} {len(cps):>5} {c['disable']:>4} {c['diverge']:>4} "
-                f"{c['commute']:>4} {best:>8.2f}",
+                f"{c['commute']:>4} {len(ess):>4} {best:>8.2f} {t_ess:>6.2f}",
                 flush=True,
             )
     print(f"total: {total:.1f} s for {len(pairs)} pairs")

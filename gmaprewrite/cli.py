@@ -1516,6 +1516,11 @@ def _add_conflicts(add: Callable[..., argparse.ArgumentParser]) -> None:
     )
     p.add_argument("--json", action="store_true", help="print the matrix and pairs as JSON")
     p.add_argument(
+        "--essential",
+        action="store_true",
+        help="only the essential critical pairs (those no other pair restricts)",
+    )
+    p.add_argument(
         "-o", "--out", default=None, help="also draw the matrix (two rules: each pair) to this file"
     )
     p.set_defaults(func=_cmd_conflicts)
@@ -1531,6 +1536,7 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
         args.max_darts,
         names=names,
         progress=lambda msg: print(f"  {msg}", file=sys.stderr, flush=True),
+        essential=args.essential,
     )
     if args.json:
         print(cm.to_json())

@@ -33,9 +33,10 @@ holds by accident) and, when some application is refused with generic values,
 **uniform** too (one value per embedding, so guards like Fig 37's equal colours hold).  Parameters get fixed generic values.  Limits: the
 bound is N darts for the whole witness; the parts of L2 that meet nothing of L1's
 map are matched inside it too (a component of L2 alone in its own component of the
-map cannot conflict, but its darts count towards N).  *Essential* critical pairs
-(Lambers et al.) are not separated out: the pairs listed are all minimal overlaps up
-to isomorphism, each with the elements its violations name (its conflict reason).
+map cannot conflict, but its darts count towards N).  The pairs listed are all
+overlaps up to isomorphism, each with the elements its violations name (its conflict
+reason); ``essential=True`` keeps the **essential** ones only (:func:`essential_pairs`:
+those no other pair restricts, after Lambers, Ehrig and Orejas).
 
 Examples
 --------
@@ -87,11 +88,13 @@ __all__ = [
     "IndependenceCertificate",
     "conflict_matrix",
     "critical_pairs",
+    "essential_pairs",
     "generic_value",
     "independence_certificate",
     "label_map",
     "orbit_closed",
     "overlap_graph",
+    "restriction",
 ]
 
 Dart = Hashable
@@ -244,6 +247,7 @@ class CriticalPair:
     overlap: Graph
     labelling: str
     _replay: list[Replay] = field(default_factory=list, repr=False)
+    _full: list[Graph] = field(default_factory=list, repr=False)
 
     @property
     def witness(self) -> GMapGraph:
@@ -268,6 +272,13 @@ class CriticalPair:
     def clauses(self) -> tuple[str, ...]:
         """The kinds of violation, sorted."""
         return tuple(sorted({str(v.clause) for v in self.violations}))
+
+    @property
+    def full_overlap(self) -> Graph:
+        """:func:`overlap_graph` on every embedding of the map (computed once)."""
+        if not self._full:
+            self._full.append(overlap_graph(self.first, self.second))
+        return self._full[0]
 
     @property
     def replay(self) -> Replay:
@@ -350,9 +361,11 @@ def critical_pairs(
     embeddings: Sequence[Embedding] | None = None,
     margin: int = 2,
     progress: Callable[[int], None] | None = None,
+    essential: bool = False,
 ) -> list[CriticalPair]:
     """The critical pairs of *s1* and *s2* on maps of at most *max_darts* darts (module
-    docstring), one per isomorphism class of overlap, each with its smallest witness.
+    docstring), one per isomorphism class of overlap, each with its smallest witness
+    (with *essential*, only the essential ones: :func:`essential_pairs`).
 
     Parameters
     ----------
@@ -407,7 +420,105 @@ def critical_pairs(
     else:
         out = _critical_pairs(s1, s2, N, params, modes, embs, progress)
     out.sort(key=lambda cp: (cp.kind != "kernel overlap", len(cp.witness.graph.nodes), cp.clauses))
-    return out
+    return essential_pairs(out) if essential else out
+
+
+def restriction(q: CriticalPair, p: CriticalPair) -> dict[Dart, Dart] | None:
+    """How *p* extends *q*, or ``None``: the map from the darts of q's overlap to those
+    of p's that sends each dart to the dart of p carrying the same kernel nodes (it must
+    be one dart), keeps every α-arc and every orbit arc ``≡`` of q's overlap (an orbit
+    arc may also collapse onto one dart), and is not an isomorphism (p identifies more
+    darts or shares more orbits) — for the same two schemes, with q's reasons among
+    p's (``q.clauses ⊆ p.clauses``).  Then p is q with more identified: q *restricts* p.
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> t = load_library()["translate_vertex"]
+    >>> same_dart, same_vertex = critical_pairs(t, t, 2)   # kernel overlap, orbit overlap
+    >>> restriction(same_vertex, same_dart)                 # two darts of a vertex → one dart
+    {'a': 'a', 'z0': 'a'}
+    >>> restriction(same_dart, same_vertex) is None
+    True
+    """
+    if (q.first.name, q.second.name) != (p.first.name, p.second.name):
+        return None
+    if not set(q.clauses) <= set(p.clauses):
+        return None
+    full = p.full_overlap
+    where: dict[tuple[int, str], Dart] = {}
+    for d, (xs, ys) in full.node_labels.items():
+        where.update({(1, x): d for x in xs})
+        where.update({(2, y): d for y in ys})
+    f: dict[Dart, Dart] = {}
+    for d, (xs, ys) in q.overlap.node_labels.items():
+        targets = {where.get((1, x)) for x in xs} | {where.get((2, y)) for y in ys}
+        if len(targets) != 1 or None in targets:
+            return None
+        f[d] = targets.pop()
+    arcs = {(s, t, lab) for _e, s, t, lab in full.arc_items()}
+    image = set()
+    for _e, s, t, lab in q.overlap.arc_items():
+        is_orbit = isinstance(lab, tuple) and lab[:1] == ("≡",)
+        if is_orbit and f[s] == f[t]:
+            continue
+        if (f[s], f[t], lab) not in arcs:
+            return None
+        image.add((f[s], f[t], lab))
+    strict = len(set(f.values())) < len(f) or len(image) < len(
+        {(s, t, lab) for _e, s, t, lab in p.overlap.arc_items()}
+    )
+    return f if strict else None
+
+
+def essential_pairs(cps: Sequence[CriticalPair]) -> list[CriticalPair]:
+    """The **essential** critical pairs of *cps* (one pair of schemes): those no other
+    pair of *cps* restricts (:func:`restriction`), and any pair that only non-essential
+    pairs restrict — so every pair of *cps* extends an essential one.
+
+    Lambers, Ehrig and Orejas (*Efficient conflict detection in graph transformation
+    systems by essential critical pairs*, 2008) show for plain graphs (adhesive, injective
+    matches, no application conditions) that every conflict extends an essential critical
+    pair, whose overlap glues the two left-hand sides along the conflict reason only (what
+    one rule deletes and the other uses); the extension may identify more.  For G-map
+    schemes the same reduction is sound under three readings, which the tests check on
+    small maps (every conflict found by enumeration extends an essential pair):
+
+    - *valid overlaps*: an overlap is kept only when it extends to a G-map of at most N
+      darts, and a dart has one i-neighbour, so identifications forced by α are part of
+      every overlap; a restriction whose witness needs more than N darts is not found and
+      then the pair it would restrict stays (the reduction never loses a pair found at the
+      bound);
+    - *embeddings*: the conflicts through orbits (change–use, change–read after
+      propagation, Def 10) are monotone under identification — identifying darts only
+      merges orbits, so a value one application rewrites and the other reads stays
+      shared, as a deleted dart stays used — which is why q's reasons must be among p's;
+      identification may add a reason (a merged orbit), never remove one;
+    - *applicability*: there are no negative conditions, but guards, m* and Def 11's
+      overlap refusals depend on values and identifications; a pair is a conflict only
+      where both applications exist, which each pair's witness shows.
+
+    For two translations the essential pair is the *orbit overlap* (two darts of one
+    vertex): sharing the dart itself only identifies more.
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> t = load_library()["translate_vertex"]
+    >>> [cp.kind for cp in essential_pairs(critical_pairs(t, t, 2))]
+    ['orbit overlap']
+    """
+    cps = list(cps)
+    below = {
+        i: [j for j, q in enumerate(cps) if j != i and restriction(q, p) is not None]
+        for i, p in enumerate(cps)
+    }
+    minimal = {i for i, b in below.items() if not b}
+    keep = set(minimal)
+    for i, b in below.items():
+        if i not in minimal and not any(j in minimal for j in b):
+            keep.add(i)
+    return [cp for i, cp in enumerate(cps) if i in keep]
 
 
 def _critical_pairs(
@@ -472,6 +583,8 @@ class ConflictMatrix:
     max_darts: int | None
     pairs: Mapping[tuple[str, str], tuple[CriticalPair, ...]]
     margin: int = 2
+    essential: bool = False
+    """Whether the pairs are the essential ones only (:func:`essential_pairs`)."""
 
     def entry(self, a: str, b: str) -> tuple[CriticalPair, ...]:
         """The critical pairs of (a, b) (computed once per unordered pair)."""
@@ -504,8 +617,8 @@ class ConflictMatrix:
             else f"maps of at most max(|L1|, |L2|) + {self.margin} darts"
         )
         lines.append(
-            f"· independent on {bound}; otherwise critical pairs by outcome: "
-            "kD = k disable, kV = k diverge, kC = k commute"
+            f"· independent on {bound}; otherwise {'essential ' if self.essential else ''}"
+            "critical pairs by outcome: kD = k disable, kV = k diverge, kC = k commute"
         )
         return "\n".join(lines)
 
@@ -515,6 +628,7 @@ class ConflictMatrix:
             {
                 "names": list(self.names),
                 "max_darts": self.max_darts,
+                "essential": self.essential,
                 "pairs": [
                     {"first": a, "second": b, "critical_pairs": [cp.to_dict() for cp in cps]}
                     for (a, b), cps in self.pairs.items()
@@ -537,8 +651,10 @@ def conflict_matrix(
     labellings: Iterable[str] = ("generic", "uniform"),
     margin: int = 2,
     progress: Callable[[str], None] | None = None,
+    essential: bool = False,
 ) -> ConflictMatrix:
-    """The critical pairs of every unordered pair of *schemes* (or of *names*).
+    """The critical pairs of every unordered pair of *schemes* (or of *names*); with
+    *essential*, the essential ones only (:func:`essential_pairs`).
 
     Examples
     --------
@@ -574,9 +690,10 @@ def conflict_matrix(
                     params=params,
                     labellings=modes,
                     margin=margin,
+                    essential=essential,
                 )
             )
-    return ConflictMatrix(tuple(chosen), max_darts, pairs, margin)
+    return ConflictMatrix(tuple(chosen), max_darts, pairs, margin, essential)
 
 
 # -- certificates for the batch engine ---------------------------------------------------------------

@@ -9,13 +9,16 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from gmaprewrite.category import is_isomorphic
-from gmaprewrite.checks.critical_pairs import _relevant as relevant
 from gmaprewrite.checks.critical_pairs import (
+    CriticalPair,
     conflict_matrix,
     critical_pairs,
+    essential_pairs,
     label_map,
     overlap_graph,
+    restriction,
 )
+from gmaprewrite.checks.critical_pairs import _relevant as relevant
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.examples.objects import COL, POS
 from gmaprewrite.gmap.constraints import is_gmap
@@ -55,7 +58,7 @@ def test_every_critical_pair_is_a_conflict_replayed_from_scratch(a, b):
         assert is_isomorphic(overlap_graph(x, y, relevant(W, viol)), cp.overlap)
 
 
-def _conflicts_on(G, a, b):
+def _conflicts_on(G, a, b, steps_too=False):
     lib = load_library()
     s1, s2 = lib[a], lib[b]
     steps = []
@@ -69,7 +72,8 @@ def _conflicts_on(G, a, b):
         for y in steps[1]:
             viol = independence_violations(x, y)
             if viol:
-                yield overlap_graph(x, y, relevant(G, viol))
+                ov = overlap_graph(x, y, relevant(G, viol))
+                yield CriticalPair(x, y, tuple(viol), ov, "generic") if steps_too else ov
 
 
 def cps_params(s):
@@ -87,6 +91,47 @@ def test_no_conflict_outside_the_critical_pairs(M, pair):
     found = [cp.overlap for cp in cps(a, b)]
     for ov in _conflicts_on(G, a, b):
         assert any(is_isomorphic(ov, f) for f in found), (a, b, ov)
+
+
+@cache
+def essential(a: str, b: str):
+    return tuple(essential_pairs(cps(a, b)))
+
+
+@given(gmaps(dim=2, max_darts=BOUND), st.sampled_from(PAIRS))
+def test_every_conflict_extends_an_essential_pair(M, pair):
+    """Random maps of at most N darts: every conflicting pair of applications is an
+    essential critical pair or extends one (more darts identified, more orbits shared,
+    the same reasons or more)."""
+    a, b = pair
+    G = label_map(M.to_graph().unlabelled(), 2, (POS, COL), "generic")
+    ess = essential(a, b)
+    for c in _conflicts_on(G, a, b, steps_too=True):
+        assert any(
+            is_isomorphic(c.overlap, q.overlap) or restriction(q, c) is not None for q in ess
+        ), (a, b, c.describe())
+
+
+@pytest.mark.parametrize("a,b", [*PAIRS, ("remove_edge", "remove_edge")])
+def test_essential_pairs_cover_the_critical_pairs(a, b):
+    bound = 8 if a == "remove_edge" else BOUND
+    every = cps(a, b, bound)
+    ess = essential_pairs(every)
+    assert set(map(id, ess)) <= set(map(id, every))
+    for p in every:
+        assert p in ess or any(restriction(q, p) is not None for q in ess), p.describe()
+        for q in ess:  # an essential pair extends no other essential one
+            assert q is p or p not in ess or restriction(q, p) is None
+
+
+def test_essential_reduction_is_not_vacuous():
+    # two translations: sharing the dart only adds an identification to sharing the vertex
+    ess = essential("translate_vertex", "translate_vertex")
+    assert [cp.kind for cp in ess] == ["orbit overlap"]
+    assert len(cps("translate_vertex", "translate_vertex")) == 2
+    lib = load_library()
+    got = critical_pairs(lib["translate_vertex"], lib["translate_vertex"], BOUND, essential=True)
+    assert [cp.kind for cp in got] == ["orbit overlap"]
 
 
 def test_completeness_is_not_vacuous():

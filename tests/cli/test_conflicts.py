@@ -43,3 +43,13 @@ def test_matrix_json_and_pictures(tmp_path, capsys):
 def test_unknown_rule_is_a_bad_input(capsys):
     assert main(["conflicts", "paper.rules", "translate_vertex", "nosuch"]) == 2
     assert "has no rule 'nosuch'" in capsys.readouterr().err
+
+
+def test_essential(capsys):
+    code = main(["conflicts", "paper.rules", "translate_vertex", "--max-darts", "2", "--essential"])
+    out = capsys.readouterr().out
+    assert code == 0
+    row1 = next(line for line in out.splitlines() if line.startswith("1 "))
+    assert row1.split()[1:] == ["1C"]  # the orbit overlap; sharing the dart only adds to it
+    assert "essential critical pairs by outcome" in out
+    assert "#1 translate_vertex × translate_vertex: orbit overlap" in out and "#2" not in out
