@@ -49,7 +49,8 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from operator import itemgetter
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -91,6 +92,11 @@ def _grown(data: np.ndarray, cap: int) -> np.ndarray:
     out = np.zeros((*data.shape[:-1], cap), dtype=data.dtype)
     out[..., :old] = data
     return out
+
+
+def _one(s: int) -> Callable[[Any], tuple]:
+    """``itemgetter(s)`` returning a 1-tuple, like ``itemgetter(s, t, …)`` does."""
+    return lambda seq: (seq[s],)
 
 
 class Journal:
@@ -163,34 +169,36 @@ class Journal:
     def deletion_state(M: GMap, slots: Sequence[int]) -> tuple:
         """What deleting the live darts *slots* changes — α, masks, the values of object
         columns, names; a deletion leaves numeric values in place (entry ``("dslots",
-        state)``)."""
-        A = M._rows_mv()
+        state)``: the slots, then per α row, per column mask and per object column the
+        values at the slots, in slot order).  One C-level gather per row (``itemgetter``
+        over the store's memoryviews): a few µs would otherwise go to Python loops."""
+        get = itemgetter(*slots) if len(slots) > 1 else _one(slots[0])
         cv = M._colviews()
-        masks = [mk for _n, mk, _r, _o in cv[3]]
-        objs = [(name, o) for name, _m, _r, o in cv[3] if o is not None]
         names = M._names
         return (
-            list(slots),
-            [[a[s] for a in A] for s in slots],
-            [[mk[s] for mk in masks] for s in slots],
-            [[o[s] for _n, o in objs] for s in slots] if objs else None,
-            [n for n, _o in objs],
-            None if names is None else [names[s] for s in slots],
+            tuple(slots),
+            [get(a) for a in M._rows_mv()],
+            [get(mk) for _n, mk, _r, _o in cv[3]],
+            [(name, get(o)) for name, _m, _r, o in cv[3] if o is not None],
+            None if names is None else get(names),
         )
 
     @classmethod
     def _restore_deletion(cls, M: GMap, state: tuple) -> None:
-        slots, alphas, masks, objs, obj_names, names = state
-        cols = list(M._cols.values())
-        for k, s in enumerate(slots):
-            for i, a in enumerate(alphas[k]):
-                M._alpha[i, s] = a
+        slots, rows, masks, objs, names = state
+        alpha = M._alpha
+        for i, vals in enumerate(rows):
+            for s, a in zip(slots, vals):
+                alpha[i, s] = a
+        for s in slots:
             M._alive[s] = True
-            for c, mk in zip(cols, masks[k]):
+        for c, vals in zip(M._cols.values(), masks):
+            for s, mk in zip(slots, vals):
                 c.mask[s] = mk
-            if objs is not None:
-                for name, v in zip(obj_names, objs[k]):
-                    M._cols[name].data[s] = v
+        for name, vals in objs:
+            data = M._cols[name].data
+            for s, v in zip(slots, vals):
+                data[s] = v
         if names is not None:
             cls._restore_names(M, slots, names)
 
