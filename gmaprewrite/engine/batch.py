@@ -387,16 +387,17 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
     hc = np.where(bad_hook, 0, h)
     bad_hook |= ~alive[hc]
     nl = plan.n_left
-    D = np.empty((k, nl), dtype=np.int64)
+    # column-major: one contiguous column per pattern node (faster gathers)
+    D = np.empty((k, nl), dtype=np.int64, order="F")
     D[:, 0] = hc
     A = M.lowlevel().alpha
     for s, i, t in plan.walk:
-        D[:, t] = A[i, D[:, s]]
+        D[:, t] = A[i][D[:, s]]
     ok = ~bad_hook
     reason = np.full(k, "", dtype=object)
     reason[bad_hook] = "no-match"
     for s, i, t in plan.closes:
-        bad = A[i, D[:, s]] != D[:, t]
+        bad = A[i][D[:, s]] != D[:, t]
         reason[ok & bad] = "no-match"
         ok &= ~bad
     if nl > 1:
@@ -429,7 +430,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
     if len(good) == 0:
         _finish_skips(reason, ok, skip, res, plan)
         return None
-    Dg = D[good]
+    Dg = np.asfortranarray(D[good])
     # disjointness of the successful matches
     flat = Dg.ravel()
     mark = np.zeros(N, dtype=bool)
@@ -483,7 +484,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
         ok[good[mfail]] = False
         keep = ~mfail
         good = good[keep]
-        Dg = Dg[keep]
+        Dg = np.asfortranarray(Dg[keep])
         vals = [_rows(v, keep) for v in vals]
         extra = [None if v is None else _rows(v, keep) for v in extra]
         flat = Dg.ravel()
@@ -559,11 +560,15 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
         res.created = got.size
         A = M.lowlevel().alpha
     full = Dg if new is None else np.concatenate([Dg, new], axis=1)
+    # one contiguous index row per node: numpy scatters and gathers along a contiguous
+    # index are ~4x faster than along a column of *full*
+    FT = np.ascontiguousarray(full.T)
     for i, r, t in plan.relinks:
-        arr = full[:, r]
+        arr = FT[r]
+        Ai = A[i]
         if r < nl:  # created darts are restored with their slots
-            journal.entries.append(("alphas", i, arr.copy(), A[i, arr].copy()))
-        A[i, arr] = full[:, t] if t >= 0 else -1
+            journal.entries.append(("alphas", i, arr, Ai[arr]))
+        Ai[arr] = FT[t] if t >= 0 else -1
     if plan.topological:
         M.clear_caches()
     sorts = b.sorts
@@ -676,16 +681,9 @@ def _write_cols(M, journal, emb, targets, val, sort, b, per_dart=False, old=None
     arr = targets.ravel()
     jt = arr if old is None else targets[:, np.asarray(old, dtype=bool)].ravel()
     if jt.size:
+        # (gathers copy: the saved masks and values are the old ones)
         journal.entries.append(
-            (
-                "cells",
-                emb,
-                jt.copy(),
-                col.mask[jt].copy(),
-                col.data[..., jt].copy(),
-                col.codec,
-                col.data,
-            )
+            ("cells", emb, jt.copy(), col.mask[jt], col.data[..., jt], col.codec, col.data)
         )
     if col.codec is not None:
         w = col.codec.width
@@ -697,10 +695,9 @@ def _write_cols(M, journal, emb, targets, val, sort, b, per_dart=False, old=None
             v = np.repeat(v, k, axis=1)
         if not np.all(np.isfinite(v)):
             raise _Fallback("a value is not finite")
-        if per_dart:
-            col.data[:, arr] = v
-        else:
-            col.data[:, arr] = np.repeat(v, c, axis=1)
+        data = col.data
+        for r in range(w):  # row by row: a 1-D scatter is faster than a 2-D one
+            data[r][arr] = v[r] if per_dart or c == 1 else np.repeat(v[r], c)
         col.mask[arr] = True
         return
     raise _Fallback(f"writing to the non-float column {emb}")  # pragma: no cover
@@ -756,4 +753,4 @@ def _delete_many(M, dl: np.ndarray, journal: Journal) -> None:
 
 
 def _allocate_many(M, k: int, journal: Journal) -> np.ndarray:
-    return np.asarray(M.lowlevel().take_slots(k, journal.entries), dtype=np.int64)
+    return M.lowlevel().take_slots(k, journal.entries, array=True)

@@ -1757,9 +1757,10 @@ class GMap:
             v = self._view = StoreView(self)
         return v
 
-    def _take(self, k: int, E: list | None) -> list[int]:
+    def _take(self, k: int, E: list | None, array: bool = False) -> Any:
         """Create *k* darts (free slots first; every αi a loop, every embedding ⊥),
-        journalled in *E* when given; their indices, as a list."""
+        journalled in *E* when given; their indices, as a list (an int64 array with
+        *array*)."""
         free = self._free
         n_free = len(free)
         take = min(k, n_free)
@@ -1782,16 +1783,26 @@ class GMap:
         if take:
             del free[n_free - take :]
         self._size = b
-        out = popped + list(range(a, b))
-        if k > 16:  # many slots: numpy
-            arr = np.asarray(out, dtype=np.int64)
-            self._alpha[:, arr] = arr.astype(np.int32)
-            self._alive[arr] = True
-            for c in self._cols.values():
-                c.mask[arr] = False
-                if c.codec is None:
-                    c.data[arr] = None
+        if k > 16:  # many slots: numpy, the fresh ones as slices (no Python list)
+            if take:
+                arr = np.asarray(popped, dtype=np.int64)
+                self._alpha[:, arr] = arr.astype(np.int32)
+                self._alive[arr] = True
+                for c in self._cols.values():
+                    c.mask[arr] = False
+                    if c.codec is None:
+                        c.data[arr] = None
+            if fresh:
+                self._alpha[:, a:b] = np.arange(a, b, dtype=np.int32)
+                self._alive[a:b] = True
+                for c in self._cols.values():
+                    c.mask[a:b] = False
+                    if c.codec is None:
+                        c.data[a:b] = None
+            got = np.concatenate([np.asarray(popped, dtype=np.int64), np.arange(a, b)])
+            out = got if array else got.tolist()
         elif k:  # a few: dart by dart through memoryviews
+            out = popped + list(range(a, b))
             for row in self._rows_mv():
                 for d in out:
                     row[d] = d
@@ -1805,11 +1816,13 @@ class GMap:
                 if objs is not None:
                     for d in out:
                         objs[d] = None
+        else:
+            out = []
         if E is not None:
             E.append(("count_abs", self._count))
         self._count += k
         self._touch()
-        return out
+        return np.asarray(out, dtype=np.int64) if array and k <= 16 else out
 
     def _release(self, ds: list[int], E: list | None) -> None:
         """Delete the live darts *ds* (distinct; no checks), journalled in *E* when given."""

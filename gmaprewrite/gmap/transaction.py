@@ -565,10 +565,11 @@ class StoreView:
             return True
         return False
 
-    def take_slots(self, k: int, E: list) -> list[int]:
+    def take_slots(self, k: int, E: list, *, array: bool = False) -> Any:
         """Create *k* isolated darts like :meth:`GMap.add_darts` (free slots first, the
-        arrays grown when needed), journalled in *E*; their indices."""
-        return self.M._take(k, E)
+        arrays grown when needed), journalled in *E*; their indices (a list, or an int64
+        array with *array*: no Python list for a large batch)."""
+        return self.M._take(k, E, array)
 
     def release_slots(self, darts: Sequence[int], E: list) -> None:
         """Delete live *darts* like :meth:`GMap.delete_darts` (α loops, ⊥, names
