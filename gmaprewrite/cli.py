@@ -61,6 +61,7 @@ red_face applied at h: 14 darts, cells (5, 6, 2), 8 darts relabelled
 from __future__ import annotations
 
 import argparse
+import contextlib
 import difflib
 import json
 import sys
@@ -1574,6 +1575,17 @@ def _quiet_stdout() -> None:
         pass
 
 
+def _printable_streams() -> None:
+    """Let stdout and stderr write any text: an ASCII terminal (``LANG=C`` on some
+    systems, ``PYTHONIOENCODING=ascii``) or a file name that is not UTF-8 (a lone
+    surrogate) gets ``\\u27e8``-style escapes instead of a ``UnicodeEncodeError``; a
+    stream with a lenient policy (``surrogateescape``) keeps it."""
+    for stream in (sys.stdout, sys.stderr):
+        if getattr(stream, "errors", None) == "strict" and hasattr(stream, "reconfigure"):
+            with contextlib.suppress(OSError, ValueError):  # a closed or odd stream
+                stream.reconfigure(errors="backslashreplace")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code.
 
@@ -1590,6 +1602,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     gmaprewrite apply: error: --at z: the object has no dart 'z' (its darts: a, b, c, d, e, f, g, h, …)
     2
     """
+    _printable_streams()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

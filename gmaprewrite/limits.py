@@ -152,14 +152,16 @@ class Limits:
         return None
 
 
-def long_line(text: str) -> tuple[int, int] | None:
+def long_line(text: str | bytes) -> tuple[int, int] | None:
     """``(line number, length)`` of the first line of *text* longer than
     ``max_line_chars``, or ``None``.
 
     A linear scan before any parsing that copies nothing: from the start of a line it
     looks for the last newline among the next ``max_line_chars + 1`` characters (every
     line starting before it is short enough) and jumps past it; each character is
-    looked at once at most.  Line numbers are those of ``str.splitlines``.
+    looked at once at most.  Line numbers are those of ``str.splitlines`` for a text;
+    for *bytes* (a format read as bytes, like OFF) lines end at ``\\n`` only and
+    lengths are in bytes.
 
     Examples
     --------
@@ -169,18 +171,24 @@ def long_line(text: str) -> tuple[int, int] | None:
     >>> with limits(max_line_chars=5):
     ...     long_line("abcd\\rabcd\\n"), long_line("ab\\x0babcdefg")   # other line breaks
     (None, (2, 7))
+    >>> with limits(max_line_chars=5):
+    ...     long_line(b"OFF\\n4 64 4 64\\n")
+    (2, 9)
     """
     lim = current().max_line_chars
     n = len(text)
+    newline: Any = b"\n" if isinstance(text, bytes) else "\n"
     p = 0  # the start of a line ('\n'-separated)
     while p + lim < n:
-        q = text.rfind("\n", p, p + lim + 1)
+        q = text.rfind(newline, p, p + lim + 1)
         if q >= 0:
             p = q + 1
             continue
-        # the '\n'-line at p is longer than lim; other line breaks may cut it
-        e = text.find("\n", p)
+        # the '\n'-line at p is longer than lim; in a text other line breaks may cut it
+        e = text.find(newline, p)
         e = n if e < 0 else e
+        if isinstance(text, bytes):
+            return text.count(newline, 0, p) + 1, e - p
         for k, piece in enumerate(text[p:e].splitlines()):
             if len(piece) > lim:
                 return len(text[:p].splitlines()) + k + 1, len(piece)
@@ -188,7 +196,7 @@ def long_line(text: str) -> tuple[int, int] | None:
     return None
 
 
-def refuse_long_lines(text: str, path: str | None) -> None:
+def refuse_long_lines(text: str | bytes, path: str | None) -> None:
     """Raise a :class:`~gmaprewrite.errors.FileFormatError` at the first line of *text*
     longer than ``max_line_chars`` (see :func:`long_line`).
 

@@ -13,7 +13,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from gmaprewrite.errors import FileFormatError
-from gmaprewrite.gmap.io import read_obj
+from gmaprewrite.gmap.io import read_obj, read_off
 from gmaprewrite.limits import current, limits, long_line, read_file_bytes, read_text_file
 from gmaprewrite.schemes.rulefile import load_rules_file
 
@@ -97,4 +97,23 @@ def test_obj_lines_longer_than_the_limit_are_refused_before_tokenising(tmp_path)
     t0 = time.process_time()
     with pytest.raises(FileFormatError, match=r"long.obj:2:100001: line 2 has 160001"):
         read_obj(p)
+    assert time.process_time() - t0 < 1.0
+
+
+def test_off_long_lines_are_refused_before_tokenising_and_headers_never_read_whole(tmp_path):
+    """The campaign of 18:50 (seed 7) hung twice on OFF files with a 1 MB line of
+    400 000 tokens (``4 4 64 4 64 …``): the header line was read token by token (2 s of
+    CPU, > 10 s under load).  Now the line is refused on the bytes at once, and with the
+    line limit raised the header is still read from its first tokens only."""
+    p = tmp_path / "long.off"
+    p.write_bytes(b"OFF\n4 4" + b" 64 4" * 200_000 + b"\n")
+    t0 = time.process_time()
+    with pytest.raises(FileFormatError, match=r"long.off:2:100001: line 2 has 1000003 char"):
+        read_off(p)
+    with limits(max_line_chars=10**7):
+        with pytest.raises(FileFormatError, match=r"long.off:2:1: .*found 400002 values"):
+            read_off(p)
+        p.write_bytes(b"OFF 4 4" + b" 64 4" * 200_000 + b"\n")
+        with pytest.raises(FileFormatError, match=r"long.off:1:5: .*found 400002 values"):
+            read_off(p)
     assert time.process_time() - t0 < 1.0

@@ -352,3 +352,38 @@ def test_draw_refuses_non_finite_positions_and_scales_huge_ones(tmp_path):
     assert "cannot draw dart 1: its position (-inf, 0.8) is not a finite point" in inf["stderr"]
     assert huge["code"] == 0, huge
     assert (tmp_path / "huge.svg").stat().st_size > 1000
+
+
+def test_non_utf8_file_names_and_ascii_terminals(tmp_path):
+    """A file name that is not UTF-8 (``\\xff\\xfe.gmap``) and an ASCII terminal
+    (``PYTHONIOENCODING=ascii``: ``check`` prints ⟨0 1⟩) ended in UnicodeEncodeError,
+    exit 3; the streams now escape what they cannot encode."""
+    import os
+
+    from gmaprewrite.gmap.build import polygon
+    from gmaprewrite.gmap.io import write_gmap
+
+    name = os.fsdecode(b"\xff\xfe.gmap")  # a lone surrogate pair in Python's view
+    write_gmap(polygon(3), tmp_path / name)
+    _write(tmp_path, "move.rules", _MOVE)
+    env = {**os.environ}
+    for enc, argv in (
+        ("ascii", ["check", "move.rules"]),
+        ("ascii", ["info", name]),
+        ("utf-8", ["info", name]),
+        ("ascii", ["info", os.fsdecode(b"\xff\xe9.gmap")]),  # missing: the error message
+    ):
+        env["PYTHONIOENCODING"] = enc
+        out = subprocess.run(
+            [sys.executable, "-m", "gmaprewrite", *argv],
+            cwd=tmp_path,
+            capture_output=True,
+            env=env,
+            timeout=120,
+        )
+        err = out.stderr.decode("ascii", "replace")
+        assert out.returncode in (0, 1, 2) and b"internal error" not in out.stderr, (argv, err)
+        if argv[0] == "info" and out.returncode == 0:
+            assert out.stdout.startswith(b"\\udcff\\udcfe.gmap: 2-G-map"), out.stdout[:80]
+        if out.returncode == 2:
+            assert "\\udcff\\udce9.gmap: no such file" in err, err

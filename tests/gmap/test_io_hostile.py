@@ -15,6 +15,7 @@ import pytest
 
 from gmaprewrite.errors import FileFormatError
 from gmaprewrite.gmap.io import read_obj, read_off
+from gmaprewrite.limits import limits
 
 SQUARE = "OFF\n4 1 4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"
 TRI_OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
@@ -56,7 +57,11 @@ def test_off_declared_counts_are_checked_before_allocating():
 
 def test_off_long_bad_tokens_are_cut_in_messages():
     bad = "x" * 10_000_000
-    e = _err(read_off, SQUARE.replace("1 1 0", f"1 {bad} 0", 1))
+    text = SQUARE.replace("1 1 0", f"1 {bad} 0", 1)
+    e = _err(read_off, text)  # the line is refused first (limits.max_line_chars)
+    assert (e.line, e.column) == (5, 100_001) and "max_line_chars" in str(e)
+    with limits(max_line_chars=10**8):  # then the token, cut in the message
+        e = _err(read_off, text)
     assert (e.line, e.column) == (5, 3)
     assert len(str(e)) < 400 and "10000000 characters" in str(e)
 

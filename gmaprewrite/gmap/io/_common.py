@@ -243,10 +243,12 @@ class Tokens:
         """``(line, column)`` of token *k*."""
         return self.line_of(k), self.column(k)
 
-    def line_tokens(self, j: int) -> list[tuple[str, int]]:
-        """``[(token, column), …]`` of significant line *j* (small lines only)."""
+    def line_tokens(self, j: int, at_most: int | None = None) -> list[tuple[str, int]]:
+        """``[(token, column), …]`` of significant line *j* (small lines only), its
+        first *at_most* tokens when given (a header read from a long line)."""
         a = int(self.first[j])
-        return [(self.text(k), self.column(k)) for k in range(a, a + int(self.count[j]))]
+        n = int(self.count[j]) if at_most is None else min(int(self.count[j]), at_most)
+        return [(self.text(k), self.column(k)) for k in range(a, a + n)]
 
     def bad_bytes(self, a: int, b: int, allowed: bytes) -> int | None:
         """The first token index in ``[a, b)`` holding a byte not in *allowed*."""

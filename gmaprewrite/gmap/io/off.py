@@ -51,6 +51,7 @@ from typing import Any
 import numpy as np
 
 from ...errors import FileFormatError
+from ...limits import refuse_long_lines
 from ..store import GMap
 from ._common import (
     PathLike,
@@ -104,6 +105,7 @@ def read_off(
     gmaprewrite.errors.FileFormatError: <stream>:7:9: face 0: '٣' is not an integer (ASCII digits only, e.g. 12)
     """
     data, path = read_bytes(source)
+    refuse_long_lines(data, path)  # before tokenising (limits.max_line_chars)
     T = Tokens(data)
     nlines = len(T.first)
 
@@ -112,7 +114,8 @@ def read_off(
 
     if not nlines:
         raise ends("the OFF header")
-    head = T.line_tokens(0)
+    head = T.line_tokens(0, 5)  # a header line of 400 000 tokens is not read whole
+    found = int(T.count[0]) - 1
     ln = T.line_of(int(T.first[0]))
     m = _HEADER.match(head[0][0])
     if not m:
@@ -129,11 +132,12 @@ def read_off(
     if not rest:
         if nlines < 2:
             raise ends("the counts line 'nv nf ne'")
-        rest, j = T.line_tokens(1), 2
+        rest, j = T.line_tokens(1, 4), 2
+        found = int(T.count[1])
         ln = T.line_of(int(T.first[1]))
-    if len(rest) not in (2, 3):
+    if found not in (2, 3):
         raise FileFormatError(
-            f"expected the counts 'nv nf ne', found {len(rest)} values",
+            f"expected the counts 'nv nf ne', found {found} values",
             path=path,
             line=ln,
             column=rest[0][1],
