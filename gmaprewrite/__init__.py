@@ -35,6 +35,7 @@ __version__ = "0.1.0"
 #: the front door's names, loaded from :mod:`gmaprewrite.api` on first use
 _API = (
     "Application",
+    "GMap",
     "apply",
     "apply_batch",
     "apply_everywhere",

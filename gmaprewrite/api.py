@@ -21,6 +21,7 @@ verb                            what
 :func:`find_counterexample`     Z3 search for a map on which the rule breaks the G-map
 :func:`find_overlap`            Z3 search for an overlapping match that breaks it (Lemma 2)
 :func:`draw`                    a picture (matplotlib figure, or a file)
+:class:`GMap`                   the map type (the fast store; ``repr`` evaluates back, small maps)
 =============================== ==============================================================
 
 The layers' own functions stay where they are (:mod:`gmaprewrite.engine`,
@@ -68,6 +69,7 @@ from .gmap.store import GMap
 
 __all__ = [
     "Application",
+    "GMap",
     "apply",
     "apply_batch",
     "apply_everywhere",
@@ -184,8 +186,10 @@ def example(name: str) -> GMap:
     --------
     >>> import gmaprewrite as gr
     >>> M = gr.example("two_faces")
-    >>> M, M.cell_counts()
-    (<GMap n=2 darts=14 embeddings=['pos: ⟨1 2⟩ → point2D', 'col: ⟨0 1⟩ → color']>, (5, 6, 2))
+    >>> str(M), M.cell_counts()
+    ('2-G-map, 14 darts; pos: ⟨1 2⟩ → point2D; col: ⟨0 1⟩ → color', (5, 6, 2))
+    >>> eval(repr(M), {"GMap": gr.GMap}) == M
+    True
     >>> gr.example("three_faces")
     Traceback (most recent call last):
     ...
@@ -448,6 +452,14 @@ class Application:
     relabelled
         How many darts got a new value (rule schemes; ``None`` when not counted).
 
+    Its ``repr`` is a summary, ``<Application RULE at {hook: dart}: … created, …
+    deleted>``, and is deliberately not evaluable: an application is an *event* on a
+    live map, not a value.  It holds that map (changed in place since, perhaps by
+    other applications) and the undo of one store transaction, so no expression could
+    rebuild it; evaluating ``gr.apply(rule, M, at)`` again would be a second
+    application.  Its parts have evaluable reprs: the rule, ``.result`` (a small
+    :class:`GMap`), ``.created``.
+
     Examples
     --------
     >>> import gmaprewrite as gr
@@ -515,7 +527,7 @@ class Application:
         fn()
 
     def __repr__(self) -> str:
-        where = f" at {self.at}" if self.at else f": {self.applied} applied"
+        where = f" at {self.at}" if self.at else f", {self.applied} applied"
         extra = f", {self.relabelled} relabelled" if self.relabelled is not None else ""
         if self.skipped:
             extra += f", {len(self.skipped)} skipped"

@@ -59,6 +59,7 @@ True
 
 from __future__ import annotations
 
+import ast
 import contextlib
 from collections.abc import Hashable, Iterable, Mapping, Sequence
 from numbers import Integral
@@ -73,11 +74,17 @@ from ..errors import EmbeddingError, InvalidGraphError, NotAGMapError, SewingErr
 from ..limits import current as current_limits
 from . import _store_kernels as K
 from .classes import class_values
-from .codecs import Codec, choose_codec, is_exact_sort, sort_problem
+from .codecs import Codec, choose_codec, is_exact_sort, sort_problem, text_to_value, value_to_text
 from .orbit_type import Embedding, OrbitType, _as_embedding
 from .transaction import LAYOUT, Journal, StoreView, Transaction
 
-__all__ = ["GMap", "is_isomorphic"]
+__all__ = ["REPR_DARTS", "GMap", "is_isomorphic"]
+
+#: Up to this many live darts ``repr(M)`` is an expression that evaluates back to an
+#: equal map (:meth:`GMap.from_literal`, one tuple per dart, one text per value); a
+#: larger map's repr is the summary ``<GMap n=… darts=… embeddings=[…]>`` (its literal
+#: would run over pages: write it to a file instead, ``gr.write``).
+REPR_DARTS = 64
 
 #: Up to this many darts without names, :meth:`GMap.add_darts` writes dart by dart
 #: (memoryviews) instead of with numpy temporaries, whose fixed cost dominates there.
@@ -1708,8 +1715,124 @@ class GMap:
     __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
+        """``GMap.from_literal(…)``, which evaluates back to an equal map (``GMap`` in
+        scope, e.g. ``gr.GMap``), for maps of at most :data:`REPR_DARTS` live darts whose
+        names are Python literals and whose values have a text
+        (:func:`~gmaprewrite.gmap.codecs.value_to_text`); otherwise the summary
+        ``<GMap n=… darts=… embeddings=[…]>``, which is not evaluable.
+
+        Examples
+        --------
+        >>> from gmaprewrite.gmap.build import polygon
+        >>> M = polygon(1)
+        >>> M
+        GMap.from_literal(2, [(1, 1, 0), (0, 0, 1)], embeddings=['pos: <1 2> -> point2D'], values={'pos': [((0, 1), 'Point(1.0, 0.0)')]})
+        >>> eval(repr(M)) == M
+        True
+        >>> polygon(40)
+        <GMap n=2 darts=80 embeddings=['pos: ⟨1 2⟩ → point2D']>
+        """
+        literal = self._literal() if self._count <= REPR_DARTS else None
+        if literal is not None:
+            return literal
         embs = ", ".join(repr(str(e)) for e in self.embeddings)
         return f"<GMap n={self._n} darts={self._count} embeddings=[{embs}]>"
+
+    def _literal(self) -> str | None:
+        """The text of :meth:`from_literal` for this map, or ``None`` when a name is not
+        a Python literal or a value has no text.  ``storage=`` is written only for the
+        columns whose storage the values alone would not give (a history: a Fraction
+        once stored, since removed)."""
+        live = self.darts().tolist()
+        alpha = [tuple(int(e) for e in self._alpha[:, d]) for d in live]
+        kw: dict[str, Any] = {}
+        if live != list(range(len(live))):
+            kw["darts"] = live
+        if self._names is not None:
+            names = [self._names[d] for d in live]
+            try:
+                if ast.literal_eval(repr(names)) != names:
+                    return None
+            except (ValueError, SyntaxError):
+                return None
+            kw["names"] = names
+        if self.embeddings:
+            kw["embeddings"] = [f"{e.name}: {e.orbit.ascii()} -> {e.sort}" for e in self.embeddings]
+            values: dict[str, list[tuple[tuple[int, ...], str]]] = {}
+            for e in self.embeddings:
+                col = self._cols[e.name]
+                groups: dict[str, list[int]] = {}
+                for d in live:
+                    if col.mask[d]:
+                        try:
+                            text = value_to_text(col.get(d))
+                        except EmbeddingError:
+                            return None
+                        groups.setdefault(text, []).append(d)
+                values[e.name] = [(tuple(ds), t) for t, ds in groups.items()]
+            kw["values"] = values
+            mine, rebuilt = self.storage(), GMap.from_literal(self._n, alpha, **kw).storage()
+            if mine != rebuilt:
+                kw["storage"] = {k: v for k, v in mine.items() if rebuilt[k] != v}
+        args = [str(self._n), repr(alpha), *(f"{k}={v!r}" for k, v in kw.items())]
+        return f"GMap.from_literal({', '.join(args)})"
+
+    @classmethod
+    def from_literal(
+        cls,
+        n: int,
+        alpha: Sequence[Sequence[int]],
+        *,
+        darts: Sequence[int] | None = None,
+        names: Sequence[Hashable | None] | None = None,
+        embeddings: Iterable[Embedding | str] = (),
+        values: Mapping[str, Iterable[tuple[Iterable[int], str]]] | None = None,
+        storage: Mapping[str, str] | None = None,
+    ) -> GMap:
+        """The map ``repr`` writes: ``alpha[k]`` = (α0, …, αn) of the k-th live dart (−1:
+        no arc), *darts* its index (default 0, 1, …; other slots are free), *names* its
+        name (``None``: none), *values* ``{embedding: [(darts, text), …]}`` with the texts
+        of :func:`~gmaprewrite.gmap.codecs.value_to_text` (read by the safe
+        :func:`~gmaprewrite.gmap.codecs.text_to_value`; unlisted darts are ⊥), *storage*
+        ``{embedding: storage}`` as :meth:`add_embedding` takes it (default ``"auto"``).
+        The map is built as given, valid or not (:meth:`validate` says).
+
+        Examples
+        --------
+        >>> M = GMap.from_literal(1, [(5, 0), (3, 3), (0, 5)], darts=[0, 3, 5], names=["a", None, "c"])
+        >>> M.darts().tolist(), M.name(3), M.name(M.alpha(0, 0)), M.is_valid()
+        ([0, 3, 5], 3, 'c', True)
+        """
+        ds = list(range(len(alpha))) if darts is None else [int(d) for d in darts]
+        if len(ds) != len(alpha) or len(set(ds)) != len(ds) or any(d < 0 for d in ds):
+            raise InvalidGraphError(
+                f"{len(alpha)} α rows for the darts {ds}: give one row per distinct dart index"
+            )
+        # slots up to the largest dart or α target (a dangling link may point past the
+        # last live dart); those that are not darts are free
+        size = max([-1, *ds, *(int(e) for row in alpha for e in row)]) + 1
+        M = cls(n, size)
+        for e in embeddings:
+            M.add_embedding(e, storage=(storage or {}).get(_as_embedding(e).name, "auto"))
+        free = sorted(set(range(size)) - set(ds))
+        if free:
+            M.delete_darts(free)
+        for d, row in zip(ds, alpha):
+            if len(row) != M._n + 1:
+                raise InvalidGraphError(f"dart {d}: {len(row)} α entries for a {M._n}-G-map")
+            for i, e in enumerate(row):
+                if int(e) < -1:
+                    raise InvalidGraphError(f"α{i} of dart {d} is {e}: a slot, or −1 (no arc)")
+                M._alpha[i, d] = int(e)
+        M._touch()
+        if names is not None:
+            for d, nm in zip(ds, names):
+                if nm is not None:
+                    M.set_name(d, nm)
+        for name, groups in (values or {}).items():
+            for group, text in groups:
+                M.set_labels([int(d) for d in group], name, text_to_value(text))
+        return M
 
     def __str__(self) -> str:
         embs = "; ".join(str(e) for e in self.embeddings)
