@@ -17,6 +17,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
+
 from gmaprewrite.errors import EmbeddingError
 from gmaprewrite.gmap import store as store_mod
 from gmaprewrite.gmap.store import GMap
@@ -95,6 +97,21 @@ def install(monkeypatch: Any, inj: Injected) -> None:
         monkeypatch.setattr(owner, name, wrapped)
 
 
+def pristine_above_high_water(M: GMap) -> bool:
+    """Whether the slots at and above the high-water mark are as never used (α loops,
+    dead, masks False, no object value, no name): the store hands them out setting only
+    their liveness."""
+    V = M.lowlevel()
+    hw = V.size
+    return bool(
+        (V.alpha[:, hw:] == np.arange(hw, V.alive.shape[0])).all()
+        and not V.alive[hw:].any()
+        and not any(c.mask[hw:].any() for c in V.columns.values())
+        and all(v is None for c in V.columns.values() if c.codec is None for v in c.data[hw:])
+        and (V.names is None or all(nm is None for nm in V.names[hw:]))
+    )
+
+
 def check_every_position(
     monkeypatch: Any,
     make: Callable[[], Any],
@@ -129,6 +146,7 @@ def check_every_position(
         assert isinstance(raised, kind), (k, total, raised)
         assert same_snapshot(before, snapshot(M)), f"position {k}/{total} ({kind.__name__})"
         assert M.is_valid() == valid, f"position {k}/{total}: validity changed"
+        assert pristine_above_high_water(M), f"position {k}/{total}: a fresh slot kept a write"
         # the same application now succeeds as on an untouched map
         run(state)
         assert same_snapshot(expected, snapshot(M)), f"after the fault at {k}/{total}"

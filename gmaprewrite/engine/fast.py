@@ -548,6 +548,7 @@ class _Gen:
         # decline, and the generic path raises the precise error (issue 20 item 4)
         written = {j for c in plan.classes for _r, j in c.labelled}
         comps = [x for j in sorted(written & needed) for x in vals[j][1]]
+        finite = set(comps)  # (x == x below is implied for these)
         if comps:
             E(f"if {' or '.join(f'{x} - {x} != 0' for x in comps)}:")
             E("return None", 3)
@@ -663,7 +664,10 @@ class _Gen:
             if j in checked:
                 continue
             checked.add(j)
-            conds = " and ".join(f"type({x}) is float and {x} == {x}" for x in vals[j][1])
+            conds = " and ".join(
+                f"type({x}) is float" + ("" if x in finite else f" and {x} == {x}")
+                for x in vals[j][1]
+            )
             E(f"if not ({conds}):")
             E("return None", 3)
 

@@ -1924,6 +1924,13 @@ class GMap:
                         c.data[a:b] = None
             got = np.concatenate([np.asarray(popped, dtype=np.int64), np.arange(a, b)])
             out = got if array else got.tolist()
+        elif not take:  # a few fresh slots: pristine above the high-water mark (α loops,
+            # masks False, objects None, no names: _grow, add_embedding and the "fresh"
+            # undo keep them so), only liveness to set
+            out = list(range(a, b))
+            alive = self._colviews()[2]
+            for d in out:
+                alive[d] = True
         elif k:  # a few: dart by dart through memoryviews
             out = popped + list(range(a, b))
             for row in self._rows_mv():

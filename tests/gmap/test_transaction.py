@@ -16,6 +16,7 @@ from gmaprewrite.data.paper import BLUE, RED, Point
 from gmaprewrite.gmap.build import grid_quads, polygon
 from gmaprewrite.gmap.transaction import Journal, Transaction, TransactionError
 
+from .._faults import pristine_above_high_water
 from ..engine._kit import same_snapshot, snapshot
 
 
@@ -235,3 +236,24 @@ def test_layout_generation_moves_whenever_an_array_is_replaced(ops, undo):
             tx.undo()
     step()
     assert cell[0] != seen[0][0] or _arrays(M) == seen[0][1]
+
+
+@settings(max_examples=60)
+@given(ops=OPS, end=st.sampled_from(["keep", "rollback", "undo"]))
+def test_slots_above_the_high_water_mark_stay_pristine(ops, end):
+    M = base()
+    M.reserve(200)
+    tx = M.transaction()
+    try:
+        for op, r in ops:
+            run_ops(M, [(op, r)])
+            assert pristine_above_high_water(M)
+        if end == "rollback":
+            raise KeyboardInterrupt
+    except KeyboardInterrupt:
+        tx.rollback()
+    else:
+        tx.commit()
+        if end == "undo":
+            tx.undo()
+    assert pristine_above_high_water(M)
