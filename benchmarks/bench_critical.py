@@ -7,7 +7,8 @@ For every unordered pair of rules of the file (or of ``--names``) it enumerates 
 2-G-map of at most N darts around the larger pattern (``--max-darts``; by default
 ``max(|L1|, |L2|) + margin`` per pair) and applies both rules literally
 (:func:`gmaprewrite.checks.critical_pairs.critical_pairs`).  Each pair is timed best of
-R; the table prints the number of critical pairs by outcome, how many are essential
+R in CPU time (``--method both``: the literal and the fast method timed in one run and
+their pairs compared); the table prints the number of critical pairs by outcome, how many are essential
 (:func:`~gmaprewrite.checks.critical_pairs.essential_pairs`, with the time the reduction
 took) and the time, then the total.  ``os.getloadavg()`` is printed before and after: the machine is shared, and a
 loaded machine makes every row slower.  ``--matrix`` also prints the conflict matrix.
@@ -102,6 +103,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-darts", type=int, default=None, help="bound on the witness maps")
     ap.add_argument("--margin", type=int, default=0, help="darts beyond the larger pattern")
     ap.add_argument("--repeat", type=int, default=1, help="best of R runs per pair")
+    ap.add_argument(
+        "--method",
+        default="fast",
+        choices=["fast", "literal", "both"],
+        help="critical_pairs' method; 'both' times the two in one run (CPU, the results compared)",
+    )
     ap.add_argument("--matrix", action="store_true", help="print the conflict matrix too")
     ap.add_argument(
         "--batch",
@@ -132,10 +139,28 @@ def main(argv: list[str] | None = None) -> int:
         for b in names[i:]:
             best = float("inf")
             cps: list = []
-            for _ in range(args.repeat):
-                t = time.perf_counter()
-                cps = critical_pairs(lib[a], lib[b], args.max_darts, margin=args.margin)
-                best = min(best, time.perf_counter() - t)
+            methods = ["literal", "fast"] if args.method == "both" else [args.method]
+            per: dict[str, float] = {}
+            got: dict[str, list] = {}
+            for method in methods:
+                per[method] = float("inf")
+                for _ in range(args.repeat):
+                    t = time.process_time()
+                    cps = critical_pairs(
+                        lib[a], lib[b], args.max_darts, margin=args.margin, method=method
+                    )
+                    per[method] = min(per[method], time.process_time() - t)
+                got[method] = cps
+            best = per[methods[-1]]
+            if args.method == "both":
+                same = [(f.first.node_map, f.second.node_map, f.clauses) for f in got["fast"]] == [
+                    (g.first.node_map, g.second.node_map, g.clauses) for g in got["literal"]
+                ]
+                print(
+                    f"  literal {per['literal']:.2f} s, fast {per['fast']:.2f} s CPU, "
+                    f"same pairs: {same}, load {os.getloadavg()[0]:.1f}",
+                    flush=True,
+                )
             total += best
             pairs[(a, b)] = tuple(cps)
             n = args.max_darts or max(len(lib[a].L.nodes), len(lib[b].L.nodes)) + args.margin

@@ -94,6 +94,7 @@ __all__ = [
     "label_map",
     "orbit_closed",
     "overlap_graph",
+    "overlap_key",
     "restriction",
 ]
 
@@ -155,7 +156,11 @@ def _footprint(st: SchemeStep) -> set[Dart]:
 
 
 def overlap_graph(
-    first: SchemeStep, second: SchemeStep, embeddings: Iterable[str] | None = None
+    first: SchemeStep,
+    second: SchemeStep,
+    embeddings: Iterable[str] | None = None,
+    *,
+    orbit_ids: Callable[[str], Mapping[Dart, int]] | None = None,
 ) -> Graph:
     """The overlap of two applications on one map: the jointly surjective image of the
     two kernel patterns (darts and α-links), each dart labelled with the kernel nodes
@@ -163,7 +168,8 @@ def overlap_graph(
     (default: all of the map's), an arc ``("≡", name)`` from each dart of the first
     pattern to each other dart of the second in the same orbit of the map — what the
     two extensions share (Def 10).  The orbits inside one pattern are context: they
-    do not make two critical pairs different.
+    do not make two critical pairs different.  *orbit_ids* (``name ↦ {dart: orbit
+    number}`` of the map, for the fast path) replaces computing each dart's orbit.
 
     Examples
     --------
@@ -194,9 +200,11 @@ def overlap_graph(
     names = [e.name for e in first.G.embeddings] if embeddings is None else list(embeddings)
     for name in names:
         emb = first.G.embedding(name)
-        classes = {}
+        classes: dict[Any, list[Dart]] = {}
+        ids = orbit_ids(name) if orbit_ids is not None else None
         for d in darts:
-            classes.setdefault(min(map(repr, first.G.orbit(d, emb.orbit))), []).append(d)
+            key = ids[d] if ids is not None else min(map(repr, first.G.orbit(d, emb.orbit)))
+            classes.setdefault(key, []).append(d)
         for cls in classes.values():
             for u in cls:
                 for v in cls:
@@ -335,6 +343,33 @@ def _nm(m: Mapping[Hashable, Dart]) -> str:
     return "{" + ", ".join(f"{_fmt(k)}↦{_fmt(v)}" for k, v in m.items()) + "}"
 
 
+def overlap_key(ov: Graph) -> tuple | None:
+    """A key equal for two overlaps exactly when they are isomorphic, or ``None``.
+
+    Every dart of an overlap carries kernel nodes of L1 or L2, and a kernel node sits on
+    one dart, so no two darts have the same label and an isomorphism must send each dart
+    to the dart with the same label: the overlaps are isomorphic iff they have the same
+    labels and the same multiset of arcs ``(label of source, label of target, arc
+    label)``.  ``None`` when two darts share a label (then only a search decides).
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> t = load_library()["translate_vertex"]
+    >>> a, b = critical_pairs(t, t, 2)
+    >>> overlap_key(a.overlap) == overlap_key(a.overlap), overlap_key(a.overlap) == overlap_key(b.overlap)
+    (True, False)
+    """
+    labels = ov.node_labels
+    if len(set(labels.values())) != len(labels):
+        return None
+    arcs: dict[tuple, int] = {}
+    for _e, s, t, lab in ov.arc_items():
+        k = (labels[s], labels[t], lab)
+        arcs[k] = arcs.get(k, 0) + 1
+    return (frozenset(labels.values()), frozenset(arcs.items()))
+
+
 def _bucket(ov: Graph) -> tuple:
     return (len(ov.nodes), len(ov.arcs), tuple(sorted(map(repr, ov.node_labels.values()))))
 
@@ -362,6 +397,7 @@ def critical_pairs(
     margin: int = 2,
     progress: Callable[[int], None] | None = None,
     essential: bool = False,
+    method: str = "fast",
 ) -> list[CriticalPair]:
     """The critical pairs of *s1* and *s2* on maps of at most *max_darts* darts (module
     docstring), one per isomorphism class of overlap, each with its smallest witness
@@ -383,6 +419,11 @@ def critical_pairs(
         The map's embeddings (default: those of both schemes).
     progress
         Called with the number of maps done, every 100 maps.
+    method
+        ``"literal"`` (the reference: each overlap compared by an isomorphism search
+        with those found, each dart's orbit computed) or ``"fast"`` (default: overlaps
+        keyed by :func:`overlap_key`, orbit numbers computed once per map); the same
+        pairs with the same witnesses (property-tested).
 
     Raises
     ------
@@ -396,6 +437,8 @@ def critical_pairs(
     >>> [cp.outcome for cp in critical_pairs(lib["red_face"], lib["red_face"], 2)]
     ['commute', 'commute']
     """
+    if method not in ("fast", "literal"):
+        raise GmapRewriteError(f"method {method!r}: choose 'fast' or 'literal'")
     if s1.dimension != s2.dimension:
         raise GmapRewriteError(
             f"{s1.name!r} is a rule of dimension {s1.dimension} and {s2.name!r} of "
@@ -406,7 +449,7 @@ def critical_pairs(
     modes = tuple(labellings)
     if len(s2.L.nodes) > len(s1.L.nodes):
         # enumerate around the larger pattern (fewer maps); report in the caller's order
-        out = _critical_pairs(s2, s1, N, params, modes, embs, progress)
+        out = _critical_pairs(s2, s1, N, params, modes, embs, progress, method)
         out = [
             CriticalPair(
                 cp.second,
@@ -418,7 +461,7 @@ def critical_pairs(
             for cp in out
         ]
     else:
-        out = _critical_pairs(s1, s2, N, params, modes, embs, progress)
+        out = _critical_pairs(s1, s2, N, params, modes, embs, progress, method)
     out.sort(key=lambda cp: (cp.kind != "kernel overlap", len(cp.witness.graph.nodes), cp.clauses))
     return essential_pairs(out) if essential else out
 
@@ -529,10 +572,13 @@ def _critical_pairs(
     modes: tuple[str, ...],
     embs: tuple[Embedding, ...],
     progress: Callable[[int], None] | None,
+    method: str = "fast",
 ) -> list[CriticalPair]:
+    fast = method == "fast"
     n = s1.dimension
     p1, p2 = _params(s1, params), _params(s2, params)
     found: dict[tuple, list[CriticalPair]] = {}
+    keyed: dict[tuple, tuple[tuple, int]] = {}  # fast path: overlap key → (bucket, index)
     ident = {x: x for x in s1.L.nodes}
     for count, G0 in enumerate(completions(s1.L.unlabelled(), n, N), 1):
         if progress is not None and count % 100 == 0:
@@ -556,19 +602,38 @@ def _critical_pairs(
                         continue
                     if fx & _footprint(y):
                         ys.append(y)  # otherwise nothing in common: independent
+            ids_cache: dict[str, dict[Dart, int]] = {}
+
+            def ids(name: str, G: GMapGraph = G, cache: dict = ids_cache) -> dict[Dart, int]:
+                if name not in cache:
+                    emb = G.embedding(name)
+                    cache[name] = {
+                        d: k for k, c in enumerate(orbit_classes(G.graph, emb.orbit)) for d in c
+                    }
+                return cache[name]
+
             for y in ys:
                 assert x is not None
                 viol = independence_violations(x, y)
                 if not viol:
                     continue
-                ov = overlap_graph(x, y, _relevant(G, viol))
-                bucket = found.setdefault(_bucket(ov), [])
-                for j, cp in enumerate(bucket):
-                    if is_isomorphic(cp.overlap, ov):
-                        if len(G.graph.nodes) < len(cp.witness.graph.nodes):
-                            bucket[j] = CriticalPair(x, y, tuple(viol), ov, mode)
-                        break
+                ov = overlap_graph(x, y, _relevant(G, viol), orbit_ids=ids if fast else None)
+                bkey = _bucket(ov)
+                bucket = found.setdefault(bkey, [])
+                key = overlap_key(ov) if fast else None
+                if key is not None:
+                    hit = keyed.get(key)
+                    j = hit[1] if hit is not None else None
                 else:
+                    j = next(
+                        (j for j, cp in enumerate(bucket) if is_isomorphic(cp.overlap, ov)), None
+                    )
+                if j is not None:
+                    if len(G.graph.nodes) < len(bucket[j].witness.graph.nodes):
+                        bucket[j] = CriticalPair(x, y, tuple(viol), ov, mode)
+                else:
+                    if key is not None:
+                        keyed[key] = (bkey, len(bucket))
                     bucket.append(CriticalPair(x, y, tuple(viol), ov, mode))
             if not refused and k == 0:
                 break  # every application exists with generic values: other labellings only add equations

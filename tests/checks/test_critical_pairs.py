@@ -197,3 +197,43 @@ def test_dimension_mismatch_is_refused():
     s2 = load_library()["red_face"]
     with pytest.raises(GmapRewriteError, match="dimension"):
         critical_pairs(s2, next(iter(s3.values())), 3)
+
+
+CHEAP = [
+    "translate_vertex",
+    "red_face",
+    "propagate_color",
+    "fold_edge",
+    "sew_edges",
+    "face_stretch",
+]
+
+
+def _same_result(fast, lit):
+    assert len(fast) == len(lit)
+    for f, g in zip(fast, lit):
+        assert (f.first.name, f.second.name) == (g.first.name, g.second.name)
+        assert f.first.node_map == g.first.node_map and f.second.node_map == g.second.node_map
+        assert f.witness.graph == g.witness.graph and f.labelling == g.labelling
+        assert f.clauses == g.clauses and f.kind == g.kind
+        assert is_isomorphic(f.overlap, g.overlap)
+
+
+@given(st.sampled_from(CHEAP), st.sampled_from(CHEAP), st.integers(1, 4))
+def test_fast_path_equals_the_literal_enumeration(a, b, bound):
+    """The fast path (overlap keys, orbit numbers per map) gives the pairs of the literal
+    one (isomorphism search, orbits per dart): same witnesses, matches, reasons."""
+    lib = load_library()
+    fast = critical_pairs(lib[a], lib[b], bound)
+    lit = critical_pairs(lib[a], lib[b], bound, method="literal")
+    _same_result(fast, lit)
+
+
+def test_fast_path_equals_the_literal_one_on_larger_patterns():
+    lib = load_library()
+    for a, b, n in [("red_face", "remove_edge", 8), ("remove_edge", "remove_edge", 8)]:
+        fast = critical_pairs(lib[a], lib[b], n)
+        assert fast
+        _same_result(fast, critical_pairs(lib[a], lib[b], n, method="literal"))
+    with pytest.raises(GmapRewriteError, match="method"):
+        critical_pairs(lib["red_face"], lib["red_face"], 2, method="quick")
