@@ -9,10 +9,12 @@ four mutations of :mod:`tests.fuzz.harness`: byte flips, truncation, duplicated 
 deleted / swapped lines, huge numbers, Unicode digits, deep nesting, non-finite values,
 binary garbage, long lines), runs the command line in-process on each (``info`` for
 objects, ``check`` for rule files — "read" —, or ``apply`` / ``draw``, drawn per case by
-``--commands``) under a 10 s alarm, and prints one table: per format,
-the number of cases and how many ended with exit 0 (read, valid), 1 (read, a condition
-violated), 2 (refused, with a located message), 3 (internal error), hang (> 10 s), and
-ill-typed values accepted; then the slowest cases.  Every case that breaks a property
+``--commands``) under a 10 s CPU-time alarm (and a 120 s wall-clock one, for a case that
+blocks), and prints one table: per format, the number of cases and how many ended with
+exit 0 (read, valid), 1 (read, a condition violated), 2 (refused, with a located
+message), 3 (internal error), hang (> 10 s of CPU), ill-typed values accepted, and
+how many took more than 10 s of wall time (waiting for a loaded CPU, not a property);
+then the slowest cases by CPU time, with their wall time.  Every case that breaks a property
 (exit 3, a hang, an ill-typed value accepted, exit ≥ 4) is written to ``--keep``
 (``<format>-<hash><ext>``, with a ``.txt`` saying how it was made and what happened),
 where ``tests/fuzz/test_fuzz.py`` replays it; a case above 50 kB is kept as its ``.txt``
@@ -37,6 +39,7 @@ sys.path.insert(0, str(ROOT))
 
 from tests.fuzz.harness import (  # noqa: E402
     COMMANDS,
+    HANG_SECONDS,
     MUTATORS,
     from_recipe,
     mutate,
@@ -60,7 +63,8 @@ def replay(paths: list[Path]) -> int:
             bad += out.bad is not None
             print(
                 f"{p.name}: {len(case)} bytes, {command or 'read'}, exit {out.code}, "
-                f"{out.seconds:.2f} s, load {os.getloadavg()[0]:.1f}: {out.bad or 'fine'} "
+                f"{out.cpu:.2f} s CPU ({out.seconds:.2f} s wall), load {os.getloadavg()[0]:.1f}: "
+                f"{out.bad or 'fine'} "
                 f"({out.message[:160]})",
                 flush=True,
             )
@@ -98,7 +102,9 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands
             if out.ill_typed:
                 c["ill-typed"] += 1
             c[command] += 1
-            slow.append((out.seconds, ext, name, out.code))
+            if out.seconds > HANG_SECONDS:
+                c["wall > 10 s"] += 1
+            slow.append((out.cpu, out.seconds, ext, name, out.code))
             slow = sorted(slow, reverse=True)[:8]
             if out.bad:
                 found += 1
@@ -124,7 +130,7 @@ def report(counts, slow, found, keep, t_start, seed, formats, *, final: bool) ->
     elapsed = time.monotonic() - t_start
     load = os.getloadavg()[0]
     cols = ["cases", "read", "apply", "draw", "exit 0", "exit 1", "exit 2", "exit 3", "hang"]
-    cols.append("ill-typed")
+    cols += ["ill-typed", "wall > 10 s"]
     print(
         f"fuzz campaign{'' if final else ' (running)'}: {elapsed / 60:.1f} min, seed {seed}, "
         f"load average {load:.1f} on {os.cpu_count()} cores"
@@ -139,8 +145,10 @@ def report(counts, slow, found, keep, t_start, seed, formats, *, final: bool) ->
     print("| all | " + " | ".join(str(total[c]) for c in cols) + " |")
     print()
     print(
-        "slowest cases: "
-        + ", ".join(f"{ext} from {n} {s:.2f} s (exit {c})" for s, ext, n, c in slow)
+        "slowest cases (CPU time, wall): "
+        + ", ".join(
+            f"{ext} from {n} {s:.2f} s ({w:.2f} s) (exit {c})" for s, w, ext, n, c in slow
+        )
     )
     print(f"crashers kept: {found} (in {keep})", flush=True)
 

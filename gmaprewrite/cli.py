@@ -628,10 +628,10 @@ def _cmd_verify(args: argparse.Namespace) -> int:
             f"--max-darts {args.max_darts}: the bound on the darts of the maps must be a "
             "positive integer, e.g. --max-darts 16"
         )
-    if args.timeout is not None and not args.timeout > 0:
-        raise CommandError(
-            f"--timeout {args.timeout:g}: give a positive number of seconds per rule "
-            "(omit --timeout for the default of 60 s)"
+    if args.timeout is not None and not 0 < args.timeout <= VERIFY_MAX_TIMEOUT:
+        raise CommandError(  # inf or 1e308 overflowed the process pool's wait (exit 3)
+            f"--timeout {args.timeout:g}: give a positive number of seconds per rule, at most "
+            f"{VERIFY_MAX_TIMEOUT:g} (omit --timeout for the default of 60 s)"
         )
     rules, where, orbit = load_any_rules_arg(args.rules)
     chosen = [pick_rule(rules, args.rule, where)] if args.rule else list(rules.values())
@@ -729,6 +729,8 @@ def _verify_on_dask(args: argparse.Namespace, chosen: Sequence[Any], orbit: bool
 
 #: ``verify``'s time-out per rule when ``--timeout`` is not given (seconds).
 VERIFY_TIMEOUT = 60.0
+#: the largest ``--timeout`` (seconds, about 11 days): the OS waits at most 2³¹ ms.
+VERIFY_MAX_TIMEOUT = 1e6
 
 
 def _refuse_memory(args: argparse.Namespace, chosen: Sequence[Any], orbit: bool) -> None:

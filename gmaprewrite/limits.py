@@ -57,6 +57,7 @@ ValueError: '1e50000000': exponent 50000000 is above the limit 1000 (gmaprewrite
 
 from __future__ import annotations
 
+import argparse
 import math
 import os
 import re
@@ -274,6 +275,27 @@ CLI_MAX_MEMORY_MB = 4096
 CLI_MAX_FILE_MB = 256
 
 
+def _count_argument(text: str) -> int:
+    """A command-line limit: a natural number in ASCII digits (a negative limit would
+    refuse every file with a puzzling message).
+
+    Examples
+    --------
+    >>> _count_argument("12")
+    12
+    >>> _count_argument("-5")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: '-5' is not a natural number (ASCII digits, e.g. 1000)
+    """
+    n = natural(text.strip())
+    if n is None:
+        raise argparse.ArgumentTypeError(
+            f"{clip(text)!r} is not a natural number (ASCII digits, e.g. 1000)"
+        )
+    return n
+
+
 def add_arguments(parser: Any) -> None:
     """Add ``--max-darts``, ``--max-memory``, ``--max-file-size`` and
     ``--allow-nonfinite`` to an :mod:`argparse` parser (the commands of
@@ -294,7 +316,7 @@ def add_arguments(parser: Any) -> None:
     parser.add_argument(
         "--max-darts",
         dest="limit_max_darts",
-        type=int,
+        type=_count_argument,
         default=CLI_MAX_DARTS,
         metavar="N",
         help=f"refuse object files declaring more than N darts (default {CLI_MAX_DARTS})",
@@ -302,7 +324,7 @@ def add_arguments(parser: Any) -> None:
     parser.add_argument(
         "--max-memory",
         dest="limit_max_memory",
-        type=int,
+        type=_count_argument,
         default=CLI_MAX_MEMORY_MB,
         metavar="MB",
         help="refuse object files whose map would take more than MB megabytes "
@@ -330,7 +352,7 @@ def add_file_size_argument(parser: Any) -> None:
     parser.add_argument(
         "--max-file-size",
         dest="limit_max_file_mb",
-        type=int,
+        type=_count_argument,
         default=CLI_MAX_FILE_MB,
         metavar="MB",
         help="refuse input files of more than MB megabytes, before reading them "

@@ -387,3 +387,23 @@ def test_non_utf8_file_names_and_ascii_terminals(tmp_path):
             assert out.stdout.startswith(b"\\udcff\\udcfe.gmap: 2-G-map"), out.stdout[:80]
         if out.returncode == 2:
             assert "\\udcff\\udce9.gmap: no such file" in err, err
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["info", "--max-darts", "-5", "example:two_faces"], "'-5' is not a natural number"),
+        (["info", "--max-memory", "²", "example:two_faces"], "'²' is not a natural number"),
+        (["check", "--max-file-size", "-1", "paper.rules"], "'-1' is not a natural number"),
+        (["verify", "paper.rules", "red_face", "--max-darts", "4", "--timeout", "inf"], "at most"),
+        (["verify", "paper.rules", "red_face", "--max-darts", "4", "--timeout", "1e308"], "at most"),
+    ],
+)
+def test_odd_limits_on_the_command_line_are_usage_errors(argv, words, capsys):
+    """Negative limits refused every file with a puzzling message ("above the limit of
+    -5 darts"); ``verify --timeout inf`` overflowed the process pool's wait (exit 3)."""
+    from gmaprewrite.cli import main
+
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert words in err and "internal error" not in err, err

@@ -10,7 +10,10 @@ exact sort that :func:`gmaprewrite.gmap.codecs.sort_problem` refuses, or a rule 
 non-finite constant).  The properties of the issue are:
 
 - exit 3 ("internal error") is never reachable from file contents;
-- no case runs longer than :data:`HANG_SECONDS`;
+- no case runs longer than :data:`HANG_SECONDS` of CPU time (the work done, whatever
+  the machine's load: a campaign shares two cores with other jobs at ``nice 19``, where
+  a 0.3 s case can wait 10 s of wall time for the CPU); a case blocked for
+  :data:`WALL_SECONDS` of wall time is a hang too;
 - no ill-typed value is silently accepted.
 
 Mutations (:data:`MUTATORS`) act on the bytes of a valid seed: byte flips, truncation,
@@ -34,6 +37,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 HANG_SECONDS = 10.0
+#: wall-clock bound of one case (a case that blocks, e.g. on a pipe, uses no CPU)
+WALL_SECONDS = 120.0
 
 #: the formats, with the command the fuzzer runs on their files
 COMMANDS = {
@@ -47,8 +52,9 @@ COMMANDS = {
 
 
 class Hang(BaseException):
-    """Raised by the alarm: a case ran longer than :data:`HANG_SECONDS` (a
-    ``BaseException``, so the command line's ``except Exception`` does not eat it)."""
+    """Raised by the alarms: a case used more than :data:`HANG_SECONDS` of CPU time or
+    :data:`WALL_SECONDS` of wall time (a ``BaseException``, so the command line's
+    ``except Exception`` does not eat it)."""
 
 
 # -- seeds ---------------------------------------------------------------------------------------
@@ -319,41 +325,50 @@ def from_recipe(line: str) -> tuple[str, bytes, str | None]:
 
 @dataclass
 class Outcome:
-    """What the command line did with one case."""
+    """What the command line did with one case (``seconds`` of wall time, ``cpu``
+    seconds of CPU time)."""
 
     code: int
     seconds: float
     message: str
     ill_typed: str | None = None
+    cpu: float = 0.0
 
     @property
     def bad(self) -> str | None:
         """Why this outcome breaks a property of the issue, or ``None``."""
         if self.code == -1:
-            return f"hang (> {HANG_SECONDS:g} s)"
+            return f"hang (> {HANG_SECONDS:g} s CPU or {WALL_SECONDS:g} s wall)"
         if self.code == 3:
             return f"internal error: {self.message}"
         if self.code not in (0, 1, 2):
             return f"exit {self.code}: {self.message}"
         if self.ill_typed:
             return f"ill-typed value accepted: {self.ill_typed}"
-        if self.seconds > HANG_SECONDS:
-            return f"slow ({self.seconds:.1f} s)"
+        if self.cpu > HANG_SECONDS:
+            return f"slow ({self.cpu:.1f} s CPU)"
         return None
 
 
 @contextlib.contextmanager
-def _alarm(seconds: float):
+def _alarm(cpu: float, wall: float):
+    """Raise :class:`Hang` after *cpu* seconds of the process's CPU time (SIGPROF) or
+    *wall* seconds (SIGALRM)."""
+
     def on_alarm(signum, frame):  # pragma: no cover - only on a hang
         raise Hang()
 
-    old = signal.signal(signal.SIGALRM, on_alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    old_prof = signal.signal(signal.SIGPROF, on_alarm)
+    old_alrm = signal.signal(signal.SIGALRM, on_alarm)
+    signal.setitimer(signal.ITIMER_PROF, cpu)
+    signal.setitimer(signal.ITIMER_REAL, wall)
     try:
         yield
     finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
         signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+        signal.signal(signal.SIGPROF, old_prof)
+        signal.signal(signal.SIGALRM, old_alrm)
 
 
 def _ill_typed_map(path: Path) -> str | None:
@@ -466,20 +481,20 @@ def run_case(
     path = folder / f"{name}{ext}"
     path.write_bytes(data)
     err = io.StringIO()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         with (
-            _alarm(HANG_SECONDS),
+            _alarm(HANG_SECONDS, WALL_SECONDS),
             contextlib.redirect_stderr(err),
             contextlib.redirect_stdout(io.StringIO()),
         ):
             code = main(argv_for(ext, path, command))
     except Hang:
-        return Outcome(-1, time.perf_counter() - t0, "hang")
-    seconds = time.perf_counter() - t0
+        return Outcome(-1, time.perf_counter() - t0, "hang", cpu=time.process_time() - c0)
+    seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     text = err.getvalue().strip()
     message = text.splitlines()[0][:300] if text else ""
     ill = None
     if code in (0, 1) and (command or COMMANDS[ext]) in ("info", "check"):
         ill = _ill_typed_rules(path) if ext in (".rules", ".orules") else _ill_typed_map(path)
-    return Outcome(code, seconds, message, ill)
+    return Outcome(code, seconds, message, ill, cpu)

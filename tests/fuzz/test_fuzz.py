@@ -4,7 +4,7 @@ Per format, Hypothesis mutates the valid seed files of :mod:`tests.fuzz.harness`
 three mutations: byte flips, truncation, duplicated / deleted / swapped lines, huge
 numbers, Unicode digits, deep nesting, non-finite values, binary garbage, long lines)
 and runs ``info`` (objects) or ``check`` (rule files) on the result, asserting the
-properties of the issue: never exit 3, never a hang (> 10 s), never an ill-typed value
+properties of the issue: never exit 3, never a hang (> 10 s of CPU time), never an ill-typed value
 accepted silently.  Bounded for CI: :data:`EXAMPLES` cases per format under the
 derandomised ``ci`` profile (about 30 s in all on two loaded cores); the longer campaign
 is ``benchmarks/fuzz.py``, whose crashers are kept in ``tests/fuzz/regressions`` and
