@@ -42,6 +42,19 @@ from gmaprewrite.gmap.store import GMap
 from gmaprewrite.schemes.library import load_library
 
 LIB = load_library()
+
+CLOCK = time.process_time
+"""The clock of every timing: CPU time of this process (the machine is shared, and CPU
+time does not count the time other processes hold the cores); ``use_clock("wall")``
+switches to ``time.perf_counter``."""
+
+
+def use_clock(name: str) -> str:
+    """Time with ``"cpu"`` (``time.process_time``, the default) or ``"wall"``
+    (``time.perf_counter``); a label for the table headers."""
+    global CLOCK
+    CLOCK = time.perf_counter if name == "wall" else time.process_time
+    return "wall-clock time" if name == "wall" else "CPU time"
 FLOAT_COLOURS = [Color(1.0, 1.0, 0.0), Color(0.0, 0.0, 1.0), Color(0.25, 0.5, 0.75)]
 
 
@@ -116,10 +129,10 @@ def chunked(fn: Callable[[int], object], items: list) -> float:
     size = max(10, min(CHUNK, len(items) // 5))
     for a in range(0, max(1, len(items) - size + 1), size):
         part = items[a : a + size]
-        t = time.perf_counter()
+        t = CLOCK()
         for h in part:
             fn(h)
-        best = min(best, (time.perf_counter() - t) / len(part))
+        best = min(best, (CLOCK() - t) / len(part))
     return best
 
 
@@ -182,33 +195,33 @@ def whole_map(sizes: list[int], repeat: int = 3) -> dict[str, dict[int, tuple[fl
     def translate(n):
         M, _ = paper_grid(n)
         eng = Engine(M, history=0)
-        t = time.perf_counter()
+        t = CLOCK()
         r = apply_batch(
             eng, LIB["translate_vertex"], M.representatives("<1 2>"), {"v": Vector(0.5, 0.25)}
         )
-        return len(M), time.perf_counter() - t, r
+        return len(M), CLOCK() - t, r
 
     def recolour(n):
         M, _ = paper_grid(n, exact_colours=True)
         eng = Engine(M, history=0)
-        t = time.perf_counter()
+        t = CLOCK()
         r = apply_batch(eng, LIB["red_face"], M.representatives("<0 1>"))
-        return len(M), time.perf_counter() - t, r
+        return len(M), CLOCK() - t, r
 
     def springs(n):
         M = spring_grid(n)
         eng = Engine(M, history=0)
-        t = time.perf_counter()
+        t = CLOCK()
         r = apply_batch(eng, LIB["stretch_spring"], M.representatives("<0 2>"))
-        return len(M), time.perf_counter() - t, r
+        return len(M), CLOCK() - t, r
 
     def triangulate(n):
         M, _ = paper_grid(n)
         eng = Engine(M, history=0)
         N = len(M)
-        t = time.perf_counter()
+        t = CLOCK()
         r = apply_batch(eng, LIB["triangulate_4"], M.representatives("<0 1>"), mode="simultaneous")
-        return N, time.perf_counter() - t, r
+        return N, CLOCK() - t, r
 
     def remove_marked(n):
         M, w = paper_grid(n)
@@ -216,9 +229,9 @@ def whole_map(sizes: list[int], repeat: int = 3) -> dict[str, dict[int, tuple[fl
         N = len(M)
         xs = np.arange(w * w) % w
         marked = 8 * np.flatnonzero((xs % 2 == 0) & (xs < w - 1)) + 1
-        t = time.perf_counter()
+        t = CLOCK()
         r = apply_batch(eng, LIB["remove_edge"], marked)
-        return N, time.perf_counter() - t, r
+        return N, CLOCK() - t, r
 
     ops = {
         "translate every vertex": translate,
@@ -245,7 +258,7 @@ def per_match_rate(n: int) -> float:
     """darts/s of 'translate every vertex' through the per-match path (for comparison)."""
     M, _ = paper_grid(n)
     eng = Engine(M, history=0)
-    t = time.perf_counter()
+    t = CLOCK()
     apply_batch(
         eng,
         LIB["translate_vertex"],
@@ -253,7 +266,7 @@ def per_match_rate(n: int) -> float:
         {"v": Vector(0.5, 0.25)},
         vectorise=False,
     )
-    return len(M) / (time.perf_counter() - t)
+    return len(M) / (CLOCK() - t)
 
 
 # -- the peer-equivalent workloads ---------------------------------------------------------------------------
@@ -281,11 +294,11 @@ def translate_component(n: int, repeat: int = 3) -> tuple[int, float]:
         M = grid_quads(w, w)
         N = len(M)
         eng = Engine(M, history=0)
-        t = time.perf_counter()
+        t = CLOCK()
         apply_batch(
             eng, LIB["translate_vertex"], M.representatives("<1 2>"), {"v": Vector(0.5, 0.25)}
         )
-        best = min(best, time.perf_counter() - t)
+        best = min(best, CLOCK() - t)
     return N, best
 
 
@@ -299,10 +312,10 @@ def subdivide_cycle(n: int, k: int, repeat: int = 3) -> float:
         M = polygon(n)
         eng = Engine(M, history=0)
         eng.bind(rule)
-        t = time.perf_counter()
+        t = CLOCK()
         for j in range(k):
             eng.apply(rule, 2 * j, P)
-        return (time.perf_counter() - t) / k
+        return (CLOCK() - t) / k
 
     return best_of(repeat, once) * 1e6
 
@@ -318,9 +331,9 @@ def subdivide_cycle_batch(n: int, k: int, repeat: int = 3) -> tuple[float, bool]
         eng = Engine(M, history=0)
         eng.bind(rule)
         hooks = np.arange(k) * 2
-        t = time.perf_counter()
+        t = CLOCK()
         r = apply_batch(eng, rule, hooks, P)
-        best = min(best, (time.perf_counter() - t) / k)
+        best = min(best, (CLOCK() - t) / k)
         vec = r.vectorised
     return best * 1e6, vec
 

@@ -23,7 +23,10 @@ Tables printed:
    time goes (cProfile).
 
 Every table says the machine load (``os.getloadavg()``) when it was measured; every
-time is the best of R runs (``--repeat``).
+time is the best of R runs (``--repeat``).  Times are CPU time of the timing process
+(``time.process_time``, on the peers' side too) unless ``--clock wall``: the machine is
+shared, and CPU time does not count the time other processes hold the cores (wall-clock
+minima still do, a little).
 
 A peer that cannot be installed is reported with the reason and skipped.
 """
@@ -83,9 +86,9 @@ def apply_all_scaling(widths: list[int], repeat: int) -> list[tuple[int, int, fl
 
             Application.__init__ = spy  # type: ignore[method-assign]
             try:
-                t = time.perf_counter()
+                t = be.CLOCK()
                 r = apply_all(eng, be.LIB["remove_edge"])
-                dt = time.perf_counter() - t
+                dt = be.CLOCK() - t
             finally:
                 Application.__init__ = real  # type: ignore[method-assign]
             if dt < best_t:
@@ -112,9 +115,9 @@ def matcher_scaling(sizes: list[int], repeat: int) -> list[tuple[int, int, float
             gc.collect()
             gc.disable()
             try:
-                t = time.perf_counter()
+                t = be.CLOCK()
                 k = len(find_matches(L, G))
-                best_t = min(best_t, time.perf_counter() - t)
+                best_t = min(best_t, be.CLOCK() - t)
             finally:
                 gc.enable()
         out.append((len(G.nodes) + len(G.arcs), k, best_t))
@@ -125,11 +128,14 @@ def _print(*a: object) -> None:
     print(*a, flush=True)
 
 
+CLOCK_NAME = "cpu"
+
+
 def peer(name: str, task: str, **args):
     import _venv
 
     try:
-        return _venv.run(name, task, **args), None
+        return _venv.run(name, task, clock=CLOCK_NAME, **args), None
     except Exception as exc:  # reported, never fatal
         return None, f"{type(exc).__name__}: {str(exc).strip()[:400]}"
 
@@ -165,7 +171,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-peers", action="store_true", help="skip jerboapy and ReGraph")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--sizes", type=int, nargs="*", default=None)
+    ap.add_argument(
+        "--clock",
+        choices=["cpu", "wall"],
+        default="cpu",
+        help="CPU time (time.process_time, default) or wall-clock time (time.perf_counter)",
+    )
     args = ap.parse_args(argv)
+    global CLOCK_NAME
+    CLOCK_NAME = args.clock
+    clock_label = be.use_clock(args.clock)
     sizes = args.sizes or ([1000, 10_000] if args.quick else [1000, 10_000, 100_000, 1_000_000])
     whole_sizes = [s for s in sizes if s >= 10_000] or sizes
     k_local = 500 if args.quick else 2000
@@ -174,16 +189,19 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.time()
     _print(
         f"gmaprewrite engine benchmarks (Python {sys.version.split()[0]}); best of {args.repeat}; "
-        f"{load()}\n"
+        f"{clock_label} (--clock); {load()}\n"
     )
 
+    at: dict[str, str] = {}  # the load when each table was measured, for the verdicts
     loc = be.local_costs(sizes, k=k_local, repeat=args.repeat)
+    at["local"] = load()
     _print(be.render_local(loc))
-    _print(f"  {load()} best of {args.repeat}")
+    _print(f"  {at['local']} best of {args.repeat}, {clock_label}")
     _print()
     whole = be.whole_map(whole_sizes, repeat=args.repeat)
+    at["whole"] = load()
     _print(be.render_whole(whole))
-    _print(f"  {load()} best of {args.repeat}")
+    _print(f"  {at['whole']} best of {args.repeat}, {clock_label}")
     n_mid = whole_sizes[min(1, len(whole_sizes) - 1)]
     per_match = be.per_match_rate(n_mid)
     vec_rate = whole["translate every vertex"][
@@ -202,7 +220,8 @@ def main(argv: list[str] | None = None) -> int:
     if not args.no_peers:
         got, jb_err = peer("jerboapy", "cut_edges", n=n_face, k=k_cut, repeat=args.repeat)
         jb_cut = got["us_per_application"] if got else None
-    _print(f"Side by side with jerboapy 0.5.396 (C++ core, called from Python) {load()}")
+    at["jerboapy"] = load()
+    _print(f"Side by side with jerboapy 0.5.396 (C++ core, called from Python) {at['jerboapy']}")
     if jb_err:
         _print(f"  jerboapy unavailable: {jb_err}")
     header = f"  {'operation':<52}{'gmaprewrite':>14}{'jerboapy':>14}{'jerboapy/ours':>15}"
@@ -251,13 +270,15 @@ def main(argv: list[str] | None = None) -> int:
         rows.append(("networkx 3, the edits by hand (no rule, no checks)", rg["networkx_us"]))
     for name, us in rows:
         _print(f"  {name:<56}{us:>16.2f}{us / ours_sub:>17.2f}")
-    _print(f"  {load()} best of {args.repeat}")
+    at["regraph"] = load()
+    _print(f"  {at['regraph']} best of {args.repeat}, {clock_label}")
     _print()
 
     # -- scaling (issue 13 item 4) --------------------------------------------------------------------
     widths = [16, 32] if args.quick else [16, 32, 45]
     sc = apply_all_scaling(widths, max(1, min(args.repeat, 2)))
-    _print(f"apply_all(remove_edge), no hooks, until no match is left {load()}")
+    at["apply_all"] = load()
+    _print(f"apply_all(remove_edge), no hooks, until no match is left {at['apply_all']}")
     _print(
         f"  {'darts':>8}{'steps':>8}{'seconds':>10}{'ms/step':>10}{'relabelled':>12}{'µs/relabelled':>15}"
     )
@@ -270,7 +291,8 @@ def main(argv: list[str] | None = None) -> int:
         "  grid: the relabelled darts are the work done; µs per relabelled dart should stay flat)"
     )
     ms = matcher_scaling([1000, 4000] if args.quick else [1000, 4000, 16000], args.repeat)
-    _print(f"find_matches of an α0 pair on a ladder, no hook {load()}")
+    at["matcher"] = load()
+    _print(f"find_matches of an α0 pair on a ladder, no hook {at['matcher']}")
     _print(f"  {'elements':>10}{'matches':>9}{'seconds':>10}{'µs/element':>12}")
     for n, k, t in ms:
         _print(f"  {n:>10}{k:>9}{t:>10.3f}{t / n * 1e6:>12.2f}")
@@ -278,13 +300,13 @@ def main(argv: list[str] | None = None) -> int:
 
     # -- targets ------------------------------------------------------------------------------------------
     big = max(sizes)
-    _print(f"Targets (issue 13) {load()}")
+    _print(f"Targets (issue 13) {load()} best of {args.repeat}, {clock_label}")
     verdicts = []
 
-    def verdict(name: str, value: str, ok: bool | None) -> None:
+    def verdict(name: str, value: str, ok: bool | None, table: str) -> None:
         tag = "—" if ok is None else ("met" if ok else "MISSED")
         verdicts.append((name, ok))
-        _print(f"  {name:<62}{value:>18}  {tag}")
+        _print(f"  {name:<62}{value:>18}  {tag:<7}{at[table]} best of {args.repeat}")
 
     for op in SMALL_RULES:
         big_n = max(loc[op])
@@ -293,6 +315,7 @@ def main(argv: list[str] | None = None) -> int:
             f"{be.LOCAL_OPS[op]} ≤ {TARGET_LOCAL_US:.0f} µs at {big_n:,} darts",
             f"{v:.1f} µs",
             v <= TARGET_LOCAL_US if big >= 1_000_000 else None,
+            "local",
         )
     for op in be.LOCAL_OPS:
         d = loc[op]
@@ -301,6 +324,7 @@ def main(argv: list[str] | None = None) -> int:
             f"{be.LOCAL_OPS[op]}: t({max(d):,})/t({min(d):,}) ≤ {TARGET_FLAT}",
             f"{r:.2f}",
             r <= TARGET_FLAT,
+            "local",
         )
     for op, d in whole.items():
         n = max(d)
@@ -308,6 +332,7 @@ def main(argv: list[str] | None = None) -> int:
             f"{op} ≥ {TARGET_BATCH / 1e6:.0f}M darts/s at {n:,} darts",
             f"{d[n][0] / 1e6:.2f}M/s",
             d[n][0] >= TARGET_BATCH,
+            "whole",
         )
     if rg:
         r = rg["regraph_us"] / ours_batch
@@ -315,29 +340,34 @@ def main(argv: list[str] | None = None) -> int:
             f"≥ {TARGET_REGRAPH:.0f}× faster than ReGraph on the sequence (as a batch)",
             f"{r:.1f}×",
             r >= TARGET_REGRAPH,
+            "regraph",
         )
         verdict(
             "  … one application at a time (information)",
             f"{rg['regraph_us'] / ours_sub:.1f}×",
             None,
+            "regraph",
         )
     if jb_cut:
         verdict(
             "edge cutting faster than jerboapy (jerboapy/ours ≥ 1)",
             f"{jb_cut / ours_cut:.2f}",
             jb_cut >= ours_cut,
+            "jerboapy",
         )
     per_rel = [t / max(rel, 1) for _n, _st, t, rel in sc]
     verdict(
         "apply_all(remove_edge): µs per relabelled dart flat (≤ 1.5×)",
         f"{per_rel[-1] / per_rel[0]:.2f}",
         per_rel[-1] / per_rel[0] <= 1.5,
+        "apply_all",
     )
     per_el = [t / n for n, _k, t in ms]
     verdict(
         "find_matches without a hook: linear (µs/element ≤ 1.5×)",
         f"{per_el[-1] / per_el[0]:.2f}",
         per_el[-1] / per_el[0] <= 1.5,
+        "matcher",
     )
     missed = [n for n, ok in verdicts if ok is False]
     for op in SMALL_RULES:

@@ -23,6 +23,10 @@ import time
 
 from jerboapy import Ebd, Expr3DEbd123, Modeler3D, Rule3D
 
+CLOCK = time.process_time
+"""The clock of every timing: CPU time (``"clock": "wall"`` in the task's arguments:
+``time.perf_counter``), as on gmaprewrite's side."""
+
 
 def polygon(n):
     mod = Modeler3D("bench")
@@ -69,10 +73,10 @@ def cut_edges(n, k, repeat=3):
         rule = cut_edge_rule(pos)
         g.apply(rule, [0])
         for a in range(1, k - 99, 100):  # fastest chunk of 100, as gmaprewrite's side
-            t = time.perf_counter()
+            t = CLOCK()
             for j in range(a, a + 100):
                 g.apply(rule, [2 * j])
-            best = min(best, (time.perf_counter() - t) / 100)
+            best = min(best, (CLOCK() - t) / 100)
         assert len(g) >= 2 * n + 2 * (k - 100)
     return {"us_per_application": best * 1e6, "darts": 2 * n + 2 * k}
 
@@ -123,9 +127,9 @@ def translate_all(w, repeat=3):
         rule.make_leftnode("n0", [0, 1, 2, 3], True)
         rule.make_rightnode("n0", [0, 1, 2, 3], [Expr3DEbd123("pos", moved)])
         rule.compile()
-        t = time.perf_counter()
+        t = CLOCK()
         g.apply(rule, [0])
-        best = min(best, time.perf_counter() - t)
+        best = min(best, CLOCK() - t)
         p = g[0].e(pos)
         assert abs(p[0] - 0.5) < 1e-9, p
     return {"darts": n, "seconds": best}
@@ -133,5 +137,7 @@ def translate_all(w, repeat=3):
 
 if __name__ == "__main__":
     task, args = sys.argv[1], json.loads(sys.argv[2])
+    if args.pop("clock", "cpu") == "wall":
+        CLOCK = time.perf_counter
     fn = {"cut_edges": cut_edges, "translate_all": translate_all}[task]
     print(json.dumps(fn(**args)))

@@ -25,6 +25,10 @@ for _cls in (nx.Graph, nx.DiGraph):
 
 from regraph import NXGraph, Rule  # noqa: E402
 
+CLOCK = time.process_time
+"""The clock of every timing: CPU time (``"clock": "wall"`` in the task's arguments:
+``time.perf_counter``), as on gmaprewrite's side."""
+
 
 def position(i, n):
     return math.cos(2 * math.pi * i / n), math.sin(2 * math.pi * i / n)
@@ -45,7 +49,7 @@ def subdivide(n, k, repeat=3):
         G = NXGraph()
         G.add_nodes_from([(i, dict(zip("xy", position(i, n)))) for i in range(n)])
         G.add_edges_from([(i, (i + 1) % n) for i in range(n)])
-        t = time.perf_counter()
+        t = CLOCK()
         for j in range(k):
             c = G.rewrite(rule, {"a": j, "b": j + 1})["c"]
             pa, pb = G.get_node(j), G.get_node(j + 1)
@@ -56,14 +60,14 @@ def subdivide(n, k, repeat=3):
                     "y": (next(iter(pa["y"])) + next(iter(pb["y"]))) / 2,
                 },
             )
-        best_rg = min(best_rg, (time.perf_counter() - t) / k)
+        best_rg = min(best_rg, (CLOCK() - t) / k)
         assert len(G.nodes()) == n + k
     best_nx = math.inf
     for _ in range(repeat):
         H = nx.DiGraph()
         H.add_nodes_from([(i, dict(zip("xy", position(i, n)))) for i in range(n)])
         H.add_edges_from([(i, (i + 1) % n) for i in range(n)])
-        t = time.perf_counter()
+        t = CLOCK()
         for j in range(k):
             c = ("new", j)
             a, b = H.nodes[j], H.nodes[j + 1]
@@ -71,10 +75,12 @@ def subdivide(n, k, repeat=3):
             H.add_node(c, x=(a["x"] + b["x"]) / 2, y=(a["y"] + b["y"]) / 2)
             H.add_edge(j, c)
             H.add_edge(c, j + 1)
-        best_nx = min(best_nx, (time.perf_counter() - t) / k)
+        best_nx = min(best_nx, (CLOCK() - t) / k)
     return {"regraph_us": best_rg * 1e6, "networkx_us": best_nx * 1e6}
 
 
 if __name__ == "__main__":
     task, args = sys.argv[1], json.loads(sys.argv[2])
+    if args.pop("clock", "cpu") == "wall":
+        CLOCK = time.perf_counter
     print(json.dumps({"subdivide": subdivide}[task](**args)))
