@@ -70,7 +70,7 @@ __all__ = [
     "summarise",
 ]
 
-LABELS = (0, 1, 2)
+LABELS = (0, 1, 2)  # dimension 2; a dimension-n census has the labels 0..n
 Struct = tuple[tuple[int, ...], ...]  # per label, partner of each node (-1: no arc)
 
 
@@ -109,11 +109,17 @@ def involutions(m: int) -> tuple[tuple[int, ...], ...]:
 
 
 @cache
-def structures(m: int) -> tuple[Struct, ...]:
-    """Every arc structure of an m-node graph of dimension 2 (one partial involution
-    per label)."""
+def structures(m: int, dim: int = 2) -> tuple[Struct, ...]:
+    """Every arc structure of an m-node graph of dimension *dim* (one partial
+    involution per label 0..dim).
+
+    Examples
+    --------
+    >>> len(structures(2)), len(structures(2, 3))
+    (125, 625)
+    """
     inv = involutions(m)
-    return tuple(itertools.product(inv, repeat=len(LABELS)))
+    return tuple(itertools.product(inv, repeat=dim + 1))
 
 
 def families(max_nodes: int) -> list[tuple[int, int, int]]:
@@ -154,12 +160,14 @@ def _perms(k: int, m: int) -> list[tuple[int, ...]]:
 
 
 @cache
-def l_orbits(k: int, a: int) -> tuple[tuple[Struct, tuple[tuple[int, ...], ...]], ...]:
+def l_orbits(
+    k: int, a: int, dim: int = 2
+) -> tuple[tuple[Struct, tuple[tuple[int, ...], ...]], ...]:
     """One L per isomorphism class (renaming preserved and removed nodes), with the
     K-parts of its stabiliser (the renamings of K that some automorphism of L induces)."""
     perms = _perms(k, a)
     out = []
-    for s in structures(k + a):
+    for s in structures(k + a, dim):
         images = [_apply(s, p) for p in perms]
         if s == min(images):
             stab = sorted({p[:k] for p, im in zip(perms, images) if im == s})
@@ -167,19 +175,22 @@ def l_orbits(k: int, a: int) -> tuple[tuple[Struct, tuple[tuple[int, ...], ...]]
     return tuple(out)
 
 
-def _r_canonical(k: int, b: int, stab_k: Sequence[tuple[int, ...]]) -> Iterator[Struct]:
+def _r_canonical(
+    k: int, b: int, stab_k: Sequence[tuple[int, ...]], dim: int = 2
+) -> Iterator[Struct]:
     """The R of one L, one per orbit of (stabiliser of L on K) × (renamings of added)."""
     perms = [
         (*sk, *(k + x for x in sb)) for sk in stab_k for sb in itertools.permutations(range(b))
     ]
-    for s in structures(k + b):
+    for s in structures(k + b, dim):
         if all(s <= _apply(s, p) for p in perms):
             yield s
 
 
 def _swap(s: Struct) -> Struct:
-    """Labels 0 and 2 exchanged (a symmetry of 2-G-maps: α0α2 is an involution iff α2α0 is)."""
-    return (s[2], s[1], s[0])
+    """Labels i and n − i exchanged (a symmetry of n-G-maps: αiαj is an involution iff
+    α(n−j)α(n−i) is, for the reversed map; in dimension 2, 0 ↔ 2)."""
+    return tuple(reversed(s))
 
 
 def canonical(k: int, a: int, b: int, L: Struct, R: Struct) -> tuple[Struct, Struct]:
@@ -196,9 +207,9 @@ def canonical(k: int, a: int, b: int, L: Struct, R: Struct) -> tuple[Struct, Str
 
 
 @cache
-def mirrors(k: int, a: int) -> tuple[int, ...]:
-    """For each L of :func:`l_orbits`, the index of its 0↔2 mirror."""
-    orbits = l_orbits(k, a)
+def mirrors(k: int, a: int, dim: int = 2) -> tuple[int, ...]:
+    """For each L of :func:`l_orbits`, the index of its mirror (labels i ↔ dim − i)."""
+    orbits = l_orbits(k, a, dim)
     where = {L: i for i, (L, _s) in enumerate(orbits)}
     perms = _perms(k, a)
     return tuple(where[min(_apply(_swap(L), p) for p in perms)] for L, _s in orbits)
@@ -226,14 +237,26 @@ def encode(k: int, a: int, b: int, L: Struct, R: Struct) -> str:
     return f"{k},{a},{b}|{side(L)}|{side(R)}"
 
 
+def code_dimension(code: str) -> int:
+    """The dimension of a census code (one part per label 0..n on each side).
+
+    Examples
+    --------
+    >>> code_dimension("1,0,0|-1;0;-1|-1;-1;-1"), code_dimension("0,0,0|;;;|;;;")
+    (2, 3)
+    """
+    return code.split("|")[1].count(";")
+
+
 def decode(code: str) -> tuple[int, int, int, Struct, Struct]:
     """The inverse of :func:`encode`."""
     head, ls, rs = code.split("|")
     k, a, b = map(int, head.split(","))
+    n = code_dimension(code)
 
     def side(text: str, m: int) -> Struct:
         if m == 0:
-            return tuple(() for _ in LABELS)
+            return tuple(() for _ in range(n + 1))
         return tuple(tuple(int(x) for x in part.split(",")) for part in text.split(";"))
 
     return k, a, b, side(ls, k + a), side(rs, k + b)
@@ -245,7 +268,7 @@ def _names(k: int, m: int, extra: str) -> list[str]:
 
 def _edges(s: Struct, names: Sequence[str]) -> list[tuple[str, str, int]]:
     return [
-        (names[x], names[y], i) for i, p in zip(LABELS, s) for x, y in enumerate(p) if 0 <= x <= y
+        (names[x], names[y], i) for i, p in enumerate(s) for x, y in enumerate(p) if 0 <= x <= y
     ]
 
 
@@ -286,12 +309,13 @@ def k_variants_agree(code: str) -> bool:
     from gmaprewrite.checks.topological import TopologicalRule
 
     rule = rule_of(code)
+    n = code_dimension(code)
     K = rule.K
     links = [(s, t, lab) for _e, s, t, lab in K.arc_items() if str(s) <= str(t)]
     verdicts = set()
     for keep in itertools.product((False, True), repeat=len(links)):
         Kv = Graph.undirected(list(K.nodes), [e for e, x in zip(links, keep) if x])
-        verdicts.add(not theorem1_violations(TopologicalRule(rule.L, Kv, rule.R), 2))
+        verdicts.add(not theorem1_violations(TopologicalRule(rule.L, Kv, rule.R), n))
     return len(verdicts) == 1
 
 
@@ -331,15 +355,53 @@ def check_rule(code: str, max_darts: int, timeout: float) -> tuple[bool, str, st
     from gmaprewrite.smt import find_counterexample
 
     rule = rule_of(code)
-    vs = theorem1_violations(rule, 2)
+    n = code_dimension(code)
+    vs = theorem1_violations(rule, n)
     v = find_counterexample(
-        rule, max_darts, 2, check="topology", method="bounded", minimise=False, timeout=timeout
+        rule, max_darts, n, check="topology", method="bounded", minimise=False, timeout=timeout
     )
     return (not vs, _clauses(vs), v.kind, getattr(v, "method", ""))
 
 
 #: the group of rules counted, not run, when ``shortcut`` is on
 NEVER = "never applicable: a removed node lacks an arc label in L (counted, not run)"
+#: the groups of rules counted, not run, when ``reduce`` is on: an L that admits no
+#: derivation, every R breaking the adjacent-arcs clause (``static``: decided without
+#: the solver; ``bounded``: the solver found no derivation on any map up to the bound)
+NO_DERIVATION = {
+    "static": "never applicable: L admits no derivation (static), R breaks the adjacent-arcs clause (counted)",
+    "bounded": "solver, no counterexample: L admits no derivation up to the bound, R breaks the adjacent-arcs clause (counted)",
+}
+
+
+def adjacent_arcs_hold(k: int, b: int, L: Struct, R: Struct) -> bool:
+    """Whether R keeps the adjacent-arcs clauses of Thm 1 for preserved and added nodes:
+    each preserved node has an arc of the same labels in L and in R, each added node an
+    arc of every label (the removed-node clause is :func:`applicable_l`).
+
+    When it fails, the checker rejects the rule (its ``preserved node`` / ``added
+    node`` clause reads exactly that), and *every* derivation gives a non-G-map: a
+    preserved node loses its matched i-arc or gets a second one next to its own, an
+    added node lacks an i-arc.  So for one L, the rules breaking it are all
+    inconsistent as soon as one of them derives (applicability depends on L alone:
+    the match is injective and the dangling condition reads L's removed nodes), and
+    all consistent — never applicable — otherwise: :func:`check_family_l` runs the
+    solver on one of them and counts the others (``reduce``).
+
+    Examples
+    --------
+    >>> L = ((-1,), (0,), (-1,))                   # k0 with a 1-loop
+    >>> adjacent_arcs_hold(1, 0, L, ((-1,), (0,), (-1,))), adjacent_arcs_hold(1, 0, L, ((0,), (0,), (-1,)))
+    (True, False)
+    """
+    for p, q in zip(L, R):
+        for v in range(k):
+            if (p[v] >= 0) != (q[v] >= 0):
+                return False
+        for v in range(k, k + b):
+            if q[v] < 0:
+                return False
+    return True
 
 
 def check_family_l(
@@ -351,6 +413,8 @@ def check_family_l(
     timeout: float = 60.0,
     shortcut: bool = True,
     weight: int = 1,
+    dim: int = 2,
+    reduce: bool = False,
 ) -> dict:
     """The census job of family ``(k, a, b)`` and the *index*-th L of
     :func:`l_orbits`: every R, checker against solver.  Returns the campaign's
@@ -360,37 +424,75 @@ def check_family_l(
     its rules is counted rejected (the removed-node clause reads exactly that) and
     consistent (never applicable: the solver's static analysis says the same); the
     small census runs both ways and compares.  *weight* 2 says the job stands for its
-    0↔2 mirror L too (counted twice)."""
-    L, stab = l_orbits(k, a)[index]
+    mirror L too (counted twice).
+
+    With *reduce*, the rules breaking :func:`adjacent_arcs_hold` are decided by one
+    solver call on the first of them (a counterexample: every one is inconsistent and
+    rejected; proved: L admits no derivation up to the bound, so every rule of L is
+    consistent and the solver is not run on any other R of it); the others run as
+    without.  The test suite compares both ways; the census of dimension 2 by the
+    unreduced run (the previous session's store) agrees family by family."""
+    L, stab = l_orbits(k, a, dim)[index]
     counts: Counter[str] = Counter()
     unsound: list[str] = []
     unknown: list[str] = []
     stricter: dict[str, list[str]] = {}
-    counted: dict[str, int] = {}
-    if shortcut and not applicable_l(k, a, L):
-        n = sum(1 for _R in _r_canonical(k, b, stab))
-        counts.update(rules=n, accepted=0, consistent=n, unknown=0)
-        counted[NEVER] = n
+    counted: Counter[str] = Counter()
+    witnesses: dict[str, str] = {}
+
+    def result(verdict: str, detail: str) -> dict:
         return {
-            "verdict": "proved",
-            "detail": f"{n} rules, never applicable (counted)",
+            "verdict": verdict,
+            "detail": detail,
             "payload": {
                 "family": [k, a, b],
                 "counts": dict(counts),
-                "unsound": [],
-                "unknown": [],
-                "stricter": {},
-                "counted": counted,
+                "unsound": unsound,
+                "unknown": unknown,
+                "stricter": stricter,
+                "counted": dict(counted),
+                "witnesses": witnesses,
                 "weight": weight,
+                **({"dim": dim} if dim != 2 else {}),
             },
         }
-    for R in _r_canonical(k, b, stab):
+
+    if shortcut and not applicable_l(k, a, L):
+        n = sum(1 for _R in _r_canonical(k, b, stab, dim))
+        counts.update(rules=n, accepted=0, consistent=n, unknown=0)
+        counted[NEVER] = n
+        return result("proved", f"{n} rules, never applicable (counted)")
+    probe: tuple[str, str] | None = None  # (verdict, method) of the first rule breaking the clause
+    for R in _r_canonical(k, b, stab, dim):
         code = encode(k, a, b, L, R)
-        ok, clauses, verdict, method = check_rule(code, max_darts, timeout)
         counts["rules"] += 1
+        if reduce and probe is not None and probe[0] in ("proved", "counterexample"):
+            holds = adjacent_arcs_hold(k, b, L, R)
+            if probe[0] == "counterexample" and not holds:
+                continue  # rejected and inconsistent: the same match derives a non-G-map
+            if probe[0] == "proved":
+                counts["consistent"] += 1  # L admits no derivation: every rule of it is consistent
+                if not holds:
+                    counted[NO_DERIVATION[probe[1]]] += 1
+                    continue
+                from gmaprewrite.checks import theorem1_violations
+
+                vs = theorem1_violations(rule_of(code), dim)
+                counts["accepted"] += not vs
+                if vs:
+                    why = "never applicable" if probe[1] == "static" else "applicable"
+                    stricter.setdefault(f"{why}: {_clauses(vs)}", []).append(code)
+                continue
+        ok, clauses, verdict, method = check_rule(code, max_darts, timeout)
         counts["accepted"] += ok
         counts["consistent"] += verdict == "proved"
         counts["unknown"] += verdict == "unknown"
+        if reduce and probe is None and not adjacent_arcs_hold(k, b, L, R):
+            probe = (verdict, "static" if method == "static" else "bounded")
+            if verdict == "proved":
+                counted[NO_DERIVATION[probe[1]]] += 1
+                witnesses[NO_DERIVATION[probe[1]]] = code
+                continue
         if verdict == "unknown":
             unknown.append(code)
         elif ok and verdict == "counterexample":
@@ -398,26 +500,20 @@ def check_family_l(
         elif not ok and verdict == "proved":
             why = "never applicable" if method == "static" else "applicable"
             stricter.setdefault(f"{why}: {clauses}", []).append(code)
+    counts.setdefault("accepted", 0)
+    counts.setdefault("consistent", 0)
+    counts.setdefault("unknown", 0)
     verdict = "counterexample" if unsound else ("unknown" if unknown else "proved")
-    return {
-        "verdict": verdict,
-        "detail": f"{counts['rules']} rules, {counts['accepted']} accepted, {counts['consistent']} consistent",
-        "payload": {
-            "family": [k, a, b],
-            "counts": dict(counts),
-            "unsound": unsound,
-            "unknown": unknown,
-            "stricter": stricter,
-            "counted": counted,
-            "weight": weight,
-        },
-    }
+    return result(
+        verdict,
+        f"{counts['rules']} rules, {counts['accepted']} accepted, {counts['consistent']} consistent",
+    )
 
 
-def _work(k: int, a: int, b: int) -> int:
+def _work(k: int, a: int, b: int, dim: int = 2) -> int:
     """The solver work of a family, roughly: the R of each L that is run (not counted)."""
-    runs = sum(applicable_l(k, a, L) for L, _st in l_orbits(k, a))
-    return runs * len(structures(k + b))
+    runs = sum(applicable_l(k, a, L) for L, _st in l_orbits(k, a, dim))
+    return runs * len(structures(k + b, dim))
 
 
 def census_jobs(
@@ -428,26 +524,36 @@ def census_jobs(
     timeout: float = 60.0,
     shortcut: bool = True,
     mirror: bool = True,
+    dim: int = 2,
+    reduce: bool = True,
 ) -> list[Any]:
     """The campaign jobs of the census (the families of least solver work first, so
     that a run stopped early has finished as many families as it could).
 
-    With *mirror*, one job per pair {L, its 0↔2 mirror}: exchanging labels 0 and 2 maps
-    2-G-maps to 2-G-maps, derivations to derivations and Thm 1's conditions to
-    themselves (the 0202 cycle read backwards is the 2020 cycle), so a rule and its
-    mirror have the same two verdicts; the small census checks it by running both."""
+    With *mirror*, one job per pair {L, its mirror}: exchanging labels i and dim − i
+    maps n-G-maps to n-G-maps, derivations to derivations and Thm 1's conditions to
+    themselves (in dimension 2 the 0202 cycle read backwards is the 2020 cycle), so a
+    rule and its mirror have the same two verdicts; the small census checks it by
+    running both.  *reduce*: :func:`check_family_l`.  The options of a job (and so its
+    key in a results store) name ``dim`` and ``reduce`` only when they are not the
+    defaults of :func:`check_family_l` (dimension 2, unreduced), so that a store of
+    unreduced dimension-2 jobs is resumed as it is."""
     from gmaprewrite.smt.campaign import Job
 
     chosen = list(fams) if fams is not None else families(max_nodes)
-    chosen.sort(key=lambda f: (_work(*f), f))  # the cheapest families finish first
+    chosen.sort(key=lambda f: (_work(*f, dim), f))  # the cheapest families finish first
     jobs = []
     for k, a, b in chosen:
-        for i, m in enumerate(mirrors(k, a)):
+        for i, m in enumerate(mirrors(k, a, dim)):
             if mirror and m < i:
                 continue  # its mirror's job counts it
             w = 2 if mirror and m > i else 1
             opts = (("k", k), ("a", a), ("b", b), ("index", i), ("max_darts", max_darts))
             opts += (("timeout", timeout), ("shortcut", shortcut), ("weight", w))
+            if dim != 2:
+                opts += (("dim", dim),)
+            if reduce:
+                opts += (("reduce", True),)
             jobs.append(
                 Job("py:proofs.census:check_family_l", "call", max_darts, timeout * 100, opts)
             )
@@ -471,6 +577,7 @@ def census_rows(rows: Iterable[Any]) -> dict[tuple[int, int, int], dict]:
                 "unknown": [],
                 "stricter": {},
                 "counted": Counter(),
+                "witnesses": {},
                 "jobs": 0,
             },
         )
@@ -486,6 +593,8 @@ def census_rows(rows: Iterable[Any]) -> dict[tuple[int, int, int], dict]:
         acc["unknown"] += both(data["unknown"])
         for why, codes in data["stricter"].items():
             acc["stricter"].setdefault(why, []).extend(both(codes))
+        for why, code in data.get("witnesses", {}).items():
+            acc["witnesses"].setdefault(why, []).extend(both([code]))
     return out
 
 
@@ -502,8 +611,9 @@ def summarise(
         acc = per_family[fam]
         c = acc["counts"]
         never = sum(len(v) for k, v in acc["stricter"].items() if k.startswith("never"))
-        never += sum(acc["counted"].values())
+        never += sum(n for k, n in acc["counted"].items() if k.startswith("never"))
         appl = sum(len(v) for k, v in acc["stricter"].items() if k.startswith("applicable"))
+        appl += sum(n for k, n in acc["counted"].items() if not k.startswith("never"))
         jobs = f"{acc['jobs']}" + (f"/{expected_jobs[fam]}" if expected_jobs else "")
         lines.append(
             f"| {fam} | {jobs} | {c['rules']} | {c['accepted']} | {c['consistent']} | {len(acc['unsound'])} | {never} / {appl} | {c['unknown']} |"
@@ -524,8 +634,11 @@ def differences(per_family: dict[tuple[int, int, int], dict], *, listed: int | N
     groups: dict[str, list[str]] = {}
     unsound: list[str] = []
     counted: Counter[str] = Counter()
+    witnesses: dict[str, list[str]] = {}
     for acc in per_family.values():
         counted.update(acc["counted"])
+        for why, codes in acc["witnesses"].items():
+            witnesses.setdefault(why, []).extend(codes)
         unsound += acc["unsound"]
         for why, codes in acc["stricter"].items():
             groups.setdefault(why, []).extend(codes)
@@ -536,12 +649,25 @@ def differences(per_family: dict[tuple[int, int, int], dict], *, listed: int | N
     else:
         out.append("### Accepted by the conditions but inconsistent: none\n")
     out.append("")
-    for why, n in counted.items():
+    for why, n in sorted(counted.items()):
         out.append(f"### Consistent but rejected — {why}: {n}\n")
-        out.append(
-            "- every rule with a removed node that has no arc of some label in L: the "
-            "dangling condition fails on every G-map, and the removed-node clause rejects it"
-        )
+        if why == NEVER:
+            out.append(
+                "- every rule with a removed node that has no arc of some label in L: the "
+                "dangling condition fails on every G-map, and the removed-node clause rejects it"
+            )
+        else:
+            ws = sorted(witnesses.get(why, []))
+            out.append(
+                "- for each L below, every R that breaks the adjacent-arcs clause of a "
+                "preserved or added node (`proofs.census.adjacent_arcs_hold`): the checker "
+                "rejects it, and the solver found that L admits no derivation (on the rule "
+                f"shown, the first such R); {len(ws)} L's:"
+            )
+            shown = ws if listed is None else ws[:listed]
+            out += [f"  - `{c}` — {describe(c)}" for c in shown]
+            if len(shown) < len(ws):
+                out.append(f"  - … {len(ws) - len(shown)} more (every one is in the results store)")
         out.append("")
     for why in sorted(groups, key=lambda w: (not w.startswith("applicable"), -len(groups[w]), w)):
         codes = sorted(groups[why])
@@ -704,9 +830,10 @@ def brute_force_consistent(code: str, max_darts: int) -> bool:
     from ._common import completions
 
     rule = rule_of(code)
+    n = code_dimension(code)
     L, K, R = rule.L, rule.K, rule.R
     # a node of L with two arcs of one label never matches (not possible here: involutions)
-    for G in completions(L, 2, max(max_darts, len(L.nodes))):
+    for G in completions(L, n, max(max_darts, len(L.nodes))):
         removed = [x for x in L.nodes if not K.has_node(x)]
         # dangling: every G-arc at a removed node must be an L-arc
         l_arcs = {(s, lab, t) for _e, s, t, lab in L.arc_items()}
@@ -726,11 +853,11 @@ def brute_force_consistent(code: str, max_darts: int) -> bool:
         }
         nodes = [x for x in G.nodes if x not in removed] + [x for x in R.nodes if not K.has_node(x)]
         arcs = {}
-        for n, (s, t, lab) in enumerate([*kept, *sorted(added_arcs)]):
-            arcs[(s, lab, t, n)] = (s, t)
+        for j, (s, t, lab) in enumerate([*kept, *sorted(added_arcs)]):
+            arcs[(s, lab, t, j)] = (s, t)
         labels = {e: e[1] for e in arcs}
         H = Graph(nodes, arcs, None, labels)
-        if not is_gmap(H, 2):
+        if not is_gmap(H, n):
             return False
     return True
 
