@@ -884,10 +884,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--table", default=None, help="write the Markdown table and differences here")
     ap.add_argument("--plot", default=None, help="write the plot (PNG) here")
     ap.add_argument("--report-only", action="store_true", help="read the store, run nothing")
+    ap.add_argument(
+        "--rounds",
+        type=int,
+        default=10,
+        help="with --store: resume up to this many times when the cluster is lost (default 10)",
+    )
+    ap.add_argument("--dim", type=int, default=2, help="dimension of the rules (default 2)")
     add_runner_arguments(ap)
     args = ap.parse_args(argv)
     fams = _parse_families(args.families) if args.families else None
-    jobs = census_jobs(args.max_nodes, args.max_darts, fams=fams, timeout=args.timeout)
+    jobs = census_jobs(
+        args.max_nodes, args.max_darts, fams=fams, timeout=args.timeout, dim=args.dim
+    )
     t0 = time.perf_counter()
     if args.report_only:
         if not args.store:
@@ -897,9 +906,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             rows = [r for r in st.rows() if r.key in keys]
     else:
         with progress_printer("census") as bar:
-            rows = run_campaign(
-                jobs, scheduler=args.scheduler, workers=args.workers, store=args.store, progress=bar
-            )
+            for _round in range(args.rounds if args.store else 1):
+                rows = run_campaign(
+                    jobs,
+                    scheduler=args.scheduler,
+                    workers=args.workers,
+                    store=args.store,
+                    progress=bar,
+                )
+                if not any(r.verdict == "lost" for r in rows):
+                    break  # else the cluster was lost (e.g. under heavy load): resume
     expected = Counter(
         (dict(j.options)["k"], dict(j.options)["a"], dict(j.options)["b"]) for j in jobs
     )

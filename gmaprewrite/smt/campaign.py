@@ -52,6 +52,7 @@ rule      check     bound  verdict  seconds  detail
 from __future__ import annotations
 
 import argparse
+import contextlib
 import hashlib
 import importlib
 import json
@@ -461,78 +462,98 @@ def _run_dask(
     cex_dir: str | None,
     finish: Callable[..., None],
 ) -> None:
+    """The jobs as Dask tasks, submitted in one graph; each finished result is read in
+    batches (one round trip for all the results finished meanwhile) and the job starts
+    arrive as pushed events: the client's work per job is constant, whatever the
+    number of jobs (a ``wait`` over every pending future and a fetch of every event
+    per result were quadratic)."""
+    import queue
+    from collections import deque
     from concurrent.futures import CancelledError
 
-    from distributed import wait
-
     client, close = _client(scheduler, workers)
-    seen_events = [0]
+    keyed = {key: job for key, job in todo}
     starts: dict[str, list[tuple[str, float]]] = {}
+    seen: set[tuple[str, str, float]] = set()
+    events: deque[Any] = deque()  # appended by the client's event thread
+    done_q: queue.SimpleQueue[Any] = queue.SimpleQueue()
 
-    def poll_starts() -> None:
-        try:
-            evs = client.get_events(START_TOPIC)
-        except Exception:  # the scheduler is gone: the starts seen so far stay recorded
+    def record_start(msg: dict) -> None:
+        mark = (msg["key"], msg["worker"], msg["t"])
+        if msg.get("run") != run or msg["key"] not in keyed or mark in seen:
             return
-        for _t, msg in list(evs)[seen_events[0] :]:
-            if msg.get("run") != run or msg["key"] not in keyed:
-                continue
-            starts.setdefault(msg["key"], []).append((msg["worker"], msg["t"]))
-            if st is not None:
-                st.record_start(msg["key"], msg["worker"], run, msg["t"])
-        seen_events[0] = len(evs)
+        seen.add(mark)
+        starts.setdefault(msg["key"], []).append((msg["worker"], msg["t"]))
+        if st is not None:
+            st.record_start(msg["key"], msg["worker"], run, msg["t"])
 
+    def drain_events() -> None:
+        while events:
+            record_start(events.popleft()[1])
+
+    def lost(key: str, why: str, attempt: int = 1) -> None:
+        job = keyed[key]
+        finish(
+            key,
+            Row(job.ref, job.check, job.bound, "lost", 0.0, why[:80], attempt=attempt),
+            keep=False,
+        )
+
+    subscribed = False
     try:
-        keyed = {key: job for key, job in todo}
-        futures = {
-            client.submit(_task, job, run, cex_dir, key=f"campaign-{run}-{key}", pure=False): key
-            for key, job in todo
-        }
-        pending = set(futures)
-        last_poll = 0.0
-        while pending:
+        try:
+            client.subscribe_topic(START_TOPIC, events.append)
+            subscribed = True
+        except Exception:  # an old scheduler: the starts are fetched at the end
+            pass
+        keys = [f"campaign-{run}-{key}" for key, _job in todo]
+        futs = client.map(
+            _task, [job for _key, job in todo], run=run, cex_dir=cex_dir, key=keys, pure=False
+        )
+        futures = {fut: key for fut, (key, _job) in zip(futs, todo)}
+        for fut in futs:
+            fut.add_done_callback(done_q.put)
+        del futs
+        last_scan = time.time()
+        while futures:
             try:
-                finished, pending = wait(pending, timeout=1.0, return_when="FIRST_COMPLETED")
-            except TimeoutError:  # nothing finished within the tick
+                finished = {done_q.get(timeout=1.0)}
+            except queue.Empty:
                 finished = set()
-            except CancelledError as exc:  # the cluster went away (connection lost…)
-                for fut in pending:
-                    job = keyed[futures[fut]]
-                    lost = Row(
-                        job.ref,
-                        job.check,
-                        job.bound,
-                        "lost",
-                        0.0,
-                        f"not finished: {type(exc).__name__} (the cluster was lost)"[:80],
-                    )
-                    finish(futures[fut], lost, keep=False)
-                break
+            while True:
+                try:
+                    finished.add(done_q.get_nowait())
+                except queue.Empty:
+                    break
+            finished &= futures.keys()
+            drain_events()
             now = time.time()
-            if finished or now - last_poll > 1.0:
-                poll_starts()
-                last_poll = now
+            scan = now - last_scan > 1.0 or not finished  # at most once a second
+            if scan:
+                last_scan = now
+                # cancelled futures (the cluster went away) may not call back
+                finished |= {f for f in futures if f.status == "cancelled"}
+            ok = [fut for fut in finished if fut.status == "finished"]
+            try:
+                got = dict(zip(ok, client.gather(ok))) if ok else {}
+            except Exception:  # the cluster went away while gathering
+                got = {}
             for fut in finished:
                 # forget the future once read: a result still referenced would be
                 # recomputed by Dask if the worker holding it died later
                 key = futures.pop(fut)
                 job = keyed[key]
                 attempt = max(1, len(starts.get(key, ())))
-                if fut.status == "finished":
-                    finish(key, _with(fut.result(), attempt=attempt))
+                if fut in got:
+                    finish(key, _with(got[fut], attempt=attempt))
+                elif fut.status in ("cancelled", "finished"):
+                    lost(key, "not finished: the cluster was lost", attempt)
                 else:
                     exc = fut.exception()
-                    if type(exc).__name__ == "KilledWorker":
-                        lost = Row(
-                            job.ref,
-                            job.check,
-                            job.bound,
-                            "lost",
-                            0.0,
-                            f"every worker that ran it died ({attempt} starts)",
-                            attempt=attempt,
-                        )
-                        finish(key, lost, keep=False)
+                    if exc is None or isinstance(exc, CancelledError):
+                        lost(key, "not finished: the cluster was lost", attempt)
+                    elif type(exc).__name__ == "KilledWorker":
+                        lost(key, f"every worker that ran it died ({attempt} starts)", attempt)
                     else:
                         finish(
                             key,
@@ -547,11 +568,10 @@ def _run_dask(
                             ),
                         )
                 fut.release()
-            for fut in list(pending):
+            for fut in list(futures) if scan else ():
                 key = futures[fut]
                 job = keyed[key]
                 if key in starts and now - starts[key][-1][1] > 2 * job.timeout + 30:
-                    pending.discard(fut)
                     futures.pop(fut)
                     fut.cancel()
                     worker = starts[key][-1][0]
@@ -568,8 +588,16 @@ def _run_dask(
                             attempt=len(starts[key]),
                         ),
                     )
-        poll_starts()
+        drain_events()
+        try:  # the starts not pushed yet (or not at all: an old scheduler), once
+            for _t, msg in client.get_events(START_TOPIC):
+                record_start(msg)
+        except Exception:  # the scheduler is gone: the starts seen so far stay recorded
+            pass
     finally:
+        if subscribed:
+            with contextlib.suppress(Exception):
+                client.unsubscribe_topic(START_TOPIC)
         close()
 
 
