@@ -48,7 +48,7 @@ def census_work(n: int = 100) -> list:
     from proofs.census import census_jobs
 
     fams = [(1, 1, 1), (0, 2, 1), (1, 0, 1), (1, 1, 0)]
-    return census_jobs(2, 8, fams=fams, shortcut=False, mirror=False)[:n]
+    return census_jobs(2, 8, fams=fams, shortcut=False, mirror=False, reduce=False)[:n]
 
 
 def load() -> str:
@@ -101,6 +101,15 @@ def resume(repeat: int) -> tuple[float, int, int]:
     return best
 
 
+def inc(i: int) -> int:
+    """A bare Dask task (the floor of the overhead measurement)."""
+    return i + 1
+
+
+def verdict(ok: bool) -> str:
+    return "PASS" if ok else "FAIL"
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     ap.add_argument("--repeat", type=int, default=2, help="best of R (default 2)")
@@ -116,45 +125,65 @@ def main(argv: list[str] | None = None) -> int:
     jobs = census_work()
     print(f"# campaign benchmark: {len(jobs)} census jobs; best of {args.repeat}")
     print(load())
-    serial = float("inf")
-    srows = None
-    for _ in range(args.repeat):
-        t = time.perf_counter()
-        srows = run_campaign(jobs, scheduler="serial")
-        serial = min(serial, time.perf_counter() - t)
-    print(f"serial: {serial:.2f} s  (ideal on 2 workers: {serial / 2:.2f} s)")
     t = time.perf_counter()
     cluster = distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=50
     )
     client = distributed.Client(cluster)
     client.run(lambda: __import__("proofs.census"))  # warm imports, like the serial run
+    client.run(lambda: sys.path.insert(0, str(Path(__file__).parent)))
     print(f"cluster start-up (not counted): {time.perf_counter() - t:.2f} s")
     ok = True
+    verdicts: list[str] = []
     try:
-        print(load())
-        par = float("inf")
-        for _ in range(args.repeat):
+        serial = par = packed = float("inf")
+        srows = drows = None
+        for r in range(args.repeat):  # serial and Dask alternate: the same load for both
+            print(f"  round {r + 1}: {load()}")
+            t = time.perf_counter()
+            srows = run_campaign(jobs, scheduler="serial")
+            serial = min(serial, time.perf_counter() - t)
             t = time.perf_counter()
             drows = run_campaign(jobs, scheduler=client)
-            par = min(par, time.perf_counter() - t)
-            same = [r.outcome() for r in drows] == [r.outcome() for r in srows or []]
-            ok &= same
+            wall = time.perf_counter() - t
+            par = min(par, wall)
+            # the same run against a perfect packing of its own job times on 2 workers:
+            # what the runner loses, whatever the load did to the jobs themselves
+            packed = min(packed, wall / (sum(x.seconds for x in drows) / 2))
+        same = [x.outcome() for x in drows or []] == [x.outcome() for x in srows or []]
+        ok &= same
         ratio = par / (serial / 2)
         print(
-            f"2 workers: {par:.2f} s = {ratio:.2f} × ideal (target ≤ 1.3)"
-            f"  verdicts identical to serial: {'yes' if same else 'NO'}"
+            f"serial: {serial:.2f} s (ideal on 2 workers: {serial / 2:.2f} s); "
+            f"2 workers: {par:.2f} s = {ratio:.2f} × ideal (target ≤ 1.3: {verdict(ratio <= 1.3)})"
         )
+        print(
+            f"  against its own job times packed on 2 workers: {packed:.2f} × "
+            f"({verdict(packed <= 1.3)}; the load's share removed)"
+        )
+        print(f"  verdicts identical to serial: {verdict(same)}")
+        verdicts += [f"speed-up {verdict(ratio <= 1.3)}", f"identical {verdict(same)}"]
         print(load())
-        empties = [Job("py:bench_campaign:empty", "call", 0, 10.0, (("i", i),)) for i in range(200)]
-        client.run(lambda: sys.path.insert(0, str(Path(__file__).parent)))
-        over = float("inf")
-        for _ in range(args.repeat):
+        n = 200
+        empties = [Job("py:bench_campaign:empty", "call", 0, 10.0, (("i", i),)) for i in range(n)]
+        over = raw = float("inf")
+        for r in range(args.repeat):
             t = time.perf_counter()
-            erows = run_campaign(empties, scheduler=client)
-            over = min(over, (time.perf_counter() - t) / len(empties))
-            ok &= all(r.verdict == "proved" for r in erows)
-        print(f"dask overhead: {1000 * over:.1f} ms per job (target ≤ 50)")
+            client.gather([client.submit(inc, i, pure=False) for i in range(n)])
+            raw = min(raw, (time.perf_counter() - t) / n)
+            t = time.perf_counter()
+            erows = run_campaign(
+                [Job(j.ref, j.check, r + 1, j.timeout, j.options) for j in empties],
+                scheduler=client,
+            )
+            over = min(over, (time.perf_counter() - t) / n)
+            ok &= all(x.verdict == "proved" for x in erows)
+        print(
+            f"dask overhead: {1000 * over:.1f} ms per job (target ≤ 50: {verdict(over <= 0.05)}); "
+            f"a bare Dask task (submit + gather) {1000 * raw:.1f} ms, so the runner's own share "
+            f"{1000 * max(over - raw, 0.0):.1f} ms"
+        )
+        verdicts.append(f"overhead {verdict(over <= 0.05)}")
     finally:
         client.close()
         cluster.close()
@@ -162,8 +191,11 @@ def main(argv: list[str] | None = None) -> int:
     frac, twice, total = resume(args.repeat)
     print(
         f"resume after a kill at half-way: {twice}/{total} jobs started twice, "
-        f"{100 * frac:.1f} % redundant work (target ≤ 5 %)"
+        f"{100 * frac:.1f} % redundant work (target ≤ 5 %: {verdict(frac <= 0.05)})"
     )
+    verdicts.append(f"resume {verdict(frac <= 0.05)}")
+    print(load())
+    print("verdicts: " + ", ".join(verdicts))
     return 0 if ok else 1
 
 

@@ -709,19 +709,22 @@ def _verify_on_dask(args: argparse.Namespace, chosen: Sequence[Any], orbit: bool
     in the one-worker path).  The rules file and ``--out`` are read and written by the
     workers: on a remote cluster they are paths of its (shared) file system."""
     from .smt.campaign import _client
+    from .smt.progress import each_with_progress, progress_printer
 
     spec = {k: v for k, v in vars(args).items() if k != "func"}
     client, close = _client(args.scheduler, args.workers)
     worst = EXIT_OK
     try:
         futs = [client.submit(_verify_task, spec, r.name, orbit, pure=False) for r in chosen]
-        for fut in futs:
-            text, err, code, seconds = fut.result()
-            fut.release()
-            sys.stdout.write(text)
-            sys.stderr.write(err)
-            worst = max(worst, code)
-            print(f"  time: {seconds:.2f} s checking")
+        with progress_printer("verify", enabled=None if len(chosen) > 1 else False) as bar:
+            pairs = list(zip(futs, chosen))
+            for fut, _rule in each_with_progress(pairs, bar, name=lambda p: p[1].name):
+                text, err, code, seconds = fut.result()
+                fut.release()
+                bar.write(text)
+                bar.write(err, sys.stderr)
+                worst = max(worst, code)
+                bar.write(f"  time: {seconds:.2f} s checking\n")
     finally:
         close()
     return worst
@@ -761,6 +764,7 @@ def _verify_in_worker(
     from contextlib import redirect_stderr, redirect_stdout
 
     from .smt.limits import Stopped, run_each
+    from .smt.progress import progress_printer
 
     timeout = args.timeout if args.timeout is not None else VERIFY_TIMEOUT
 
@@ -775,22 +779,24 @@ def _verify_in_worker(
 
     worst = EXIT_OK
     wall = checking = 0.0
-    for k, res, took in run_each(
-        [job(r) for r in chosen], timeout=timeout, memory_mb=args.max_memory
-    ):
-        rule = chosen[k]
-        wall += took
-        if isinstance(res, Stopped):
-            print(f"{rule.name}: {res}")
-            print(f"  time: stopped, {took:.2f} s wall")
-            worst = max(worst, EXIT_VIOLATION)  # inconclusive is never a pass
-            continue
-        text, err, code, seconds = res
-        sys.stdout.write(text)
-        sys.stderr.write(err)
-        checking += seconds
-        worst = max(worst, code)
-        print(f"  time: {seconds:.2f} s checking, {took:.2f} s wall")
+    # a bar with ETA on a terminal for several rules (smt.progress), silent otherwise
+    with progress_printer("verify", enabled=None if len(chosen) > 1 else False) as bar:
+        for k, res, took in run_each(
+            [job(r) for r in chosen], timeout=timeout, memory_mb=args.max_memory
+        ):
+            rule = chosen[k]
+            bar(f"[{k + 1}/{len(chosen)}] {rule.name}")
+            wall += took
+            if isinstance(res, Stopped):
+                bar.write(f"{rule.name}: {res}\n  time: stopped, {took:.2f} s wall\n")
+                worst = max(worst, EXIT_VIOLATION)  # inconclusive is never a pass
+                continue
+            text, err, code, seconds = res
+            bar.write(text)
+            bar.write(err, sys.stderr)
+            checking += seconds
+            worst = max(worst, code)
+            bar.write(f"  time: {seconds:.2f} s checking, {took:.2f} s wall\n")
     if len(chosen) > 1:
         print(
             f"{len(chosen)} rules verified in {wall:.2f} s wall ({checking:.2f} s checking; "

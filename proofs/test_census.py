@@ -58,7 +58,42 @@ def _per_family(fams, **kw):
 
 def test_the_reductions_change_no_count():
     fams = [(0, 1, 1), (1, 1, 0), (0, 2, 0)]
-    assert _per_family(fams) == _per_family(fams, shortcut=False, mirror=False)
+    assert _per_family(fams) == _per_family(fams, shortcut=False, mirror=False, reduce=False)
+
+
+def _differing(rows) -> set[str]:
+    """Every rule the conditions reject although it is consistent, the counted ones
+    expanded: every R breaking the adjacent-arcs clause of each witness's L."""
+    out: set[str] = set()
+    for acc in c.census_rows(rows).values():
+        for codes in acc["stricter"].values():
+            out.update(codes)
+        for why, codes in acc["witnesses"].items():
+            assert why in c.NO_DERIVATION.values()
+            for code in codes:
+                k, a, b, L, _R = c.decode(code)
+                stab = dict(c.l_orbits(k, a))[L]
+                out.update(
+                    c.encode(k, a, b, L, R)
+                    for R in c._r_canonical(k, b, stab)
+                    if not c.adjacent_arcs_hold(k, b, L, R)
+                )
+    return out
+
+
+def test_the_reduced_census_lists_the_same_differing_rules_as_the_full_run():
+    fams = [(1, 2, 0), (0, 2, 1)]
+    full = run_campaign(
+        c.census_jobs(2, 4, fams=fams, mirror=False, reduce=False), scheduler="serial"
+    )
+    reduced = run_campaign(c.census_jobs(2, 4, fams=fams, mirror=False), scheduler="serial")
+    assert _differing(reduced) == _differing(full) != set()
+    counted = Counter()
+    for acc in c.census_rows(reduced).values():
+        counted.update(acc["counted"])
+    assert counted[c.NO_DERIVATION["bounded"]] > 0  # the reduction did count rules
+    # and it ran the solver on fewer rules: the job times say so
+    assert sum(r.seconds for r in reduced) < sum(r.seconds for r in full)
 
 
 def test_mirrors_have_the_same_verdicts_and_k_variants_the_same_checker_verdict():
@@ -88,3 +123,28 @@ def test_the_command_line_resumes_from_its_store_and_writes_table_and_plot(tmp_p
         assert c.main([*args, "--report-only"]) == 0
         assert c.main(args) == 0  # nothing left to run
         assert len(st.rows()) == n and st.runs()[-1][3] == n
+
+
+def test_dimension_3_enumerates_checks_and_reduces_the_same_way():
+    fams = c.families(1)
+    rules = [
+        c.encode(k, a, b, L, R)
+        for k, a, b in fams
+        for L, stab in c.l_orbits(k, a, 3)
+        for R in c._r_canonical(k, b, stab, 3)
+    ]
+    assert len(rules) == 1 + 16 + 16 + 256 + 256 and all(c.code_dimension(x) == 3 for x in rules)
+    assert c.decode(rules[-1])[3:] and c.rule_of(rules[-1]).L.nodes
+    for code in rules[::23]:
+        _ok, _cl, verdict, _m = c.check_rule(code, 4, 30.0)
+        assert (verdict == "proved") == c.brute_force_consistent(code, 4), code
+    reduced = run_campaign(c.census_jobs(1, 4, dim=3), scheduler="serial")
+    full = run_campaign(
+        c.census_jobs(1, 4, dim=3, shortcut=False, mirror=False, reduce=False), scheduler="serial"
+    )
+    per_r, per_f = c.census_rows(reduced), c.census_rows(full)
+    assert {f: dict(a["counts"]) for f, a in per_r.items()} == {
+        f: dict(a["counts"]) for f, a in per_f.items()
+    }
+    assert sum(a["counts"]["rules"] for a in per_r.values()) == len(rules)
+    assert all(a["counts"]["unknown"] == 0 and not a["unsound"] for a in per_r.values())

@@ -63,6 +63,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .report import plot_campaign
 from .store import ResultStore, StoredRow, job_key
 
 __all__ = [
@@ -661,8 +662,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--negatives", action="store_true", help="add the paper's negative examples")
     ap.add_argument("--processes", type=int, default=None, help="old spelling of --workers")
     ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--plot", default=None, help="draw verdicts and seconds × bound here (PNG/SVG)")
+    ap.add_argument(
+        "--report-only", action="store_true", help="read the jobs' rows from --store, run nothing"
+    )
     add_runner_arguments(ap)
     args = ap.parse_args(argv)
+    if args.report_only and not args.store:
+        ap.error("--report-only reads a --store")
     if args.rules and any(":" in r for r in args.rules):
         jobs = [
             Job(r, c, b, args.timeout) for r in args.rules for c in args.checks for b in args.bounds
@@ -675,15 +682,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         for fig in [*NEGATIVE_EXAMPLES, "gap"]:
             check = "overlap" if fig == "40" else "auto"
             jobs += [Job(f"neg:{fig}", check, b, args.timeout) for b in args.bounds]
-    with progress_printer("campaign") as bar:
-        rows = run_campaign(
-            jobs,
-            scheduler=args.scheduler,
-            workers=args.workers or args.processes,
-            store=args.store,
-            progress=bar,
-        )
+    if args.report_only:
+        keys = {j.key for j in jobs}
+        with ResultStore(args.store) as st:
+            rows = [_row(s) for s in st.rows() if s.key in keys]
+    else:
+        with progress_printer("campaign") as bar:
+            rows = run_campaign(
+                jobs,
+                scheduler=args.scheduler,
+                workers=args.workers or args.processes,
+                store=args.store,
+                progress=bar,
+            )
     print(summary_table(rows))
+    if args.plot:
+        plot_campaign(rows, args.plot)
     bad = [r for r in rows if r.verdict in ("unknown", "error", "lost")]
     return 1 if bad else 0
 

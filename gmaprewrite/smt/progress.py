@@ -7,6 +7,10 @@ error is not a terminal (a log, CI, a pipe) it prints nothing.  A line that is a
 :class:`~gmaprewrite.smt.campaign.Tick` carries ``done`` and ``total``; a plain line
 starting ``[i/n]`` (the proofs modules) is read the same way.
 
+Output of the run itself goes through :meth:`ProgressBar.write` (so that the bar
+is redrawn below it); :func:`each_with_progress` wraps a loop over *n* items (what
+``gmaprewrite verify`` does for the rules of a file).
+
 Examples
 --------
 >>> import io
@@ -15,17 +19,22 @@ Examples
 ...     bar("[2/2] second")
 >>> bar.done, bar.total
 (2, 2)
+>>> with progress_printer("rules", stream=io.StringIO()) as bar:
+...     [x * x for x in each_with_progress([1, 2, 3], bar, name=str)]
+[1, 4, 9]
+>>> bar.done, bar.total
+(3, 3)
 """
 
 from __future__ import annotations
 
 import re
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, TextIO
 
-__all__ = ["ProgressBar", "progress_printer"]
+__all__ = ["ProgressBar", "each_with_progress", "progress_printer"]
 
 _COUNT = re.compile(r"^\[(\d+)/(\d+)")
 
@@ -69,6 +78,17 @@ class ProgressBar:
         self._bar.set_postfix_str(text[text.find("]") + 1 :].strip()[:60], refresh=False)
         self._bar.refresh()
 
+    def write(self, text: str, file: TextIO | None = None) -> None:
+        """Write *text* to *file* (default standard output) without breaking the bar:
+        the bar is cleared, the text written, the bar drawn again below it."""
+        out = file if file is not None else sys.stdout
+        if self._bar is not None:
+            self._bar.clear()
+        out.write(text)
+        out.flush()
+        if self._bar is not None:
+            self._bar.refresh()
+
     def close(self) -> None:
         if self._bar is not None:
             self._bar.close()
@@ -88,3 +108,20 @@ def progress_printer(
         yield bar
     finally:
         bar.close()
+
+
+def each_with_progress(
+    items: Sequence[Any] | Iterable[Any],
+    bar: Callable[[str], None] | None,
+    *,
+    name: Callable[[Any], str] = str,
+    total: int | None = None,
+) -> Iterator[Any]:
+    """Yield the items, telling *bar* ``[i/n] name`` as each one *finishes* (the bar
+    counts finished items: its rate and ETA are over whole items); *bar* ``None``
+    reports nothing."""
+    n = total if total is not None else (len(items) if isinstance(items, Sequence) else None)
+    for i, x in enumerate(items, 1):
+        yield x
+        if bar is not None:
+            bar(f"[{i}/{n if n is not None else '?'}] {name(x)}")
