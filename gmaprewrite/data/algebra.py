@@ -235,11 +235,12 @@ class Algebra:
             raise DataError(f"{symbol} is not implemented by this algebra")
         return impl
 
-    def rows_kernel(self, name: str) -> Callable[..., Any] | None:
+    def rows_kernel(self, name: str, arg_sorts: Any = None) -> Callable[..., Any] | None:
         """The float specialisation of *name* (:func:`with_rows_kernel`) when every
-        profile of *name* is implemented by one callable that has one, else ``None``
-        (a user's own implementation, or one that overrides a stock function, has none
-        unless it attaches one).
+        profile of *name* — or, given *arg_sorts*, the profile they resolve — is
+        implemented by one callable that has one, else ``None`` (a user's own
+        implementation, or one that overrides a stock function, has none unless it
+        attaches one).
 
         Examples
         --------
@@ -248,7 +249,15 @@ class Algebra:
         (2.0, 2.0)
         >>> PAPER_ALGEBRA.extend(functions={"vec": lambda p, q: q - p}).rows_kernel("vec") is None
         True
+        >>> PAPER_ALGEBRA.rows_kernel("+", ("real", "real"))(0.5, 0.25)
+        0.75
         """
+        if arg_sorts is not None:
+            try:
+                sym = self._signature.lookup(name, tuple(arg_sorts))
+            except GmapRewriteError:
+                return None
+            return rows_kernel(self.implementation(sym))
         syms = self._signature.profiles(name)
         if not syms:
             return None

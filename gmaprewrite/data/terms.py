@@ -300,6 +300,9 @@ class TermVisitor:
     #: The cases this visitor handles (``None``: every registered constructor); the
     #: others go to ``visit_other``.
     cases: ClassVar[frozenset[str] | None] = None
+    #: Set to ``True`` in the body of a base class meant only to be subclassed (its
+    #: subclasses are the complete visitors; the coverage test skips the base).
+    abstract: ClassVar[bool] = False
 
     def visit(self, t: Term, /, *args: Any) -> Any:
         """The visitor's method for *t*'s constructor, applied to *t* and *args*."""

@@ -10,15 +10,22 @@ reading the map *before* the transformation (Def 9) and all giving the value tha
   orbit graph, exactly :func:`gmaprewrite.gmap.quotient.collect`), functions with
   ``Algebra.apply`` — the literal evaluator, minus the literal graph;
 - **raw** (per match, fast): when every value the term reads comes from a ``float64``
-  column and every function is one of the paper's (``+ - * /``, ``vec``, ``center``,
-  ``bary``, ``mix``, ``sprF``, ``norm``, ``dot``, ``sum``) with the paper's
-  implementation, the term is evaluated on plain Python floats and tuples.  Each kernel
-  performs the *same floating-point operations in the same order* as the algebra
-  (e.g. ``center(p, q) = p + (q − p)/2``, ``bary`` sums the canonically sorted
-  multiset from 0), so the results are bit-identical; exact operands (ints, Fractions
-  from parameters or constants) meet a float exactly as Python's mixed arithmetic does;
+  column and every function's implementation in the scheme's algebra has a rows kernel
+  (:meth:`~gmaprewrite.data.algebra.Algebra.rows_kernel`: the paper's ``+ - * /``,
+  ``vec``, ``center``, ``bary``, ``mix``, ``sprF``, ``norm``, ``dot``, ``sum``, the
+  modeller's ``center`` …), the term is evaluated on plain Python floats and tuples by
+  those kernels.  Each kernel is defined beside its implementation and performs the
+  *same floating-point operations in the same order* (e.g. the paper's
+  ``center(p, q) = p + (q − p)/2``, ``bary`` sums the canonically sorted multiset from
+  0), so the results are bit-identical (``tests/data/test_kernels.py``); exact operands
+  (ints, Fractions from parameters or constants) meet a float exactly as Python's mixed
+  arithmetic does;
 - **vector** (a batch of matches): the raw kernels on numpy arrays, one column per
   match, with the same operation order (numpy float64 arithmetic is IEEE, as Python's).
+
+Each mode is a :class:`~gmaprewrite.data.terms.TermVisitor` (``_ObjectCompiler``,
+``_RawCompiler``, ``_VectorCompiler``) run once per term at compile time: the closures
+it builds do no dispatch per application.
 
 Values in raw form: a ``float`` for ``real``, a tuple of floats for points, vectors
 and colours.  :func:`to_value` turns them into the paper's values.
@@ -43,7 +50,6 @@ Point(2.0, 0.0)
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -53,11 +59,11 @@ import numpy as np
 
 from ..data.multiset import Multiset
 from ..data.paper import PAPER_ALGEBRA, Color, Point, Vector
-from ..data.terms import App, Const, Term, Var
+from ..data.terms import App, Const, Term, TermVisitor, Var
 from ..errors import DataError, EmbeddingError, EvaluationError, GmapRewriteError, Violation
 from ..gmap.classes import class_values
 from ..gmap.store import GMap
-from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar, Param, check_term
+from ..schemes.terms import MAP_CASES, Collect, LabelOf, Neighbour, NodeVar, Param, check_term
 
 __all__ = ["CompiledTerm", "Reader", "TermCompiler", "raw_of", "to_value"]
 
@@ -168,89 +174,8 @@ def _unlabelled(term: Term, sub: Term, d: int, emb: str, M: GMap) -> EvaluationE
     )
 
 
-# -- raw kernels (Python floats, same operation order as gmaprewrite.data.paper) --------------
-def _k_add(a, b):
-    if isinstance(a, tuple):
-        return tuple(x + y for x, y in zip(a, b))
-    return a + b
-
-
-def _k_sub(a, b=None):
-    if b is None:
-        return tuple(-x for x in a) if isinstance(a, tuple) else -a
-    if isinstance(a, tuple):
-        return tuple(x - y for x, y in zip(a, b))
-    return a - b
-
-
-def _k_mul(a, b):
-    if isinstance(a, tuple):
-        return tuple(x * b for x in a)
-    if isinstance(b, tuple):
-        return tuple(x * a for x in b)
-    return a * b
-
-
-def _k_div(a, b):
-    if b == 0:
-        raise ZeroDivisionError("division by zero")
-    if isinstance(a, tuple):
-        return tuple(x / b for x in a)
-    return a / b
-
-
-def _k_vec(p, q):
-    return tuple(y - x for x, y in zip(p, q))
-
-
-def _k_center(p, q):
-    return tuple(x + (y - x) / 2 for x, y in zip(p, q))
-
-
-def _k_bary(vals):
-    if not vals:
-        raise ValueError("bary of the empty multiset ⟦⟧ is undefined")
-    pts = sorted(vals)
-    n = len(pts)
-    return tuple(sum((p[k] for p in pts), 0) / n for k in range(len(pts[0])))
-
-
-def _k_mix(a, b):
-    out = tuple((x + y) / 2 for x, y in zip(a, b))
-    for v in out:
-        if not 0 <= v <= 1:
-            raise DataError(f"mix: component {v} outside [0, 1]")
-    return out
-
-
-def _k_dot(a, b):
-    return sum((x * y for x, y in zip(a, b)), 0)
-
-
-def _k_norm(a):
-    n2 = _k_dot(a, a)
-    if n2 < 0:
-        raise ValueError(f"square root of the negative number {n2}")
-    return math.sqrt(n2)
-
-
-def _k_sprF(pa, ma, pb, mb, k, l0):
-    d = tuple(x - y for x, y in zip(pb, pa))
-    length = _k_norm(d)
-    if length == 0:
-        raise ValueError("sprF: the particles coincide; the spring direction is undefined")
-    scale = k * (length - l0) / length
-    return tuple(x * scale for x in d)
-
-
-def _k_sum(vals):
-    if not vals:
-        raise ValueError("sum of the empty multiset ⟦⟧: its dimension is unknown")
-    items = sorted(vals)
-    total = items[0]
-    for v in items[1:]:
-        total = tuple(x + y for x, y in zip(total, v))
-    return total
+#: The functions whose raw argument is a collect (a list of rows in canonical order).
+_MULTISET_KERNELS = frozenset({"bary", "sum"})
 
 
 # -- vector kernels (numpy, one column per match) ---------------------------------------------
@@ -322,20 +247,6 @@ def _v_bary_fixed(vals: list[np.ndarray]):
     return total / c
 
 
-_RAW = {
-    "+": _k_add,
-    "-": _k_sub,
-    "*": _k_mul,
-    "/": _k_div,
-    "vec": _k_vec,
-    "center": _k_center,
-    "bary": _k_bary,
-    "mix": _k_mix,
-    "sprF": _k_sprF,
-    "norm": _k_norm,
-    "dot": _k_dot,
-    "sum": _k_sum,
-}
 _VEC = {
     "+": _v_add,
     "-": _v_sub,
@@ -459,6 +370,14 @@ class TermCompiler:
             return False
         return mine is theirs
 
+    def rows_kernel(self, t: App) -> Callable[..., Any] | None:
+        """The rows kernel of the profile of *t* in the scheme's algebra, or ``None``."""
+        try:
+            arg_sorts = tuple(self.sort(a) for a in t.args)
+        except GmapRewriteError:
+            return None
+        return self.algebra.rows_kernel(t.name, arg_sorts)
+
     def _node_path(self, node: Term) -> tuple[int, tuple[int, ...]]:
         if isinstance(node, NodeVar):
             return self.index[node.name], ()
@@ -576,192 +495,13 @@ class TermCompiler:
         return steps
 
     def _object(self, term: Term, t: Term) -> Callable:
-        algebra = self.algebra
-        if isinstance(t, LabelOf):
-            nf = self._node_fn(t.node)
-            emb = t.embedding
+        """The object evaluator of *t* (a subterm of *term*, which errors name)."""
+        return _ObjectCompiler(self, term).visit(t)
 
-            def label(R, m, P):
-                d = nf(R, m)
-                col = R.cols[emb]
-                if not col.mask[d]:
-                    raise _unlabelled(term, t, d, emb, R.M)
-                return col.get(d)
-
-            return label
-        if isinstance(t, Collect):
-            nf = self._node_fn(t.node)
-            emb, orbit = t.embedding, t.orbit
-
-            def collect(R, m, P):
-                return R.M.collect(nf(R, m), orbit, emb)
-
-            return collect
-        if isinstance(t, (NodeVar, Neighbour)):
-            nf = self._node_fn(t)
-            return lambda R, m, P: nf(R, m)
-        if isinstance(t, Param):
-            name = t.name
-
-            def param(R, m, P):
-                try:
-                    return P[name]
-                except KeyError:
-                    raise EvaluationError(
-                        f"in {term}: parameter ${name} has no value; pass params="
-                        f"{{{name!r}: ...}} when applying the rule"
-                    ) from None
-
-            return param
-        if isinstance(t, Const):
-            v = t.value
-            return lambda R, m, P: v
-        if isinstance(t, Var):
-
-            def var(R, m, P):
-                raise EvaluationError(f"in {term}: variable {t.name} : {t.sort} has no value")
-
-            return var
-        if isinstance(t, App):
-            args = [self._object(term, a) for a in t.args]
-            name = t.name
-
-            def app(R, m, P):
-                vals = tuple(f(R, m, P) for f in args)
-                try:
-                    return algebra.apply(name, vals)
-                except EvaluationError as exc:
-                    raise EvaluationError(f"in {term}, at {t}: {exc.message}") from exc
-
-            return app
-        raise EvaluationError(f"in {term}: {type(t).__name__} is not a term of Ω_Map (Def 7)")
-
-    # raw mode ---------------------------------------------------------------------------------
     def _raw(self, term: Term, t: Term) -> tuple[str, Callable]:
-        """('F', fn) for a float-valued raw evaluator, ('X', fn) for an exact/object one."""
-        if isinstance(t, LabelOf):
-            if t.embedding not in self.float_cols:
-                return "X", _as_raw(self._object(term, t))
-            nf = self._node_fn(t.node)
-            emb = t.embedding
-            w = self.M.lowlevel().columns[emb].codec.width
-            sort = self.embs[emb].sort
-            scalar = sort == "real"
-
-            if scalar:
-
-                def rlabel1(R, m, P):
-                    d = nf(R, m)
-                    mask, rows = R.raw[emb]
-                    if not mask[d]:
-                        raise _unlabelled(term, t, d, emb, R.M)
-                    return rows[0][d]
-
-                return "F", rlabel1
-            if w == 2:
-
-                def rlabel2(R, m, P):
-                    d = nf(R, m)
-                    mask, rows = R.raw[emb]
-                    if not mask[d]:
-                        raise _unlabelled(term, t, d, emb, R.M)
-                    return (rows[0][d], rows[1][d])
-
-                return "F", rlabel2
-
-            if w == 3:
-
-                def rlabel3(R, m, P):
-                    d = nf(R, m)
-                    mask, (r0, r1, r2) = R.raw[emb]
-                    if not mask[d]:
-                        raise _unlabelled(term, t, d, emb, R.M)
-                    return (r0[d], r1[d], r2[d])
-
-                return "F", rlabel3
-
-            def rlabel(R, m, P):
-                d = nf(R, m)
-                mask, rows = R.raw[emb]
-                if not mask[d]:
-                    raise _unlabelled(term, t, d, emb, R.M)
-                return tuple(r[d] for r in rows)
-
-            return "F", rlabel
-        if isinstance(t, Collect):
-            if t.embedding not in self.float_cols:
-                return "X", _as_raw(self._object(term, t))
-            return "F", self._raw_collect(term, t)
-        if isinstance(t, (Param, Const, Var, NodeVar, Neighbour)):
-            f = self._object(term, t)
-            if isinstance(t, (NodeVar, Neighbour)):
-                return "N", f
-
-            def exact(R, m, P):
-                v = f(R, m, P)
-                r = raw_of(v)
-                if r is None:
-                    raise _NotRawValue(v)
-                return r
-
-            if isinstance(t, Const):
-                r = raw_of(t.value)
-                if r is None:
-                    raise _NotRaw
-                return "X", lambda R, m, P: r
-            return "X", exact
-        if isinstance(t, App):
-            parts = [self._raw(term, a) for a in t.args]
-            kinds = [p[0] for p in parts]
-            if "N" in kinds:
-                raise _NotRaw
-            if "F" not in kinds or t.name not in _RAW or not self._paper_impl(t):
-                if "F" in kinds:
-                    raise _NotRaw
-                obj = self._object(term, t)
-
-                def exact_app(R, m, P):
-                    r = raw_of(obj(R, m, P))
-                    if r is None:
-                        raise _NotRawValue(None)
-                    return r
-
-                return "X", exact_app
-            kern = _RAW[t.name]
-            fns = [p[1] for p in parts]
-            name = t.name
-            if name in ("bary", "sum") and not isinstance(t.args[0], Collect):
-                raise _NotRaw
-
-            def app(R, m, P):
-                vals = [f(R, m, P) for f in fns]
-                try:
-                    return kern(*vals)
-                except GmapRewriteError:
-                    raise
-                except Exception as exc:
-                    raise EvaluationError(
-                        f"in {term}, at {t}: {name} failed: {type(exc).__name__}: {exc}"
-                    ) from exc
-
-            if len(fns) == 2:
-                f0, f1 = fns
-
-                def app2(R, m, P):
-                    a = f0(R, m, P)
-                    b = f1(R, m, P)
-                    try:
-                        return kern(a, b)
-                    except GmapRewriteError:
-                        raise
-                    except Exception as exc:
-                        raise EvaluationError(
-                            f"in {term}, at {t}: {name} failed: {type(exc).__name__}: {exc}"
-                        ) from exc
-
-                return "F", app2
-            return "F", app
-        raise _NotRaw
+        """('F', fn) for a float-valued raw evaluator, ('X', fn) for an exact/object one,
+        ('N', fn) for a node term; :class:`_NotRaw` when *t* has no raw form."""
+        return _RawCompiler(self, term).visit(t)
 
     def _raw_collect(self, term: Term, t: Collect) -> Callable:
         emb = t.embedding
@@ -786,6 +526,7 @@ class TermCompiler:
                             f"{R.M.name(m[cls[0]])!r} inside it has no {emb} label "
                             "(Def 8 needs a total embedding)"
                         )
+                out.sort()  # the multiset's canonical order
                 return out
 
             return closed
@@ -835,6 +576,7 @@ class TermCompiler:
                         f"has no {emb} label (Def 8 needs a total embedding)"
                     )
                 out.append(val)
+            out.sort()  # the multiset's canonical order
             return out
 
         return walk
@@ -852,91 +594,348 @@ class TermCompiler:
         return f
 
     def _vector(self, term: Term, t: Term) -> tuple[str, Callable]:
-        if isinstance(t, LabelOf):
-            if t.embedding not in self.float_cols:
-                raise _NotRaw
-            nf = self._vnode(t.node)
-            emb = t.embedding
-            scalar = self.embs[emb].sort == "real"
+        return _VectorCompiler(self, term).visit(t)
 
-            def vlabel(M, D, P):
-                d = nf(M, D)
-                col = M.lowlevel().columns[emb]
-                if not np.all(np.take(col.mask, d)):
-                    raise EvaluationError(f"in {term}: {t} reads an unlabelled dart (⊥)")
-                vals = col.data[:, d]
-                return vals[0] if scalar else vals
 
-            return "F", vlabel
-        if isinstance(t, Collect):
+class _Compile(TermVisitor):
+    """A compile-time traversal of one term for a :class:`TermCompiler` (the closures
+    it returns do no dispatch per application); errors name *term*."""
+
+    cases = MAP_CASES
+    abstract = True
+
+    def __init__(self, comp: TermCompiler, term: Term) -> None:
+        self.comp = comp
+        self.term = term
+
+
+class _ObjectCompiler(_Compile):
+    """Object mode: the literal evaluator (Def 8) on the store."""
+
+    def visit_label_of(self, t: LabelOf) -> Callable:
+        term = self.term
+        nf = self.comp._node_fn(t.node)
+        emb = t.embedding
+
+        def label(R, m, P):
+            d = nf(R, m)
+            col = R.cols[emb]
+            if not col.mask[d]:
+                raise _unlabelled(term, t, d, emb, R.M)
+            return col.get(d)
+
+        return label
+
+    def visit_collect(self, t: Collect) -> Callable:
+        nf = self.comp._node_fn(t.node)
+        emb, orbit = t.embedding, t.orbit
+
+        def collect(R, m, P):
+            return R.M.collect(nf(R, m), orbit, emb)
+
+        return collect
+
+    def visit_node_var(self, t: NodeVar | Neighbour) -> Callable:
+        nf = self.comp._node_fn(t)
+        return lambda R, m, P: nf(R, m)
+
+    visit_neighbour = visit_node_var
+
+    def visit_param(self, t: Param) -> Callable:
+        term = self.term
+        name = t.name
+
+        def param(R, m, P):
+            try:
+                return P[name]
+            except KeyError:
+                raise EvaluationError(
+                    f"in {term}: parameter ${name} has no value; pass params="
+                    f"{{{name!r}: ...}} when applying the rule"
+                ) from None
+
+        return param
+
+    def visit_const(self, t: Const) -> Callable:
+        v = t.value
+        return lambda R, m, P: v
+
+    def visit_var(self, t: Var) -> Callable:
+        term = self.term
+
+        def var(R, m, P):
+            raise EvaluationError(f"in {term}: variable {t.name} : {t.sort} has no value")
+
+        return var
+
+    def visit_app(self, t: App) -> Callable:
+        term = self.term
+        algebra = self.comp.algebra
+        args = [self.visit(a) for a in t.args]
+        name = t.name
+
+        def app(R, m, P):
+            vals = tuple(f(R, m, P) for f in args)
+            try:
+                return algebra.apply(name, vals)
+            except EvaluationError as exc:
+                raise EvaluationError(f"in {term}, at {t}: {exc.message}") from exc
+
+        return app
+
+    def visit_other(self, t: Term) -> Callable:
+        raise EvaluationError(f"in {self.term}: {type(t).__name__} is not a term of Ω_Map (Def 7)")
+
+
+class _RawCompiler(_Compile):
+    """Raw mode: ('F', fn) float-valued on the store's float rows, by the algebra's rows
+    kernels (:meth:`~gmaprewrite.data.algebra.Algebra.rows_kernel`); ('X', fn) an
+    exact value in raw form; ('N', fn) a node term; :class:`_NotRaw` otherwise."""
+
+    def visit_label_of(self, t: LabelOf) -> tuple[str, Callable]:
+        comp, term = self.comp, self.term
+        if t.embedding not in comp.float_cols:
+            return "X", _as_raw(comp._object(term, t))
+        nf = comp._node_fn(t.node)
+        emb = t.embedding
+        w = comp.M.lowlevel().columns[emb].codec.width
+        sort = comp.embs[emb].sort
+        scalar = sort == "real"
+
+        if scalar:
+
+            def rlabel1(R, m, P):
+                d = nf(R, m)
+                mask, rows = R.raw[emb]
+                if not mask[d]:
+                    raise _unlabelled(term, t, d, emb, R.M)
+                return rows[0][d]
+
+            return "F", rlabel1
+        if w == 2:
+
+            def rlabel2(R, m, P):
+                d = nf(R, m)
+                mask, rows = R.raw[emb]
+                if not mask[d]:
+                    raise _unlabelled(term, t, d, emb, R.M)
+                return (rows[0][d], rows[1][d])
+
+            return "F", rlabel2
+
+        if w == 3:
+
+            def rlabel3(R, m, P):
+                d = nf(R, m)
+                mask, (r0, r1, r2) = R.raw[emb]
+                if not mask[d]:
+                    raise _unlabelled(term, t, d, emb, R.M)
+                return (r0[d], r1[d], r2[d])
+
+            return "F", rlabel3
+
+        def rlabel(R, m, P):
+            d = nf(R, m)
+            mask, rows = R.raw[emb]
+            if not mask[d]:
+                raise _unlabelled(term, t, d, emb, R.M)
+            return tuple(r[d] for r in rows)
+
+        return "F", rlabel
+
+    def visit_collect(self, t: Collect) -> tuple[str, Callable]:
+        comp, term = self.comp, self.term
+        if t.embedding not in comp.float_cols:
+            return "X", _as_raw(comp._object(term, t))
+        return "F", comp._raw_collect(term, t)
+
+    def visit_node_var(self, t: NodeVar | Neighbour) -> tuple[str, Callable]:
+        return "N", self.comp._object(self.term, t)
+
+    visit_neighbour = visit_node_var
+
+    def visit_param(self, t: Param | Var) -> tuple[str, Callable]:
+        f = self.comp._object(self.term, t)
+
+        def exact(R, m, P):
+            v = f(R, m, P)
+            r = raw_of(v)
+            if r is None:
+                raise _NotRawValue(v)
+            return r
+
+        return "X", exact
+
+    visit_var = visit_param
+
+    def visit_const(self, t: Const) -> tuple[str, Callable]:
+        r = raw_of(t.value)
+        if r is None:
             raise _NotRaw
-        if isinstance(t, (Param, Const)):
-            f = self._object(term, t)
+        return "X", lambda R, m, P: r
 
-            def exact(M, D, P):
-                r = raw_of(f(None, None, P))
+    def visit_app(self, t: App) -> tuple[str, Callable]:
+        comp, term = self.comp, self.term
+        parts = [self.visit(a) for a in t.args]
+        kinds = [p[0] for p in parts]
+        if "N" in kinds:
+            raise _NotRaw
+        kern = comp.rows_kernel(t) if "F" in kinds else None
+        if kern is None:
+            if "F" in kinds:
+                raise _NotRaw
+            obj = comp._object(term, t)
+
+            def exact_app(R, m, P):
+                r = raw_of(obj(R, m, P))
+                if r is None:
+                    raise _NotRawValue(None)
+                return r
+
+            return "X", exact_app
+        fns = [p[1] for p in parts]
+        name = t.name
+        if any(isinstance(a, Collect) for a in t.args) and name not in _MULTISET_KERNELS:
+            raise _NotRaw  # a raw collect is a list of rows for bary and sum only
+        if name in _MULTISET_KERNELS and not isinstance(t.args[0], Collect):
+            raise _NotRaw
+
+        def app(R, m, P):
+            vals = [f(R, m, P) for f in fns]
+            try:
+                return kern(*vals)
+            except GmapRewriteError:
+                raise
+            except Exception as exc:
+                raise EvaluationError(
+                    f"in {term}, at {t}: {name} failed: {type(exc).__name__}: {exc}"
+                ) from exc
+
+        if len(fns) == 2:
+            f0, f1 = fns
+
+            def app2(R, m, P):
+                a = f0(R, m, P)
+                b = f1(R, m, P)
+                try:
+                    return kern(a, b)
+                except GmapRewriteError:
+                    raise
+                except Exception as exc:
+                    raise EvaluationError(
+                        f"in {term}, at {t}: {name} failed: {type(exc).__name__}: {exc}"
+                    ) from exc
+
+            return "F", app2
+        return "F", app
+
+    def visit_other(self, t: Term) -> tuple[str, Callable]:
+        raise _NotRaw
+
+
+class _VectorCompiler(_Compile):
+    """Vector mode: the raw kernels on numpy arrays, one column per match."""
+
+    def visit_label_of(self, t: LabelOf) -> tuple[str, Callable]:
+        comp, term = self.comp, self.term
+        if t.embedding not in comp.float_cols:
+            raise _NotRaw
+        nf = comp._vnode(t.node)
+        emb = t.embedding
+        scalar = comp.embs[emb].sort == "real"
+
+        def vlabel(M, D, P):
+            d = nf(M, D)
+            col = M.lowlevel().columns[emb]
+            if not np.all(np.take(col.mask, d)):
+                raise EvaluationError(f"in {term}: {t} reads an unlabelled dart (⊥)")
+            vals = col.data[:, d]
+            return vals[0] if scalar else vals
+
+        return "F", vlabel
+
+    def visit_collect(self, t: Collect) -> tuple[str, Callable]:
+        raise _NotRaw
+
+    def visit_node_var(self, t: Term) -> tuple[str, Callable]:
+        raise _NotRaw  # node terms are no values; variables have none
+
+    visit_neighbour = visit_var = visit_node_var
+
+    def visit_param(self, t: Param | Const) -> tuple[str, Callable]:
+        term = self.term
+        f = self.comp._object(term, t)
+
+        def exact(M, D, P):
+            r = raw_of(f(None, None, P))
+            if r is None:
+                raise EvaluationError(f"in {term}: {t} is not a numeric value")
+            if isinstance(r, tuple):
+                return np.array([float(x) for x in r], dtype=np.float64)[:, None]
+            return float(r)
+
+        return "X", exact
+
+    visit_const = visit_param
+
+    def visit_app(self, t: App) -> tuple[str, Callable]:
+        comp, term = self.comp, self.term
+        if t.name in ("bary",) and len(t.args) == 1 and isinstance(t.args[0], Collect):
+            c = t.args[0]
+            classes = comp.closed_collect(c)
+            if classes is None or c.embedding not in comp.float_cols or not comp._paper_impl(t):
+                raise _NotRaw
+            emb = c.embedding
+            if comp.embs[emb].sort == "real":
+                raise _NotRaw
+
+            def vbary(M, D, P):
+                col = M.lowlevel().columns[emb]
+                vals = []
+                for cls in classes:
+                    d = D[:, cls[0]]
+                    if not np.all(np.take(col.mask, d)):
+                        raise EvaluationError(f"in {term}: {c} reads an unlabelled dart")
+                    vals.append(col.data[:, d])
+                return _v_bary_fixed(vals)
+
+            return "F", vbary
+        parts = [self.visit(a) for a in t.args]
+        kinds = [p[0] for p in parts]
+        if "F" not in kinds:
+            obj = comp._object(term, t)
+            if any(isinstance(s, (LabelOf, Collect, NodeVar, Neighbour)) for s in t.subterms()):
+                raise _NotRaw
+
+            def ground(M, D, P):
+                r = raw_of(obj(None, None, P))
                 if r is None:
                     raise EvaluationError(f"in {term}: {t} is not a numeric value")
                 if isinstance(r, tuple):
                     return np.array([float(x) for x in r], dtype=np.float64)[:, None]
                 return float(r)
 
-            return "X", exact
-        if isinstance(t, App):
-            if t.name in ("bary",) and len(t.args) == 1 and isinstance(t.args[0], Collect):
-                c = t.args[0]
-                classes = self.closed_collect(c)
-                if classes is None or c.embedding not in self.float_cols or not self._paper_impl(t):
-                    raise _NotRaw
-                emb = c.embedding
-                if self.embs[emb].sort == "real":
-                    raise _NotRaw
+            return "X", ground
+        if t.name not in _VEC or not comp._paper_impl(t):
+            raise _NotRaw
+        kern = _VEC[t.name]
+        fns = [p[1] for p in parts]
 
-                def vbary(M, D, P):
-                    col = M.lowlevel().columns[emb]
-                    vals = []
-                    for cls in classes:
-                        d = D[:, cls[0]]
-                        if not np.all(np.take(col.mask, d)):
-                            raise EvaluationError(f"in {term}: {c} reads an unlabelled dart")
-                        vals.append(col.data[:, d])
-                    return _v_bary_fixed(vals)
+        def vapp(M, D, P):
+            vals = [f(M, D, P) for f in fns]
+            try:
+                with np.errstate(all="ignore"):
+                    return kern(*vals)
+            except GmapRewriteError:
+                raise
+            except Exception as exc:
+                raise EvaluationError(
+                    f"in {term}, at {t}: {t.name} failed: {type(exc).__name__}: {exc}"
+                ) from exc
 
-                return "F", vbary
-            parts = [self._vector(term, a) for a in t.args]
-            kinds = [p[0] for p in parts]
-            if "F" not in kinds:
-                obj = self._object(term, t)
-                if any(isinstance(s, (LabelOf, Collect, NodeVar, Neighbour)) for s in t.subterms()):
-                    raise _NotRaw
+        return "F", vapp
 
-                def ground(M, D, P):
-                    r = raw_of(obj(None, None, P))
-                    if r is None:
-                        raise EvaluationError(f"in {term}: {t} is not a numeric value")
-                    if isinstance(r, tuple):
-                        return np.array([float(x) for x in r], dtype=np.float64)[:, None]
-                    return float(r)
-
-                return "X", ground
-            if t.name not in _VEC or not self._paper_impl(t):
-                raise _NotRaw
-            kern = _VEC[t.name]
-            fns = [p[1] for p in parts]
-
-            def vapp(M, D, P):
-                vals = [f(M, D, P) for f in fns]
-                try:
-                    with np.errstate(all="ignore"):
-                        return kern(*vals)
-                except GmapRewriteError:
-                    raise
-                except Exception as exc:
-                    raise EvaluationError(
-                        f"in {term}, at {t}: {t.name} failed: {type(exc).__name__}: {exc}"
-                    ) from exc
-
-            return "F", vapp
+    def visit_other(self, t: Term) -> tuple[str, Callable]:
         raise _NotRaw
 
 

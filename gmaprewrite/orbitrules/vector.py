@@ -24,9 +24,9 @@ from typing import Any
 
 import numpy as np
 
-from ..data.terms import App, Const, Term
+from ..data.terms import App, Const, Term, TermVisitor
 from ..gmap.store import GMap
-from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar, Param
+from ..schemes.terms import Collect, LabelOf, NodeVar, Param
 from .terms import Gather, dart_path
 
 __all__ = ["Unsupported", "compile_expression", "numeric_columns"]
@@ -150,13 +150,27 @@ def compile_expression(
 
 
 def _eval(ctx: _Ctx, t: Term, env: Mapping[str, np.ndarray], k: int) -> Any:
-    if isinstance(t, LabelOf):
+    return _Vectorise(ctx).visit(t, env, k)
+
+
+class _Vectorise(TermVisitor):
+    """The value of a term at k darts per node variable of *env*, as arrays (``(k, w)``
+    rows, a float, or a :class:`_MS` (sums, counts) for a multiset); :class:`Unsupported`
+    for what has no vectorised form.  Every constructor has its case."""
+
+    def __init__(self, ctx: _Ctx) -> None:
+        self.ctx = ctx
+
+    def visit_label_of(self, t: LabelOf, env: Mapping[str, np.ndarray], k: int) -> Any:
+        ctx = self.ctx
         d = _chain(ctx, env, t.node)
         data, mask = ctx.column(t.embedding)
         if not mask[d].all():
             raise Unsupported("an unlabelled dart is read")
         return data[:, d].T
-    if isinstance(t, Collect):
+
+    def visit_collect(self, t: Collect, env: Mapping[str, np.ndarray], k: int) -> Any:
+        ctx = self.ctx
         d = _chain(ctx, env, t.node)
         data, mask = ctx.column(t.embedding)
         if not mask[: ctx.M.high_water][ctx.M.darts()].all():
@@ -165,7 +179,9 @@ def _eval(ctx: _Ctx, t: Term, env: Mapping[str, np.ndarray], k: int) -> Any:
         sums, counts = _collect_table(ctx, t.embedding, outer, _LabelReader(data))
         ido = ctx.ids(outer)
         return _MS(sums[ido[d]], counts[ido[d]])
-    if isinstance(t, Gather):
+
+    def visit_gather(self, t: Gather, env: Mapping[str, np.ndarray], k: int) -> Any:
+        ctx = self.ctx
         d = _chain(ctx, env, t.node)
         outer = tuple(sorted(t.orbit.dims))
         inner = tuple(i for i in outer if i in set(t.classes.dims))
@@ -179,7 +195,7 @@ def _eval(ctx: _Ctx, t: Term, env: Mapping[str, np.ndarray], k: int) -> Any:
         # free variables other than the bound one are not supported in templates
         if any(isinstance(s, NodeVar) and s.name != t.var for s in t.template.subterms()):
             raise Unsupported("a gather template with free node variables")
-        vals = _eval(ctx, t.template, sub, len(reps))
+        vals = self.visit(t.template, sub, len(reps))
         if isinstance(vals, _MS):
             raise Unsupported("a gather of multisets")
         if not isinstance(vals, np.ndarray):
@@ -190,26 +206,34 @@ def _eval(ctx: _Ctx, t: Term, env: Mapping[str, np.ndarray], k: int) -> Any:
         np.add.at(sums, owner, vals)
         counts = np.bincount(owner, minlength=size).astype(np.float64)
         return _MS(sums[ido[d]], counts[ido[d]])
-    if isinstance(t, Const):
+
+    def visit_const(self, t: Const, env: Mapping[str, np.ndarray], k: int) -> Any:
         try:
             return float(t.value)
         except (TypeError, ValueError):
             return _as_array(t.value)
-    if isinstance(t, Param):
-        v = ctx.params.get(t.name)
+
+    def visit_param(self, t: Param, env: Mapping[str, np.ndarray], k: int) -> Any:
+        v = self.ctx.params.get(t.name)
         if v is None:
             raise Unsupported(f"parameter {t.name} has no value")
         if isinstance(v, (int, float)) or hasattr(v, "numerator"):
             return float(v)
         return _as_array(v)
-    if isinstance(t, App):
+
+    def visit_app(self, t: App, env: Mapping[str, np.ndarray], k: int) -> Any:
         if not t.args:
-            return _as_array(ctx.algebra.apply(t.name, ()))
-        args = [_eval(ctx, a, env, k) for a in t.args]
+            return _as_array(self.ctx.algebra.apply(t.name, ()))
+        args = [self.visit(a, env, k) for a in t.args]
         return _apply(t.name, args)
-    if isinstance(t, (NodeVar, Neighbour)):
+
+    def visit_node_var(self, t: Term, env: Mapping[str, np.ndarray], k: int) -> Any:
         raise Unsupported("a node term as a value")
-    raise Unsupported(f"{type(t).__name__}")
+
+    visit_neighbour = visit_node_var
+
+    def visit_var(self, t: Term, env: Mapping[str, np.ndarray], k: int) -> Any:
+        raise Unsupported("a data variable")
 
 
 class _LabelReader:

@@ -37,7 +37,7 @@ from typing import Any, Protocol
 import z3
 
 from ..data.signature import FunctionSymbol, MultisetSort, Signature, Sort, as_sort
-from ..data.terms import App, Const, Term, Var
+from ..data.terms import DATA_CASES, App, Const, Term, TermVisitor, Var
 from ..errors import SolverError
 from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar, Param
 from .encoding import Values
@@ -144,23 +144,10 @@ class TermEncoder:
 
     # -- terms ------------------------------------------------------------------------------
     def sort_of(self, t: Term, emb_sorts: Mapping[str, str], params: Mapping[str, str]) -> Sort:
-        if isinstance(t, LabelOf):
-            return as_sort(emb_sorts[t.embedding])
-        if isinstance(t, Collect):
-            return MultisetSort(emb_sorts[t.embedding])
-        if isinstance(t, Param):
-            return as_sort(params.get(t.name, t.sort))
-        if isinstance(t, Const):
-            return as_sort(t.sort)
-        if isinstance(t, Var):
-            return as_sort(t.sort)
-        if isinstance(t, App):
-            return self.symbol(t, emb_sorts, params).result_sort
-        raise SolverError(f"{t} is not a data term")
+        return _Sorts(self, emb_sorts, params).visit(t)
 
     def symbol(self, t: App, emb_sorts: Mapping[str, str], params: Mapping[str, str]):
-        arg_sorts = [self.sort_of(a, emb_sorts, params) for a in t.args]
-        return self.signature.lookup(t.name, arg_sorts)
+        return _Sorts(self, emb_sorts, params).symbol(t)
 
     def encode(
         self,
@@ -176,36 +163,113 @@ class TermEncoder:
         (its i-neighbour), ``label(d, embedding, sort)`` and
         ``collect(d, embedding, orbit, sort)``.
         """
-        params = params or {}
+        return _Encode(self, env, emb_sorts, params or {}, variables).visit(t)
 
-        def node(n: Term) -> Any:
-            if isinstance(n, NodeVar):
-                return env.dart(n.name)
-            if isinstance(n, Neighbour):
-                return env.alpha(n.i, node(n.node))
-            raise SolverError(f"{n} is not a node term")
 
-        def go(x: Term) -> z3.ExprRef:
-            if isinstance(x, LabelOf):
-                return env.label(node(x.node), x.embedding, emb_sorts[x.embedding])
-            if isinstance(x, Collect):
-                return env.collect(
-                    node(x.node),
-                    x.embedding,
-                    x.orbit,
-                    sort_name(MultisetSort(emb_sorts[x.embedding])),
-                )
-            if isinstance(x, Param):
-                return self.param(x.name, self.sort_of(x, emb_sorts, params))
-            if isinstance(x, Const):
-                return self.literal(x.value, as_sort(x.sort))
-            if isinstance(x, Var):
-                if variables and x.name in variables:
-                    return variables[x.name]
-                return z3.Const(f"var_{x.name}", self.sort(x.sort))
-            if isinstance(x, App):
-                sym = self.symbol(x, emb_sorts, params)
-                return self.apply(sym, [go(a) for a in x.args])
-            raise SolverError(f"cannot encode {type(x).__name__} {x}")
+#: The value terms the encoder handles (node terms are darts, :class:`_Dart`).
+_VALUE_CASES = DATA_CASES | {"label_of", "collect", "param"}
 
-        return go(t)
+
+class _Sorts(TermVisitor):
+    """The sort of a value term (embeddings' and parameters' sorts as given)."""
+
+    cases = _VALUE_CASES
+
+    def __init__(
+        self, enc: TermEncoder, emb_sorts: Mapping[str, str], params: Mapping[str, str]
+    ) -> None:
+        self.enc = enc
+        self.emb_sorts = emb_sorts
+        self.params = params
+
+    def symbol(self, t: App) -> FunctionSymbol:
+        return self.enc.signature.lookup(t.name, [self.visit(a) for a in t.args])
+
+    def visit_label_of(self, t: LabelOf) -> Sort:
+        return as_sort(self.emb_sorts[t.embedding])
+
+    def visit_collect(self, t: Collect) -> Sort:
+        return MultisetSort(self.emb_sorts[t.embedding])
+
+    def visit_param(self, t: Param) -> Sort:
+        return as_sort(self.params.get(t.name, t.sort))
+
+    def visit_const(self, t: Const) -> Sort:
+        return as_sort(t.sort)
+
+    def visit_var(self, t: Var) -> Sort:
+        return as_sort(t.sort)
+
+    def visit_app(self, t: App) -> Sort:
+        return self.symbol(t).result_sort
+
+    def visit_other(self, t: Term) -> Sort:
+        raise SolverError(f"{t} is not a data term")
+
+
+class _Dart(TermVisitor):
+    """The dart of a node term in the environment."""
+
+    cases = frozenset({"node_var", "neighbour"})
+
+    def __init__(self, env: Any) -> None:
+        self.env = env
+
+    def visit_node_var(self, n: NodeVar) -> Any:
+        return self.env.dart(n.name)
+
+    def visit_neighbour(self, n: Neighbour) -> Any:
+        return self.env.alpha(n.i, self.visit(n.node))
+
+    def visit_other(self, n: Term) -> Any:
+        raise SolverError(f"{n} is not a node term")
+
+
+class _Encode(TermVisitor):
+    """The Z3 term of a value term (:meth:`TermEncoder.encode`)."""
+
+    cases = _VALUE_CASES
+
+    def __init__(
+        self,
+        enc: TermEncoder,
+        env: Any,
+        emb_sorts: Mapping[str, str],
+        params: Mapping[str, str],
+        variables: Mapping[str, z3.ExprRef] | None,
+    ) -> None:
+        self.enc = enc
+        self.env = env
+        self.emb_sorts = emb_sorts
+        self.sorts = _Sorts(enc, emb_sorts, params)
+        self.variables = variables
+        self.node = _Dart(env).visit
+
+    def visit_label_of(self, x: LabelOf) -> z3.ExprRef:
+        return self.env.label(self.node(x.node), x.embedding, self.emb_sorts[x.embedding])
+
+    def visit_collect(self, x: Collect) -> z3.ExprRef:
+        return self.env.collect(
+            self.node(x.node),
+            x.embedding,
+            x.orbit,
+            sort_name(MultisetSort(self.emb_sorts[x.embedding])),
+        )
+
+    def visit_param(self, x: Param) -> z3.ExprRef:
+        return self.enc.param(x.name, self.sorts.visit(x))
+
+    def visit_const(self, x: Const) -> z3.ExprRef:
+        return self.enc.literal(x.value, as_sort(x.sort))
+
+    def visit_var(self, x: Var) -> z3.ExprRef:
+        if self.variables and x.name in self.variables:
+            return self.variables[x.name]
+        return z3.Const(f"var_{x.name}", self.enc.sort(x.sort))
+
+    def visit_app(self, x: App) -> z3.ExprRef:
+        sym = self.sorts.symbol(x)
+        return self.enc.apply(sym, [self.visit(a) for a in x.args])
+
+    def visit_other(self, x: Term) -> z3.ExprRef:
+        raise SolverError(f"cannot encode {type(x).__name__} {x}")

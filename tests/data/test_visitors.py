@@ -49,13 +49,22 @@ def _visitors() -> list[type[TermVisitor]]:
 
 def test_every_visitor_of_the_package_covers_every_case_it_must() -> None:
     _import_everything()
-    found = {f"{v.__module__}.{v.__qualname__}": v.missing_cases() for v in _visitors()}
+    found = {
+        f"{v.__module__}.{v.__qualname__}": v.missing_cases()
+        for v in _visitors()
+        if not v.__dict__.get("abstract", False)
+    }
     # the traversals are there (the test is not vacuous) …
     for name in (
         "gmaprewrite.data.terms.SortOf",
         "gmaprewrite.data.algebra._Evaluate",
         "gmaprewrite.schemes.terms.LiteralEvaluation",
         "gmaprewrite.schemes.terms._CheckTerm",
+        "gmaprewrite.engine.terms._ObjectCompiler",
+        "gmaprewrite.engine.terms._RawCompiler",
+        "gmaprewrite.engine.terms._VectorCompiler",
+        "gmaprewrite.orbitrules.vector._Vectorise",
+        "gmaprewrite.smt.terms._Encode",
     ):
         assert name in found
     # … and none lacks a case
