@@ -760,6 +760,7 @@ def _verify_in_worker(
     axioms are built once per bound), each stopped at ``--timeout`` seconds whatever
     it is doing (encoding included); print what each printed, its checking and wall
     time, and the total."""
+    import gc
     import io
     from contextlib import redirect_stderr, redirect_stdout
 
@@ -773,6 +774,10 @@ def _verify_in_worker(
             out, err = io.StringIO(), io.StringIO()
             with redirect_stdout(out), redirect_stderr(err):
                 code, seconds = one(rule)
+            # the previous rule's solvers and encodings sit in reference cycles: left to
+            # the cyclic collector they slow Z3 down on the next rules (3× on a whole
+            # library file), so they are collected now (~0.05 s)
+            gc.collect()
             return out.getvalue(), err.getvalue(), code, seconds
 
         return run
