@@ -237,12 +237,29 @@ def _shown(x: Any) -> str:
     return f"{type(x).__name__} {text if len(text) <= 60 else text[:57] + '...'}"
 
 
-def _require_rule(rule: Any, verb: str, arg: str = "rule") -> None:
+def _is_plain_rule(rule: Any) -> bool:
+    """A DPO rule of Def 1 (:class:`~gmaprewrite.category.Rule`) or a topological rule
+    (:class:`~gmaprewrite.checks.topological.TopologicalRule`): checked and verified by
+    the front door, applied by :func:`gmaprewrite.category.derive`."""
+    return _instance(rule, "gmaprewrite.category.rule", "Rule") or _instance(
+        rule, "gmaprewrite.checks.topological", "TopologicalRule"
+    )
+
+
+def _require_rule(rule: Any, verb: str, arg: str = "rule", *, plain: bool = False) -> None:
     """A typed error naming the argument and the fix unless *rule* is a rule scheme or
-    an orbit rule."""
+    an orbit rule (or, with *plain*, a Def 1 / topological rule: :func:`check` and the
+    Z3 verbs take those too)."""
     if is_orbit_rule(rule) or _instance(rule, "gmaprewrite.schemes.scheme", "RuleScheme"):
         return
-    if isinstance(rule, GMap):
+    if _is_plain_rule(rule):
+        if plain:
+            return
+        fix = (
+            "a DPO rule of Def 1 is applied by gmaprewrite.category.derive(G, rule, match); "
+            f"gr.{verb} applies rule schemes (.rules) and orbit rules (.orules)"
+        )
+    elif isinstance(rule, GMap):
         fix = f"the rule comes first: gr.{verb}(rule, M, …)"
     elif isinstance(rule, str):
         fix = f"look it up by name: gr.load_rules(FILE)[{rule!r}] (e.g. gr.load_rules('paper'))"
@@ -961,7 +978,7 @@ def check(rules: Any) -> Any:
         )
     if not isinstance(rules, Mapping):
         if not isinstance(getattr(rules, "name", None), str):
-            _require_rule(rules, "check", "rules")
+            _require_rule(rules, "check", "rules", plain=True)
         rules = {rules.name: rules}
     out = []
     schemes: dict[str, Any] = {}
@@ -995,7 +1012,7 @@ def find_counterexample(rule: Any, max_darts: int = 16, *, timeout: float = 60.0
     >>> v.kind, bool(v)
     ('counterexample', False)
     """
-    _require_rule(rule, "find_counterexample")
+    _require_rule(rule, "find_counterexample", plain=True)
     if is_orbit_rule(rule):
         return _verify_orbit_rule(rule, max_darts, timeout, **kw)
     from .smt import find_counterexample as smt_find
@@ -1017,7 +1034,7 @@ def verify(rule: Any, max_darts: int = 16, *, timeout: float = 60.0, **kw: Any) 
     >>> v.kind
     'proved'
     """
-    _require_rule(rule, "verify")
+    _require_rule(rule, "verify", plain=True)
     return find_counterexample(rule, max_darts, timeout=timeout, **kw)
 
 
@@ -1073,7 +1090,7 @@ def find_overlap(rule: Any, max_darts: int = 16, *, timeout: float = 60.0, **kw:
     >>> gr.find_overlap(gr.load_rules("paper")["translate_vertex"], 8, timeout=30).kind
     'proved'
     """
-    _require_rule(rule, "find_overlap")
+    _require_rule(rule, "find_overlap", plain=True)
     if is_orbit_rule(rule):
         raise GmapRewriteError(
             f"{rule.name!r} is an orbit rule: its matches are whole orbits and Lemma 2's "

@@ -14,6 +14,7 @@ from gmaprewrite.errors import (
     UnsafeOrbitRuleError,
     UnsafeRuleError,
 )
+from gmaprewrite.examples import negative
 from gmaprewrite.gmap.build import grid_quads
 from gmaprewrite.orbitrules import apply as orbit_apply
 from gmaprewrite.orbitrules import load_orules
@@ -91,6 +92,7 @@ def test_every_orbit_verb_undoes(verb):
 # -- wrong argument types: typed, naming the argument and the fix -------------------------------
 M0 = gr.example("two_faces")
 RED = gr.load_rules("paper")["red_face"]
+FIG15A = negative.fig15a().rule  # a DPO rule of Def 1: verified, not applied
 WRONG = [
     (lambda: gr.apply("red_face", M0, "h"), "rule", "gr.load_rules(FILE)['red_face']"),
     (lambda: gr.apply(gr.load_rules("paper"), M0, "h"), "rule", "pick one rule of the mapping"),
@@ -108,6 +110,7 @@ WRONG = [
     (lambda: gr.example(3), "name", "'two_faces'"),
     (lambda: gr.load_rules(None), "spec", "str or pathlib.Path"),
     (lambda: gr.precondition_violations(RED, "m.off"), "M", "gr.read('m.off')"),
+    (lambda: gr.apply(FIG15A, M0, "a"), "rule", "gmaprewrite.category.derive(G, rule, match)"),
 ]
 
 
@@ -120,3 +123,8 @@ def test_wrong_argument_types_are_typed_errors_with_the_fix(call, argument, fix)
     assert isinstance(err, TypeError)
     assert err.message.startswith("gr.") and f"{argument} must be" in err.message
     assert fix in err.message
+
+
+def test_dpo_rules_are_verified_at_the_front_door():
+    found = gr.find_counterexample(FIG15A, 4, dim=2, check="topology", timeout=30)
+    assert found.kind == "counterexample" and len(found.G.nodes) == 2
