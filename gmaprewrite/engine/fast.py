@@ -47,8 +47,8 @@ from collections.abc import Callable
 from typing import Any
 
 from ..data.paper import Point, Vector
-from ..data.terms import App, Const, Term
-from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar, Param
+from ..data.terms import App, Const, Term, TermVisitor
+from ..schemes.terms import MAP_CASES, Collect, LabelOf, Neighbour, NodeVar, Param
 from .terms import POINT_SORTS, VECTOR_SORTS, raw_of
 
 __all__ = ["build_fast"]
@@ -209,6 +209,89 @@ class _NoInline(Exception):
     pass
 
 
+class _InlineDart(TermVisitor):
+    """The source of the dart of a node term (``m3``, ``A1[A0[m0]]``)."""
+
+    cases = frozenset({"node_var", "neighbour"})
+
+    def __init__(self, g: _Gen) -> None:
+        self.g = g
+
+    def visit_node_var(self, t: NodeVar) -> str:
+        return f"m{self.g.plan.index[t.name]}"
+
+    def visit_neighbour(self, t: Neighbour) -> str:
+        root = t.root()
+        d = f"m{self.g.plan.index[root.name]}"
+        for i in t.path():
+            d = f"A{i}[{d}]"
+        return d
+
+    def visit_other(self, t: Term) -> str:
+        raise _NoInline
+
+
+class _Inline(TermVisitor):
+    """Inline source of a raw term of width *w* (*n* components) at indent *ind*: the
+    component locals; :class:`_NoInline` for what the generated code does not inline
+    (the applier then calls the term's compiled raw closure, or declines)."""
+
+    cases = MAP_CASES
+
+    def __init__(self, g: _Gen) -> None:
+        self.g = g
+
+    def visit_label_of(self, t: LabelOf, w: int, n: int, ind: int) -> list[str]:
+        g = self.g
+        k = g.emb(t.embedding)
+        d = g.tmp("d")
+        g.emit(f"{d} = {g.node(t.node)}", ind)
+        g.emit(f"if not mk{k}[{d}]:", ind)
+        g.emit("return None", ind + 1)
+        out = [g.tmp("x") for _ in range(n)]
+        for c, x in enumerate(out):
+            g.emit(f"{x} = rw{k}_{c}[{d}]", ind)
+        return out
+
+    def visit_param(self, t: Param, w: int, n: int, ind: int) -> list[str]:
+        g = self.g
+        r = g.tmp("p")
+        g.emit(f"{r} = P[{t.name!r}]", ind)
+        g.emit(
+            f"{r} = {r}.coords if type({r}) is _Vector or type({r}) is _Point else _raw_of({r})",
+            ind,
+        )
+        if w == 0:
+            g.emit(f"if {r} is None or type({r}) is tuple:", ind)
+            g.emit("return None", ind + 1)
+            return [r]
+        g.emit(f"if type({r}) is not tuple or len({r}) != {w}:", ind)
+        g.emit("return None", ind + 1)
+        out = [g.tmp("x") for _ in range(n)]
+        g.emit(f"{', '.join(out)}, = {r}", ind)
+        return out
+
+    def visit_const(self, t: Const, w: int, n: int, ind: int) -> list[str]:
+        r = raw_of(t.value)
+        if r is None or (type(r) is tuple) != (w > 0) or (w and len(r) != w):
+            raise _NoInline
+        return [self.g.const(x) for x in (r if w else (r,))]
+
+    def visit_app(self, t: App, w: int, n: int, ind: int) -> list[str]:
+        return self.g.app(t, w, ind)
+
+    def visit_collect(self, t: Term, w: int, n: int, ind: int) -> list[str]:
+        raise _NoInline  # a collect is inlined under bary only (_Gen.bary)
+
+    def visit_node_var(self, t: Term, w: int, n: int, ind: int) -> list[str]:
+        raise _NoInline  # node terms are no values; data variables have none
+
+    visit_neighbour = visit_var = visit_node_var
+
+    def visit_other(self, t: Term, w: int, n: int, ind: int) -> list[str]:
+        raise _NoInline  # constructors beyond Ω_Map (gathers: unfolded before)
+
+
 class _Gen:
     """Source of one applier (see the module docstring)."""
 
@@ -260,15 +343,7 @@ class _Gen:
 
     # -- terms ------------------------------------------------------------------------------------
     def node(self, t: Term) -> str:
-        if isinstance(t, NodeVar):
-            return f"m{self.plan.index[t.name]}"
-        if isinstance(t, Neighbour):
-            root = t.root()
-            d = f"m{self.plan.index[root.name]}"
-            for i in t.path():
-                d = f"A{i}[{d}]"
-            return d
-        raise _NoInline
+        return _InlineDart(self).visit(t)
 
     def term(self, t: Term, ind: int) -> tuple[int, list[str]]:
         """Inline code for raw term *t*: (width, component locals); raises _NoInline."""
@@ -278,42 +353,7 @@ class _Gen:
         w = _width(self.sort(t))
         if w < 0:
             raise _NoInline
-        n = max(w, 1)
-        if isinstance(t, LabelOf):
-            k = self.emb(t.embedding)
-            d = self.tmp("d")
-            self.emit(f"{d} = {self.node(t.node)}", ind)
-            self.emit(f"if not mk{k}[{d}]:", ind)
-            self.emit("return None", ind + 1)
-            out = [self.tmp("x") for _ in range(n)]
-            for c, x in enumerate(out):
-                self.emit(f"{x} = rw{k}_{c}[{d}]", ind)
-        elif isinstance(t, Param):
-            r = self.tmp("p")
-            self.emit(f"{r} = P[{t.name!r}]", ind)
-            self.emit(
-                f"{r} = {r}.coords if type({r}) is _Vector or type({r}) is _Point "
-                f"else _raw_of({r})",
-                ind,
-            )
-            if w == 0:
-                self.emit(f"if {r} is None or type({r}) is tuple:", ind)
-                self.emit("return None", ind + 1)
-                out = [r]
-            else:
-                self.emit(f"if type({r}) is not tuple or len({r}) != {w}:", ind)
-                self.emit("return None", ind + 1)
-                out = [self.tmp("x") for _ in range(n)]
-                self.emit(f"{', '.join(out)}, = {r}", ind)
-        elif isinstance(t, Const):
-            r = raw_of(t.value)
-            if r is None or (type(r) is tuple) != (w > 0) or (w and len(r) != w):
-                raise _NoInline
-            out = [self.const(x) for x in (r if w else (r,))]
-        elif isinstance(t, App):
-            out = self.app(t, w, ind)
-        else:
-            raise _NoInline
+        out = _Inline(self).visit(t, w, max(w, 1), ind)
         res = (w, out)
         self.cache[t] = res
         return res

@@ -65,6 +65,7 @@ def test_every_visitor_of_the_package_covers_every_case_it_must() -> None:
         "gmaprewrite.engine.terms._VectorCompiler",
         "gmaprewrite.orbitrules.vector._Vectorise",
         "gmaprewrite.smt.terms._Encode",
+        "gmaprewrite.engine.fast._Inline",
     ):
         assert name in found
     # … and none lacks a case
