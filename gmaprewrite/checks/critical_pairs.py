@@ -256,6 +256,7 @@ class CriticalPair:
     labelling: str
     _replay: list[Replay] = field(default_factory=list, repr=False)
     _full: list[Graph] = field(default_factory=list, repr=False)
+    _index: list[tuple] = field(default_factory=list, repr=False)
 
     @property
     def witness(self) -> GMapGraph:
@@ -488,18 +489,13 @@ def restriction(q: CriticalPair, p: CriticalPair) -> dict[Dart, Dart] | None:
         return None
     if not set(q.clauses) <= set(p.clauses):
         return None
-    full = p.full_overlap
-    where: dict[tuple[int, str], Dart] = {}
-    for d, (xs, ys) in full.node_labels.items():
-        where.update({(1, x): d for x in xs})
-        where.update({(2, y): d for y in ys})
+    where, arcs, n_arcs = _extension_index(p)
     f: dict[Dart, Dart] = {}
     for d, (xs, ys) in q.overlap.node_labels.items():
         targets = {where.get((1, x)) for x in xs} | {where.get((2, y)) for y in ys}
         if len(targets) != 1 or None in targets:
             return None
         f[d] = targets.pop()
-    arcs = {(s, t, lab) for _e, s, t, lab in full.arc_items()}
     image = set()
     for _e, s, t, lab in q.overlap.arc_items():
         is_orbit = isinstance(lab, tuple) and lab[:1] == ("≡",)
@@ -508,10 +504,23 @@ def restriction(q: CriticalPair, p: CriticalPair) -> dict[Dart, Dart] | None:
         if (f[s], f[t], lab) not in arcs:
             return None
         image.add((f[s], f[t], lab))
-    strict = len(set(f.values())) < len(f) or len(image) < len(
-        {(s, t, lab) for _e, s, t, lab in p.overlap.arc_items()}
-    )
+    strict = len(set(f.values())) < len(f) or len(image) < n_arcs
     return f if strict else None
+
+
+def _extension_index(p: CriticalPair) -> tuple[dict, set, int]:
+    """For :func:`restriction`: the dart of p carrying each kernel node, the arcs of p's
+    overlap on every embedding, the number of distinct arcs of p's overlap (once)."""
+    if not p._index:
+        full = p.full_overlap
+        where: dict[tuple[int, str], Dart] = {}
+        for d, (xs, ys) in full.node_labels.items():
+            where.update({(1, x): d for x in xs})
+            where.update({(2, y): d for y in ys})
+        arcs = {(s, t, lab) for _e, s, t, lab in full.arc_items()}
+        n = len({(s, t, lab) for _e, s, t, lab in p.overlap.arc_items()})
+        p._index.append((where, arcs, n))
+    return p._index[0]
 
 
 def essential_pairs(cps: Sequence[CriticalPair]) -> list[CriticalPair]:
@@ -552,8 +561,13 @@ def essential_pairs(cps: Sequence[CriticalPair]) -> list[CriticalPair]:
     ['orbit overlap']
     """
     cps = list(cps)
+    size = [len(cp.overlap.nodes) for cp in cps]
     below = {
-        i: [j for j, q in enumerate(cps) if j != i and restriction(q, p) is not None]
+        i: [
+            j
+            for j, q in enumerate(cps)
+            if j != i and size[j] >= size[i] and restriction(q, p) is not None
+        ]
         for i, p in enumerate(cps)
     }
     minimal = {i for i, b in below.items() if not b}
