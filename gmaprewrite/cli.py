@@ -425,7 +425,27 @@ def _cmd_check(args: argparse.Namespace) -> int:
     if args.rule:
         rules = {name: pick_rule(rules, name, where) for name in args.rule}
     report = api.check(rules)
-    print(report.to_json() if args.json else str(report))
+    out = Path(args.out) if args.out is not None else None
+    if out is not None and (not args.out.strip() or out.is_file()):
+        raise CommandError(f"--out {args.out}: give a folder for the Lemma 2 witness maps")
+    # the Lemma 2 warnings' witness maps (.gmap and a picture), as verify writes them
+    witnesses = {
+        rr.name: lemma2_witnesses(rr.name, rr.overlap, out)
+        for rr in report
+        if getattr(rr, "overlap", ())
+    }
+    written = [f for recs in witnesses.values() for rec in recs for f in rec["files"]]
+    if args.json:
+        doc = json.loads(report.to_json())
+        doc["lemma2_witnesses"] = witnesses
+        print(json.dumps(doc, indent=2, ensure_ascii=False))
+        return EXIT_OK if report.safe else EXIT_VIOLATION
+    print(str(report))
+    for f in written:
+        print(f"written {f}")
+    harmful = sum(rec["harmful"] for recs in witnesses.values() for rec in recs)
+    if out is None and harmful:
+        print("(the witness maps of the harmful overlaps: check --out DIR writes them)")
     return EXIT_OK if report.safe else EXIT_VIOLATION
 
 
@@ -687,9 +707,11 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     return _verify_in_worker(args, chosen, lambda scheme: _verify_scheme(args, scheme))
 
 
-def _verify_task(spec: dict[str, Any], name: str, orbit: bool) -> tuple[str, str, int, float]:
+def _verify_task(
+    spec: dict[str, Any], name: str, orbit: bool
+) -> tuple[str, str, int, float, dict[str, Any]]:
     """One rule's ``verify`` as a Dask task: the rule travels by file and name (re-read
-    here), what it prints is returned."""
+    here), what it prints and its ``--json`` record are returned."""
     import io
     from contextlib import redirect_stderr, redirect_stdout
 
@@ -698,8 +720,8 @@ def _verify_task(spec: dict[str, Any], name: str, orbit: bool) -> tuple[str, str
     out, err = io.StringIO(), io.StringIO()
     with redirect_stdout(out), redirect_stderr(err):
         one = _verify_orbit_rule if orbit else _verify_scheme
-        code, seconds = one(args, rule)
-    return out.getvalue(), err.getvalue(), code, seconds
+        code, seconds, rec = one(args, rule)
+    return out.getvalue(), err.getvalue(), code, seconds, rec
 
 
 def _verify_on_dask(args: argparse.Namespace, chosen: Sequence[Any], orbit: bool) -> int:
@@ -714,20 +736,54 @@ def _verify_on_dask(args: argparse.Namespace, chosen: Sequence[Any], orbit: bool
     spec = {k: v for k, v in vars(args).items() if k != "func"}
     client, close = _client(args.scheduler, args.workers)
     worst = EXIT_OK
+    records: list[dict[str, Any]] = []
+    checking = 0.0
     try:
         futs = [client.submit(_verify_task, spec, r.name, orbit, pure=False) for r in chosen]
         with progress_printer("verify", enabled=None if len(chosen) > 1 else False) as bar:
             pairs = list(zip(futs, chosen))
             for fut, _rule in each_with_progress(pairs, bar, name=lambda p: p[1].name):
-                text, err, code, seconds = fut.result()
+                text, err, code, seconds, rec = fut.result()
                 fut.release()
-                bar.write(text)
+                seconds = round(seconds, 2)
+                checking += seconds
+                rec["checking_seconds"] = seconds
+                records.append(rec)
                 bar.write(err, sys.stderr)
                 worst = max(worst, code)
-                bar.write(f"  time: {seconds:.2f} s checking\n")
+                if not args.json:
+                    bar.write(text)
+                    bar.write(f"  time: {seconds:.2f} s checking\n")
     finally:
         close()
+    if args.json:
+        _print_verify_json(args, records, worst, checking=checking)
     return worst
+
+
+def _print_verify_json(
+    args: argparse.Namespace,
+    records: list[dict[str, Any]],
+    worst: int,
+    *,
+    checking: float,
+    wall: float | None = None,
+) -> None:
+    """``verify --json``: one document, the rules' records (:func:`verdict_record`,
+    with their checking and wall seconds as the text prints them) and the totals."""
+    doc: dict[str, Any] = {
+        "rules_file": args.rules,
+        "max_darts": args.max_darts,
+        "timeout": args.timeout if args.timeout is not None else VERIFY_TIMEOUT,
+        "rules": records,
+        "total": {
+            "rules": len(records),
+            "checking_seconds": round(checking, 2),
+            "wall_seconds": None if wall is None else round(wall, 2),
+        },
+        "exit": worst,
+    }
+    print(json.dumps(doc, indent=2, ensure_ascii=False))
 
 
 #: ``verify``'s time-out per rule when ``--timeout`` is not given (seconds).
@@ -769,21 +825,23 @@ def _verify_in_worker(
 
     timeout = args.timeout if args.timeout is not None else VERIFY_TIMEOUT
 
-    def job(rule: Any) -> Callable[[], tuple[str, str, int, float]]:
-        def run() -> tuple[str, str, int, float]:
+    def job(rule: Any) -> Callable[[], tuple[str, str, int, float, dict[str, Any]]]:
+        def run() -> tuple[str, str, int, float, dict[str, Any]]:
             out, err = io.StringIO(), io.StringIO()
             with redirect_stdout(out), redirect_stderr(err):
-                code, seconds = one(rule)
+                code, seconds, rec = one(rule)
             # the previous rule's solvers and encodings sit in reference cycles: left to
             # the cyclic collector they slow Z3 down on the next rules (3× on a whole
             # library file), so they are collected now (~0.05 s)
             gc.collect()
-            return out.getvalue(), err.getvalue(), code, seconds
+            return out.getvalue(), err.getvalue(), code, seconds, rec
 
         return run
 
     worst = EXIT_OK
     wall = checking = 0.0
+    records: list[dict[str, Any]] = []
+    say = not args.json
     # a bar with ETA on a terminal for several rules (smt.progress), silent otherwise
     with progress_printer("verify", enabled=None if len(chosen) > 1 else False) as bar:
         for k, res, took in run_each(
@@ -791,18 +849,37 @@ def _verify_in_worker(
         ):
             rule = chosen[k]
             bar(f"[{k + 1}/{len(chosen)}] {rule.name}")
+            took = round(took, 2)  # the text and --json print the same figures
             wall += took
             if isinstance(res, Stopped):
-                bar.write(f"{rule.name}: {res}\n  time: stopped, {took:.2f} s wall\n")
+                records.append(
+                    {
+                        "rule": rule.name,
+                        "verdict": "stopped",
+                        "summary": str(res),
+                        "reason": res.reason,
+                        "exit": EXIT_VIOLATION,
+                        "checking_seconds": None,
+                        "wall_seconds": took,
+                    }
+                )
+                if say:
+                    bar.write(f"{rule.name}: {res}\n  time: stopped, {took:.2f} s wall\n")
                 worst = max(worst, EXIT_VIOLATION)  # inconclusive is never a pass
                 continue
-            text, err, code, seconds = res
-            bar.write(text)
+            text, err, code, seconds, rec = res
+            seconds = round(seconds, 2)
+            rec.update(checking_seconds=seconds, wall_seconds=took)
+            records.append(rec)
             bar.write(err, sys.stderr)
             checking += seconds
             worst = max(worst, code)
-            bar.write(f"  time: {seconds:.2f} s checking, {took:.2f} s wall\n")
-    if len(chosen) > 1:
+            if say:
+                bar.write(text)
+                bar.write(f"  time: {seconds:.2f} s checking, {took:.2f} s wall\n")
+    if args.json:
+        _print_verify_json(args, records, worst, checking=checking, wall=wall)
+    elif len(chosen) > 1:
         print(
             f"{len(chosen)} rules verified in {wall:.2f} s wall ({checking:.2f} s checking; "
             f"each rule stopped at {timeout:g} s)"
@@ -810,9 +887,10 @@ def _verify_in_worker(
     return worst
 
 
-def _verify_scheme(args: argparse.Namespace, scheme: Any) -> tuple[int, float]:
+def _verify_scheme(args: argparse.Namespace, scheme: Any) -> tuple[int, float, dict[str, Any]]:
     """``verify`` of one rule scheme (in the worker): the verdict, the counterexample's
-    files, the Lemma 2 warnings; ``(exit code, checking seconds)``."""
+    files, the Lemma 2 warnings; ``(exit code, checking seconds, record)`` — the record
+    is what ``--json`` prints for the rule (:func:`verdict_record`)."""
     from .smt import Counterexample, Unknown, find_counterexample
 
     out = Path(args.out)
@@ -824,44 +902,145 @@ def _verify_scheme(args: argparse.Namespace, scheme: Any) -> tuple[int, float]:
     result = find_counterexample(scheme, **kw)
     print(f"{scheme.name}: {result}")
     code = EXIT_OK
+    rec = verdict_record(scheme.name, result)
     if isinstance(result, Counterexample):
         code = EXIT_VIOLATION
-        for f in save_counterexample(result, out, scheme.name):
+        files = save_counterexample(result, out, scheme.name)
+        rec["files"] = [str(f) for f in files]
+        for f in files:
             print(f"  written {f}")
     elif isinstance(result, Unknown):
         code = EXIT_VIOLATION  # inconclusive is never a pass
-    _overlap_warnings(scheme, out)
-    return code, float(getattr(result, "seconds", 0.0))
+    rec["lemma2"] = _overlap_warnings(scheme, out)
+    rec["exit"] = code
+    return code, float(getattr(result, "seconds", 0.0)), rec
 
 
-def _overlap_warnings(scheme: Any, out: Path) -> None:
+def _json_value(x: Any) -> Any:
+    """A dart name, an arc (a tuple) or a number as JSON: numbers and strings as they
+    are, tuples and lists as lists, anything else as its text."""
+    if isinstance(x, bool) or x is None:
+        return x
+    if isinstance(x, (int, float, str)):
+        return x
+    if isinstance(x, (tuple, list)):
+        return [_json_value(y) for y in x]
+    return str(x)
+
+
+def _json_map(G: Any) -> dict[str, Any]:
+    """A counterexample's G-map as JSON: its darts and its links ``[i, u, v]`` (each
+    i-link once, ``u = v`` for a loop), dart names as they are."""
+    links = []
+    seen = set()
+    for _a, u, v, i in G.arc_items():
+        key = (i, *sorted((u, v), key=repr))
+        if key not in seen:
+            seen.add(key)
+            links.append([_json_value(i), _json_value(key[1]), _json_value(key[2])])
+    return {"darts": [_json_value(d) for d in G.nodes], "links": links}
+
+
+def verdict_record(name: str, result: Any) -> dict[str, Any]:
+    """A verdict of :mod:`gmaprewrite.smt` as JSON values (``verify --json``): numbers,
+    lists and dart names (:func:`_json_value`), never reprs; ``summary`` is the line the
+    text prints.
+
+    Examples
+    --------
+    >>> from gmaprewrite.smt import Proved
+    >>> verdict_record("red_face", Proved(32, 0.123, "bounded"))
+    {'rule': 'red_face', 'verdict': 'proved', 'summary': 'Proved up to 32 darts (bounded, 0.12 s)', 'seconds': 0.12, 'bound': 32, 'method': 'bounded', 'note': ''}
+    """
+    kind = getattr(result, "kind", "unknown")
+    rec: dict[str, Any] = {
+        "rule": name,
+        "verdict": kind,
+        "summary": str(result).splitlines()[0],
+        "seconds": round(float(getattr(result, "seconds", 0.0)), 2),
+    }
+    if kind == "proved":
+        rec.update(bound=result.bound, method=result.method, note=result.note)
+    elif kind == "unknown":
+        rec["reason"] = result.reason
+    else:
+        rec.update(
+            check=result.check,
+            stage=result.stage,
+            darts=result.darts,
+            bound=result.bound,
+            match={str(k): _json_value(v) for k, v in result.match.node_map.items()},
+            G=_json_map(result.G),
+            H=None if result.H is None else _json_map(result.H),
+            violations=[
+                {
+                    "condition": v.condition,
+                    "clause": v.clause,
+                    "message": v.message,
+                    "elements": [_json_value(e) for e in v.elements],
+                }
+                for v in result.violations
+            ],
+            files=[],
+        )
+    return rec
+
+
+def _overlap_warnings(scheme: Any, out: Path) -> list[dict[str, Any]]:
     """The Lemma 2 warnings of ``verify``, one line per embedding whose L-orbits can
     overlap.  A harmful overlap (different terms meet in one orbit: ``apply`` refuses
     such matches) is a warning, and its witness map is written like a counterexample
     (``.gmap`` and a picture); harmless ones (``apply`` accepts them, Theorem 4 still
-    holds) are only counted.  A warning is not a failure."""
+    holds) are only counted.  A warning is not a failure.  Returns one record per
+    embedding (``verify --json``)."""
     from .checks.overlap import overlap_risks
 
-    by_emb: dict[str, list[Any]] = {}
-    for r in overlap_risks(scheme):
-        by_emb.setdefault(r.embedding.name, []).append(r)
-    for name, risks in by_emb.items():
-        bad = [r for r in risks if r.harmful]
+    records = lemma2_witnesses(scheme.name, overlap_risks(scheme), out)
+    for rec in records:
+        name, pairs, bad = rec["embedding"], rec["pairs"], rec["harmful"]
         if not bad:
             print(
-                f"  Lemma 2 {name}: {len(risks)} pair(s) of orbits can overlap, all harmless "
+                f"  Lemma 2 {name}: {pairs} pair(s) of orbits can overlap, all harmless "
                 "(the merged orbit keeps one term): apply accepts those matches"
             )
             continue
         print(
-            f"  Lemma 2 {name}: {len(bad)} of {len(risks)} pair(s) of orbits can overlap "
-            f"harmfully (apply refuses those matches), e.g. {bad[0].message()}"
+            f"  Lemma 2 {name}: {bad} of {pairs} pair(s) of orbits can overlap "
+            f"harmfully (apply refuses those matches), e.g. {rec['example']}"
         )
+        for f in rec["files"]:
+            print(f"  written {f}")
+    return records
+
+
+def lemma2_witnesses(
+    rule_name: str, risks: Sequence[Any], out: Path | None
+) -> list[dict[str, Any]]:
+    """Per embedding of *risks* (:class:`~gmaprewrite.checks.overlap.OverlapRisk`): how
+    many pairs of L-orbits can overlap, how many harmfully, one harmful example, and —
+    when *out* is a folder — the files of the first harmful witness map written there
+    (``RULE-overlap-EMB-V-W.gmap`` and ``.png``, :func:`save_witness`).  Shared by
+    ``verify`` and ``check --out``."""
+    by_emb: dict[str, list[Any]] = {}
+    for r in risks:
+        by_emb.setdefault(r.embedding.name, []).append(r)
+    records = []
+    for name, mine in by_emb.items():
+        bad = [r for r in mine if r.harmful]
+        rec: dict[str, Any] = {
+            "embedding": name,
+            "pairs": len(mine),
+            "harmful": len(bad),
+            "example": bad[0].message() if bad else None,
+            "files": [],
+        }
         W = next((r for r in bad if r.witness is not None), None)
-        if W is not None:
+        if W is not None and out is not None:
             tag = "-".join(str(x) for x in (name, *W.nodes))
-            for f in save_witness(W.witness, out, f"{scheme.name}-overlap-{tag}"):
-                print(f"  written {f}")
+            files = save_witness(W.witness, out, f"{rule_name}-overlap-{tag}")
+            rec["files"] = [str(f) for f in files]
+        records.append(rec)
+    return records
 
 
 def save_witness(W: Any, out: Path, name: str) -> list[Path]:
@@ -879,7 +1058,7 @@ def save_witness(W: Any, out: Path, name: str) -> list[Path]:
     return [p, pic]
 
 
-def _verify_orbit_rule(args: argparse.Namespace, rule: Any) -> tuple[int, float]:
+def _verify_orbit_rule(args: argparse.Namespace, rule: Any) -> tuple[int, float, dict[str, Any]]:
     """``verify`` for one orbit rule: :func:`gmaprewrite.orbitrules.bounded.bounded_check`
     (Theorem 1 on the unfolding of every hook-orbit shape up to ``--max-orbit`` darts,
     and Z3 on maps of at most ``--max-darts`` darts); a counterexample is replayed
@@ -903,6 +1082,19 @@ def _verify_orbit_rule(args: argparse.Namespace, rule: Any) -> tuple[int, float]
     rep = bounded_check(rule, k, smt=True, **kw)
     unknown = [r for r in rep.results if getattr(r.verdict, "kind", "") == "unknown"]
     print(str(rep))
+    rec: dict[str, Any] = {
+        "rule": rule.name,
+        "verdict": (
+            ("counterexample" if rep.counterexample is not None else "failed")
+            if not rep.ok
+            else ("unknown" if unknown else "proved")
+        ),
+        "summary": str(rep).splitlines()[0],
+        "max_orbit": k,
+        "shapes": len(rep.results),
+        "undecided": len(unknown),
+        "files": [],
+    }
     if unknown and rep.ok:
         print(f"  {len(unknown)} shape(s) undecided by Z3 (time-out): not proved")
     cex = rep.counterexample
@@ -919,11 +1111,15 @@ def _verify_orbit_rule(args: argparse.Namespace, rule: Any) -> tuple[int, float]
         hooks.write_text("".join(f"{h} {d!r}\n" for h, d in cex.hooks.items()), encoding="utf-8")
         files.append(hooks)
         files.append(cex.draw(out / f"{rule.name}-counterexample-derivation.png"))
+        rec["files"] = [str(f) for f in files]
         for f in files:
             print(f"  written {f}")
     if rule.embeddings:
-        worst = max(worst, _verify_orbit_consistency(args, rule, k, out))
-    return worst, time.perf_counter() - t0
+        consistent = _verify_orbit_consistency(args, rule, k, out)
+        rec["embedding"] = "proved" if consistent == EXIT_OK else "not proved"
+        worst = max(worst, consistent)
+    rec["exit"] = worst
+    return worst, time.perf_counter() - t0, rec
 
 
 def _verify_orbit_consistency(args: argparse.Namespace, rule: Any, k: int, out: Path) -> int:
@@ -1308,6 +1504,13 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("rules", metavar="RULES_FILE", help="a .rules file or a library file name")
     check.add_argument("--json", action="store_true", help="print the report as JSON")
     check.add_argument(
+        "--out",
+        default=None,
+        metavar="DIR",
+        help="write the witness map of each harmful Lemma 2 overlap there (.gmap and a "
+        ".png, as verify writes them)",
+    )
+    check.add_argument(
         "--rule",
         action="append",
         default=[],
@@ -1418,6 +1621,12 @@ def build_parser() -> argparse.ArgumentParser:
         "(default 4); --max-darts bounds the maps Z3 searches around each unfolding",
     )
     verify.add_argument("--out", default="verify-out", help="folder for counterexamples")
+    verify.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON document: per rule the verdict, bound, counterexample (darts, "
+        "match, violations, files), Lemma 2 warnings, checking and wall seconds; the totals",
+    )
     verify.add_argument(
         "--max-memory",
         type=float,
