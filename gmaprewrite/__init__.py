@@ -35,7 +35,10 @@ __version__ = "0.1.0"
 #: the front door's names, loaded from :mod:`gmaprewrite.api` on first use
 _API = (
     "Application",
+    "Color",
     "GMap",
+    "Point",
+    "Vector",
     "apply",
     "apply_batch",
     "apply_everywhere",
@@ -58,10 +61,10 @@ __all__ = [*_API, "__version__", "draw"]
 def __getattr__(name: str) -> Any:
     """The front door's names on first use (PEP 562), so that ``import gmaprewrite``
     stays cheap; sub-packages are imported as usual."""
-    if name == "draw":  # the pictures package, callable as the verb draw(obj, path)
-        import importlib
+    if name in ("draw", "errors"):  # draw: the pictures package, callable as a verb;
+        import importlib  # errors: the exception types (gr.errors.PreconditionError …)
 
-        return importlib.import_module(".draw", __name__)
+        return importlib.import_module(f".{name}", __name__)
     if name in _API:
         from . import api
 
@@ -72,4 +75,4 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted({*globals(), *_API, "draw"})
+    return sorted({*globals(), *_API, "draw", "errors"})

@@ -22,6 +22,7 @@ verb                            what
 :func:`find_overlap`            Z3 search for an overlapping match that breaks it (Lemma 2)
 :func:`draw`                    a picture (matplotlib figure, or a file)
 :class:`GMap`                   the map type (the fast store; ``repr`` evaluates back, small maps)
+:class:`Point` …                ``Point``, ``Vector``, ``Color``: the values of embeddings and parameters
 =============================== ==============================================================
 
 The layers' own functions stay where they are (:mod:`gmaprewrite.engine`,
@@ -58,6 +59,7 @@ from typing import Any
 
 import numpy as np
 
+from .data.paper import Color, Point, Vector
 from .errors import (
     ArgumentTypeError,
     GmapRewriteError,
@@ -69,7 +71,10 @@ from .gmap.store import GMap
 
 __all__ = [
     "Application",
+    "Color",
     "GMap",
+    "Point",
+    "Vector",
     "apply",
     "apply_batch",
     "apply_everywhere",
