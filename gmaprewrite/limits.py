@@ -4,35 +4,38 @@ Every file reader (``.gmap``, ``.jba``, ``.rules``, ``.orules``, the value texts
 what a file *declares* against these limits **before** it allocates or computes, so a
 file of a few bytes can neither hang the tool nor exhaust the memory:
 
-================= ======== ================================================================
-limit             default  what it bounds
-================= ======== ================================================================
-max_dimension     32       the dimension n of a map (``gmap N``, ``dimension N``) or a rule
-max_nesting       100      the depth of a term (brackets, unary minus, operator chains,
-                           ``.αi`` steps) and of a value text
-max_digits        1000     the digits of one number literal (ints, Fractions, decimals)
-max_exponent      1000     the exponent of a decimal literal read exactly (``1e50``)
-max_value_chars   100000   the characters of one value text (``.gmap`` values, params)
-max_rule_size     1000     node names written in the sides of one rule (a rule is a
-                           small pattern; its checks grow with its size)
-max_line_chars    100000   the characters of one line of a ``.rules`` / ``.orules`` /
-                           ``.gmap`` / ``.jba`` / ``.obj`` file
-max_file_bytes    256 MB   the bytes of one input file, checked before it is read or
-                           tokenised (a regular file's size; a pipe, a device or a
-                           stream is read up to the limit and no further)
-max_darts         None     darts a file may declare (``None``: only the file-size bound:
-                           a count no file of this size can hold is refused anyway)
-max_memory        None     bytes the store of a read map may take (estimated before
-                           allocating; ``None``: unbounded)
-allow_nonfinite   False    accept NaN / ±inf in the exact numeric sorts (``real``,
-                           ``point2D`` …); refused by default, at their line
-================= ======== ================================================================
+=================== ======== ================================================================
+limit               default  what it bounds
+=================== ======== ================================================================
+max_dimension       32       the dimension n of a map (``gmap N``, ``dimension N``) or a rule
+max_nesting         100      the depth of a term (brackets, unary minus, operator chains,
+                             ``.αi`` steps) and of a value text
+max_digits          1000     the digits of one number literal (ints, Fractions, decimals)
+max_exponent        1000     the exponent of a decimal literal read exactly (``1e50``)
+max_value_chars     100000   the characters of one value text (``.gmap`` values, params)
+max_rule_size       1000     node names written in the sides of one rule (a rule is a
+                             small pattern; its checks grow with its size)
+max_line_chars      100000   the characters of one line of a ``.rules`` / ``.orules`` /
+                             ``.gmap`` / ``.jba`` / ``.obj`` / ``.off`` file
+max_file_bytes      256 MB   the bytes of one input file, checked before it is read or
+                             tokenised (a regular file's size; a pipe, a device or a
+                             stream is read up to the limit and no further)
+max_rule_file_bytes 1 MB     the bytes of one ``.rules`` / ``.orules`` file (checking rules
+                             costs ~5 µs per byte: a 256 MB rule file would take half an
+                             hour; the library's largest is 15 kB)
+max_darts           None     darts a file may declare (``None``: only the file-size bound:
+                             a count no file of this size can hold is refused anyway)
+max_memory          None     bytes the store of a read map may take (estimated before
+                             allocating; ``None``: unbounded)
+allow_nonfinite     False    accept NaN / ±inf in the exact numeric sorts (``real``,
+                             ``point2D`` …); refused by default, at their line
+=================== ======== ================================================================
 
 The limits in force are a context (:func:`current`); :func:`limits` overrides some of
 them for a block, e.g. ``with limits(max_dimension=64): read_gmap(...)``.  The command
-line sets ``max_darts``, ``max_memory`` and ``max_file_bytes`` from ``--max-darts`` /
-``--max-memory`` / ``--max-file-size`` (safe defaults there) and ``allow_nonfinite`` from
-``--allow-nonfinite``.
+line sets ``max_darts``, ``max_memory``, ``max_file_bytes`` and ``max_rule_file_bytes``
+from ``--max-darts`` / ``--max-memory`` / ``--max-file-size`` / ``--max-rule-file-size``
+(safe defaults there) and ``allow_nonfinite`` from ``--allow-nonfinite``.
 
 Only ASCII digits are digits here (``²`` or ``٣`` are not numbers), and numbers never
 contain ``_``: :func:`natural`, :func:`exact_number` and :func:`finite_float` are the
@@ -89,6 +92,7 @@ __all__ = [
     "read_stream",
     "read_text_file",
     "refuse_long_lines",
+    "size_limit",
     "using",
 ]
 
@@ -111,6 +115,7 @@ class Limits:
     max_line_chars: int = 100_000
     max_rule_size: int = 1000
     max_file_bytes: int | None = 256_000_000
+    max_rule_file_bytes: int | None = 1_000_000
     max_darts: int | None = None
     max_memory: int | None = None
     allow_nonfinite: bool = False
@@ -273,6 +278,7 @@ def limits(**changes: Any) -> Iterator[Limits]:
 CLI_MAX_DARTS = 10_000_000
 CLI_MAX_MEMORY_MB = 4096
 CLI_MAX_FILE_MB = 256
+CLI_MAX_RULE_FILE_MB = 1
 
 
 def _count_argument(text: str) -> int:
@@ -340,7 +346,8 @@ def add_arguments(parser: Any) -> None:
 
 
 def add_file_size_argument(parser: Any) -> None:
-    """Add ``--max-file-size MB`` alone (for the commands that read rule files only).
+    """Add ``--max-file-size MB`` and ``--max-rule-file-size MB`` alone (for the
+    commands that read rule files only).
 
     Examples
     --------
@@ -358,6 +365,15 @@ def add_file_size_argument(parser: Any) -> None:
         help="refuse input files of more than MB megabytes, before reading them "
         f"(default {CLI_MAX_FILE_MB})",
     )
+    parser.add_argument(
+        "--max-rule-file-size",
+        dest="limit_max_rule_file_mb",
+        type=_count_argument,
+        default=CLI_MAX_RULE_FILE_MB,
+        metavar="MB",
+        help="refuse rule files (.rules, .orules) of more than MB megabytes, before reading "
+        f"them (default {CLI_MAX_RULE_FILE_MB})",
+    )
 
 
 def from_args(args: Any) -> Limits:
@@ -368,13 +384,15 @@ def from_args(args: Any) -> Limits:
     >>> import argparse
     >>> from_args(argparse.Namespace(limit_max_darts=10, limit_max_memory=1,
     ...                              limit_max_file_mb=2, limit_allow_nonfinite=True))
-    Limits(max_dimension=32, max_nesting=100, max_digits=1000, max_exponent=1000, max_value_chars=100000, max_line_chars=100000, max_rule_size=1000, max_file_bytes=2000000, max_darts=10, max_memory=1000000, allow_nonfinite=True)
+    Limits(max_dimension=32, max_nesting=100, max_digits=1000, max_exponent=1000, max_value_chars=100000, max_line_chars=100000, max_rule_size=1000, max_file_bytes=2000000, max_rule_file_bytes=1000000, max_darts=10, max_memory=1000000, allow_nonfinite=True)
     """
     return replace(
         current(),
         max_darts=getattr(args, "limit_max_darts", CLI_MAX_DARTS),
         max_memory=getattr(args, "limit_max_memory", CLI_MAX_MEMORY_MB) * 10**6,
         max_file_bytes=getattr(args, "limit_max_file_mb", CLI_MAX_FILE_MB) * 10**6,
+        max_rule_file_bytes=getattr(args, "limit_max_rule_file_mb", CLI_MAX_RULE_FILE_MB)
+        * 10**6,
         allow_nonfinite=bool(getattr(args, "limit_allow_nonfinite", False)),
     )
 
@@ -538,9 +556,28 @@ def decode_text(data: bytes, path: str) -> str:
     return text.removeprefix("\ufeff")
 
 
-def file_size_problem(size: int, exact: bool = True) -> str | None:
+def size_limit(rule_file: bool = False) -> tuple[int | None, str, str]:
+    """``(bytes, limit's name, command-line option)`` bounding one input file:
+    ``max_file_bytes``, or for a rule file the smaller of it and
+    ``max_rule_file_bytes`` (checking a rule costs far more per byte than reading a
+    map: ~5 µs, so 256 MB of rules would take half an hour).
+
+    Examples
+    --------
+    >>> size_limit(), size_limit(rule_file=True)
+    ((256000000, 'max_file_bytes', '--max-file-size'), (1000000, 'max_rule_file_bytes', '--max-rule-file-size'))
+    """
+    lim = current()
+    best = (lim.max_file_bytes, "max_file_bytes", "--max-file-size")
+    rules = lim.max_rule_file_bytes
+    if rule_file and rules is not None and (best[0] is None or rules < best[0]):
+        best = (rules, "max_rule_file_bytes", "--max-rule-file-size")
+    return best
+
+
+def file_size_problem(size: int, exact: bool = True, rule_file: bool = False) -> str | None:
     """Why an input of *size* bytes (``exact``: its whole size; else "more than") is
-    refused (``max_file_bytes``), or ``None``.
+    refused (:func:`size_limit`), or ``None``.
 
     Examples
     --------
@@ -549,14 +586,16 @@ def file_size_problem(size: int, exact: bool = True) -> str | None:
     >>> with limits(max_file_bytes=1000):
     ...     file_size_problem(1601618103)
     'the file has 1601618103 bytes, above the limit of 1000 bytes (gmaprewrite.limits: max_file_bytes; --max-file-size raises it)'
+    >>> file_size_problem(1601618103, rule_file=True)
+    'the rule file has 1601618103 bytes, above the limit of 1000000 bytes (gmaprewrite.limits: max_rule_file_bytes; --max-rule-file-size raises it)'
     """
-    lim = current().max_file_bytes
+    lim, name, option = size_limit(rule_file)
     if lim is None or size <= lim:
         return None
     has = f"has {size} bytes" if exact else f"has more than {lim} bytes"
     return (
-        f"the file {has}, above the limit of {lim} bytes "
-        "(gmaprewrite.limits: max_file_bytes; --max-file-size raises it)"
+        f"the {'rule ' if rule_file else ''}file {has}, above the limit of {lim} bytes "
+        f"(gmaprewrite.limits: {name}; {option} raises it)"
     )
 
 
@@ -567,8 +606,9 @@ def _where_byte(head: bytes, offset: int) -> tuple[int, int]:
     return head.count(b"\n", 0, offset) + 1, offset - nl
 
 
-def read_file_bytes(path: str | Path) -> bytes:
-    """The bytes of the file *path*, at most ``max_file_bytes`` of them.
+def read_file_bytes(path: str | Path, *, rule_file: bool = False) -> bytes:
+    """The bytes of the file *path*, at most :func:`size_limit` of them
+    (``max_file_bytes``; ``max_rule_file_bytes`` too for a *rule_file*).
 
     A regular file's size is checked before anything is read (a
     :class:`~gmaprewrite.errors.FileFormatError` naming the file and its size); a pipe
@@ -589,18 +629,20 @@ def read_file_bytes(path: str | Path) -> bytes:
     gmaprewrite.errors.FileFormatError: ...a.rules: the file has 8 bytes, above the limit of 5 bytes (gmaprewrite.limits: max_file_bytes; --max-file-size raises it)
     """
     p = Path(path)
-    lim = current().max_file_bytes
+    lim = size_limit(rule_file)[0]
     with open(p, "rb") as f:
         if lim is None:
             return f.read()
         st = os.fstat(f.fileno())
         if stat.S_ISREG(st.st_mode) and st.st_size > lim:
-            raise FileFormatError(file_size_problem(st.st_size) or "", path=str(p))
+            raise FileFormatError(
+                file_size_problem(st.st_size, rule_file=rule_file) or "", path=str(p)
+            )
         data = f.read(lim + 1)
     if len(data) > lim:
         line, column = _where_byte(data, lim)
         raise FileFormatError(
-            file_size_problem(len(data), exact=False) or "",
+            file_size_problem(len(data), exact=False, rule_file=rule_file) or "",
             path=str(p),
             line=line,
             column=column,
@@ -608,8 +650,8 @@ def read_file_bytes(path: str | Path) -> bytes:
     return data
 
 
-def read_stream(stream: Any, path: str) -> Any:
-    """What ``stream.read()`` gives (text or bytes), at most ``max_file_bytes``
+def read_stream(stream: Any, path: str, *, rule_file: bool = False) -> Any:
+    """What ``stream.read()`` gives (text or bytes), at most :func:`size_limit`
     characters or bytes of it (a :class:`~gmaprewrite.errors.FileFormatError` above).
 
     Examples
@@ -622,7 +664,7 @@ def read_stream(stream: Any, path: str) -> Any:
     ...
     gmaprewrite.errors.FileFormatError: <stream>:2:2: the file has more than 4 bytes, above the limit of 4 bytes (gmaprewrite.limits: max_file_bytes; --max-file-size raises it)
     """
-    lim = current().max_file_bytes
+    lim = size_limit(rule_file)[0]
     if lim is None:
         return stream.read()
     data = stream.read(lim + 1)
@@ -631,14 +673,17 @@ def read_stream(stream: Any, path: str) -> Any:
         line = data.count(newline, 0, lim) + 1
         column = lim - data.rfind(newline, 0, lim)
         raise FileFormatError(
-            file_size_problem(len(data), exact=False) or "", path=path, line=line, column=column
+            file_size_problem(len(data), exact=False, rule_file=rule_file) or "",
+            path=path,
+            line=line,
+            column=column,
         )
     return data
 
 
-def read_text_file(path: str | Path) -> str:
+def read_text_file(path: str | Path, *, rule_file: bool = False) -> str:
     """The UTF-8 text of the file *path* (see :func:`decode_text`), at most
-    ``max_file_bytes`` bytes (see :func:`read_file_bytes`); ``OSError`` as is.
+    :func:`size_limit` bytes (see :func:`read_file_bytes`); ``OSError`` as is.
 
     Examples
     --------
@@ -650,4 +695,4 @@ def read_text_file(path: str | Path) -> str:
     'ok\\n'
     """
     p = Path(path)
-    return decode_text(read_file_bytes(p), str(p))
+    return decode_text(read_file_bytes(p, rule_file=rule_file), str(p))

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from gmaprewrite.errors import FileFormatError
 from gmaprewrite.gmap.io import read_obj, read_off
 from gmaprewrite.limits import current, limits, long_line, read_file_bytes, read_text_file
-from gmaprewrite.schemes.rulefile import load_rules_file
+from gmaprewrite.schemes.rulefile import load_rules, load_rules_file
 
 
 def literal_long_line(text: str) -> tuple[int, int] | None:
@@ -59,8 +59,32 @@ def test_a_file_above_max_file_bytes_is_refused_before_it_is_read(tmp_path):
     assert time.process_time() - t0 < 2.0
     e = exc.value
     assert e.path == str(p) and e.line is None  # the file itself: nothing was read
-    assert "has 1601618103 bytes, above the limit of 256000000 bytes" in str(e)
-    assert "--max-file-size" in str(e)
+    assert "rule file has 1601618103 bytes, above the limit of 1000000 bytes" in str(e)
+    assert "--max-rule-file-size" in str(e)
+    with limits(max_rule_file_bytes=None), pytest.raises(FileFormatError) as exc:
+        load_rules_file(p)
+    assert "rule file has 1601618103 bytes, above the limit of 256000000 bytes" in str(exc.value)
+    assert "--max-file-size" in str(exc.value)
+
+
+def test_rule_files_have_their_own_smaller_limit(tmp_path):
+    """Checking rules costs ~5 µs per byte (a 4.5 MB file of 40 000 small rules: 6 s of
+    CPU), so rule files stop at 1 MB; texts given directly too."""
+    rule = "rule r{k}\n  L:\n    a\n  R:\n    a\nend\n"
+    text = "dimension 2\n" + "".join(rule.format(k=k) for k in range(30_000))  # 1.1 MB
+    p = tmp_path / "many.rules"
+    p.write_text(text, encoding="ascii")
+    for load in (lambda: load_rules_file(p), lambda: load_rules(text, source="t")):
+        t0 = time.process_time()
+        with pytest.raises(FileFormatError, match="max_rule_file_bytes"):
+            load()
+        assert time.process_time() - t0 < 0.5
+    small = tmp_path / "few.rules"
+    head = text[: text.index("rule r11\n")]
+    small.write_text(head, encoding="ascii")
+    assert len(load_rules_file(small)) == 11
+    with limits(max_rule_file_bytes=len(head) - 1), pytest.raises(FileFormatError, match="has"):
+        load_rules_file(small)
 
 
 def test_the_limit_is_overridable_and_counts_bytes_not_characters(tmp_path):

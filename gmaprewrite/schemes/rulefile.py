@@ -84,7 +84,7 @@ from ..data.algebra import Algebra
 from ..data.terms import App, Position, Term
 from ..errors import EmbeddingError, FileFormatError, GmapRewriteError, ParseError, Violation
 from ..gmap.orbit_type import Embedding
-from ..limits import clip, natural, read_text_file, refuse_long_lines
+from ..limits import clip, file_size_problem, natural, read_text_file, refuse_long_lines
 from ..limits import current as current_limits
 from .parser import _parse_located, window
 from .scheme import RuleScheme, complete_scheme, scheme_graph
@@ -201,6 +201,9 @@ class _RuleLexer:
         cur: Any = None
         side: str | None = None
         explicit_embs = False
+        too_big = file_size_problem(len(text), rule_file=True)  # a text given directly
+        if too_big:
+            raise FileFormatError(too_big, path=self.source)
         refuse_long_lines(text, self.source)
         max_size = current_limits().max_rule_size
         size = 0
@@ -545,7 +548,7 @@ def _read_rule_file(path: str | Path) -> tuple[str, str]:
     """The text of a rule file and its name for error messages."""
     p = Path(path)
     try:
-        text = read_text_file(p)
+        text = read_text_file(p, rule_file=True)  # limits.max_rule_file_bytes
     except OSError as exc:
         raise FileFormatError(f"cannot read the rule file: {exc.strerror}", path=str(p)) from None
     return text, str(p)

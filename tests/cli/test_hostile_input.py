@@ -187,17 +187,25 @@ ROWS = [
         "not a finite float",
     ),
     (
-        "9 MB line (issue 20.5)",
+        "9 MB line (issue 20.5; now above the rule-file limit)",
         "line.rules",
         _RULE + "    a" + " -0- a" * 1_500_000 + "\n  R:\n    a [pos = a.pos]\nend\n",
+        "check",
+        " the rule file has 9000115 bytes",
+        "max_rule_file_bytes",
+    ),
+    (
+        "900 kB line (issue 20.5)",
+        "line9.rules",
+        _RULE + "    a" + " -0- a" * 150_000 + "\n  R:\n    a [pos = a.pos]\nend\n",
         "check",
         "6:100001",
         "max_line_chars",
     ),
     (
-        "1.6 MB line of hooks (fuzz: hung)",
+        "900 kB line of hooks (fuzz: a 1.6 MB one hung)",
         "hooks.orules",
-        "rule r\n  dimension 2\n  orbit <0 1>\n" + "  hook n0" * 200_000 + "\n  L:\n    n0 <0 1>\n"
+        "rule r\n  dimension 2\n  orbit <0 1>\n" + "  hook n0" * 100_000 + "\n  L:\n    n0 <0 1>\n"
         "  R:\n    n0 <0 1>\nend\n",
         "check",
         "4:100001",
@@ -305,29 +313,33 @@ def _sparse(path: Path, head: bytes, size: int) -> Path:
 def test_whole_file_limit_on_every_command(tmp_path):
     """The closing 10-minute campaign's hangs (seed 7): a 1.6 GB rule file on ``check``
     and a 160 MB OBJ on ``apply`` (multi-MB lines duplicated) are refused before they
-    are read or tokenised (``max_file_bytes``, 256 MB on the command line,
-    ``--max-file-size MB`` raises or lowers it); the files here are sparse."""
+    are read or tokenised (``max_file_bytes``, 256 MB, ``--max-file-size MB``; rule
+    files ``max_rule_file_bytes``, 1 MB, ``--max-rule-file-size MB``); the big files
+    here are sparse."""
     _sparse(tmp_path / "big.rules", b"rule fold_edge\n", 1_601_618_103)
     _sparse(tmp_path / "big.obj", b"# written by gmaprewrite\nv 0 0 0\nv ", 160_174_072)
-    _write(tmp_path, "move.rules", _MOVE * 9_000)  # 1.02 MB
-    big, obj, info, small, raised = run_bounded(
+    _write(tmp_path, "move.rules", _MOVE * 9_000)  # 1.2 MB
+    big, obj, info, small, rules, raised = run_bounded(
         [
             ["check", "big.rules"],
             ["apply", "paper.rules", "red_face", "big.obj", "--at", "0"],
             ["info", "--max-file-size", "100", "big.obj"],
-            ["check", "--max-file-size", "1", "move.rules"],
-            ["check", "--max-file-size", "2", "move.rules"],
+            ["check", "--max-file-size", "1", "--max-rule-file-size", "5", "move.rules"],
+            ["check", "move.rules"],  # rule files: 1 MB (checks cost ~5 µs per byte)
+            ["check", "--max-rule-file-size", "2", "move.rules"],
         ],
         tmp_path,
     )
-    assert big["code"] == 2 and "big.rules: the file has 1601618103 bytes" in big["stderr"], big
-    assert "above the limit of 256000000 bytes" in big["stderr"], big
+    assert big["code"] == 2 and "big.rules: the rule file has 1601618103 bytes" in big["stderr"]
+    assert "above the limit of 1000000 bytes" in big["stderr"], big
     assert obj["code"] == 2 and "big.obj:3:100001: line 3" in obj["stderr"], obj
     assert info["code"] == 2 and "above the limit of 100000000 bytes" in info["stderr"], info
-    assert small["code"] == 2 and "move.rules:" in small["stderr"], small
-    assert "--max-file-size" in small["stderr"]
-    assert "max_file_bytes" not in raised["stderr"], raised  # read (duplicate names refused)
-    for res in (big, obj, info, small):
+    assert small["code"] == 2 and "move.rules: the rule file has 1233000" in small["stderr"]
+    assert "--max-file-size raises it" in small["stderr"]
+    assert rules["code"] == 2 and "above the limit of 1000000 bytes" in rules["stderr"], rules
+    assert "--max-rule-file-size raises it" in rules["stderr"]
+    assert "raises it" not in raised["stderr"], raised  # read (duplicate names refused)
+    for res in (big, obj, info, small, rules):
         assert res["seconds"] < SECONDS, res
         assert "internal error" not in res["stderr"]
 
