@@ -42,12 +42,13 @@ from typing import Any
 import z3
 
 from ..data.signature import Signature
-from ..data.terms import App, Const, Term
+from ..data.symbolic import sympy
+from ..data.terms import App, Const, Term, TermVisitor
 from ..errors import Violation
 from ..gmap.constraints import _as_embedding
 from ..gmap.orbit_type import Embedding
 from ..gmap.topological import orbit_classes
-from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar, Param, node_variables
+from ..schemes.terms import MAP_CASES, LabelOf, node_variables
 from .laws import interpreted_sorts
 from .results import Proved, Unknown
 from .terms import TermEncoder
@@ -135,33 +136,59 @@ class _QuantifiedMap:
 
 def _sympy_equal(t1: Term, t2: Term, interpreted: frozenset[str], emb_sorts, params) -> bool:
     """Both terms are + − * / over interpreted-sort leaves and sympy proves them equal."""
-    import sympy
+    conv = _Arithmetic(interpreted, emb_sorts)
+    try:
+        return sympy.simplify(conv.visit(t1) - conv.visit(t2)) == 0
+    except (ValueError, TypeError, ZeroDivisionError):
+        return False
 
-    leaves: dict[Term, Any] = {}
 
-    def go(t: Term) -> Any:
-        if isinstance(t, (LabelOf, Collect, Param, NodeVar, Neighbour)) or (
-            isinstance(t, App) and not t.args
-        ):
-            if isinstance(t, LabelOf) and emb_sorts.get(t.embedding) not in interpreted:
-                raise ValueError
-            if t not in leaves:
-                leaves[t] = sympy.Symbol(f"s{len(leaves)}")
-            return leaves[t]
-        if isinstance(t, Const):
-            return sympy.nsimplify(t.value)
-        if isinstance(t, App) and t.name in "+-*/" and len(t.args) in (1, 2):
-            args = [go(a) for a in t.args]
+class _Arithmetic(TermVisitor):
+    """A term as a sympy expression: ``+ − * /`` interpreted, labels of interpreted sorts,
+    collects, parameters, node terms and named constants as symbols (one per distinct
+    subterm); ``ValueError`` for anything else."""
+
+    cases = MAP_CASES
+
+    def __init__(self, interpreted: frozenset[str], emb_sorts: Mapping[str, str]) -> None:
+        self.interpreted = interpreted
+        self.emb_sorts = emb_sorts
+        self.leaves: dict[Term, Any] = {}
+
+    def leaf(self, t: Term) -> Any:
+        if t not in self.leaves:
+            self.leaves[t] = sympy.Symbol(f"s{len(self.leaves)}")
+        return self.leaves[t]
+
+    def visit_label_of(self, t: LabelOf) -> Any:
+        if self.emb_sorts.get(t.embedding) not in self.interpreted:
+            raise ValueError(t)
+        return self.leaf(t)
+
+    def visit_collect(self, t: Term) -> Any:
+        return self.leaf(t)
+
+    visit_param = visit_node_var = visit_neighbour = visit_collect
+
+    def visit_const(self, t: Const) -> Any:
+        return sympy.nsimplify(t.value)
+
+    def visit_app(self, t: App) -> Any:
+        if not t.args:
+            return self.leaf(t)
+        if t.name in ("+", "-", "*", "/") and len(t.args) in (1, 2):
+            args = [self.visit(a) for a in t.args]
             if len(args) == 1:
                 return -args[0]
             a, b = args
             return {"+": a + b, "-": a - b, "*": a * b, "/": a / b}[t.name]
-        raise ValueError
+        raise ValueError(t)
 
-    try:
-        return sympy.simplify(go(t1) - go(t2)) == 0
-    except (ValueError, TypeError, ZeroDivisionError):
-        return False
+    def visit_var(self, t: Term) -> Any:
+        raise ValueError(t)
+
+    def visit_other(self, t: Term) -> Any:
+        raise ValueError(t)
 
 
 def terms_equal(
