@@ -37,7 +37,6 @@ center(a.pos, b.pos)
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable, Hashable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -50,12 +49,14 @@ from ..errors import EvaluationError, ParseError, TermError, TypeCheckError
 from ..gmap.orbit_type import Embedding, OrbitType
 from ..schemes.parser import parse_term
 from ..schemes.terms import (
-    NODE_SORT,
+    MAP_CASES,
     Collect,
     LabelOf,
+    LiteralEvaluation,
     Neighbour,
     NodeVar,
     Param,
+    TermChecker,
     check_term,
     evaluate_node_term,
 )
@@ -63,6 +64,9 @@ from .algebra import COMMUTATIVE
 from .words import coset_word, reduce_word
 
 __all__ = [
+    "EXPRESSION_CASES",
+    "ExpressionChecker",
+    "ExpressionEvaluation",
     "Gather",
     "GatherSpan",
     "NotExpressible",
@@ -137,6 +141,10 @@ class Gather(Term):
         return (
             f"gather{lo}{o} | {s}{hi}({self.node._format(style)}, {self.template._format(style)})"
         )
+
+
+#: The cases of orbit-rule expressions: Ω_Map's (Def 7) and gathers.
+EXPRESSION_CASES: frozenset[str] = MAP_CASES | {"gather"}
 
 
 class NotExpressible(TermError):
@@ -413,72 +421,45 @@ def check_expression(
     expected: str | None = None,
 ) -> Any:
     """The sort of an expression (Def 7 plus gathers), or a :class:`TypeCheckError`."""
-    embs = list(embeddings)
-    node_set = {str(n) for n in nodes}
-    pars = dict(params or {})
-    counter = [0]
+    return check_term(
+        term,
+        signature=algebra.signature,
+        embeddings=list(embeddings),
+        dimension=dimension,
+        nodes={str(n) for n in nodes},
+        params=dict(params or {}),
+        expected=expected,
+        checker=ExpressionChecker,
+    )
 
-    def strip(t: Term) -> Term:
-        if isinstance(t, Gather):
-            inner = strip(t.template)
-            check_term(
-                t.node,
-                signature=algebra.signature,
-                embeddings=embs,
-                dimension=dimension,
-                nodes=node_set,
-                params=pars,
-                expected=NODE_SORT,
+
+class ExpressionChecker(TermChecker):
+    """The type check of expressions (:func:`check_expression`): Def 7's
+    (:class:`~gmaprewrite.schemes.terms.TermChecker`) plus gathers —
+    ``gather⟨o′ | s⟩(v, t)`` has the sort τ• when *v* is a node term and *t* has sort τ
+    (its variable is *v*'s root), with o′, s subsets of [0, n].
+
+    Examples
+    --------
+    >>> from gmaprewrite.data.paper import PAPER_SIGNATURE
+    >>> pos = Embedding("pos", OrbitType((1, 2)), "point2D")
+    >>> g = parse_expression("gather<1 2 | 2>(n0, n0.a0.pos)")
+    >>> ExpressionChecker(g, PAPER_SIGNATURE, {"n0"}, {"pos": pos}, 2, {}).visit(g)
+    MultisetSort('point2D')
+    """
+
+    cases = EXPRESSION_CASES
+
+    def visit_gather(self, t: Gather) -> Any:
+        self.visit(t.node)
+        dimension = self.dimension
+        if t.orbit.max_dim() > dimension or t.classes.max_dim() > dimension:
+            raise TypeCheckError(
+                f"in {t}: the orbits of a gather are subsets of [0, {dimension}]",
+                term=self.root,
+                subterm=t,
             )
-            if t.orbit.max_dim() > dimension or t.classes.max_dim() > dimension:
-                raise TypeCheckError(
-                    f"in {t}: the orbits of a gather are subsets of [0, {dimension}]"
-                )
-            s = check_term(
-                inner,
-                signature=algebra.signature,
-                embeddings=embs,
-                dimension=dimension,
-                nodes=node_set,
-                params=pars,
-            )
-            name = f"__g{counter[0]}"
-            counter[0] += 1
-            pars[name] = MultisetSort(s)
-            placeholders[f"${name}"] = str(t)
-            return Param(name)
-        kids = t.children()
-        if not kids:
-            return t
-        return t.with_children(tuple(strip(c) for c in kids))
-
-    placeholders: dict[str, str] = {}
-    flat = strip(term)
-    try:
-        return check_term(
-            flat,
-            signature=algebra.signature,
-            embeddings=embs,
-            dimension=dimension,
-            nodes=node_set,
-            params=pars,
-            expected=expected,
-        )
-    except TypeCheckError as exc:
-        if not placeholders:
-            raise
-
-        def text(m: str) -> str:  # the gathers as written, not their placeholders
-            for ph in sorted(placeholders, key=len, reverse=True):
-                m = m.replace(ph, placeholders[ph])
-            return m
-
-        raise TypeCheckError(
-            text(exc.message),
-            [dataclasses.replace(v, message=text(v.message)) for v in exc.violations],
-            term=exc.term,
-            subterm=exc.subterm,
-        ) from None
+        return MultisetSort(self.visit(t.template))
 
 
 # -- evaluation --------------------------------------------------------------------------------
@@ -529,41 +510,47 @@ def evaluate_expression(
     ``alpha``/``label``/``collect`` (:class:`~gmaprewrite.schemes.MapView`): the map
     **before** the transformation.
     """
-    pvals = dict(params or {})
-    if not any(isinstance(s, Gather) for s in term.subterms()):
-        return evaluate_node_term(
-            term, assignment=assignment, view=view, algebra=algebra, params=pvals
-        )
-    counter = [0]
+    return ExpressionEvaluation(term, assignment, view, algebra, params).visit(term)
 
-    def strip(t: Term, asg: Mapping[str, Any]) -> Term:
-        if isinstance(t, Gather):
-            d = evaluate_node_term(t.node, assignment=asg, view=view, algebra=algebra, params=pvals)
-            values = []
-            for rep in _classes_in_orbit(view, d, t.orbit.dims, t.classes.dims):
-                inner = dict(asg)
-                inner[t.var] = rep
-                values.append(
-                    evaluate_expression(
-                        t.template, assignment=inner, view=view, algebra=algebra, params=pvals
-                    )
-                )
-            name = f"__g{counter[0]}"
-            counter[0] += 1
-            pvals[name] = Multiset(values)
-            return Param(name)
-        kids = t.children()
-        if not kids:
-            return t
-        return t.with_children(tuple(strip(c, asg) for c in kids))
 
-    flat = strip(term, assignment)
-    try:
-        return evaluate_node_term(
-            flat, assignment=assignment, view=view, algebra=algebra, params=pvals
+class ExpressionEvaluation(LiteralEvaluation):
+    """The literal evaluation of an expression (Def 8 plus gathers): Ω_Map's cases are
+    :class:`~gmaprewrite.schemes.terms.LiteralEvaluation`'s; a gather is the multiset
+    of its template's values, one per ⟨o′ ∩ s⟩-class of the orbit ⟨o′⟩(v), the template
+    read with its variable at the class's first dart (breadth-first order).  Errors
+    name the whole expression.
+
+    Examples
+    --------
+    >>> from gmaprewrite.data.paper import PAPER_ALGEBRA, Point
+    >>> class Edge:                      # darts 1 and 2 linked by α0, loops elsewhere
+    ...     pos = {1: Point(0, 0), 2: Point(4, 2)}
+    ...     def alpha(self, d, i): return 3 - d if i == 0 else d
+    ...     def label(self, d, emb): return self.pos[d]
+    ...     def collect(self, d, orbit, emb): return Multiset(self.pos.values())
+    >>> g = parse_expression("gather<0 | 1 2>(a, a.pos)")
+    >>> ExpressionEvaluation(g, {"a": 1}, Edge(), PAPER_ALGEBRA).visit(g)
+    Multiset([Point(0, 0), Point(4, 2)])
+    """
+
+    cases = EXPRESSION_CASES
+
+    def visit_gather(self, t: Gather) -> Multiset:
+        d = self.visit(t.node)
+        values = []
+        for rep in _classes_in_orbit(self.view, d, t.orbit.dims, t.classes.dims):
+            inner = dict(self.assignment)
+            inner[t.var] = rep
+            sub = ExpressionEvaluation(
+                self.term, inner, self.view, self.algebra, self.pvals, self.vvals
+            )
+            values.append(sub.visit(t.template))
+        return Multiset(values)
+
+    def visit_other(self, t: Term) -> Any:
+        raise EvaluationError(
+            f"in {self.term}: {type(t).__name__} is not a term of an orbit-rule expression"
         )
-    except EvaluationError as exc:
-        raise EvaluationError(f"in {term}: {exc.message}", exc.violations) from None
 
 
 def expand_gathers(

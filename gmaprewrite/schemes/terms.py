@@ -65,6 +65,7 @@ __all__ = [
     "Neighbour",
     "NodeVar",
     "Param",
+    "TermChecker",
     "check_term",
     "embeddings_used",
     "evaluate_node_term",
@@ -402,6 +403,7 @@ def check_term(
     nodes: Iterable[Hashable],
     params: Mapping[str, Sort | str] | None = None,
     expected: Sort | str | None = None,
+    checker: type[TermChecker] | None = None,
 ) -> Sort:
     """The sort of *term* in T_ΩMap(V_L) (Def 7), or a :class:`TypeCheckError`.
 
@@ -422,6 +424,9 @@ def check_term(
     expected
         When given, the sort the term must have (e.g. the sort of the embedding it
         labels).
+    checker
+        A subclass of :class:`TermChecker` handling more constructors (the orbit rules'
+        gathers: :func:`gmaprewrite.orbitrules.terms.check_expression`).
 
     Returns
     -------
@@ -499,7 +504,7 @@ def check_term(
                     f"e.g. {sub.name}.{emb}",
                 )
 
-    checker = _CheckTerm(term, signature, node_names, table, dimension, param_sorts)
+    checker = (checker or TermChecker)(term, signature, node_names, table, dimension, param_sorts)
     try:
         sort = checker.visit(term)
     except TypeCheckError as exc:
@@ -530,7 +535,7 @@ def _postorder(term: Term) -> Iterator[Term]:
     yield term
 
 
-def _sorts(term: Term, checker: _CheckTerm) -> bool:
+def _sorts(term: Term, checker: TermChecker) -> bool:
     try:
         checker.at(term).visit(term)
     except TypeCheckError:
@@ -538,9 +543,20 @@ def _sorts(term: Term, checker: _CheckTerm) -> bool:
     return True
 
 
-class _CheckTerm(SortOf):
-    """The traversal of :func:`check_term`: :class:`SortOf` on the data terms, Def 7's
-    rules on the node terms; the error names the whole term and the subterm."""
+class TermChecker(SortOf):
+    """The traversal of :func:`check_term`: :class:`~gmaprewrite.data.terms.SortOf` on
+    the data terms, Def 7's rules on the node terms; errors name the whole term
+    (:attr:`root`) and the subterm.  Subclasses add constructors (``cases`` and a
+    ``visit_<case>`` each) and are passed to :func:`check_term` as ``checker=``.
+
+    Examples
+    --------
+    >>> from gmaprewrite.data.paper import PAPER_SIGNATURE
+    >>> pos = Embedding("pos", OrbitType((1, 2)), "point2D")
+    >>> t = LabelOf(Neighbour(NodeVar("a"), 0), "pos")
+    >>> TermChecker(t, PAPER_SIGNATURE, {"a"}, {"pos": pos}, 2, {}).visit(t)
+    'point2D'
+    """
 
     cases = MAP_CASES
 
@@ -561,9 +577,9 @@ class _CheckTerm(SortOf):
         self.param_sorts = param_sorts
         self.root = term if root is None else root  # the term the errors name
 
-    def at(self, sub: Term) -> _CheckTerm:
+    def at(self, sub: Term) -> TermChecker:
         """The same checks, on the subterm *sub* (errors still name the whole term)."""
-        return _CheckTerm(
+        return type(self)(
             sub,
             self.signature,
             self.node_names,
