@@ -50,6 +50,7 @@ Examples
 
 from __future__ import annotations
 
+import difflib
 import functools
 import os
 import sys
@@ -137,7 +138,10 @@ def read(path: str | os.PathLike[str], dim: int | None = None, *, orientable: bo
     if not p.exists():
         from .errors import FileFormatError
 
-        raise FileFormatError("no such file", path=str(p))
+        hint = ""
+        if os.fspath(path).startswith("example:"):
+            hint = f" (a built-in object is gr.example({os.fspath(path)[8:]!r}))"
+        raise FileFormatError("no such file" + hint, path=str(p))
     if dim not in (None, 2, 3):
         raise GmapRewriteError(f"dim must be 2, 3 or None (chosen by the file), not {dim!r}")
     pos_sort = "auto" if dim is None else f"point{dim}D"
@@ -195,10 +199,12 @@ def example(name: str) -> GMap:
     ('2-G-map, 14 darts; pos: ⟨1 2⟩ → point2D; col: ⟨0 1⟩ → color', (5, 6, 2))
     >>> eval(repr(M), {"GMap": gr.GMap}) == M
     True
-    >>> gr.example("three_faces")
+    >>> gr.example("example:two_triangles").cell_counts()    # the command line's spelling too
+    (6, 6, 2)
+    >>> gr.example("two_face")
     Traceback (most recent call last):
     ...
-    gmaprewrite.errors.GmapRewriteError: no built-in object 'three_faces'; known: two_faces, ...
+    gmaprewrite.errors.UnknownNameError: no built-in object 'two_face' (did you mean 'two_faces'?); known: two_faces, ...
     """
     from .tour import EXAMPLE_OBJECTS
 
@@ -208,8 +214,12 @@ def example(name: str) -> GMap:
             f"'two_faces'), not {_shown(name)}",
             argument="name",
         )
+    name = name.removeprefix("example:")  # the command line's spelling
     if name not in EXAMPLE_OBJECTS:
-        raise GmapRewriteError(f"no built-in object {name!r}; known: {', '.join(EXAMPLE_OBJECTS)}")
+        raise UnknownNameError(
+            f"no built-in object {name!r}{_did_you_mean(name, EXAMPLE_OBJECTS)}; known: "
+            f"{', '.join(EXAMPLE_OBJECTS)}"
+        )
     obj = EXAMPLE_OBJECTS[name]()
     return GMap.from_graph(obj.graph, obj.dimension, obj.embeddings)
 
@@ -301,6 +311,12 @@ def _require_map(M: Any, verb: str, arg: str = "M") -> None:
     )
 
 
+def _did_you_mean(name: str, known: Iterable[str]) -> str:
+    """`` (did you mean 'x'?)`` for the closest known name, or nothing."""
+    close = difflib.get_close_matches(name, list(known), n=1, cutoff=0.75)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 def _require_path(path: Any, verb: str, arg: str = "path") -> None:
     """A typed error unless *path* is a ``str`` or an ``os.PathLike``."""
     if not isinstance(path, (str, os.PathLike)):
@@ -358,6 +374,10 @@ def load_rules(spec: str | os.PathLike[str]) -> dict[str, Any]:
     ['triangulate', 'triangulate_color']
     >>> len(gr.load_rules("library")), len(gr.load_rules("orbit-library"))
     (32, 33)
+    >>> gr.load_rules("modeler2d")
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.UnknownNameError: modeler2d: no such rule file (did you mean 'modeller2d'?) ...
     """
     from .orbitrules.library import library_files as orbit_files
     from .orbitrules.library import load_orbit_library, load_orbit_library_file
@@ -385,13 +405,17 @@ def load_rules(spec: str | os.PathLike[str]) -> dict[str, Any]:
     for name in (text, text + ORULE_SUFFIX):
         if name in ofiles:
             return dict(load_orbit_library_file(name))
+    known = [n.removesuffix(RULE_SUFFIX) for n in files] + [
+        n.removesuffix(ORULE_SUFFIX) for n in ofiles
+    ]
+    guess = _did_you_mean(text.removesuffix(ORULE_SUFFIX).removesuffix(RULE_SUFFIX), known)
     if text.endswith(ORULE_SUFFIX):
         raise UnknownNameError(
-            f"{text}: no such orbit-rule file (nor a library file: {', '.join(ofiles)}, or "
+            f"{text}: no such orbit-rule file{guess} (nor a library file: {', '.join(ofiles)}, or "
             f"'{ORBIT_LIBRARY}' for all)"
         )
     raise UnknownNameError(
-        f"{text}: no such rule file (nor a library file: {', '.join(files)}, or "
+        f"{text}: no such rule file{guess} (nor a library file: {', '.join(files)}, or "
         f"'{LIBRARY}' for all; orbit-rule files: {', '.join(ofiles)}, or "
         f"'{ORBIT_LIBRARY}' for all)"
     )

@@ -9,7 +9,7 @@ Commands
 ``check RULES_FILE [--json]``
     The consistency report of Theorems 1, 2, 4 for every rule of a file.
 ``apply RULES_FILE RULE OBJECT_FILE --at DART [--param NAME=VALUE] [-o OUT]``
-    Apply one rule scheme to an object at the given hook dart(s).
+    Apply one rule (a rule scheme or an orbit rule) to an object at the given hook dart(s).
 ``verify RULES_FILE [RULE] --max-darts N [--dim n]``
     Z3: prove a rule safe on maps up to N darts, or find a counterexample (written as
     an object file and a picture).
@@ -25,8 +25,9 @@ or an orbit-rule file: a ``.orules`` file or a file of the orbit-rule library
 (``modeller2d.orules``, ``modeller3d.orules``, ``menger.orules``; ``orbit-library`` for
 all). ``check``, ``apply``, ``verify`` and ``draw`` dispatch on the kind.
 ``OBJECT_FILE`` is an ``.off``, ``.obj``, ``.gmap`` or ``.jba`` file, any format meshio
-reads (with the ``mesh`` extra), or a built-in object ``example:two_faces``,
-``example:four_faces``, ``example:two_triangles``, ``example:springs``.
+reads (with the ``mesh`` extra), or a built-in object ``example:NAME``
+(:data:`EXAMPLE_NAMES`: ``two_faces``, ``four_faces``, ``two_triangles``, ``hexagon``,
+``springs`` … and their ``_pos`` / ``_col`` variants); ``--help`` lists them all.
 
 Every command takes ``--json`` (real JSON values: numbers, lists, dart names) except
 ``verify``, whose report is text.  Output files (``-o``, ``verify --out``) are written to
@@ -1431,6 +1432,42 @@ _EXIT_TEXT = (
     "2 bad input, 3 internal error"
 )
 
+#: the names --help lists (written here so that --help imports nothing; a test compares
+#: them with the libraries and the built-in objects)
+LIBRARY_NAMES = ("paper", "triangulation", "springs", "springs3d")
+ORBIT_LIBRARY_NAMES = ("modeller2d", "modeller3d", "menger")
+EXAMPLE_NAMES = (
+    "two_faces",
+    "two_faces_pos",
+    "two_faces_col",
+    "four_faces",
+    "four_faces_pos",
+    "four_faces_col",
+    "two_triangles",
+    "hexagon",
+    "hexagon_pos",
+    "hexagon_col",
+    "springs",
+    "springs3d",
+)
+_NAMES_TEXT = (
+    "RULES_FILE: a .rules or .orules file, or a library name: "
+    + ", ".join(LIBRARY_NAMES)
+    + " (rule schemes), "
+    + ", ".join(ORBIT_LIBRARY_NAMES)
+    + " (orbit rules); library / orbit-library for all "
+    "(`gmaprewrite check NAME` lists the rules)\n"
+    "OBJECT_FILE: .off .obj .gmap .jba (or a meshio format), or example:NAME with NAME one "
+    "of " + ", ".join(EXAMPLE_NAMES)
+)
+
+
+_RULES_HELP = (
+    "a .rules/.orules file, or a library name (" + ", ".join(LIBRARY_NAMES + ORBIT_LIBRARY_NAMES)
+    + "; library, orbit-library)"
+)
+_OBJECT_HELP = ".off .obj .gmap .jba (or a meshio format), or example:NAME (example:two_faces …)"
+
 
 def build_parser() -> argparse.ArgumentParser:
     """The :mod:`argparse` parser of the command line, one sub-command per command.
@@ -1456,7 +1493,7 @@ def build_parser() -> argparse.ArgumentParser:
         "  gmaprewrite apply paper.rules translate_vertex example:two_faces --at e "
         "--param v=1,0 -o moved.gmap\n"
         "  gmaprewrite draw example:two_faces -o two_faces.svg\n"
-        "  gmaprewrite info mesh.off\n\n" + _EXIT_TEXT,
+        "  gmaprewrite info mesh.off\n\n" + _NAMES_TEXT + "\n\n" + _EXIT_TEXT,
     )
     from . import __version__
 
@@ -1491,7 +1528,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     check = add(
         "check",
-        "consistency report of a rule file (Theorems 1, 2, 4)",
+        "consistency report of a rule file, .rules or .orules (Theorems 1, 2, 4)",
         "Check every rule of a rule file against the syntactic conditions of Theorems 1, 2 "
         "and 4 and print one verdict per rule with each violation.",
         [
@@ -1501,7 +1538,7 @@ def build_parser() -> argparse.ArgumentParser:
             "gmaprewrite check modeller2d.orules   # orbit rules: Thm 1 conditions, E1-E4",
         ],
     )
-    check.add_argument("rules", metavar="RULES_FILE", help="a .rules file or a library file name")
+    check.add_argument("rules", metavar="RULES_FILE", help=_RULES_HELP)
     check.add_argument("--json", action="store_true", help="print the report as JSON")
     check.add_argument(
         "--out",
@@ -1521,12 +1558,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     apply = add(
         "apply",
-        "apply a rule scheme to an object",
-        "Instantiate RULE of RULES_FILE on OBJECT_FILE at the hook dart(s) given by --at "
-        "(Defs 9-12) and apply it; print what changed and write the result with -o "
-        "(an object file by its extension, or a picture .svg/.png). The rule is checked "
-        "(Theorems 1, 4) and the match too (Lemma 2): an unsafe rule or an overlapping "
-        "match is refused unless --unchecked.",
+        "apply a rule (a rule scheme or an orbit rule) to an object",
+        "Apply RULE of RULES_FILE to OBJECT_FILE at the hook dart(s) given by --at (rule "
+        "schemes: Defs 9-12; orbit rules: the orbit-rule engine); print what changed and "
+        "write the result with -o (an object file by its extension, or a picture "
+        ".svg/.png). The rule is checked (Theorems 1, 4; orbit rules: their conditions) "
+        "and the match too (Lemma 2): an unsafe rule or an overlapping match is refused "
+        "unless --unchecked. A rule's stated pre-condition (requires triangles …) is "
+        "always checked: exit 1 with the faces that fail it.",
         [
             "gmaprewrite apply paper.rules translate_vertex example:two_faces --at e --param v=1,0",
             "gmaprewrite apply paper.rules remove_edge example:two_faces --at c -o merged.gmap",
@@ -1535,9 +1574,9 @@ def build_parser() -> argparse.ArgumentParser:
             "gmaprewrite apply modeller2d.orules triangulate example:two_faces --at a -o tri.gmap",
         ],
     )
-    apply.add_argument("rules", metavar="RULES_FILE")
-    apply.add_argument("rule", metavar="RULE")
-    apply.add_argument("object", metavar="OBJECT_FILE")
+    apply.add_argument("rules", metavar="RULES_FILE", help=_RULES_HELP)
+    apply.add_argument("rule", metavar="RULE", help="the rule's name in RULES_FILE")
+    apply.add_argument("object", metavar="OBJECT_FILE", help=_OBJECT_HELP)
     apply.add_argument(
         "--at",
         action="append",

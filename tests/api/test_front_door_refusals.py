@@ -128,3 +128,18 @@ def test_wrong_argument_types_are_typed_errors_with_the_fix(call, argument, fix)
 def test_dpo_rules_are_verified_at_the_front_door():
     found = gr.find_counterexample(FIG15A, 4, dim=2, check="topology", timeout=30)
     assert found.kind == "counterexample" and len(found.G.nodes) == 2
+
+
+def test_unknown_names_suggest_the_closest():
+    with pytest.raises(gr.errors.UnknownNameError, match=r"did you mean 'two_faces'\?"):
+        gr.example("two_face")
+    with pytest.raises(gr.errors.UnknownNameError, match=r"did you mean 'modeller2d'\?"):
+        gr.load_rules("modeler2d")
+    with pytest.raises(gr.errors.UnknownNameError, match=r"did you mean 'paper'\?"):
+        gr.load_rules("papr.rules")
+    with pytest.raises(gr.errors.UnknownNameError) as info:
+        gr.load_rules("zzz")
+    assert "did you mean" not in str(info.value)
+    assert gr.example("example:two_faces") == gr.example("two_faces")
+    with pytest.raises(gr.errors.FileFormatError, match=r"gr\.example\('two_faces'\)"):
+        gr.read("example:two_faces")
