@@ -715,10 +715,11 @@ def _engine_apply(
 ) -> tuple[Any, Any]:
     """One application of a rule scheme by the engine, with the front door's checks:
     the rule must pass Theorems 1 and 4, and an overlapping match is refused only when
-    the overlap is harmful (:func:`gmaprewrite.checks.is_safe_match`, as the literal
-    :func:`~gmaprewrite.checks.apply_checked` decides); a harmless overlap is applied
-    with the literal propagation of Defs 10–11 (clashes detected)."""
-    from .engine import Engine, OverlapError
+    the overlap is harmful — the engine decides it as the literal
+    :func:`~gmaprewrite.checks.apply_checked` does (an
+    :class:`~gmaprewrite.engine.OverlapError`); a harmless overlap is applied with the
+    literal propagation of Defs 10–11 (clashes detected)."""
+    from .engine import Engine
 
     eng = Engine(M, history=1, checks=check, check_overlap=check)
     try:
@@ -729,15 +730,6 @@ def _engine_apply(
             "is refused per application)",
             exc.violations,
         ) from None
-    except OverlapError:
-        from .checks import is_safe_match
-        from .gmap import GMapGraph
-
-        G = GMapGraph(M.to_graph(), M.n, M.embeddings)
-        if not is_safe_match(rule, G, _names(M, hooks)):
-            raise
-    eng = Engine(M, history=1, checks=True, check_overlap=False)
-    return eng, eng.apply(rule, hooks, P)
 
 
 def _refuse_broken(rule: Any, M: GMap, undo: Callable[[], Any]) -> None:

@@ -53,16 +53,18 @@ from ..category.morphism import Morphism
 from ..errors import GmapRewriteError, UnsafeRuleError, Violation, check_dimension
 from ..gmap.constraints import GMapGraph, gmap_violations
 from ..gmap.embedding import embedded_gmap_violations, embedding_violations
+from ..gmap.orbit_type import Embedding
 from ..schemes.instantiate import SchemeApplication, apply_scheme
 from ..schemes.scheme import RuleScheme
 from ._cache import cached, scheme_key
-from .overlap import as_kernel_match, harmful_overlap_violations
+from .overlap import as_kernel_match, harmful_overlap_violations, overlap_is_harmful
 from .report import RuleReport, check_rule
 from .schemes import completed_scheme, labelled_embeddings
 
 __all__ = [
     "CheckedApplication",
     "apply_checked",
+    "engine_overlap_is_harmful",
     "is_safe_match",
     "match_violations",
     "result_violations",
@@ -123,6 +125,38 @@ def match_violations(
     out = harmful_overlap_violations(scheme, G, m, embs)
     out += dangling_violations(scheme.rule.l, m)
     return out
+
+
+def engine_overlap_is_harmful(
+    scheme: RuleScheme,
+    embeddings: tuple[Embedding, ...],
+    names: tuple[str, ...],
+    pairs: tuple[tuple[Hashable, Hashable], ...],
+) -> bool:
+    """The decision :func:`match_violations` takes on an overlap, for a caller that has
+    found the pairs itself (the engine, on its store): *pairs* are Lemma 2's
+    non-overlap pairs of one match for the embeddings *names* sharing one orbit type,
+    in the order :func:`~gmaprewrite.schemes.instantiate.overlap_violations` lists
+    them; True when one of those embeddings that the completed scheme labels
+    (:func:`~gmaprewrite.checks.schemes.labelled_embeddings`) gets different terms in
+    one orbit (:func:`~gmaprewrite.checks.overlap.overlap_is_harmful`).
+
+    Examples
+    --------
+    >>> from gmaprewrite.examples.objects import POS
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> lib = load_library()
+    >>> engine_overlap_is_harmful(lib["face_stretch"], (POS,), ("pos",), (("p", "q"),))
+    True
+    >>> engine_overlap_is_harmful(lib["flip_flap"], (POS,), ("pos",), (("pa", "ra"),))
+    False
+    """
+    labelled = cached(
+        ("labelled-embeddings", scheme_key(scheme), embeddings),
+        lambda: labelled_embeddings(completed_scheme(scheme, embeddings)[0]),
+    )
+    mine = {e.name for e in labelled}
+    return any(overlap_is_harmful(scheme, n, pairs, embeddings) for n in names if n in mine)
 
 
 def is_safe_match(

@@ -92,6 +92,7 @@ __all__ = [
     "is_non_overlapping",
     "match_overlap_violations",
     "overlap_consequences",
+    "overlap_is_harmful",
     "overlap_risks",
     "overlap_witness",
     "register_overlap_decider",
@@ -236,8 +237,6 @@ def harmful_overlap_violations(
     >>> [v.elements for v in harmful_overlap_violations(ex.rule, ex.gmap(), ex.match)]
     [('o', 'r')]
     """
-    from ._cache import cached, scheme_key
-
     ov = match_overlap_violations(scheme, G, match, embeddings)
     if not ov:
         return []
@@ -247,12 +246,38 @@ def harmful_overlap_violations(
     out: list[Violation] = []
     embs = tuple(G.embeddings)
     for name, vs in by_emb.items():
-        pairs = tuple(tuple(v.elements) for v in vs)
-        key = ("overlap-consequences", scheme_key(scheme), embs, name, pairs)
-        bad = cached(key, lambda n=name, p=pairs: tuple(overlap_consequences(scheme, n, p, embs)))
-        if bad:
+        if overlap_is_harmful(scheme, name, tuple(tuple(v.elements) for v in vs), embs):
             out += vs
     return out
+
+
+def overlap_is_harmful(
+    scheme: RuleScheme,
+    embedding: str,
+    pairs: tuple[tuple[Node, Node], ...],
+    embeddings: tuple[Embedding, ...],
+) -> bool:
+    """Whether uniting the L-orbits of *pairs* (Lemma 2's non-overlap violations of one
+    match for *embedding*, in their order) brings different terms into one orbit:
+    :func:`overlap_consequences` is non-empty.  Cached per scheme, map embeddings,
+    embedding and pairs — the one decision :func:`harmful_overlap_violations` (hence
+    ``apply_checked`` and the front door) and the engine (``Engine.apply``) take.
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> from gmaprewrite.examples.objects import POS
+    >>> lib = load_library()
+    >>> overlap_is_harmful(lib["face_stretch"], "pos", (("p", "q"),), (POS,))
+    True
+    >>> overlap_is_harmful(lib["flip_flap"], "pos", (("pa", "ra"),), (POS,))
+    False
+    """
+    from ._cache import cached, scheme_key
+
+    key = ("overlap-consequences", scheme_key(scheme), embeddings, embedding, pairs)
+    bad = cached(key, lambda: tuple(overlap_consequences(scheme, embedding, pairs, embeddings)))
+    return bool(bad)
 
 
 def is_non_overlapping(

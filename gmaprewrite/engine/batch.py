@@ -424,8 +424,10 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
         for x in range(len(reps)):
             for y in range(x + 1, len(reps)):
                 ov |= reps[x] == reps[y]
-        reason[ok & ov] = "overlap"
-        ok &= ~ov
+        if np.any(ok & ov):
+            # an overlap is refused only when harmful (Engine.prepare decides it as the
+            # literal apply_checked does): per match
+            raise _Fallback("an overlapping match: harmful or not is decided per match")
     good = np.flatnonzero(ok)
     if len(good) == 0:
         _finish_skips(reason, ok, skip, res, plan)

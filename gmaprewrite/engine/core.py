@@ -4,7 +4,9 @@ An application at hook darts runs in two phases:
 
 1. **prepare** (pure, reads only): the pattern walk from the hooks (Def 9 kernel
    match), injectivity, the dangling condition, evaluation of every term of L and R on
-   the map before the change (Def 9), the m* condition (Def 12), non-overlap (Lemma 2),
+   the map before the change (Def 9), the m* condition (Def 12), non-overlap (Lemma 2:
+   an overlapping match is refused only when the overlap is harmful — the decision of
+   the literal ``checks.apply_checked`` — and a harmless one runs in safe mode),
    and the darts of every result orbit to relabel — computed on a *virtual* result (the
    α arrays overlaid with the rule's relinks and placeholder darts), which is also where
    propagation clashes (Def 11) are found.  Any failure raises an
@@ -55,6 +57,7 @@ from typing import Any
 import numpy as np
 
 from ..category.notation import fmt_element as _fmt
+from ..checks.enforce import engine_overlap_is_harmful
 from ..errors import (
     EmbeddingError,
     EvaluationError,
@@ -366,9 +369,11 @@ class Engine:
         Require Theorem 4 when compiling (Theorem 1 is always required); with ``False``
         failing rules run in safe mode.
     check_overlap
-        Check Lemma 2's non-overlap per match (default).  Without it every labelled
-        class is propagated over its whole result orbit with clash detection — what the
-        literal Def 10 + 11 do on overlapping matches.
+        Check Lemma 2's non-overlap per match (default): a harmful overlap (different
+        terms meet in one orbit, :func:`~gmaprewrite.checks.enforce.engine_overlap_is_harmful`)
+        is an :class:`~.errors.OverlapError`, a harmless one is applied in safe mode.
+        Without it every labelled class is propagated over its whole result orbit with
+        clash detection — what the literal Def 10 + 11 do on overlapping matches.
     validate
         Validate the map once (Def 4 + Def 5) before the first application.
     fast
@@ -669,8 +674,22 @@ class Engine:
         return [int(hooks)]
 
     # -- phase 1 ------------------------------------------------------------------------------------------
-    def prepare(self, b: BoundRule, hooks: list[int], P: Mapping[str, Any], R: Reader) -> Prepared:
-        """Match, check and evaluate; compute the darts to relabel.  Writes nothing."""
+    def prepare(
+        self,
+        b: BoundRule,
+        hooks: list[int],
+        P: Mapping[str, Any],
+        R: Reader,
+        *,
+        harmless: bool = False,
+    ) -> Prepared:
+        """Match, check and evaluate; compute the darts to relabel.  Writes nothing.
+
+        An overlapping match (Lemma 2) is refused only when the overlap is harmful —
+        the decision of the literal ``apply_checked``
+        (:func:`~gmaprewrite.checks.enforce.engine_overlap_is_harmful`); a harmless one
+        is prepared again with *harmless* set: in safe mode, every labelled class
+        propagated over its result orbit with clash detection (Defs 10–11)."""
         plan = b.plan
         A = R.A
         alive = R.alive
@@ -708,7 +727,7 @@ class Engine:
         # evaluation (Def 9): every term of L and R on the map before the change
         values: list[Any] = []
         israw: list[bool] = []
-        safe = plan.safe or not self.check_overlap
+        safe = plan.safe or not self.check_overlap or harmless
         try:
             for raw, obj in b.evals_safe if safe else b.evals:
                 if raw is not None:
@@ -726,10 +745,14 @@ class Engine:
         for k, emb, j in plan.mstar:
             if not self._label_equals(R, emb, m[k], values[j], israw[j], b.sorts[emb]):
                 raise self._no_mstar(plan, b, k, emb, values[j], israw[j], m, hooks)
-        # non-overlap (Lemma 2)
-        if plan.overlap and self.check_overlap:
-            for dims, classes, embs in plan.overlap:
-                self._check_overlap(plan, R, m, dims, classes, embs, hooks)
+        # non-overlap (Lemma 2): a harmful overlap raises, a harmless one runs safe
+        if plan.overlap and self.check_overlap and not harmless:
+            met = [
+                self._check_overlap(b, R, m, dims, classes, embs, hooks)
+                for dims, classes, embs in plan.overlap
+            ]
+            if any(met):
+                return self.prepare(b, hooks, P, R, harmless=True)
         # the virtual result: relinks over the α arrays, placeholders for new darts
         if plan.n_added:
             D = m + [-2 - t for t in range(plan.n_added)]
@@ -885,7 +908,10 @@ class Engine:
                     out.append(y)
         return out
 
-    def _check_overlap(self, plan, R, m, dims, classes, embs, hooks) -> None:
+    def _check_overlap(self, b, R, m, dims, classes, embs, hooks) -> bool:
+        """False when the L-classes hit distinct map orbits; True when they overlap
+        harmlessly; an :class:`~.errors.OverlapError` when the overlap is harmful."""
+        plan = b.plan
         A = R.A
         if len(classes) == 2:
             # both orbits walked in lockstep: O(the smaller one) when they are apart,
@@ -897,8 +923,9 @@ class Engine:
             else:
                 meet = _meets_pair(A, dims, mine[0], mine, other[0], other)
             if meet:
-                raise self._overlap(plan, plan.names[c1[0]], plan.names[c2[0]], dims, embs, hooks)
-            return
+                u, v = plan.names[c1[0]], plan.names[c2[0]]
+                return self._overlap_decision(b, R, m, dims, classes, embs, hooks, u, v)
+            return False
         cls_of = {}
         for ci, cl in enumerate(classes):
             for k in cl:
@@ -914,7 +941,50 @@ class Engine:
                 cj = cls_of.get(x)
                 if cj is not None and cj != ci:
                     v = next(plan.names[k] for k in classes[cj] if m[k] == x)
-                    raise self._overlap(plan, plan.names[cl[0]], v, dims, embs, hooks)
+                    u = plan.names[cl[0]]
+                    return self._overlap_decision(b, R, m, dims, classes, embs, hooks, u, v)
+        return False
+
+    def _overlap_decision(self, b, R, m, dims, classes, embs, hooks, u, v) -> bool:
+        """An overlap was met (nodes u and v): True when it is harmless, else the
+        :class:`~.errors.OverlapError`.  The pairs of L nodes are listed as the literal
+        :func:`~gmaprewrite.schemes.instantiate.overlap_violations` lists them (L's node
+        order, each node against the first one of its map orbit), so that the decision
+        is the literal one, cached (:func:`~gmaprewrite.checks.enforce.engine_overlap_is_harmful`).
+        Runs only on an overlapping match."""
+        plan = b.plan
+        A = R.A
+        scheme = b.rule if isinstance(b.rule, RuleScheme) else plan.scheme
+        at = {m[k]: k for k in range(plan.n_left)}
+        cls_of = {k: ci for ci, cl in enumerate(classes) for k in cl}
+        orbit_of: dict[int, int] = {}
+        for cl in classes:
+            if cl[0] in orbit_of:
+                continue
+            start = m[cl[0]]
+            orbit = (
+                _orbit2(A[dims[0]], A[dims[1]], start)
+                if len(dims) == 2
+                else self._orbit(A, None, start, dims)
+            )
+            for x in orbit:
+                k = at.get(x)
+                if k is not None:
+                    orbit_of[k] = cl[0]
+        index = plan.index
+        seen: dict[int, int] = {}
+        pairs = []
+        for node in scheme.L.nodes:
+            k = index[str(node)]
+            g = orbit_of[k]
+            w = seen.get(g)
+            if w is not None and cls_of[w] != cls_of[k]:
+                pairs.append((plan.names[w], plan.names[k]))
+            else:
+                seen.setdefault(g, k)
+        if engine_overlap_is_harmful(scheme, tuple(self.M.embeddings), embs, tuple(pairs)):
+            raise self._overlap(plan, u, v, dims, embs, hooks)
+        return True
 
     @staticmethod
     def _overlap(plan, u, v, dims, embs, hooks) -> OverlapError:
