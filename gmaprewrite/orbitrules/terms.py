@@ -44,7 +44,7 @@ from typing import Any, ClassVar
 from ..data.algebra import Algebra
 from ..data.multiset import Multiset
 from ..data.signature import MultisetSort
-from ..data.terms import App, Term
+from ..data.terms import App, Term, term_constructors
 from ..errors import EvaluationError, ParseError, TermError, TypeCheckError
 from ..gmap.orbit_type import Embedding, OrbitType
 from ..schemes.parser import parse_term
@@ -143,8 +143,10 @@ class Gather(Term):
         )
 
 
-#: The cases of orbit-rule expressions: Ω_Map's (Def 7) and gathers.
-EXPRESSION_CASES: frozenset[str] = MAP_CASES | {"gather"}
+#: The cases of orbit-rule expressions: Ω_Map's (Def 7) and this module's (gathers).
+EXPRESSION_CASES: frozenset[str] = MAP_CASES | frozenset(
+    c for c, cls in term_constructors().items() if cls.__module__ == __name__
+)
 
 
 class NotExpressible(TermError):

@@ -37,9 +37,9 @@ from typing import Any, Protocol
 import z3
 
 from ..data.signature import FunctionSymbol, MultisetSort, Signature, Sort, as_sort
-from ..data.terms import DATA_CASES, App, Const, Term, TermVisitor, Var
+from ..data.terms import App, Const, Term, TermVisitor, Var
 from ..errors import SolverError
-from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar, Param
+from ..schemes.terms import MAP_CASES, Collect, LabelOf, Neighbour, NodeVar, Param
 from .encoding import Values
 
 __all__ = ["MapEnv", "TermEncoder", "sort_name"]
@@ -166,14 +166,10 @@ class TermEncoder:
         return _Encode(self, env, emb_sorts, params or {}, variables).visit(t)
 
 
-#: The value terms the encoder handles (node terms are darts, :class:`_Dart`).
-_VALUE_CASES = DATA_CASES | {"label_of", "collect", "param"}
-
-
 class _Sorts(TermVisitor):
     """The sort of a value term (embeddings' and parameters' sorts as given)."""
 
-    cases = _VALUE_CASES
+    cases = MAP_CASES
 
     def __init__(
         self, enc: TermEncoder, emb_sorts: Mapping[str, str], params: Mapping[str, str]
@@ -203,8 +199,10 @@ class _Sorts(TermVisitor):
     def visit_app(self, t: App) -> Sort:
         return self.symbol(t).result_sort
 
-    def visit_other(self, t: Term) -> Sort:
+    def visit_node_var(self, t: Term) -> Sort:
         raise SolverError(f"{t} is not a data term")
+
+    visit_neighbour = visit_other = visit_node_var
 
 
 class _Dart(TermVisitor):
@@ -228,7 +226,7 @@ class _Dart(TermVisitor):
 class _Encode(TermVisitor):
     """The Z3 term of a value term (:meth:`TermEncoder.encode`)."""
 
-    cases = _VALUE_CASES
+    cases = MAP_CASES
 
     def __init__(
         self,
@@ -271,5 +269,8 @@ class _Encode(TermVisitor):
         sym = self.sorts.symbol(x)
         return self.enc.apply(sym, [self.visit(a) for a in x.args])
 
-    def visit_other(self, x: Term) -> z3.ExprRef:
+    def visit_node_var(self, x: Term) -> z3.ExprRef:
+        # a node term is a dart, not a value (it is read through .π or a collect)
         raise SolverError(f"cannot encode {type(x).__name__} {x}")
+
+    visit_neighbour = visit_other = visit_node_var

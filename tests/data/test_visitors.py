@@ -10,7 +10,10 @@ teaching every backend does.
 from __future__ import annotations
 
 import importlib
+import json
 import pkgutil
+import subprocess
+import sys
 from typing import Any
 
 import pytest
@@ -26,7 +29,7 @@ from gmaprewrite.data.terms import (
     term_constructors,
 )
 from gmaprewrite.errors import TermError
-from gmaprewrite.orbitrules.terms import Gather
+from gmaprewrite.orbitrules.terms import EXPRESSION_CASES, Gather
 from gmaprewrite.schemes.terms import MAP_CASES, Collect, LabelOf, Neighbour, NodeVar, Param
 
 
@@ -94,6 +97,7 @@ def test_the_constructors_are_registered_by_case() -> None:
     assert set(cons) == set(want), "a new constructor: add it here and to every visitor"
     assert {"var", "const", "app"} == DATA_CASES
     assert DATA_CASES | {"node_var", "neighbour", "label_of", "collect", "param"} == MAP_CASES
+    assert MAP_CASES | {"gather"} == EXPRESSION_CASES
 
 
 class _Partial(TermVisitor):
@@ -150,3 +154,56 @@ def test_two_constructors_cannot_share_a_case() -> None:
 
         class Clash(Term):
             case = "app"
+
+
+_NEW_CONSTRUCTOR = r"""
+import dataclasses, importlib, json, pkgutil
+from typing import ClassVar
+from gmaprewrite.data.terms import Term, TermVisitor
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class Degree(Term):        # a new node-term constructor, as if written in schemes/terms.py
+    node: Term
+    case: ClassVar[str] = "degree"
+    def _format(self, style): return f"deg({self.node._format(style)})"
+
+Degree.__module__ = "gmaprewrite.schemes.terms"
+import gmaprewrite
+for m in pkgutil.walk_packages(gmaprewrite.__path__, "gmaprewrite."):
+    if not m.name.endswith("__main__"):
+        importlib.import_module(m.name)
+todo, out = list(TermVisitor.__subclasses__()), {}
+while todo:
+    c = todo.pop()
+    todo += c.__subclasses__()
+    if c.__module__.startswith("gmaprewrite.") and not c.__dict__.get("abstract", False):
+        if "visit_degree" in c.missing_cases():
+            out[c.__module__ + "." + c.__qualname__] = True
+print(json.dumps(sorted(out)))
+"""
+
+
+def test_a_new_constructor_is_reported_in_every_backend() -> None:
+    """A constructor added to the node terms (a fresh interpreter: the registry is
+    global) is missing from every evaluator of Ω_Map terms, and the coverage test above
+    would name each of them."""
+    out = subprocess.run(
+        [sys.executable, "-c", _NEW_CONSTRUCTOR], capture_output=True, text=True, check=True
+    ).stdout
+    missing = set(json.loads(out))
+    assert missing >= {
+        "gmaprewrite.schemes.terms.LiteralEvaluation",
+        "gmaprewrite.schemes.terms.TermChecker",
+        "gmaprewrite.engine.terms._ObjectCompiler",
+        "gmaprewrite.engine.terms._RawCompiler",
+        "gmaprewrite.engine.terms._VectorCompiler",
+        "gmaprewrite.engine.fast._Inline",
+        "gmaprewrite.orbitrules.terms.ExpressionEvaluation",
+        "gmaprewrite.orbitrules.terms.ExpressionChecker",
+        "gmaprewrite.orbitrules.vector._Vectorise",
+        "gmaprewrite.smt.terms._Sorts",
+        "gmaprewrite.smt.terms._Encode",
+        "gmaprewrite.smt.semantic._Arithmetic",
+    }
+    # the data-level visitors send it to their visit_other (not a data term)
+    assert not any(m.startswith("gmaprewrite.data.") for m in missing)
