@@ -76,7 +76,7 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands
     rnd = random.Random(seed)
     names = sorted(MUTATORS)
     counts: dict[str, Counter] = {ext: Counter() for ext in formats}
-    slow: list[tuple[float, str, str, int]] = []
+    slow: list[tuple[float, float, str, str, int, str]] = []
     found = 0
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
@@ -104,7 +104,9 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands
             c[command] += 1
             if out.seconds > HANG_SECONDS:
                 c["wall > 10 s"] += 1
-            slow.append((out.cpu, out.seconds, ext, name, out.code))
+            slow.append(
+                (out.cpu, out.seconds, ext, name, out.code, recipe_text(name, ops, command))
+            )
             slow = sorted(slow, reverse=True)[:8]
             if out.bad:
                 found += 1
@@ -114,7 +116,9 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands
                 if len(case) <= KEEP_BYTES:
                     (keep / f"{ext[1:]}-{h}{ext}").write_bytes(case)
                 else:  # only the recipe: --replay makes the case again
-                    note += f"({len(case)} bytes, not kept: benchmarks/fuzz.py --replay this file)\n"
+                    note += (
+                        f"({len(case)} bytes, not kept: benchmarks/fuzz.py --replay this file)\n"
+                    )
                 (keep / f"{ext[1:]}-{h}.txt").write_text(note, encoding="utf-8")
                 print(f"  crasher {ext[1:]}-{h}{ext}: {out.bad}", file=sys.stderr, flush=True)
             if time.monotonic() > next_report:
@@ -147,9 +151,13 @@ def report(counts, slow, found, keep, t_start, seed, formats, *, final: bool) ->
     print(
         "slowest cases (CPU time, wall): "
         + ", ".join(
-            f"{ext} from {n} {s:.2f} s ({w:.2f} s) (exit {c})" for s, w, ext, n, c in slow
+            f"{ext} from {n} {s:.2f} s ({w:.2f} s) (exit {c})" for s, w, ext, n, c, _ in slow
         )
     )
+    if final:
+        print("recipes of the three slowest (benchmarks/fuzz.py --replay a file holding one):")
+        for *_, recipe in slow[:3]:
+            print(f"  {recipe}")
     print(f"crashers kept: {found} (in {keep})", flush=True)
 
 

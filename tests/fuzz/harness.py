@@ -18,7 +18,8 @@ non-finite constant).  The properties of the issue are:
 
 Mutations (:data:`MUTATORS`) act on the bytes of a valid seed: byte flips, truncation,
 duplicated / deleted / swapped lines, huge numbers, Unicode digits, deep nesting,
-non-finite numbers, binary garbage.  Each takes the data and a ``random.Random`` and is
+non-finite numbers, binary garbage, other line breaks, odd characters (NUL, BOM,
+zero-width and Unicode spaces), pathological orbit types.  Each takes the data and a ``random.Random`` and is
 deterministic given both, so a case is reproduced by ``(seed name, [(mutator, int)])``.
 """
 
@@ -244,6 +245,57 @@ def nonfinite_value(data: bytes, rnd: random.Random) -> bytes:
     return data[:k] + new.encode() + data[j:]
 
 
+def line_endings(data: bytes, rnd: random.Random) -> bytes:
+    """Other line breaks: CRLF, a bare CR, U+2028 / U+0085 / form feed (some readers
+    split on them, others do not: line numbers and tokens must still agree)."""
+    sep = rnd.choice([b"\r\n", b"\r", "\u2028".encode(), "\x85".encode(), b"\x0c", b"\x0b"])
+    if rnd.random() < 0.5:
+        return data.replace(b"\n", sep)
+    ls = _lines(data)
+    k = rnd.randrange(len(ls))
+    return b"\n".join(ls[:k]) + sep + b"\n".join(ls[k:])
+
+
+_ODD_CHARS = ["\x00", "\ufeff", "\u200b", "\u202e", "\u00a0", "\u3000", "\ud7ff", "\U0001f600", "\t"]
+
+
+def odd_char(data: bytes, rnd: random.Random) -> bytes:
+    """Insert a NUL, a byte-order mark, a zero-width space, a right-to-left override, a
+    non-breaking or ideographic space (whitespace to Python, not to every tokenizer)."""
+    k = rnd.randrange(len(data) + 1)
+    return data[:k] + rnd.choice(_ODD_CHARS).encode() * rnd.choice([1, 3, 100]) + data[k:]
+
+
+_ORBITS = [
+    "<0 0 0>",
+    "<" + " ".join(map(str, range(40))) + ">",
+    "<" + " ".join(["_"] * 40) + ">",
+    "<" + " ".join(["0"] * 5000) + ">",
+    "<>",
+    "<0 1",
+    "<-1>",
+    "<1 0 1 0>",
+    "<٣>",
+    "<0,1>",
+    "<99999999999999999999>",
+    "<0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31>",
+]
+
+
+def orbit_type(data: bytes, rnd: random.Random) -> bytes:
+    """Replace an orbit type ``<…>`` (rule files, ``.gmap`` headers) by a pathological
+    one: repeated or out-of-range dimensions, 40 letters, 5 000 letters, empty,
+    unclosed, negative, non-ASCII digits."""
+    spots = [k for k, c in enumerate(data) if c == 60]  # '<'
+    new = rnd.choice(_ORBITS).encode()
+    if not spots:
+        return data + b" " + new
+    k = rnd.choice(spots)
+    j = data.find(b">", k)
+    j = len(data) if j < 0 else j + 1
+    return data[:k] + new + data[j:]
+
+
 MUTATORS: dict[str, Callable[[bytes, random.Random], bytes]] = {
     f.__name__: f
     for f in (
@@ -258,6 +310,9 @@ MUTATORS: dict[str, Callable[[bytes, random.Random], bytes]] = {
         garbage,
         long_line,
         nonfinite_value,
+        line_endings,
+        odd_char,
+        orbit_type,
     )
 }
 

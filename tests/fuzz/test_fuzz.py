@@ -20,7 +20,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from .harness import COMMANDS, MUTATORS, mutate, parse_recipe, run_case, seeds
+from .harness import COMMANDS, MUTATORS, from_recipe, mutate, parse_recipe, run_case, seeds
 
 REGRESSIONS = Path(__file__).parent / "regressions"
 
@@ -118,3 +118,14 @@ def test_off_long_header_line_is_refused_not_hung(tmp_path):
     old OFF reader (frontdoor's vectorised reader of a31b3d4 refuses it quickly)."""
     out = run_case(".off", b"OFF\n" + b"4 64 " * 200_000 + b"\n", tmp_path)
     assert out.code == 2 and out.bad is None, out
+
+
+@pytest.mark.parametrize("name", ["fuzz-slow-gmap-vt.txt", "fuzz-slow-gmap-vt2.txt"])
+def test_a_gmap_error_is_found_where_it_is_not_after_tokenising_everything(name, tmp_path):
+    """Found with the line_endings mutator: 1.6–2.4 MB of lines cut by vertical tabs,
+    wrong at line 6 or 31; the reader tokenised all 400 000–600 000 lines first
+    (1.2–2.3 s of CPU, 10 s of wall time under load)."""
+    ext, case, command = from_recipe((REGRESSIONS / name).read_text(encoding="utf-8").split("\n")[0])
+    out = run_case(ext, case, tmp_path, command=command)
+    assert out.code == 2 and out.bad is None, out
+    assert out.cpu < 0.6, out

@@ -91,6 +91,44 @@ def _tokens(line: str, path: str, ln: int) -> list[tuple[str, int, bool]]:
     return out
 
 
+class _Items:
+    """The significant lines of a text as ``(line number, raw line, tokens)``,
+    tokenised on demand (private): the reader asks for line *k* when it needs it, so a
+    file whose 6th line is wrong is refused after 6 lines, however long it is."""
+
+    def __init__(self, raw_lines: list[str], path: str) -> None:
+        self.raw = raw_lines
+        self.path = path
+        self.items: list[tuple[int, str, list[tuple[str, int, bool]]]] = []
+        self.next = 0  # the next raw line to tokenise
+
+    def has(self, k: int) -> bool:
+        """Whether there is a significant line *k* (tokenising up to it)."""
+        while len(self.items) <= k and self.next < len(self.raw):
+            raw = self.raw[self.next]
+            self.next += 1
+            if raw and not raw.isspace():
+                toks = _tokens(raw, self.path, self.next)
+                if toks:
+                    self.items.append((self.next, raw, toks))
+        return k < len(self.items)
+
+    def __getitem__(self, k: int) -> tuple[int, str, list[tuple[str, int, bool]]]:
+        if not self.has(k):  # pragma: no cover - callers ask has() first
+            raise IndexError(k)
+        return self.items[k]
+
+    def __len__(self) -> int:
+        """The number of significant lines (tokenising them all)."""
+        self.has(len(self.raw))
+        return len(self.items)
+
+    def slice(self, a: int, b: int) -> list[tuple[int, str, list[tuple[str, int, bool]]]]:
+        """Significant lines ``a … b - 1`` (known to exist)."""
+        self.has(b - 1)
+        return self.items[a:b]
+
+
 def _width(sort: str) -> int:
     """Float components per dart of an embedding of *sort* (for the memory estimate)."""
     return {"real": 1, "point2D": 2, "vector2D": 2, "point3D": 3, "vector3D": 3, "color": 3}.get(
@@ -200,17 +238,13 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     text, path = read_text(source)
     refuse_long_lines(text, path)
     raw_lines = text.splitlines()
-    items: list[tuple[int, str, list[tuple[str, int, bool]]]] = []
-    for ln, raw in enumerate(raw_lines, start=1):
-        toks = _tokens(raw, path, ln)
-        if toks:
-            items.append((ln, raw, toks))
+    items = _Items(raw_lines, path)  # tokenised on demand: an error is found where it is
     k = 0
 
     def err(msg: str, ln: int, col: int | None = None) -> FileFormatError:
         return FileFormatError(msg, path=path, line=ln, column=col)
 
-    if not items:
+    if not items.has(0):
         raise err("empty file: expected 'gmap N'", 1)
     ln, raw, toks = items[0]
     if toks[0][0] != "gmap" or len(toks) != 2 or natural(toks[1][0]) is None:
@@ -222,7 +256,7 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
         raise err(problem, ln, toks[1][1])
     k = 1
     embs: list[Embedding] = []
-    while k < len(items) and items[k][2][0][0] == "embedding":
+    while items.has(k) and items[k][2][0][0] == "embedding":
         ln, raw, toks = items[k]
         body = raw[raw.index("embedding") + len("embedding") :]
         try:
@@ -235,7 +269,7 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
             raise err(f"embedding {e.name!r} is declared twice", ln, toks[1][1])
         embs.append(e)
         k += 1
-    if k >= len(items):
+    if not items.has(k):
         raise err("expected 'darts COUNT [named]'", len(raw_lines) + 1)
     ln, raw, toks = items[k]
     if (
@@ -248,7 +282,14 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     count = int(toks[1][0])
     named = len(toks) == 3
     k += 1
-    if k + count > len(items):
+    if count > len(raw_lines) - ln:  # before tokenising anything more
+        raise err(
+            f"expected {count} dart lines after 'darts {count}', the file has "
+            f"{len(raw_lines) - ln} more lines",
+            ln,
+            toks[1][1],
+        )
+    if count and not items.has(k + count - 1):
         raise err(
             f"expected {count} dart lines after 'darts {count}', the file has {len(items) - k}",
             ln,
@@ -257,7 +298,7 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     problem = lim.darts_problem(count, n, sum(_width(e.sort) for e in embs))
     if problem:
         raise err(problem, ln, toks[1][1])
-    dart_items = items[k : k + count]
+    dart_items = items.slice(k, k + count)
     k += count
     index: dict[Any, int] = {}
     for d, (ln, _raw, toks) in enumerate(dart_items):
@@ -295,12 +336,12 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     declared = {e.name for e in embs}
     done: set[str] = set()
     current: str | None = None
-    while k < len(items):
+    while items.has(k):
         ln, raw, toks = items[k]
         k += 1
         head = toks[0]
         if head[0] == "end" and not head[2] and len(toks) == 1:
-            if k < len(items):
+            if items.has(k):
                 raise err("content after 'end'", items[k][0], items[k][2][0][1])
             break
         if head[0] == "values" and not head[2] and len(toks) == 2:
