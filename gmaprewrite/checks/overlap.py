@@ -78,7 +78,12 @@ from ..schemes.instantiate import (
 )
 from ..schemes.scheme import RuleScheme
 from ._common import as_embedding, fmt, value_of
-from .schemes import TermNormaliser, completed_scheme, labelled_embeddings
+from .schemes import (
+    TermNormaliser,
+    completed_scheme,
+    labelled_embeddings,
+    term_condition_violations,
+)
 
 __all__ = [
     "OVERLAP_DECIDERS",
@@ -102,6 +107,20 @@ Node = Hashable
 
 
 # -- on a kernel match ---------------------------------------------------------------------
+def _fresh_names(taken: set[str]) -> Callable[[], Node]:
+    """New dart names ``w1, w2, …`` avoiding *taken* (which grows with them)."""
+    counter = count(1)
+
+    def fresh() -> Node:
+        while True:
+            name = f"w{next(counter)}"
+            if name not in taken:
+                taken.add(name)
+                return name
+
+    return fresh
+
+
 def as_kernel_match(
     scheme: RuleScheme, G: GMapGraph, match: Morphism | Mapping[Hashable, Hashable]
 ) -> Morphism:
@@ -185,9 +204,6 @@ def overlap_consequences(
     >>> overlap_consequences(lib["flip_flap"], POS, [("pa", "ra")])   # P = R: one term s
     []
     """
-    from .embedding import embedding_condition_violations
-    from .schemes import TermNormaliser, completed_scheme
-
     full, _embs, _ = completed_scheme(scheme, embeddings)
     if isinstance(embedding, str) and ":" not in embedding:
         name = embedding
@@ -196,23 +212,7 @@ def overlap_consequences(
     emb = full.embeddings_by_name[name]
     pairs = [tuple(p) for p in pairs]
     norm = TermNormaliser(full.L, full.embeddings_by_name, merge=pairs, merge_orbits=[emb.orbit])
-    graphs = {"L": full.L, "K": full.K, "R": full.R}
-
-    def value(side: str, v: Node) -> Any:
-        return value_of(graphs[side].node_label(v), name)
-
-    return embedding_condition_violations(
-        full,
-        emb,
-        theorem="Thm 4",
-        value=value,
-        key=norm,
-        show=str,
-        full_match=False,
-        kind="term",
-        through_extension=True,
-        merge=pairs,
-    )
+    return term_condition_violations(full, emb, norm, through_extension=True, merge=pairs)
 
 
 def harmful_overlap_violations(
@@ -503,15 +503,7 @@ def complete_partial_gmap(
     """
     limit = max_darts if max_darts is not None else 3 * len(P.darts) + 12
     if fresh is None:
-        taken = {str(d) for d in P.darts}
-        counter = count(1)
-
-        def fresh() -> Node:
-            while True:
-                name = f"w{next(counter)}"
-                if name not in taken:
-                    taken.add(name)
-                    return name
+        fresh = _fresh_names({str(d) for d in P.darts})
 
     steps = [0]
 
@@ -785,15 +777,7 @@ def overlap_witness(
     o2 = sorted(base.orbit(w, o), key=repr)
     if set(o1) & set(o2):
         return None
-    taken = {str(d) for d in base.darts}
-    counter = count(1)
-
-    def fresh() -> Node:
-        while True:
-            name = f"w{next(counter)}"
-            if name not in taken:
-                taken.add(name)
-                return name
+    fresh = _fresh_names({str(d) for d in base.darts})
 
     tries: list[list[tuple[Node, int, Node]]] = []
     for i in o:

@@ -353,30 +353,60 @@ def theorem4_violations(
         def norm(t: Term) -> Term:
             return t
 
-    graphs = {"L": full.L, "K": full.K, "R": full.R}
     for emb in embs:
-        name = emb.name
 
-        def value(side: str, v: Node, _n: str = name) -> Any:
-            return value_of(graphs[side].node_label(v), _n)
-
-        def hint(v: Node, _n: str = name) -> str:
+        def hint(v: Node, _n: str = emb.name) -> str:
             return f"label {fmt(v)} in L with {fmt(v)}.{_n}"
 
         out += _unlabelled_added(full, emb)
-        out += embedding_condition_violations(
-            full,
-            emb,
-            theorem="Thm 4",
-            value=value,
-            key=norm,
-            show=str,
-            full_match=False,
-            kind="term",
-            hint=hint,
-            through_extension=extension,
-        )
+        out += term_condition_violations(full, emb, norm, hint=hint, through_extension=extension)
     return out
+
+
+def term_condition_violations(
+    full: RuleScheme,
+    emb: Embedding,
+    key: Any,
+    *,
+    hint: Any = None,
+    through_extension: bool = True,
+    merge: Iterable[tuple[Node, Node]] = (),
+) -> list[Violation]:
+    """Theorem 4's consistency conditions of the completed scheme *full* for *emb*, on
+    its terms: the value of a node on a side is the term that side gives it, two
+    values compared through *key* (a :class:`TermNormaliser`, possibly with *merge*d
+    orbits).  Shared by :func:`theorem4_violations` and
+    :func:`~gmaprewrite.checks.overlap.overlap_consequences` (the orbits an overlap
+    unites, *merge*).
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> from gmaprewrite.examples.objects import COL, POS
+    >>> full = completed_scheme(load_library()["remove_edge_inconsistent"], [POS, COL])[0]
+    >>> col = full.embeddings_by_name["col"]
+    >>> sorted({v.condition for v in term_condition_violations(full, col, TermNormaliser(full.L, full.embeddings_by_name))})
+    ['Thm 4 embedding consistency']
+    """
+    graphs = {"L": full.L, "K": full.K, "R": full.R}
+    name = emb.name
+
+    def value(side: str, v: Node) -> Any:
+        return value_of(graphs[side].node_label(v), name)
+
+    return embedding_condition_violations(
+        full,
+        emb,
+        theorem="Thm 4",
+        value=value,
+        key=key,
+        show=str,
+        full_match=False,
+        kind="term",
+        hint=hint,
+        through_extension=through_extension,
+        merge=merge,
+    )
 
 
 def satisfies_theorem4(

@@ -52,7 +52,13 @@ from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import RuleShape
 from .solve import check_bound, check_timeout, dart_namer, matchable_bound, solve_bounded
 from .topology import TopologyEncoding
-from .unlabelled import ArcLabelling, LabelledRule, arc_labellings, lift_match, over_labellings
+from .unlabelled import (
+    ArcLabelling,
+    LabelledRule,
+    arc_labellings,
+    over_labellings,
+    replay_lifted,
+)
 
 __all__ = ["EmbeddingEncoding", "Sym", "embedding_counterexample"]
 
@@ -368,7 +374,6 @@ def _over_labellings(
     """:func:`embedding_counterexample` of a rule with unlabelled L arcs: each arc
     labelling (:mod:`gmaprewrite.smt.unlabelled`), a counterexample replayed through
     the rule itself."""
-    import dataclasses
 
     def run(lab: ArcLabelling, bound: int, left: float | None) -> Verdict:
         return embedding_counterexample(
@@ -376,26 +381,10 @@ def _over_labellings(
         )
 
     def lift(cex: Counterexample, lab: ArcLabelling) -> Verdict:
-        note = f"L's unlabelled arcs matched as {lab.describe()}"
-        try:
-            m = lift_match(rule.L, cex.match)
-            der = derive(cex.G, rule, m)
-        except GmapRewriteError as exc:
-            return Unknown(
-                f"model not confirmed by the replay on the rule itself ({note}; "
-                f"{exc.message}); encoding bug",
-                time.perf_counter() - t0,
-            )
-        viol = embedded_gmap_violations(der.H, n, embs)
-        if not viol:
-            return Unknown(
-                f"model not confirmed by the replay on the rule itself ({note}): H is an "
-                "embedded G-map (encoding bug)",
-                time.perf_counter() - t0,
-            )
-        return with_note(
-            dataclasses.replace(cex, match=m, H=der.H, violations=tuple(viol), rule=rule), note
-        )
+        def violations(H: Graph) -> list:
+            return embedded_gmap_violations(H, n, embs)
+
+        return replay_lifted(cex, lab, rule, rule, violations, "an embedded G-map", t0)
 
     return over_labellings(
         labellings, max_darts, len(rule.L.nodes), t0, timeout, minimise, run, lift

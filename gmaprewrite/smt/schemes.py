@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from collections.abc import Hashable, Iterable
+from collections.abc import Callable, Hashable, Iterable
 from typing import Any
 
 import z3
@@ -329,18 +329,7 @@ class SchemeEncoding:
 
         With *avoid*, only the paths whose inner classes (all but the two ends) hold no
         node of *avoid* are closed over (see :meth:`_differ`)."""
-        uf: dict[Node, Node] = {x: x for x in nodes}
-
-        def find(x: Node) -> Node:
-            while uf[x] != x:
-                uf[x] = uf[uf[x]]
-                x = uf[x]
-            return x
-
-        for a, b in static:
-            ra, rb = find(a), find(b)
-            if ra != rb:
-                uf[ra] = rb
+        find = _static_classes(nodes, static)
         reps = sorted({find(x) for x in nodes}, key=repr)
         T: dict[tuple[Node, Node], Any] = {}
         for a in reps:
@@ -469,18 +458,7 @@ class SchemeEncoding:
         is transitive).  Same formula, far smaller closures for the solver."""
         nodes, static, symbolic = graph
         labelled = [x for x in nodes if x in V]
-        uf: dict[Node, Node] = {x: x for x in nodes}
-
-        def find(x: Node) -> Node:
-            while uf[x] != x:
-                uf[x] = uf[uf[x]]
-                x = uf[x]
-            return x
-
-        for a, b in static:
-            ra, rb = find(a), find(b)
-            if ra != rb:
-                uf[ra] = rb
+        find = _static_classes(nodes, static)
         first: dict[Node, Node] = {}
         out: list[Any] = []
         for x in labelled:
@@ -520,10 +498,24 @@ class SchemeEncoding:
         return list(self.cons)
 
 
-def _and(a: Any, b: Any) -> Any:
-    if a is True:
-        return b
-    return z3.And(a, b)
+def _static_classes(
+    nodes: Iterable[Node], static: Iterable[tuple[Node, Node]]
+) -> Callable[[Node], Node]:
+    """``find``: the representative of each node's class under the *static* edges
+    (union-find with path halving)."""
+    uf: dict[Node, Node] = {x: x for x in nodes}
+
+    def find(x: Node) -> Node:
+        while uf[x] != x:
+            uf[x] = uf[uf[x]]
+            x = uf[x]
+        return x
+
+    for a, b in static:
+        ra, rb = find(a), find(b)
+        if ra != rb:
+            uf[ra] = rb
+    return find
 
 
 def _disj(xs: list[Any]) -> z3.BoolRef:

@@ -55,7 +55,13 @@ from .results import Counterexample, Proved, Unknown, Verdict, with_note
 from .shape import MARK, RuleShape, marker_rule
 from .solve import check_bound, check_timeout, dart_namer, matchable_bound, solve_bounded
 from .topology import TopologyEncoding
-from .unlabelled import ArcLabelling, LabelledRule, arc_labellings, lift_match, over_labellings
+from .unlabelled import (
+    ArcLabelling,
+    LabelledRule,
+    arc_labellings,
+    over_labellings,
+    replay_lifted,
+)
 
 __all__ = ["UNBOUNDED_BUDGET", "find_counterexample", "topology_counterexample"]
 
@@ -359,33 +365,15 @@ def _lift_topology(rule: Any, cex: Counterexample, lab: ArcLabelling, n: int, t0
     import dataclasses
 
     L, K, R = _graphs(rule)
-    note = f"L's unlabelled arcs matched as {lab.describe()}"
     try:
         topo = marker_rule(
             L.unlabelled(), K.unlabelled(), R.unlabelled(), getattr(rule, "name", None)
         )
     except GmapRewriteError:
         # not a Def 1 rule (a structural TopologicalRule): the labelled replay stands
+        note = f"L's unlabelled arcs matched as {lab.describe()}"
         return with_note(dataclasses.replace(cex, rule=rule), note)
-    try:
-        m = lift_match(topo.L, cex.match)
-        der = derive(cex.G, topo, m)
-    except GmapRewriteError as exc:
-        return Unknown(
-            f"model not confirmed by the replay on the rule itself ({note}; no derivation: "
-            f"{exc.message}); this is an encoding bug, please report it",
-            time.perf_counter() - t0,
-        )
-    viol = gmap_violations(der.H, n)
-    if not viol:
-        return Unknown(
-            f"model not confirmed by the replay on the rule itself ({note}): H is a G-map "
-            "(encoding bug, please report)",
-            time.perf_counter() - t0,
-        )
-    return with_note(
-        dataclasses.replace(cex, match=m, H=der.H, violations=tuple(viol), rule=rule), note
-    )
+    return replay_lifted(cex, lab, topo, rule, lambda H: gmap_violations(H, n), "a G-map", t0)
 
 
 def replay_topology(

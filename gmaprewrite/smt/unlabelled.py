@@ -37,11 +37,13 @@ import time
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
 from numbers import Integral
+from typing import Any
 
+from ..category.derivation import derive
 from ..category.graph import Graph
 from ..category.morphism import Morphism
-from ..errors import SolverError
-from .results import Counterexample, Proved, Unknown, Verdict
+from ..errors import GmapRewriteError, SolverError
+from .results import Counterexample, Proved, Unknown, Verdict, with_note
 
 __all__ = [
     "MAX_LABELLINGS",
@@ -50,6 +52,7 @@ __all__ = [
     "arc_labellings",
     "lift_match",
     "over_labellings",
+    "replay_lifted",
     "unlabelled_arcs",
 ]
 
@@ -164,6 +167,43 @@ def lift_match(L: Graph, match: Morphism) -> Morphism:
     """The match of the original L (unlabelled arcs) that a match of one of its arc
     labellings is: same node and arc images (arc names are shared)."""
     return Morphism(L, match.cod, match.node_map, {e: match.arc(e) for e in L.arcs})
+
+
+def replay_lifted(
+    cex: Counterexample,
+    lab: ArcLabelling,
+    replayed: Any,
+    rule: object,
+    violations: Callable[[Graph], list],
+    what: str,
+    t0: float,
+) -> Verdict:
+    """A counterexample of one arc labelling, replayed through the original rule: the
+    lifted match (:func:`lift_match`) on *replayed* (the original rule, or its marker
+    form), ``derive``, then the literal *violations* of H; an
+    :class:`~gmaprewrite.smt.Unknown` when the replay does not confirm it (H is *what*:
+    "a G-map", "an embedded G-map").  The counterexample keeps *rule* and notes the
+    labelling."""
+    note = f"L's unlabelled arcs matched as {lab.describe()}"
+    try:
+        m = lift_match(replayed.L, cex.match)
+        der = derive(cex.G, replayed, m)
+    except GmapRewriteError as exc:
+        return Unknown(
+            f"model not confirmed by the replay on the rule itself ({note}; no derivation: "
+            f"{exc.message}); this is an encoding bug, please report it",
+            time.perf_counter() - t0,
+        )
+    viol = violations(der.H)
+    if not viol:
+        return Unknown(
+            f"model not confirmed by the replay on the rule itself ({note}): H is {what} "
+            "(encoding bug, please report)",
+            time.perf_counter() - t0,
+        )
+    return with_note(
+        dataclasses.replace(cex, match=m, H=der.H, violations=tuple(viol), rule=rule), note
+    )
 
 
 class LabelledRule:
