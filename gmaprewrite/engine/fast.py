@@ -44,6 +44,7 @@ True
 from __future__ import annotations
 
 from collections.abc import Callable
+from operator import itemgetter
 from typing import Any
 
 from ..data.paper import Point, Vector
@@ -203,6 +204,15 @@ def _meets2_pair(Ai, Aj, d: int, mine: tuple, e: int, other: tuple) -> bool:
 def _meets_pair(A, dims: tuple[int, ...], d: int, mine: tuple, e: int, other: tuple) -> bool:
     """:func:`_meet_pair` on ⟨dims⟩-orbits."""
     return _meet_pair(_walk(A, d, dims), mine, _walk(A, e, dims), other)
+
+
+def _gather(ds: list[int]) -> Callable[[Any], tuple]:
+    """``seq ↦ tuple(seq[d] for d in ds)`` in one C call (``itemgetter``; a 1-tuple for
+    one dart too): the generated appliers journal a walked orbit's old values with it."""
+    if len(ds) == 1:
+        d = ds[0]
+        return lambda seq: (seq[d],)
+    return itemgetter(*ds)
 
 
 class _NoInline(Exception):
@@ -736,24 +746,30 @@ class _Gen:
             )
         for i, r, t in plan.relinks:
             E(f"A{i}[{self.D(r)}] = {self.D(t) if t >= 0 else _NO}")
-        # relabelling
+        # relabelling; the preserved darts of an embedding's static writes are journalled
+        # in one flat entry, before the first of them (an entry earlier than its write
+        # is as good: undo restores in reverse order)
         static_count = 0
         dyn: list[str] = []
-        for e, kind, darts, olds, j, o in writes:
+        static_olds: dict[int, list[str]] = {}
+        for e, kind, _darts, olds, _j, _o in writes:
+            if kind == "static":
+                got = static_olds.setdefault(e, [])
+                got.extend(x for x in olds if x not in got)
+        for e, kind, darts, _olds, j, o in writes:
             comps = vals[j][1]
             emb = next(nm for nm, k in self.emb_ix.items() if k == e)
             if kind == "static":
                 static_count += len(darts)
-                if olds:
+                allold = static_olds.pop(e, None)
+                if allold:
                     E(
-                        f"E.append(('raw', {emb!r}, [{', '.join(olds)}], "
-                        f"[{', '.join(f'mk{e}[{x}]' for x in olds)}], "
-                        "["
+                        f"E.append(('rawf', {emb!r}, ({', '.join(allold)},), "
+                        f"({', '.join(f'mk{e}[{x}]' for x in allold)},), ("
                         + ", ".join(
-                            "(" + ", ".join(f"rw{e}_{c}[{x}]" for c in range(len(comps))) + ",)"
-                            for x in olds
+                            f"rw{e}_{c}[{x}]" for x in allold for c in range(len(comps))
                         )
-                        + "]))"
+                        + ",)))"
                     )
                 for x in darts:
                     for c, v in enumerate(comps):
@@ -769,9 +785,10 @@ class _Gen:
             else:
                 E(f"{o}n = {o}", ind)
             E(f"if {o}:", ind)
+            E(f"g = _gather({o})", ind + 1)
             E(
-                f"E.append(('raw', {emb!r}, {o}, [mk{e}[x] for x in {o}], "
-                f"[({', '.join(f'rw{e}_{c}[x]' for c in range(len(comps)))},) for x in {o}]))",
+                f"E.append(('rawc', {emb!r}, {o}, g(mk{e}), "
+                f"({', '.join(f'g(rw{e}_{c})' for c in range(len(comps)))},)))",
                 ind + 1,
             )
             E(f"for x in {o}n:", ind)
@@ -829,6 +846,7 @@ def build_fast(b: Any, M: Any, helpers: dict[str, Any]) -> Callable | None:
     ns: dict[str, Any] = dict(helpers)
     ns.update(g.ns)
     ns.update(
+        _gather=_gather,
         _meets2=_meets2,
         _meets2_pair=_meets2_pair,
         _meets_pair=_meets_pair,

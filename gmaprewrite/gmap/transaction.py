@@ -275,6 +275,9 @@ class Journal:
         - ``("alpha", i, d, old)``, ``("alphas", i, darts, olds)``, ``("alpha_many",
           [i, d, old, …])``, ``("row", i, darts, olds)``: α values;
         - ``("raw", name, darts, masks, rows)``: a float column's masks and rows (tuples);
+          ``("rawf", name, darts, masks, flat)``: the same, the components of every dart
+          one after the other in one flat tuple; ``("rawc", name, darts, masks, (row₀,
+          row₁, …))``: the same, one tuple of values per component;
         - ``("cells", name, darts, masks, data, codec, storage)``: :meth:`cells_entry`;
         - ``("objs", name, [(d, mask, value), …])``: an object column dart by dart;
         - ``("slots", state)`` / ``("sslots", state)`` / ``("dslots", state)``:
@@ -298,6 +301,20 @@ class Journal:
                     arr = np.asarray(darts, dtype=np.int64)
                     c.mask[arr] = masks
                     c.data[:, arr] = np.asarray(rows, dtype=np.float64).reshape(len(darts), -1).T
+            elif op == "rawc":
+                _, name, darts, masks, rows = e
+                c = M._cols[name]
+                for k, d in enumerate(darts):
+                    c.mask[d] = masks[k]
+                    for comp, row in enumerate(rows):
+                        c.data[comp, d] = row[k]
+            elif op == "rawf":
+                _, name, darts, masks, flat = e
+                c = M._cols[name]
+                w = len(flat) // len(darts)
+                for k, d in enumerate(darts):
+                    c.mask[d] = masks[k]
+                    c.data[:, d] = flat[k * w : (k + 1) * w]
             elif op == "cells":
                 _, name, arr, masks, data, codec, ref = e
                 c = self._restore_storage(M, name, codec, ref)
