@@ -18,7 +18,8 @@ from matplotlib.figure import Figure
 
 from ..category.graph import Graph
 from ..category.labels import Labels
-from ..errors import GmapRewriteError
+from ..errors import EmbeddingError, GmapRewriteError
+from ..limits import clip
 
 __all__ = [
     "ALPHA_STYLES",
@@ -88,6 +89,12 @@ def point_of(label: Any, kind: str = "pos") -> tuple[float, float] | None:
         c = [_num(x) for x in coords]
     except (TypeError, ValueError):
         return None
+    except OverflowError:  # an exact coordinate beyond the floats (10**400): no picture
+        big = next(x for x in coords if abs(x) > 1e308)
+        raise EmbeddingError(
+            f"cannot draw the point {clip(str(value), 120)}: the coordinate "
+            f"{clip(str(big), 40)} is beyond the floating-point range (about ±1.8e308)"
+        ) from None
     if len(c) == 2:
         return (c[0], c[1])
     if len(c) == 3:
