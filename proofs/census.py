@@ -5,7 +5,7 @@ are sufficient — no rule they accept transforms a 2-G-map into a non-G-map —
 census measures how far from necessary they are: every rule where the conditions and
 the actual behaviour differ is listed.
 
-**The rules.**  Every topological rule ``L ← K → R`` of dimension 2 (node labels play no
+**The rules.**  Every topological rule ``L ← K → R`` of dimension 2 (or ``--dim n``; node labels play no
 role) with at most ``M`` nodes in L and in R (``M = 3`` by default), up to isomorphism:
 
 - K, L and R are undirected (the symmetry clause holds by construction) and each node
@@ -32,14 +32,28 @@ most 8 darts in a few milliseconds, where the enumeration of every 2-G-map of at
 8 darts around a 3-node pattern takes seconds per rule (the test suite's brute force
 does that at small bounds, :func:`brute_force_consistent`).
 
+**The reduction.**  A rule whose R breaks the adjacent-arcs clause at a preserved or
+added node (:func:`adjacent_arcs_hold`) is rejected by the checker and gives a non-G-map
+at every derivation; whether a derivation exists depends on L alone.  So one solver
+call per L, on the first such R, decides every such R of that L
+(:func:`check_family_l` with ``reduce``): 8.4 million rules of dimension 2 need about
+25 000 solver calls.  The test suite compares the reduced and the full run rule by
+rule at small bounds; ``--against-unreduced`` compares a census store with one of the
+full run (the previous session's, for dimension 2).
+
+**Other dimensions.**  ``--dim n``: labels 0..n, the mirror exchanges i and n − i, the
+same checks against n-G-maps; the page gets a section per dimension.
+
 **Running.**  One job per (family, L up to isomorphism), all the R of that L in the job,
 run by :func:`gmaprewrite.smt.campaign.run_campaign` (Dask, a results store: a killed
-census resumes)::
+census resumes; a lost cluster is resumed ``--rounds`` times)::
 
     python -m proofs.census --workers 2 --store census.sqlite
-    python -m proofs.census --store census.sqlite --table docs/census.md --plot docs/pictures/census.png
+    python -m proofs.census --store census.sqlite --report-only --table docs/census.md --plot docs/pictures/census.png
 
-``--max-nodes M``, ``--max-darts N``, ``--families k,a,b;…`` choose the part run.
+``--max-nodes M``, ``--max-darts N``, ``--families k,a,b;…``, ``--dim n`` choose the part
+run.  The committed stores are ``proofs/results/census-dim<n>.sqlite.xz`` (xz keeps them
+under 1 MB; ``--report-only`` reads them as they are, a run needs ``xz -dk`` first).
 """
 
 from __future__ import annotations
@@ -372,6 +386,8 @@ NO_DERIVATION = {
     "static": "never applicable: L admits no derivation (static), R breaks the adjacent-arcs clause (counted)",
     "bounded": "solver, no counterexample: L admits no derivation up to the bound, R breaks the adjacent-arcs clause (counted)",
 }
+#: the short names of the counted groups in a job's payload (a store stays small)
+COUNTED = {"removed": NEVER, **NO_DERIVATION}
 
 
 def adjacent_arcs_hold(k: int, b: int, L: Struct, R: Struct) -> bool:
@@ -444,15 +460,21 @@ def check_family_l(
         return {
             "verdict": verdict,
             "detail": detail,
-            "payload": {
+            "payload": {  # the empty parts left out: a store stays small
                 "family": [k, a, b],
                 "counts": dict(counts),
-                "unsound": unsound,
-                "unknown": unknown,
-                "stricter": stricter,
-                "counted": dict(counted),
-                "witnesses": witnesses,
-                "weight": weight,
+                **{
+                    name: part
+                    for name, part in (
+                        ("unsound", unsound),
+                        ("unknown", unknown),
+                        ("stricter", stricter),
+                        ("counted", dict(counted)),
+                        ("witnesses", witnesses),
+                    )
+                    if part
+                },
+                **({"weight": weight} if weight != 1 else {}),
                 **({"dim": dim} if dim != 2 else {}),
             },
         }
@@ -460,7 +482,7 @@ def check_family_l(
     if shortcut and not applicable_l(k, a, L):
         n = sum(1 for _R in _r_canonical(k, b, stab, dim))
         counts.update(rules=n, accepted=0, consistent=n, unknown=0)
-        counted[NEVER] = n
+        counted["removed"] = n
         return result("proved", f"{n} rules, never applicable (counted)")
     probe: tuple[str, str] | None = None  # (verdict, method) of the first rule breaking the clause
     for R in _r_canonical(k, b, stab, dim):
@@ -473,7 +495,7 @@ def check_family_l(
             if probe[0] == "proved":
                 counts["consistent"] += 1  # L admits no derivation: every rule of it is consistent
                 if not holds:
-                    counted[NO_DERIVATION[probe[1]]] += 1
+                    counted[probe[1]] += 1
                     continue
                 from gmaprewrite.checks import theorem1_violations
 
@@ -490,8 +512,8 @@ def check_family_l(
         if reduce and probe is None and not adjacent_arcs_hold(k, b, L, R):
             probe = (verdict, "static" if method == "static" else "bounded")
             if verdict == "proved":
-                counted[NO_DERIVATION[probe[1]]] += 1
-                witnesses[NO_DERIVATION[probe[1]]] = code
+                counted[probe[1]] += 1
+                witnesses[probe[1]] = code
                 continue
         if verdict == "unknown":
             unknown.append(code)
@@ -584,17 +606,19 @@ def census_rows(rows: Iterable[Any]) -> dict[tuple[int, int, int], dict]:
         w = int(data.get("weight", 1))
         acc["jobs"] += 1
         acc["counts"].update({c: w * n for c, n in data["counts"].items()})
-        acc["counted"].update({c: w * n for c, n in data.get("counted", {}).items()})
+        acc["counted"].update(
+            {COUNTED.get(c, c): w * n for c, n in data.get("counted", {}).items()}
+        )
 
         def both(codes: list[str], w: int = w) -> list[str]:
             return codes if w == 1 else [*codes, *map(mirror_code, codes)]
 
-        acc["unsound"] += both(data["unsound"])
-        acc["unknown"] += both(data["unknown"])
-        for why, codes in data["stricter"].items():
+        acc["unsound"] += both(data.get("unsound", []))
+        acc["unknown"] += both(data.get("unknown", []))
+        for why, codes in data.get("stricter", {}).items():
             acc["stricter"].setdefault(why, []).extend(both(codes))
         for why, code in data.get("witnesses", {}).items():
-            acc["witnesses"].setdefault(why, []).extend(both([code]))
+            acc["witnesses"].setdefault(COUNTED.get(why, why), []).extend(both([code]))
     return out
 
 
@@ -628,7 +652,9 @@ def summarise(
     return "\n".join(lines)
 
 
-def differences(per_family: dict[tuple[int, int, int], dict], *, listed: int | None = None) -> str:
+def differences(
+    per_family: dict[tuple[int, int, int], dict], *, listed: int | None = None, level: str = "###"
+) -> str:
     """The rules where the conditions and the solver differ, grouped by the clauses
     that reject them (Markdown); ``listed`` caps the examples per group."""
     groups: dict[str, list[str]] = {}
@@ -644,13 +670,13 @@ def differences(per_family: dict[tuple[int, int, int], dict], *, listed: int | N
             groups.setdefault(why, []).extend(codes)
     out = []
     if unsound:
-        out.append(f"### Accepted by the conditions but inconsistent: {len(unsound)}\n")
+        out.append(f"{level} Accepted by the conditions but inconsistent: {len(unsound)}\n")
         out += [f"- `{c}` — {describe(c)}" for c in sorted(unsound)]
     else:
-        out.append("### Accepted by the conditions but inconsistent: none\n")
+        out.append(f"{level} Accepted by the conditions but inconsistent: none\n")
     out.append("")
     for why, n in sorted(counted.items()):
-        out.append(f"### Consistent but rejected — {why}: {n}\n")
+        out.append(f"{level} Consistent but rejected — {why}: {n}\n")
         if why == NEVER:
             out.append(
                 "- every rule with a removed node that has no arc of some label in L: the "
@@ -676,7 +702,7 @@ def differences(per_family: dict[tuple[int, int, int], dict], *, listed: int | N
             if why.startswith("applicable")
             else why
         )
-        out.append(f"### Consistent but rejected — {shown_why}: {len(codes)}\n")
+        out.append(f"{level} Consistent but rejected — {shown_why}: {len(codes)}\n")
         shown = codes if listed is None else codes[:listed]
         out += [f"- `{c}` — {describe(c)}" for c in shown]
         if len(shown) < len(codes):
@@ -685,9 +711,14 @@ def differences(per_family: dict[tuple[int, int, int], dict], *, listed: int | N
     return "\n".join(out)
 
 
-def family_size(k: int, a: int, b: int) -> int:
+def family_size(k: int, a: int, b: int, dim: int = 2) -> int:
     """How many rules (isomorphism classes) family ``(k, a, b)`` has."""
-    return sum(sum(1 for _R in _r_canonical(k, b, st)) for _L, st in l_orbits(k, a))
+    return sum(sum(1 for _R in _r_canonical(k, b, st, dim)) for _L, st in l_orbits(k, a, dim))
+
+
+def store_name(dim: int) -> str:
+    """The committed results store of the census of dimension *dim*."""
+    return f"proofs/results/census-dim{dim}.sqlite.xz"
 
 
 def page(
@@ -698,59 +729,99 @@ def page(
     max_darts: int,
     plot_path: str | None = None,
     listed: int = 30,
+    dim: int = 2,
+    crosscheck: str = "",
 ) -> tuple[str, str]:
-    """``(docs page, full list of differences)`` of a census store's rows."""
+    """``(docs page, full list of differences)`` of a census store's rows; for a
+    dimension other than 2 the "page" is a section of the dimension-2 page
+    (:func:`splice`)."""
     done = {f for f, acc in per_family.items() if acc["jobs"] == expected_jobs.get(f)}
     partial = sorted(f for f in expected_jobs if f not in done)
     covered = sum(per_family[f]["counts"]["rules"] for f in done)
-    lines = [
-        "# The census of small topological rules",
-        "",
-        "Theorem 1's conditions (`gmaprewrite.checks.theorem1_violations`) against the bounded",
-        "solver (`gmaprewrite.smt.find_counterexample`, topology, every injective match into",
-        f"every 2-G-map of at most {max_darts} darts) on every topological rule of dimension 2",
-        f"with at most {max_nodes} nodes in L and in R, up to isomorphism — how the rules are",
-        "enumerated, the reductions and why they are sound: the docstring of `proofs/census.py`.",
-        "Generated from the results store by",
-        "",
-        "    python -m proofs.census --workers 2 --store proofs/results/census-dim2.sqlite",
-        "    python -m proofs.census --store proofs/results/census-dim2.sqlite --report-only \\",
-        "        --table docs/census.md --plot docs/pictures/census.png",
-        "",
-        f"**Covered**: {len(done)} of {len(expected_jobs)} families completely, {covered} rules.",
+    store = store_name(dim)
+    plain = store.removesuffix(".xz")
+    extra = "" if dim == 2 else f" --dim {dim}"
+    diffs = f"census-differences{'' if dim == 2 else f'-dim{dim}'}.txt"
+    run = [
+        f"    xz -dk {store}      # the committed store, compressed (< 1 MB)",
+        f"    python -m proofs.census{extra} --workers 2 --store {plain}",
+        f"    python -m proofs.census{extra} --store {plain} --report-only \\",
+        f"        --table docs/census.md --plot docs/pictures/{Path(plot_path or 'census.png').name}",
     ]
+    if dim == 2:
+        lines = [
+            "# The census of small topological rules",
+            "",
+            "Theorem 1's conditions (`gmaprewrite.checks.theorem1_violations`) against the bounded",
+            "solver (`gmaprewrite.smt.find_counterexample`, topology, every injective match into",
+            f"every 2-G-map of at most {max_darts} darts) on every topological rule of dimension 2",
+            f"with at most {max_nodes} nodes in L and in R, up to isomorphism — how the rules are",
+            "enumerated, the reductions and why they are sound: the docstring of `proofs/census.py`.",
+            "Generated from the results store by",
+            "",
+            *run,
+            "",
+        ]
+    else:
+        lines = [
+            f"<!-- census dim {dim} -->",
+            f"## Dimension {dim}",
+            "",
+            f"The same census for the rules of dimension {dim} (labels 0..{dim}, every {dim}-G-map",
+            f"of at most {max_darts} darts), at most {max_nodes} nodes in L and in R, the cheapest",
+            "families first, as far as the run reached.  Generated by",
+            "",
+            *run,
+            "",
+        ]
+    lines.append(
+        f"**Covered**: {len(done)} of {len(expected_jobs)} families completely "
+        f"({sum(acc['jobs'] for acc in per_family.values())} of "
+        f"{sum(expected_jobs.values())} jobs), {covered} rules."
+    )
     if partial:
         lines.append(
             "**Not finished** (the run on two shared cores stopped before; the store resumes "
             "them): "
             + ", ".join(
-                f"{f} {per_family.get(f, {'jobs': 0})['jobs']}/{expected_jobs[f]} jobs "
-                f"({per_family[f]['counts']['rules'] if f in per_family else 0} of "
-                f"{family_size(*f)} rules)"
+                f"{f} {per_family.get(f, {'jobs': 0})['jobs']}/{expected_jobs[f]} jobs"
                 for f in partial
             )
             + ".  The table counts the finished families; the second one what the jobs done "
-            "so far of the others found (their never-applicable jobs are quick, so these "
-            "partial counts lean towards them)."
+            "so far of the others found."
         )
+    if crosscheck:
+        lines += ["", crosscheck]
+    if dim == 2:
+        lines += [
+            "",
+            "A family (k, a, b) has k preserved, a removed and b added nodes.  *Accepted*: the",
+            "conditions hold; *consistent*: the solver proves every derivation from a 2-G-map of",
+            f"at most {max_darts} darts gives a 2-G-map.  The conditions are sufficient, so",
+            "*accepted but inconsistent* must be 0 (it would refute Theorem 1 or the checker);",
+            "*consistent but rejected* shows how far from necessary they are: *static* — no",
+            "G-map admits a derivation (dangling: a removed node lacks an arc label), decided",
+            "without the solver — and *solver* — the solver found no counterexample.  The",
+            "solver group holds rules that do derive and always give G-maps (e.g. unsewing a",
+            "0-link whose darts' 2-loops the G-map constraints force, `2,0,0|1,0;-1,1;-1,1|…`)",
+            "and rules whose L no 2-G-map of at most N darts admits a derivation at (e.g. an L",
+            "breaking the 0202 cycle), which the static analysis does not exclude.",
+            "",
+            "**The reduction** (`proofs.census.adjacent_arcs_hold`): a rule whose R breaks the",
+            "adjacent-arcs clause at a preserved or added node is rejected by the checker and",
+            "inconsistent at *every* derivation (a node loses its i-arc, gets a second one, or",
+            "has none), and whether a derivation exists depends on L alone.  So one solver call",
+            "per L, on the first such R, decides all of them: a counterexample — every one is",
+            "inconsistent; proved — L admits no derivation up to the bound, every rule of L is",
+            "consistent (counted, with that L listed).  The solver runs on the other R only:",
+            "about 25 000 calls instead of 8.4 million.",
+            "",
+        ]
     lines += [
-        "",
-        "A family (k, a, b) has k preserved, a removed and b added nodes.  *Accepted*: the",
-        "conditions hold; *consistent*: the solver proves every derivation from a 2-G-map of",
-        f"at most {max_darts} darts gives a 2-G-map.  The conditions are sufficient, so",
-        "*accepted but inconsistent* must be 0 (it would refute Theorem 1 or the checker);",
-        "*consistent but rejected* shows how far from necessary they are: *static* — no",
-        "G-map admits a derivation (dangling: a removed node lacks an arc label), decided",
-        "without the solver — and *solver* — the solver found no counterexample.  The",
-        "solver group holds rules that do derive and always give G-maps (e.g. unsewing a",
-        "0-link whose darts' 2-loops the G-map constraints force, `2,0,0|1,0;-1,1;-1,1|…`)",
-        "and rules whose L no 2-G-map contains (e.g. an L breaking the 0202 cycle), which the",
-        "static analysis does not exclude; the census does not separate the two.",
-        "",
         summarise({f: per_family[f] for f in done}, expected_jobs),
         "",
     ]
-    if partial:
+    if partial and any(f in per_family for f in partial):
         lines += [
             "Families not finished (jobs done / jobs):",
             "",
@@ -759,31 +830,69 @@ def page(
         ]
     if plot_path:
         lines += [f"![census per family](pictures/{Path(plot_path).name})", ""]
+    if dim == 2:
+        lines += [
+            "The small census runs in the test suite against an independent brute force "
+            "(`proofs/test_census.py`, dimensions 2 and 3); here the census of one-node sides, "
+            "on the same runner:",
+            "",
+            "```python",
+            "from gmaprewrite.smt.campaign import run_campaign",
+            "from proofs.census import census_jobs, census_rows, summarise",
+            "",
+            "rows = run_campaign(census_jobs(1, 6), scheduler='serial')",
+            "table = summarise(census_rows(rows))",
+            "assert '| **all** | | **145** | **12** | **75** | **0** |' in table",
+            "```",
+            "",
+        ]
+    h = "##" if dim == 2 else "###"
     lines += [
-        "The small census runs in the test suite against an independent brute force "
-        "(`proofs/test_census.py`); here the census of one-node sides, on the same runner:",
-        "",
-        "```python",
-        "from gmaprewrite.smt.campaign import run_campaign",
-        "from proofs.census import census_jobs, census_rows, summarise",
-        "",
-        "rows = run_campaign(census_jobs(1, 6), scheduler='serial')",
-        "table = summarise(census_rows(rows))",
-        "assert '| **all** | | **145** | **12** | **75** | **0** |' in table",
-        "```",
-        "",
-        "## The differences",
+        f"{h} The differences{'' if dim == 2 else f' (dimension {dim})'}",
         "",
         "Over every job done, in the finished families and the others.  "
         f"At most {listed} rules per group here; every one is in "
-        "[census-differences.txt](census-differences.txt) (code and description).",
-        "A code `k,a,b|L|R` gives, per label 0;1;2, each node's partner (−1: no arc; itself:",
-        "a loop); nodes are `k0…` preserved, `d0…` removed, `n0…` added.",
+        f"[{diffs}]({diffs}) (code and description).",
+        f"A code `k,a,b|L|R` gives, per label {';'.join(map(str, range(dim + 1)))}, each node's "
+        "partner (−1: no arc; itself: a loop); nodes are `k0…` preserved, `d0…` removed, "
+        "`n0…` added.",
         "",
-        differences(per_family, listed=listed),
+        differences(per_family, listed=listed, level=h + "#"),
     ]
+    if dim != 2:
+        lines.append(f"<!-- end census dim {dim} -->")
     full = differences(per_family)
     return "\n".join(lines) + "\n", full + "\n"
+
+
+def splice(text: str, section: str, dim: int) -> str:
+    """*text* (the census page) with its dimension-*dim* section replaced by *section*
+    (or *section* appended).
+
+    Examples
+    --------
+    >>> page = "# census\n<!-- census dim 3 -->\nold\n<!-- end census dim 3 -->\n"
+    >>> splice(page, "<!-- census dim 3 -->\nnew\n<!-- end census dim 3 -->\n", 3)
+    '# census\n<!-- census dim 3 -->\nnew\n<!-- end census dim 3 -->\n'
+    >>> splice("# census\n", "S\n", 3)
+    '# census\n\nS\n'
+    """
+    start, end = f"<!-- census dim {dim} -->", f"<!-- end census dim {dim} -->"
+    if start in text and end in text:
+        i, j = text.index(start), text.index(end) + len(end)
+        return text[:i] + section.rstrip("\n") + text[j:]
+    return text.rstrip("\n") + "\n\n" + section
+
+
+def sections(text: str) -> list[tuple[int, str]]:
+    """The dimension sections of a census page, ``(dim, text)`` (kept when the
+    dimension-2 page is written again)."""
+    import re
+
+    out = []
+    for m in re.finditer(r"<!-- census dim (\d+) -->.*?<!-- end census dim \1 -->", text, re.S):
+        out.append((int(m.group(1)), m.group(0) + "\n"))
+    return out
 
 
 def plot(per_family: dict[tuple[int, int, int], dict], path: str) -> None:
@@ -867,10 +976,84 @@ def _parse_families(text: str) -> list[tuple[int, int, int]]:
     return [tuple(int(x) for x in part.split(",")) for part in text.split(";") if part.strip()]  # type: ignore[misc]
 
 
+def stored_rows(path: str, jobs: Sequence[Any]) -> list[Any]:
+    """The rows of *jobs* in the store at *path* (an ``.xz``-compressed store is read
+    from a decompressed temporary copy)."""
+    import lzma
+    import shutil
+    import tempfile
+
+    from gmaprewrite.smt.store import ResultStore
+
+    keys = {j.key for j in jobs}
+    if not path.endswith(".xz"):
+        with ResultStore(path) as st:
+            return [r for r in st.rows() if r.key in keys]
+    with tempfile.TemporaryDirectory() as d:
+        plain = Path(d) / "store.sqlite"
+        with lzma.open(path) as src, plain.open("wb") as dst:
+            shutil.copyfileobj(src, dst)
+        with ResultStore(str(plain)) as st:
+            return [r for r in st.rows() if r.key in keys]
+
+
+def differing_rules(acc: dict) -> set[str]:
+    """Every rule of a family's merged rows that the conditions reject although it is
+    consistent, the counted groups of :func:`check_family_l` expanded (every R breaking
+    the adjacent-arcs clause of each listed L); the removed-node group is left out (it
+    is counted the same way by both runs)."""
+    out: set[str] = set()
+    for codes in acc["stricter"].values():
+        out.update(codes)
+    for codes in acc["witnesses"].values():
+        for code in codes:
+            k, a, b, L, _R = decode(code)
+            dim = code_dimension(code)
+            stab = dict(l_orbits(k, a, dim))[L]
+            out.update(
+                encode(k, a, b, L, R)
+                for R in _r_canonical(k, b, stab, dim)
+                if not adjacent_arcs_hold(k, b, L, R)
+            )
+    return out
+
+
+def compare_unreduced(
+    old: dict[tuple[int, int, int], dict],
+    new: dict[tuple[int, int, int], dict],
+    expected_jobs: dict[tuple[int, int, int], int],
+) -> str:
+    """One sentence: the families finished in both the unreduced census (*old*, its
+    own job layout) and the reduced one (*new*) agree or not, counts and differing
+    rules."""
+    both = [  # the two layouts have the same jobs per family (one per L or mirror pair)
+        f
+        for f in sorted(new)
+        if new[f]["jobs"] == expected_jobs.get(f) == old.get(f, {}).get("jobs")
+    ]
+    bad = [
+        f
+        for f in both
+        if dict(old[f]["counts"]) != dict(new[f]["counts"])
+        or differing_rules(old[f]) != differing_rules(new[f])
+    ]
+    rules = sum(new[f]["counts"]["rules"] for f in both)
+    if bad:
+        return (
+            f"**Cross-check against the unreduced run: DIFFERS** in {len(bad)} of "
+            f"{len(both)} families: {', '.join(map(str, bad))}."
+        )
+    return (
+        f"**Cross-check**: the unreduced run (every rule through the solver; the previous "
+        f"session's store, commit ee28525) finished {len(both)} of these families, "
+        f"{rules} rules: the same counts and the same differing rules in every one "
+        "(`--against-unreduced`)."
+    )
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     from gmaprewrite.smt.campaign import add_runner_arguments, run_campaign
     from gmaprewrite.smt.progress import progress_printer
-    from gmaprewrite.smt.store import ResultStore
 
     ap = argparse.ArgumentParser(
         description=(__doc__ or "").splitlines()[0],
@@ -891,6 +1074,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         help="with --store: resume up to this many times when the cluster is lost (default 10)",
     )
     ap.add_argument("--dim", type=int, default=2, help="dimension of the rules (default 2)")
+    ap.add_argument(
+        "--against-unreduced",
+        default=None,
+        metavar="STORE",
+        help="compare the finished families with a store of the unreduced census (counts and "
+        "differing rules) and keep the verdict beside the store for the page",
+    )
     add_runner_arguments(ap)
     args = ap.parse_args(argv)
     fams = _parse_families(args.families) if args.families else None
@@ -898,12 +1088,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         args.max_nodes, args.max_darts, fams=fams, timeout=args.timeout, dim=args.dim
     )
     t0 = time.perf_counter()
+    if args.store and args.store.endswith(".xz") and not args.report_only:
+        ap.error(f"--store {args.store}: run on the plain store (xz -dk {args.store})")
     if args.report_only:
         if not args.store:
             ap.error("--report-only reads a --store")
-        keys = {j.key for j in jobs}
-        with ResultStore(args.store) as st:
-            rows = [r for r in st.rows() if r.key in keys]
+        rows = stored_rows(args.store, jobs)
     else:
         with progress_printer("census") as bar:
             for _round in range(args.rounds if args.store else 1):
@@ -924,6 +1114,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     missing = len(jobs) - sum(acc["jobs"] for acc in per.values())
     print(table)
     print(f"\n{len(jobs) - missing}/{len(jobs)} jobs done ({time.perf_counter() - t0:.1f} s)")
+    note = None
+    if args.store:  # the cross-check's verdict lives beside the store
+        note = Path(args.store.removesuffix(".xz").removesuffix(".sqlite") + "-crosscheck.md")
+    if args.against_unreduced:
+        old = stored_rows(
+            args.against_unreduced, census_jobs(args.max_nodes, args.max_darts, reduce=False)
+        )
+        verdict = compare_unreduced(census_rows(old), per, dict(expected))
+        print(verdict)
+        if note is not None:
+            note.write_text(verdict + "\n", encoding="utf-8")
     if args.table:
         text, full = page(
             per,
@@ -931,9 +1132,19 @@ def main(argv: Sequence[str] | None = None) -> int:
             max_nodes=args.max_nodes,
             max_darts=args.max_darts,
             plot_path=args.plot,
+            dim=args.dim,
+            crosscheck=note.read_text(encoding="utf-8").strip() if note and note.exists() else "",
         )
-        Path(args.table).write_text(text, encoding="utf-8")
-        Path(args.table).with_name("census-differences.txt").write_text(full, encoding="utf-8")
+        target = Path(args.table)
+        before = target.read_text(encoding="utf-8") if target.exists() else ""
+        if args.dim == 2:  # the page, keeping the sections of the other dimensions
+            for d, sec in sections(before):
+                text = splice(text, sec, d)
+        else:
+            text = splice(before, text, args.dim)
+        target.write_text(text, encoding="utf-8")
+        diffs = f"census-differences{'' if args.dim == 2 else f'-dim{args.dim}'}.txt"
+        target.with_name(diffs).write_text(full, encoding="utf-8")
     if args.plot and per:
         finished = {f: acc for f, acc in per.items() if acc["jobs"] == expected[f]}
         plot(finished or per, args.plot)

@@ -148,3 +148,21 @@ def test_dimension_3_enumerates_checks_and_reduces_the_same_way():
     }
     assert sum(a["counts"]["rules"] for a in per_r.values()) == len(rules)
     assert all(a["counts"]["unknown"] == 0 and not a["unsound"] for a in per_r.values())
+
+
+def test_the_page_keeps_a_dimension_3_section_and_the_cross_check(tmp_path, capsys):
+    md = tmp_path / "census.md"
+    old, new, new3 = tmp_path / "old.sqlite", tmp_path / "c.sqlite", tmp_path / "c3.sqlite"
+    run_campaign(c.census_jobs(1, 4, reduce=False), scheduler="serial", store=old)
+    args = ["--max-nodes", "1", "--max-darts", "4", "--scheduler", "serial"]
+    assert c.main([*args, "--store", str(new), "--against-unreduced", str(old)]) == 0
+    assert "the same counts and the same differing rules" in capsys.readouterr().out
+    assert c.main([*args, "--store", str(new), "--report-only", "--table", str(md)]) == 0
+    assert c.main([*args, "--dim", "3", "--store", str(new3), "--table", str(md)]) == 0
+    text = md.read_text()
+    assert text.startswith("# The census") and "Cross-check" in text
+    assert "## Dimension 3" in text and "**Covered**: 5 of 5 families completely" in text
+    assert (tmp_path / "census-differences-dim3.txt").exists()
+    assert c.main([*args, "--store", str(new), "--report-only", "--table", str(md)]) == 0
+    again = md.read_text()
+    assert again.count("## Dimension 3") == 1 and again == text  # the section kept

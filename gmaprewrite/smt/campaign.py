@@ -125,6 +125,8 @@ class Row:
     worker: str = ""
     attempt: int = 1
     payload: str = ""
+    #: a Dask task's counterexample, written by the client beside its store
+    counterexample_text: str = field(default="", repr=False)
 
     def outcome(self) -> tuple[str, str, int, str, str, str]:
         """What two runs of the same job must agree on (not times, not workers)."""
@@ -188,9 +190,11 @@ def _rule_hash(rule: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def run_job(job: Job, cex_dir: str | Path | None = None) -> Row:
+def run_job(job: Job, cex_dir: str | Path | None = None, *, keep_text: bool = False) -> Row:
     """Run one job (in the current process); a counterexample is written to
-    ``cex_dir/<key>.txt`` if *cex_dir* is given."""
+    ``cex_dir/<key>.txt`` if *cex_dir* is given, or kept in the row's
+    ``counterexample_text`` with *keep_text* (a Dask task: the client writes it, so
+    that a remote worker needs no access to the store's directory)."""
     from .overlap import find_overlap
     from .search import find_counterexample
 
@@ -237,11 +241,13 @@ def run_job(job: Job, cex_dir: str | Path | None = None) -> Row:
                 **opts,
             )
         detail = ""
-        path = ""
+        path = text = ""
         if v.kind == "counterexample":
             detail = f"{v.darts} darts; {v.violations[0].condition}" if v.violations else ""
             if cex_dir is not None:
                 path = _write_counterexample(Path(cex_dir) / f"{job.key}.txt", job, v)
+            elif keep_text:
+                text = _counterexample_text(job, v)
         elif v.kind == "proved":
             detail = v.method + ("" if v.bound is not None else " (every size)")
         else:
@@ -259,6 +265,7 @@ def run_job(job: Job, cex_dir: str | Path | None = None) -> Row:
             detail,
             rule_hash=_rule_hash(rule),
             counterexample=path,
+            counterexample_text=text,
         )
     except Exception as exc:  # a campaign reports, it does not stop
         return Row(
@@ -271,16 +278,24 @@ def run_job(job: Job, cex_dir: str | Path | None = None) -> Row:
         )
 
 
-def _write_counterexample(path: Path, job: Job, v: Any) -> str:
-    path.parent.mkdir(parents=True, exist_ok=True)
+def _counterexample_text(job: Job, v: Any) -> str:
     lines = [
         f"# counterexample: {job.ref} {job.check} N={job.bound}",
         *(f"# {x}" for x in v.violations),
         f"G = {v.G!r}",
         f"match = {dict(v.match.node_map) if hasattr(v.match, 'node_map') else v.match!r}",
     ]
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return "\n".join(lines) + "\n"
+
+
+def _write_text(path: Path, text: str) -> str:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text, encoding="utf-8")
     return str(path)
+
+
+def _write_counterexample(path: Path, job: Job, v: Any) -> str:
+    return _write_text(path, _counterexample_text(job, v))
 
 
 def _task(job: Job, run: int, cex_dir: str | None) -> Row:
@@ -290,7 +305,7 @@ def _task(job: Job, run: int, cex_dir: str | None) -> Row:
 
     w = get_worker()
     w.log_event(START_TOPIC, {"key": job.key, "run": run, "worker": w.address, "t": time.time()})
-    row = run_job(job, cex_dir)
+    row = run_job(job, None, keep_text=cex_dir is not None)
     return _with(row, worker=w.address)
 
 
@@ -546,7 +561,11 @@ def _run_dask(
                 job = keyed[key]
                 attempt = max(1, len(starts.get(key, ())))
                 if fut in got:
-                    finish(key, _with(got[fut], attempt=attempt))
+                    row = got[fut]
+                    if row.counterexample_text and cex_dir is not None:
+                        path = _write_text(Path(cex_dir) / f"{key}.txt", row.counterexample_text)
+                        row = _with(row, counterexample=path, counterexample_text="")
+                    finish(key, _with(row, attempt=attempt))
                 elif fut.status in ("cancelled", "finished"):
                     lost(key, "not finished: the cluster was lost", attempt)
                 else:
@@ -671,9 +690,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.report_only and not args.store:
         ap.error("--report-only reads a --store")
     if args.rules and any(":" in r for r in args.rules):
-        jobs = [
-            Job(r, c, b, args.timeout) for r in args.rules for c in args.checks for b in args.bounds
-        ]
+        refs = [r if ":" in r else f"lib:{r}" for r in args.rules]  # a plain name: the library's
+        jobs = [Job(r, c, b, args.timeout) for r in refs for c in args.checks for b in args.bounds]
     else:
         jobs = library_jobs(args.checks, args.bounds, args.rules, args.timeout)
     if args.negatives:

@@ -4,10 +4,11 @@ killed under a job is retried on another worker and recorded."""
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import pytest
 
-from gmaprewrite.smt.campaign import Job, library_jobs, run_campaign
+from gmaprewrite.smt.campaign import Job, library_jobs, run_campaign, run_job
 from gmaprewrite.smt.store import ResultStore
 
 if os.environ.get("CI"):  # CI installs the test extra: dask must be there
@@ -47,6 +48,21 @@ def test_local_cluster_campaign_equals_the_serial_run(client, tmp_path):
     with ResultStore(tmp_path / "c.sqlite") as st:
         assert len(st.rows()) == len(jobs)
         assert len(st.attempts()) == len(jobs)  # one start each: nothing died
+    # counterexamples come back as text and are written by the client beside its store
+    cex = [r for r in dask if r.verdict == "counterexample"]
+    assert cex and all(r.counterexample_text == "" for r in cex)
+    for r in cex:
+        path = Path(r.counterexample)
+        assert path.parent == tmp_path / "c.sqlite.counterexamples"
+        assert path.read_text().startswith(f"# counterexample: {r.rule}")
+
+
+def test_a_task_keeps_its_counterexample_as_text_and_writes_nothing(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    row = run_job(Job("neg:15a", "topology", 8), None, keep_text=True)
+    assert row.verdict == "counterexample" and row.counterexample == ""
+    assert row.counterexample_text.startswith("# counterexample: neg:15a")
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_a_worker_killed_mid_job_is_retried_and_recorded(client, tmp_path):
