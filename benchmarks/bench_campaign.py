@@ -5,18 +5,22 @@ before each (the machine is usually shared: a parallel speed-up needs free cores
 
 1. **Parallel efficiency** — 100 real jobs (census jobs, :mod:`proofs.census`: the
    checker and the bounded solver on every rule of one family and L, run without
-   shortcuts) serially, then on a 2-worker ``LocalCluster`` (started before the clock:
-   its start-up is printed apart).  Target: the cluster's time within 1.3× of the ideal
-   serial / 2.
+   shortcuts or reduction) serially, then on a 2-worker ``LocalCluster`` (started before
+   the clock: its start-up is printed apart), the two alternating R times.  Target: the
+   cluster's time within 1.3× of the ideal serial / 2.  On a loaded machine the workers
+   get less than two cores, so the Dask run is also compared with a perfect packing of
+   its *own* job times on two workers (what the runner loses, the load's share removed).
 2. **Dask overhead per job** — 200 empty ``call`` jobs on the same cluster: wall time
-   per job.  Target ≤ 50 ms.
+   per job, beside a bare Dask task (``submit`` + ``gather`` of ``i + 1``): the
+   difference is the runner's own share.  Target ≤ 50 ms.
 3. **Resume redundancy** — the 100 jobs with a results store in a child process on a
    2-worker cluster, killed once half the rows are in, then rerun to the end: the
    redundant work is the seconds of jobs started in the killed run *and* again in the
    rerun, over the serial seconds of all jobs.  Target ≤ 5 %.
 
 Verdicts (census counts) of the serial and the Dask runs are compared: they must be
-identical.
+identical.  Every target gets a PASS/FAIL line, the load average is printed beside
+each measurement, and the last line sums the verdicts up.
 
     python benchmarks/bench_campaign.py            # about 2–4 minutes on 2 cores
     python benchmarks/bench_campaign.py --repeat 3

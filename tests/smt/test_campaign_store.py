@@ -12,6 +12,8 @@ import time
 from collections import Counter
 from pathlib import Path
 
+import pytest
+
 from gmaprewrite.smt.campaign import Job, run_campaign
 from gmaprewrite.smt.store import ResultStore
 
@@ -59,7 +61,7 @@ _SCRIPT = """
 import sys
 from tests.smt.test_campaign_store import _jobs
 from gmaprewrite.smt.campaign import run_campaign
-run_campaign(_jobs(20, 0.15, sys.argv[2]), scheduler="serial", store=sys.argv[1])
+run_campaign(_jobs(20, 0.15, sys.argv[2]), scheduler=sys.argv[3], workers=1, store=sys.argv[1])
 """
 
 
@@ -71,20 +73,23 @@ def _rows(db: Path) -> int:
         return 0
 
 
-def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(tmp_path):
+@pytest.mark.parametrize("scheduler", ["serial", "threads"])
+def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(scheduler, tmp_path):
+    if scheduler != "serial" and not os.environ.get("CI"):
+        pytest.importorskip("distributed", reason="pip install -e '.[test]'")
     db = tmp_path / "c.sqlite"
     log = tmp_path / "log"
-    cmd = [sys.executable, "-c", _SCRIPT, str(db), str(log)]
+    cmd = [sys.executable, "-c", _SCRIPT, str(db), str(log), scheduler]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     p = subprocess.Popen(cmd, cwd=ROOT, env=env)
-    deadline = time.time() + 120
+    deadline = time.time() + 180
     while _rows(db) < 10 and time.time() < deadline and p.poll() is None:
         time.sleep(0.05)
     p.send_signal(signal.SIGKILL)
     p.wait()
     before = {r.key: r for r in ResultStore(db).rows()}
     assert 10 <= len(before) < 20, "the campaign was not killed half-way"
-    subprocess.run(cmd, cwd=ROOT, env=env, check=True, timeout=120)
+    subprocess.run(cmd, cwd=ROOT, env=env, check=True, timeout=180)
     with ResultStore(db) as st:
         after = {r.key: r for r in st.rows()}
         assert len(after) == 20  # no row lost
@@ -94,8 +99,9 @@ def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(tmp_path):
     assert not redone & set(before)  # no finished job started again
     runs = Counter(log.read_text().split())
     assert set(runs) == {str(k) for k in range(20)}
-    # only the job running at the kill (if any) ran twice
-    assert sum(c - 1 for c in runs.values()) <= 1
+    # only the jobs in flight at the kill ran twice: the one running, and on Dask one
+    # whose result had not reached the client yet
+    assert sum(c - 1 for c in runs.values()) <= (1 if scheduler == "serial" else 2)
 
 
 def test_an_error_row_is_redone_by_the_next_run_and_replaced(tmp_path):
