@@ -422,9 +422,11 @@ def critical_pairs(
         Called with the number of maps done, every 100 maps.
     method
         ``"literal"`` (the reference: each overlap compared by an isomorphism search
-        with those found, each dart's orbit computed) or ``"fast"`` (default: overlaps
-        keyed by :func:`overlap_key`, orbit numbers computed once per map); the same
-        pairs with the same witnesses (property-tested).
+        with those found, each dart's orbit computed, the terms' reads recorded by
+        evaluating them again) or ``"fast"`` (default: overlaps keyed by
+        :func:`overlap_key`, orbit numbers computed once per map, reads from the terms'
+        shape, :func:`~gmaprewrite.schemes.independence.read_footprint`); the same pairs
+        with the same witnesses (property-tested).
 
     Raises
     ------
@@ -589,6 +591,7 @@ def _critical_pairs(
     method: str = "fast",
 ) -> list[CriticalPair]:
     fast = method == "fast"
+    rd = "static" if fast else "recorded"
     n = s1.dimension
     p1, p2 = _params(s1, params), _params(s2, params)
     found: dict[tuple, list[CriticalPair]] = {}
@@ -601,7 +604,7 @@ def _critical_pairs(
             G = label_map(G0, n, embs, mode)
             refused = False
             try:
-                x = scheme_step(s1, G, ident, p1)
+                x = scheme_step(s1, G, ident, p1, reads=rd)
             except GmapRewriteError:
                 refused = True
                 x = None
@@ -610,7 +613,7 @@ def _critical_pairs(
                 fx = _footprint(x)
                 for m in find_kernel_matches(s2, G):
                     try:
-                        y = scheme_step(s2, G, m, p2)
+                        y = scheme_step(s2, G, m, p2, reads=rd)
                     except GmapRewriteError:
                         refused = True
                         continue

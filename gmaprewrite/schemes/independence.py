@@ -71,7 +71,7 @@ from ..gmap.orbit_type import OrbitType
 from ..gmap.topological import orbit
 from .instantiate import SchemeApplication, _as_kernel_match, apply_scheme, with_map_embeddings
 from .scheme import RuleScheme
-from .terms import AlgebraExtension
+from .terms import AlgebraExtension, Collect, LabelOf, Neighbour, NodeVar
 
 __all__ = [
     "Reads",
@@ -80,6 +80,7 @@ __all__ = [
     "church_rosser",
     "independence_violations",
     "is_independent",
+    "read_footprint",
     "recorded_reads",
     "replay",
     "scheme_step",
@@ -158,6 +159,60 @@ def recorded_reads(
     return Reads(frozenset(rec.labels), frozenset(rec.arcs))
 
 
+def read_footprint(
+    scheme: RuleScheme,
+    G: GMapGraph,
+    match: Morphism | Mapping[Hashable, Dart],
+    params: Mapping[str, Any] | None = None,
+) -> Reads:
+    """The reads of :func:`recorded_reads` found from the terms' shape, without
+    evaluating them (the fast path of :mod:`gmaprewrite.checks.critical_pairs`).
+
+    Node terms are strict (an application evaluates every argument, Def 8) and have no
+    conditionals, so an evaluation that succeeds reads exactly: for each ``t.π`` the
+    π-label of the dart of t, for each ``π⟨o⟩(t)`` the π-labels and α-links of the
+    orbit ⟨o⟩ of that dart, and for each ``t.αi`` the i-link of the dart of t — which
+    this walk collects without computing a value (no quotient, no algebra).  Equal to
+    :func:`recorded_reads` wherever the scheme applies (property-tested).
+
+    Examples
+    --------
+    >>> from gmaprewrite.examples.objects import COL, POS, two_faces
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> G = GMapGraph(two_faces(), 2, (POS, COL))
+    >>> s = load_library()["propagate_color"]
+    >>> read_footprint(s, G, {"a": "e"}) == recorded_reads(s, G, {"a": "e"})
+    True
+    """
+    sc = with_map_embeddings(scheme, G.embeddings)
+    m = _as_kernel_match(sc, G, match)
+    rec = _Recorder(G)
+    assignment = {str(v): m.node(v) for v in sc.L.nodes}
+
+    def dart(t: Any) -> Dart:
+        if isinstance(t, NodeVar):
+            return assignment[t.name]
+        if isinstance(t, Neighbour):
+            return rec.alpha(dart(t.node), t.i)
+        raise GmapRewriteError(f"{t} is not a node term")  # pragma: no cover - parser refuses
+
+    for S in (sc.L, sc.K, sc.R):
+        for _v, lab in S.node_items():
+            if lab is None:
+                continue
+            for t in lab.values():
+                for u in t.subterms():
+                    if isinstance(u, LabelOf):
+                        rec.labels.add((dart(u.node), u.embedding))
+                    elif isinstance(u, Collect):
+                        sub = orbit(G.graph, dart(u.node), u.orbit)
+                        rec.labels.update((d, u.embedding) for d in sub.nodes)
+                        rec.arcs.update(sub.arcs)
+                    elif isinstance(u, Neighbour):
+                        dart(u)
+    return Reads(frozenset(rec.labels), frozenset(rec.arcs))
+
+
 @dataclass(frozen=True, eq=False)
 class SchemeStep:
     """One scheme application on a map, with what it reads (see :func:`scheme_step`)."""
@@ -183,9 +238,12 @@ def scheme_step(
     params: Mapping[str, Any] | None = None,
     *,
     name: str | None = None,
+    reads: str = "recorded",
 ) -> SchemeStep:
     """Apply *scheme* at *match* (a kernel match, node map, hooks, or one hook dart) on
-    G, literally, keeping the application and the recorded reads.
+    G, literally, keeping the application and the reads of its terms: ``"recorded"``
+    while evaluating them again (:func:`recorded_reads`, the reference) or ``"static"``
+    from their shape (:func:`read_footprint`, equal, faster).
 
     Raises
     ------
@@ -204,9 +262,11 @@ def scheme_step(
         match = {scheme.hooks[0]: match} if len(scheme.hooks) == 1 else match
     app = apply_scheme(scheme, G, match, params)
     km = app.instantiation.kernel_match
-    reads = recorded_reads(scheme, G, km, params)
+    if reads not in ("recorded", "static"):
+        raise GmapRewriteError(f"reads={reads!r}: choose 'recorded' or 'static'")
+    rd = (recorded_reads if reads == "recorded" else read_footprint)(scheme, G, km, params)
     return SchemeStep(
-        scheme, G, dict(km.node_map), dict(params or {}), app, reads, name or scheme.name
+        scheme, G, dict(km.node_map), dict(params or {}), app, rd, name or scheme.name
     )
 
 

@@ -5,24 +5,25 @@ import contextlib
 from functools import cache
 
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from gmaprewrite.data import Vector
+from gmaprewrite.data import BLUE, Vector
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.examples.objects import COL, POS, two_faces
 from gmaprewrite.gmap import GMapGraph
-from gmaprewrite.gmap.build import grid_quads, polygon
+from gmaprewrite.gmap.build import grid_quads, grid_triangles, polygon
 from gmaprewrite.schemes.independence import (
     church_rosser,
     independence_violations,
     is_independent,
+    read_footprint,
     recorded_reads,
     replay,
     scheme_step,
 )
 from gmaprewrite.schemes.instantiate import find_kernel_matches
-from gmaprewrite.schemes.library import load_library
+from gmaprewrite.schemes.library import load_library, load_library_file
 from gmaprewrite.strategies import embedded_gmaps
 
 NAMES = (
@@ -132,3 +133,38 @@ def test_reads_outside_the_instance_are_recorded():
     (v,) = independence_violations(p, r)
     assert v.clause == "change–read" and dict(v.details)["by"] == "red_face"
     assert replay(p, r).outcome == "diverge"
+
+
+@pytest.mark.parametrize("f", ["paper.rules", "triangulation.rules"])
+def test_read_footprint_equals_the_recorded_reads(f):
+    """The reads found from the terms' shape are those recorded while evaluating them,
+    at every match where a scheme applies, on the two-face object and two meshes."""
+    maps = [GMapGraph(two_faces(), 2, (POS, COL))]
+    for M in (grid_quads(2, 1, col=BLUE), grid_triangles(1, 1, col=BLUE)):
+        maps.append(GMapGraph(M.to_graph(), 2, M.embeddings))
+    lib = load_library_file(f)
+    applied = set()
+    for name, s in lib.items():
+        params = {k: PARAMS.get(k, Vector(1, 1)) for k in s.params}
+        for G in maps:
+            for m in find_kernel_matches(s, G):
+                try:
+                    st_ = scheme_step(s, G, m, params)
+                except GmapRewriteError:
+                    continue
+                km = st_.application.instantiation.kernel_match
+                assert read_footprint(s, G, km, params) == st_.reads
+                assert st_.reads == recorded_reads(s, G, km, params)
+                applied.add(name)
+    assert len(applied) >= 4, applied  # the comparison is not vacuous
+
+
+@settings(max_examples=12)
+@given(embedded_gmaps([POS, COL], maps=small_maps), st.sampled_from(NAMES))
+def test_read_footprint_equals_the_recorded_reads_on_random_maps(M, name):
+    G = GMapGraph(M.to_graph(), 2, (POS, COL))
+    s = load_library()[name]
+    for st_ in steps_on(G, name):
+        km = st_.application.instantiation.kernel_match
+        assert read_footprint(s, G, km, st_.params) == st_.reads
+        assert scheme_step(s, G, km, st_.params, reads="static").reads == st_.reads
