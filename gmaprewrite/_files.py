@@ -36,7 +36,8 @@ __all__ = ["atomic_path", "check_output_path", "write_bytes_atomic", "write_text
 
 
 def check_output_path(path: str | os.PathLike[str]) -> Path:
-    """*path* as a :class:`~pathlib.Path`, refusing the empty name and folders.
+    """*path* as a :class:`~pathlib.Path`, refusing the empty name, folders and a
+    path in a folder that does not exist.
 
     Examples
     --------
@@ -44,12 +45,20 @@ def check_output_path(path: str | os.PathLike[str]) -> Path:
     Traceback (most recent call last):
     ...
     gmaprewrite.errors.GmapRewriteError: the output file name is empty
+    >>> check_output_path("no/such/folder/x.svg")
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.GmapRewriteError: no/such/folder/x.svg: the folder no/such/folder does not exist
     """
     if not str(path).strip():
         raise GmapRewriteError("the output file name is empty")
     p = Path(path)
     if p.is_dir():
         raise GmapRewriteError(f"{p}: is a folder, not a file to write")
+    folder = p.parent if str(p.parent) else Path(".")
+    if not folder.is_dir():  # said plainly, not as the temporary file's OSError
+        why = "is not a folder" if folder.exists() else "does not exist"
+        raise GmapRewriteError(f"{p}: the folder {folder} {why}")
     return p
 
 

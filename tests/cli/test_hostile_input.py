@@ -9,6 +9,8 @@ subprocess time-out) with exit 2 and a message located at ``file:line:column``.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import subprocess
 import sys
@@ -419,3 +421,19 @@ def test_odd_limits_on_the_command_line_are_usage_errors(argv, words, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert words in err and "internal error" not in err, err
+
+
+def test_output_paths_in_missing_or_odd_folders_are_said_plainly(tmp_path):
+    """``-o no/such/x.svg`` reported the temporary file's OSError
+    (``…/.x.svg.040lty6v.part.svg: No such file or directory``)."""
+    from gmaprewrite.cli import main
+
+    (tmp_path / "f.gmap").write_text("x", encoding="utf-8")
+    for out, words in (
+        (tmp_path / "no" / "such" / "x.svg", "the folder " + str(tmp_path / "no" / "such")),
+        (tmp_path / "f.gmap" / "x.svg", "f.gmap is not a folder"),
+    ):
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            code = main(["draw", "example:two_faces", "-o", str(out)])
+        assert code == 2 and words in err.getvalue() and ".part" not in err.getvalue(), err
