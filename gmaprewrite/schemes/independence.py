@@ -65,13 +65,14 @@ from ..category.isomorphism import is_isomorphic
 from ..category.labels import label_kinds
 from ..category.morphism import Morphism
 from ..category.notation import fmt_element as _fmt
+from ..data.terms import App, Term, TermVisitor
 from ..errors import GmapRewriteError, Violation
 from ..gmap.constraints import GMapGraph
 from ..gmap.orbit_type import OrbitType
 from ..gmap.topological import orbit
 from .instantiate import SchemeApplication, _as_kernel_match, apply_scheme, with_map_embeddings
 from .scheme import RuleScheme
-from .terms import AlgebraExtension, Collect, LabelOf, Neighbour, NodeVar
+from .terms import MAP_CASES, AlgebraExtension, Collect, LabelOf, Neighbour, NodeVar
 
 __all__ = [
     "Reads",
@@ -189,28 +190,52 @@ def read_footprint(
     rec = _Recorder(G)
     assignment = {str(v): m.node(v) for v in sc.L.nodes}
 
-    def dart(t: Any) -> Dart:
-        if isinstance(t, NodeVar):
-            return assignment[t.name]
-        if isinstance(t, Neighbour):
-            return rec.alpha(dart(t.node), t.i)
-        raise GmapRewriteError(f"{t} is not a node term")  # pragma: no cover - parser refuses
-
+    walk = _Footprint(G, rec, assignment)
     for S in (sc.L, sc.K, sc.R):
         for _v, lab in S.node_items():
             if lab is None:
                 continue
             for t in lab.values():
-                for u in t.subterms():
-                    if isinstance(u, LabelOf):
-                        rec.labels.add((dart(u.node), u.embedding))
-                    elif isinstance(u, Collect):
-                        sub = orbit(G.graph, dart(u.node), u.orbit)
-                        rec.labels.update((d, u.embedding) for d in sub.nodes)
-                        rec.arcs.update(sub.arcs)
-                    elif isinstance(u, Neighbour):
-                        dart(u)
+                walk.visit(t)
     return Reads(frozenset(rec.labels), frozenset(rec.arcs))
+
+
+class _Footprint(TermVisitor):
+    """The walk of :func:`read_footprint`: records what an evaluation of the term reads
+    (``t.π``: a label; ``π⟨o⟩(t)``: the orbit's labels and links; ``t.αi``: a link)."""
+
+    cases = MAP_CASES
+
+    def __init__(self, G: GMapGraph, rec: _Recorder, assignment: Mapping[str, Dart]) -> None:
+        self.G = G
+        self.rec = rec
+        self.assignment = assignment
+
+    def visit_node_var(self, t: NodeVar) -> Dart:
+        return self.assignment[t.name]
+
+    def visit_neighbour(self, t: Neighbour) -> Dart:
+        return self.rec.alpha(self.visit(t.node), t.i)
+
+    def visit_label_of(self, t: LabelOf) -> None:
+        self.rec.labels.add((self.visit(t.node), t.embedding))
+
+    def visit_collect(self, t: Collect) -> None:
+        sub = orbit(self.G.graph, self.visit(t.node), t.orbit)
+        self.rec.labels.update((d, t.embedding) for d in sub.nodes)
+        self.rec.arcs.update(sub.arcs)
+
+    def visit_app(self, t: App) -> None:
+        for a in t.args:
+            self.visit(a)
+
+    def visit_param(self, t: Term) -> None:
+        return None  # reads nothing of the map
+
+    visit_const = visit_var = visit_param
+
+    def visit_other(self, t: Term) -> None:  # pragma: no cover - the parser refuses
+        raise GmapRewriteError(f"{t} is not a term of Ω_Map (Def 7)")
 
 
 @dataclass(frozen=True, eq=False)

@@ -66,6 +66,7 @@ def test_every_visitor_of_the_package_covers_every_case_it_must() -> None:
         "gmaprewrite.orbitrules.terms.ExpressionChecker",
         "gmaprewrite.orbitrules.terms.ExpressionEvaluation",
         "gmaprewrite.smt.semantic._Arithmetic",
+        "gmaprewrite.schemes.independence._Footprint",
         "gmaprewrite.engine.terms._ObjectCompiler",
         "gmaprewrite.engine.terms._RawCompiler",
         "gmaprewrite.engine.terms._VectorCompiler",
@@ -204,6 +205,7 @@ def test_a_new_constructor_is_reported_in_every_backend() -> None:
         "gmaprewrite.smt.terms._Sorts",
         "gmaprewrite.smt.terms._Encode",
         "gmaprewrite.smt.semantic._Arithmetic",
+        "gmaprewrite.schemes.independence._Footprint",
     }
     # the data-level visitors send it to their visit_other (not a data term)
     assert not any(m.startswith("gmaprewrite.data.") for m in missing)
