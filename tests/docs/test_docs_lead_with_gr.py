@@ -1,14 +1,16 @@
-"""Every page leads with the front door: the first code block of README.md and of each
-docs/*.md page that imports gmaprewrite imports it as ``import gmaprewrite as gr`` and
-nothing else of the package (deep names stay, as the layers' API, in later blocks)."""
+"""Every page leads with the front door: the first code block of README.md, of each
+docs/*.md page and of each notebook that imports gmaprewrite imports it as ``import
+gmaprewrite as gr`` and nothing else of the package (deep names stay, as the layers'
+API, in later blocks)."""
 
 from __future__ import annotations
 
+import json
 import re
 
 import pytest
 
-from .test_docs import PAGES, blocks
+from .test_docs import NOTEBOOKS, PAGES, blocks
 
 #: pages whose subject is outside the library's front door: the census runs the proofs/
 #: package (outside the library) on the campaign runner; its first block imports those
@@ -34,6 +36,14 @@ def test_the_first_example_imports_the_front_door_only(page):
     if imports is None:
         return  # no Python example on this page (index, cli)
     assert imports == ["import gmaprewrite as gr"], (page.name, imports)
+
+
+@pytest.mark.parametrize("nb", NOTEBOOKS, ids=lambda p: p.name)
+def test_the_first_notebook_cell_imports_the_front_door_only(nb):
+    cells = json.loads(nb.read_text(encoding="utf-8"))["cells"]
+    code = ["".join(c["source"]) for c in cells if c["cell_type"] == "code"]
+    first = next(found for src in code if (found := IMPORT.findall(src)))
+    assert [f.strip() for f in first] == ["import gmaprewrite as gr"], nb.name
 
 
 @pytest.mark.parametrize("name", sorted(EXEMPT))
