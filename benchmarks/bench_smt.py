@@ -44,6 +44,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import resource
 import subprocess
 import sys
 import tempfile
@@ -85,17 +86,31 @@ def largest(check, budget: float, start: int = 8, cap: int = 512) -> tuple[int, 
     return best, t_best
 
 
-def _verify_cli(args: list[str]) -> tuple[float, str]:
-    """Wall seconds of one ``gmaprewrite verify`` process and its stdout."""
+#: the child processes' environment: Python's bytecode cache on (an installed package
+#: has its .pyc files; PYTHONDONTWRITEBYTECODE=1 makes every start-up compile ~80
+#: modules again, about 0.5 s), kept in a folder of its own outside the tree
+_PYC = os.path.join(tempfile.gettempdir(), "gmaprewrite-bench-pyc")
+_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+_ENV["PYTHONPYCACHEPREFIX"] = _PYC
+
+
+def _verify_cli(args: list[str]) -> tuple[float, float, str]:
+    """Wall and CPU seconds (the child's user + system time: load-independent) of one
+    ``gmaprewrite verify`` process, and its stdout."""
     with tempfile.TemporaryDirectory() as out:
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
         p = subprocess.run(
             [sys.executable, "-m", "gmaprewrite", "verify", *args, "--out", out],
             capture_output=True,
             text=True,
             check=False,
+            env=_ENV,
         )
-        return time.perf_counter() - t, p.stdout
+        wall = time.perf_counter() - t
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        return wall, cpu, p.stdout
 
 
 def _verdict(text: str, name: str) -> tuple[str, str]:
@@ -116,18 +131,23 @@ def cli_section(names: list[str] | None, repeat: int, N: int = 32) -> None:
         f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
         f"({os.cpu_count()} cores)"
     )
-    print(f"gmaprewrite verify FILE RULE --max-darts {N}: wall seconds, best of {repeat}")
-    print("rule".ljust(28) + "  verdict          best    worst  checking")
+    _verify_cli(["paper.rules", "red_face", "--max-darts", "8"])  # warm the bytecode cache
+    print(
+        f"gmaprewrite verify FILE RULE --max-darts {N}: seconds, best of {repeat} "
+        f"(bytecode cached in {_PYC}); cpu = the process's user + system time"
+    )
+    print("rule".ljust(28) + "  verdict          best    worst  cpu best  checking")
     worst_best = 0.0
     for nm in names or list(where):
         f = where[nm]
         runs = [_verify_cli([f, nm, "--max-darts", str(N)]) for _ in range(repeat)]
-        best = min(t for t, _ in runs)
-        word, checking = _verdict(runs[0][1], nm)
+        best = min(t for t, _c, _ in runs)
+        cpu = min(c for _t, c, _ in runs)
+        word, checking = _verdict(runs[0][2], nm)
         worst_best = max(worst_best, best)
         print(
-            f"{nm.ljust(28)}  {word:14s}  {best:6.2f}  {max(t for t, _ in runs):6.2f}  "
-            f"{checking:>8s}",
+            f"{nm.ljust(28)}  {word:14s}  {best:6.2f}  {max(t for t, _c, _ in runs):6.2f}  "
+            f"{cpu:8.2f}  {checking:>8s}",
             flush=True,
         )
     print(f"slowest rule (best of {repeat}): {worst_best:.2f} s")
@@ -137,10 +157,10 @@ def cli_section(names: list[str] | None, repeat: int, N: int = 32) -> None:
     for f, rules in files.items():
         if names and not set(names) & set(rules):
             continue
-        t, text = _verify_cli([f, "--max-darts", str(N)])
+        t, cpu, text = _verify_cli([f, "--max-darts", str(N)])
         total = re.search(r"verified in ([0-9.]+) s wall \(([0-9.]+) s checking", text)
         extra = f" (in the worker {total.group(1)} s, {total.group(2)} s checking)" if total else ""
-        print(f"  {f}: {len(rules)} rules, {t:.2f} s wall{extra}", flush=True)
+        print(f"  {f}: {len(rules)} rules, {t:.2f} s wall, {cpu:.2f} s cpu{extra}", flush=True)
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
