@@ -140,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
     ok = True
     verdicts: list[str] = []
     try:
-        serial = par = packed = float("inf")
+        serial = par = packed = par4 = float("inf")
         srows = drows = None
         for r in range(args.repeat):  # serial and Dask alternate: the same load for both
             print(f"  round {r + 1}: {load()}")
@@ -154,6 +154,10 @@ def main(argv: list[str] | None = None) -> int:
             # the same run against a perfect packing of its own job times on 2 workers:
             # what the runner loses, whatever the load did to the jobs themselves
             packed = min(packed, wall / (sum(x.seconds for x in drows) / 2))
+            t = time.perf_counter()
+            brows = run_campaign(jobs, scheduler=client, batch=4)
+            par4 = min(par4, time.perf_counter() - t)
+            ok &= [x.outcome() for x in brows] == [x.outcome() for x in srows]
         same = [x.outcome() for x in drows or []] == [x.outcome() for x in srows or []]
         ok &= same
         ratio = par / (serial / 2)
@@ -165,8 +169,16 @@ def main(argv: list[str] | None = None) -> int:
             f"  against its own job times packed on 2 workers: {packed:.2f} × "
             f"({verdict(packed <= 1.3)}; the load's share removed)"
         )
+        r4 = par4 / (serial / 2)
+        print(
+            f"  4 jobs per Dask task (batch=4): {par4:.2f} s = {r4:.2f} × ideal "
+            f"({verdict(r4 <= 1.3)})"
+        )
         print(f"  verdicts identical to serial: {verdict(same)}")
-        verdicts += [f"speed-up {verdict(ratio <= 1.3)}", f"identical {verdict(same)}"]
+        verdicts += [
+            f"speed-up {verdict(ratio <= 1.3)} (batch=4: {verdict(r4 <= 1.3)})",
+            f"identical {verdict(same)}",
+        ]
         print(load())
         n = 200
         empties = [Job("py:bench_campaign:empty", "call", 0, 10.0, (("i", i),)) for i in range(n)]

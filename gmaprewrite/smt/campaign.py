@@ -58,6 +58,7 @@ import importlib
 import json
 import os
 import time
+import uuid
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -298,15 +299,23 @@ def _write_counterexample(path: Path, job: Job, v: Any) -> str:
     return _write_text(path, _counterexample_text(job, v))
 
 
-def _task(job: Job, run: int, cex_dir: str | None) -> Row:
+def _task(job: Job, run: int, cex_dir: str | None, tag: str = "") -> Row:
     """A job as a Dask task: its start is logged on the scheduler (so a retry after a
-    worker died is visible), its row says which worker finished it."""
+    worker died is visible; *tag* names the campaign: several may share a cluster),
+    its row says which worker finished it."""
     from distributed import get_worker
 
     w = get_worker()
-    w.log_event(START_TOPIC, {"key": job.key, "run": run, "worker": w.address, "t": time.time()})
+    msg = {"key": job.key, "run": run, "tag": tag, "worker": w.address, "t": time.time()}
+    w.log_event(START_TOPIC, msg)
     row = run_job(job, None, keep_text=cex_dir is not None)
     return _with(row, worker=w.address)
+
+
+def _batch_task(jobs: list[Job], run: int, cex_dir: str | None, tag: str = "") -> list[Row]:
+    """Several jobs as one Dask task (``batch=``): fewer messages per job when jobs
+    are short and the scheduler is slow to hand tasks out (a loaded machine)."""
+    return [_task(job, run, cex_dir, tag) for job in jobs]
 
 
 def _with(row: Row, **kw: Any) -> Row:
@@ -358,9 +367,15 @@ def run_campaign(
     store: str | Path | ResultStore | None = None,
     progress: Callable[[str], None] | None = None,
     processes: int | None = None,
+    batch: int = 1,
 ) -> list[Row]:
     """Run *jobs* (module docstring: where, how the store and progress work); rows in
     job order, those the store already had included.
+
+    ``batch=k`` runs k jobs per Dask task (their rows arrive, and are stored, when the
+    task ends: a killed run redoes up to k − 1 finished jobs per worker; a time-out
+    covers the whole task): for many short jobs on a loaded machine, where handing out
+    a task costs more than the job.
 
     ``processes=1`` is the old spelling of ``scheduler="serial"`` (``processes=k``
     of ``workers=k``).  A job whose workers all died is a ``lost`` row, not stored (the
@@ -375,7 +390,7 @@ def run_campaign(
     st = store if isinstance(store, ResultStore) or store is None else ResultStore(store)
     own_store = st is not None and not isinstance(store, ResultStore)
     try:
-        return _run(jobs, scheduler, workers, st, progress)
+        return _run(jobs, scheduler, workers, st, progress, max(1, int(batch)))
     finally:
         if own_store and st is not None:
             st.close()
@@ -387,6 +402,7 @@ def _run(
     workers: int | None,
     st: ResultStore | None,
     progress: Callable[[str], None] | None,
+    batch: int = 1,
 ) -> list[Row]:
     rows: list[Row | None] = [None] * len(jobs)
     index: dict[str, list[int]] = {}
@@ -433,7 +449,14 @@ def _run(
             finish(key, _with(run_job(job, cex_dir), worker="serial"))
         return rows  # type: ignore[return-value]
     _run_dask(
-        [(key, jobs[index[key][0]]) for key in todo], scheduler, workers, st, run, cex_dir, finish
+        [(key, jobs[index[key][0]]) for key in todo],
+        scheduler,
+        workers,
+        st,
+        run,
+        cex_dir,
+        finish,
+        batch,
     )
     return rows  # type: ignore[return-value]
 
@@ -477,6 +500,7 @@ def _run_dask(
     run: int,
     cex_dir: str | None,
     finish: Callable[..., None],
+    batch: int = 1,
 ) -> None:
     """The jobs as Dask tasks, submitted in one graph; each finished result is read in
     batches (one round trip for all the results finished meanwhile) and the job starts
@@ -488,6 +512,7 @@ def _run_dask(
     from concurrent.futures import CancelledError
 
     client, close = _client(scheduler, workers)
+    tag = uuid.uuid4().hex  # this call's events, whatever else runs on the cluster
     keyed = {key: job for key, job in todo}
     starts: dict[str, list[tuple[str, float]]] = {}
     seen: set[tuple[str, str, float]] = set()
@@ -496,7 +521,7 @@ def _run_dask(
 
     def record_start(msg: dict) -> None:
         mark = (msg["key"], msg["worker"], msg["t"])
-        if msg.get("run") != run or msg["key"] not in keyed or mark in seen:
+        if msg.get("tag") != tag or msg["key"] not in keyed or mark in seen:
             return
         seen.add(mark)
         starts.setdefault(msg["key"], []).append((msg["worker"], msg["t"]))
@@ -515,6 +540,27 @@ def _run_dask(
             keep=False,
         )
 
+    def done_one(fut: Any, key: str, row: Row | None) -> None:
+        """The row of one job of a finished (or failed) task."""
+        job = keyed[key]
+        attempt = max(1, len(starts.get(key, ())))
+        if row is not None:
+            if row.counterexample_text and cex_dir is not None:
+                path = _write_text(Path(cex_dir) / f"{key}.txt", row.counterexample_text)
+                row = _with(row, counterexample=path, counterexample_text="")
+            finish(key, _with(row, attempt=attempt))
+        elif fut.status in ("cancelled", "finished"):
+            lost(key, "not finished: the cluster was lost", attempt)
+        else:
+            exc = fut.exception()
+            if exc is None or isinstance(exc, CancelledError):
+                lost(key, "not finished: the cluster was lost", attempt)
+            elif type(exc).__name__ == "KilledWorker":
+                lost(key, f"every worker that ran it died ({attempt} starts)", attempt)
+            else:
+                why = f"{type(exc).__name__}: {exc}"[:80]
+                finish(key, Row(job.ref, job.check, job.bound, "error", 0.0, why, attempt=attempt))
+
     subscribed = False
     try:
         try:
@@ -522,14 +568,23 @@ def _run_dask(
             subscribed = True
         except Exception:  # an old scheduler: the starts are fetched at the end
             pass
-        keys = [f"campaign-{run}-{key}" for key, _job in todo]
+        groups = [todo[i : i + batch] for i in range(0, len(todo), batch)]
         futs = client.map(
-            _task, [job for _key, job in todo], run=run, cex_dir=cex_dir, key=keys, pure=False
+            _batch_task if batch > 1 else _task,
+            [[job for _k, job in g] if batch > 1 else g[0][1] for g in groups],
+            run=run,
+            cex_dir=cex_dir,
+            tag=tag,
+            key=[
+                f"campaign-{tag[:8]}-{g[0][0]}" + (f"+{len(g)}" if batch > 1 else "")
+                for g in groups
+            ],
+            pure=False,
         )
-        futures = {fut: key for fut, (key, _job) in zip(futs, todo)}
+        futures = {fut: [key for key, _job in g] for fut, g in zip(futs, groups)}
         for fut in futs:
             fut.add_done_callback(done_q.put)
-        del futs
+        del futs, groups
         last_scan = time.time()
         while futures:
             try:
@@ -557,57 +612,35 @@ def _run_dask(
             for fut in finished:
                 # forget the future once read: a result still referenced would be
                 # recomputed by Dask if the worker holding it died later
-                key = futures.pop(fut)
-                job = keyed[key]
-                attempt = max(1, len(starts.get(key, ())))
-                if fut in got:
-                    row = got[fut]
-                    if row.counterexample_text and cex_dir is not None:
-                        path = _write_text(Path(cex_dir) / f"{key}.txt", row.counterexample_text)
-                        row = _with(row, counterexample=path, counterexample_text="")
-                    finish(key, _with(row, attempt=attempt))
-                elif fut.status in ("cancelled", "finished"):
-                    lost(key, "not finished: the cluster was lost", attempt)
-                else:
-                    exc = fut.exception()
-                    if exc is None or isinstance(exc, CancelledError):
-                        lost(key, "not finished: the cluster was lost", attempt)
-                    elif type(exc).__name__ == "KilledWorker":
-                        lost(key, f"every worker that ran it died ({attempt} starts)", attempt)
-                    else:
+                keys = futures.pop(fut)
+                result = got.get(fut)
+                rows = result if isinstance(result, list) else [result] * len(keys)
+                for key, row in zip(keys, rows):
+                    done_one(fut, key, row if fut in got else None)
+                fut.release()
+            for fut in list(futures) if scan else ():
+                keys = futures[fut]
+                begun = [starts[k][-1] for k in keys if k in starts]
+                limit = sum(2 * keyed[k].timeout + 30 for k in keys)
+                if begun and now - min(t for _w, t in begun) > limit:
+                    futures.pop(fut)
+                    fut.cancel()
+                    worker = begun[-1][0]
+                    for key in keys:
+                        job = keyed[key]
                         finish(
                             key,
                             Row(
                                 job.ref,
                                 job.check,
                                 job.bound,
-                                "error",
-                                0.0,
-                                f"{type(exc).__name__}: {exc}"[:80],
-                                attempt=attempt,
+                                "unknown",
+                                now - min(t for _w, t in begun),
+                                f"task time-out: over {limit:g} s on {worker}",
+                                worker=worker,
+                                attempt=max(1, len(starts.get(key, ()))),
                             ),
                         )
-                fut.release()
-            for fut in list(futures) if scan else ():
-                key = futures[fut]
-                job = keyed[key]
-                if key in starts and now - starts[key][-1][1] > 2 * job.timeout + 30:
-                    futures.pop(fut)
-                    fut.cancel()
-                    worker = starts[key][-1][0]
-                    finish(
-                        key,
-                        Row(
-                            job.ref,
-                            job.check,
-                            job.bound,
-                            "unknown",
-                            now - starts[key][-1][1],
-                            f"task time-out: over {2 * job.timeout + 30:g} s on {worker}",
-                            worker=worker,
-                            attempt=len(starts[key]),
-                        ),
-                    )
         drain_events()
         try:  # the starts not pushed yet (or not at all: an old scheduler), once
             for _t, msg in client.get_events(START_TOPIC):

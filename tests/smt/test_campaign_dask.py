@@ -36,11 +36,14 @@ def _jobs() -> list[Job]:
     return jobs
 
 
-def test_local_cluster_campaign_equals_the_serial_run(client, tmp_path):
+@pytest.mark.parametrize("batch", [1, 3])
+def test_local_cluster_campaign_equals_the_serial_run(batch, client, tmp_path):
     jobs = _jobs()
     serial = run_campaign(jobs, scheduler="serial")
     ticks: list[str] = []
-    dask = run_campaign(jobs, scheduler=client, store=tmp_path / "c.sqlite", progress=ticks.append)
+    dask = run_campaign(
+        jobs, scheduler=client, store=tmp_path / "c.sqlite", progress=ticks.append, batch=batch
+    )
     assert [r.outcome() for r in dask] == [r.outcome() for r in serial]
     assert {r.verdict for r in serial} >= {"proved", "counterexample", "error"}
     assert all(r.worker.startswith("tcp://") for r in dask)
