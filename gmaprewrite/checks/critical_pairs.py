@@ -256,7 +256,7 @@ class CriticalPair:
     labelling: str
     _replay: list[Replay] = field(default_factory=list, repr=False)
     _full: list[Graph] = field(default_factory=list, repr=False)
-    _index: list[tuple] = field(default_factory=list, repr=False)
+    _extension_cache: list[tuple] = field(default_factory=list, repr=False)
 
     @property
     def witness(self) -> GMapGraph:
@@ -513,7 +513,7 @@ def restriction(q: CriticalPair, p: CriticalPair) -> dict[Dart, Dart] | None:
 def _extension_index(p: CriticalPair) -> tuple[dict, set, int]:
     """For :func:`restriction`: the dart of p carrying each kernel node, the arcs of p's
     overlap on every embedding, the number of distinct arcs of p's overlap (once)."""
-    if not p._index:
+    if not p._extension_cache:
         full = p.full_overlap
         where: dict[tuple[int, str], Dart] = {}
         for d, (xs, ys) in full.node_labels.items():
@@ -521,8 +521,8 @@ def _extension_index(p: CriticalPair) -> tuple[dict, set, int]:
             where.update({(2, y): d for y in ys})
         arcs = {(s, t, lab) for _e, s, t, lab in full.arc_items()}
         n = len({(s, t, lab) for _e, s, t, lab in p.overlap.arc_items()})
-        p._index.append((where, arcs, n))
-    return p._index[0]
+        p._extension_cache.append((where, arcs, n))
+    return p._extension_cache[0]
 
 
 def essential_pairs(cps: Sequence[CriticalPair]) -> list[CriticalPair]:
