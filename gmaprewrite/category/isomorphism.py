@@ -22,12 +22,16 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Hashable
-
-import networkx as nx
-from networkx.algorithms.isomorphism import MultiDiGraphMatcher
+from typing import TYPE_CHECKING
 
 from .graph import Graph
 from .morphism import Morphism
+
+if TYPE_CHECKING:
+    import networkx as nx
+
+# networkx is imported where it is used: importing it costs ~0.25 s of every command's
+# start-up (gmaprewrite verify, check …) that never tests an isomorphism
 
 __all__ = ["find_isomorphism", "is_isomorphic", "to_networkx"]
 
@@ -44,6 +48,8 @@ def to_networkx(G: Graph) -> nx.MultiDiGraph:
     >>> nxg.number_of_nodes(), nxg.number_of_edges(), nxg.nodes["c"]["label"]
     (3, 4, 5)
     """
+    import networkx as nx
+
     nxg = nx.MultiDiGraph()
     for v, lab in G.node_items():
         nxg.add_node(v, label=lab)
@@ -83,6 +89,8 @@ def find_isomorphism(G: Graph, H: Graph) -> Morphism | None:
             return None
     except TypeError:  # unhashable label values cannot be counted: skip the shortcut
         pass
+    from networkx.algorithms.isomorphism import MultiDiGraphMatcher
+
     matcher = MultiDiGraphMatcher(
         to_networkx(G),
         to_networkx(H),
