@@ -965,6 +965,15 @@ def _orbit_rule_report(rule: Any) -> Any:
         verdicts.append(Verdict("E1-E4", None, "fail", rest))
     if not names:
         verdicts.append(Verdict("E1-E4", None, "skip", note="no embedding"))
+    for p in getattr(rule, "requires", ()):
+        verdicts.append(
+            Verdict(
+                "requires",
+                None,
+                "skip",
+                note=f"{p.text()}: a pre-condition on the map, checked at every application",
+            )
+        )
     match = tuple(matching_violations(rule))
     if match:
         verdicts.append(

@@ -259,3 +259,13 @@ def test_local_and_vectorised_checks_agree_with_the_definition(M, cond, orbit, d
     G = GMapGraph(M.to_graph(), M.n, M.embeddings)
     lit, n_lit = _local(rule, G, p, live if hooks is None else hooks)
     assert n_lit == n_vec and [str(v) for v in lit] == [str(v) for v in vec]
+
+
+def test_the_report_states_the_precondition():
+    """gr.check (and `gmaprewrite check`) says what the rule requires: a verdict
+    'requires' that is skipped statically (it is a property of the map, not of the rule)."""
+    rep = gr.check(LOOP)["loop_subdivision"]
+    v = rep.verdict("requires", None)
+    assert v.status == "skip" and v.note.startswith("triangles:")
+    assert rep.safe
+    assert all(v.theorem != "requires" for v in gr.check(TRI)["triangulate"].verdicts)
