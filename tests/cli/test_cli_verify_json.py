@@ -126,3 +126,15 @@ def test_check_json_lists_the_witnesses(run, tmp_path) -> None:
     (rec,) = doc["lemma2_witnesses"]["face_stretch"]
     assert rec["embedding"] == "pos" and rec["harmful"] == 4 and rec["pairs"] == 6
     assert all((tmp_path / f).is_file() for f in rec["files"]) and len(rec["files"]) == 2
+
+
+def test_verify_json_of_an_orbit_rule(run) -> None:
+    code, out, _ = run(
+        "verify", "modeller2d.orules", "triangulate", "--max-darts", "4", "--max-orbit", "2",
+        "--json", "--out", "w",
+    )  # fmt: skip
+    doc = json.loads(out)
+    (rec,) = doc["rules"]
+    assert code == rec["exit"] == doc["exit"] == 0
+    assert rec["verdict"] == "proved" and rec["undecided"] == 0 and rec["shapes"] > 0
+    assert rec["summary"].startswith("triangulate: ") and rec["embedding"] == "proved"
