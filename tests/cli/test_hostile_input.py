@@ -15,6 +15,7 @@ import json
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
@@ -437,3 +438,29 @@ def test_output_paths_in_missing_or_odd_folders_are_said_plainly(tmp_path):
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
             code = main(["draw", "example:two_faces", "-o", str(out)])
         assert code == 2 and words in err.getvalue() and ".part" not in err.getvalue(), err
+
+
+def test_devices_symlinks_and_folders_as_input_paths(tmp_path, capsys):
+    """Endless devices behind a symlink are read up to the file limit and no further;
+    a folder, a dangling link are bad input (exit 2), never a hang or an exit 3."""
+    import os
+
+    from gmaprewrite.cli import main
+
+    os.symlink("/dev/zero", tmp_path / "zero.rules")
+    os.symlink("/dev/urandom", tmp_path / "random.gmap")
+    os.symlink(tmp_path / "missing.gmap", tmp_path / "dangling.gmap")
+    (tmp_path / "folder.gmap").mkdir()
+    cases = [
+        (["check", str(tmp_path / "zero.rules")], "zero.rules:1:1000001: the rule file has more"),
+        (["info", "--max-file-size", "1", str(tmp_path / "random.gmap")], "more than 1000000"),
+        (["info", str(tmp_path / "dangling.gmap")], "dangling.gmap"),
+        (["info", str(tmp_path / "folder.gmap")], "folder.gmap"),
+        (["check", str(tmp_path / "folder.gmap")], "is a folder"),
+    ]
+    for argv, words in cases:
+        t0 = time.process_time()
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert words in err and "internal error" not in err, (argv, err)
+        assert time.process_time() - t0 < SECONDS, argv
