@@ -44,24 +44,42 @@ def cps(a: str, b: str):
     return tuple(critical_pairs(SCHEMES[a], SCHEMES[b], BOUNDS[(a, b)]))
 
 
-def _orbit_engine(name, M, st_):
-    """Apply the orbit rule *name* where the unfolded step *st_* applied (its hooks)."""
-    hooks = {h: M.dart(st_.node_map[f"{h}__0"]) for h in ORBIT[name].hooks}
-    return gr.apply(ORBIT[name], M, hooks)
+def _orbit_engine(rule, M, st_):
+    """Apply the orbit rule where the unfolded step *st_* applied (its hooks)."""
+    hooks = {h: M.dart(st_.node_map[f"{h}__0"]) for h in rule.hooks}
+    return gr.apply(rule, M, hooks)
 
 
-def _engine_outcome(cp, a, b) -> str:
+def _engine_outcome(cp, a, b, rules=ORBIT) -> str:
     """Both orders with the orbit-rule engine on the witness: disable / diverge / commute."""
     results = []
+    W = cp.witness
     for (n1, s1), (n2, s2) in (((a, cp.first), (b, cp.second)), ((b, cp.second), (a, cp.first))):
-        M = GMap.from_graph(cp.witness.graph, 2, cp.witness.embeddings)
-        _orbit_engine(n1, M, s1)
+        M = GMap.from_graph(W.graph, W.dimension, W.embeddings)
+        _orbit_engine(rules[n1], M, s1)
         try:
-            _orbit_engine(n2, M, s2)
+            _orbit_engine(rules[n2], M, s2)
         except GmapRewriteError:
             return "disable"
         results.append(M.to_graph())
     return "commute" if is_isomorphic(*results) else "diverge"
+
+
+def test_sewing_against_unsewing_in_3d():
+    """Jerboa's SewA3 / UnSewA3 (modeller3d), unfolded on the smallest face (two darts):
+    on 8 darts they conflict only through orbits, and the orbit-rule engine replays each
+    pair with the analysis' verdict."""
+    rules = gr.load_rules("modeller3d")
+    face = next(X for X in hook_orbit_shapes((0, 1), 2) if len(X) == 2)
+    sew, unsew = (unfold_shape(rules[n], face) for n in ("sew_a3_3d", "unsew_a3_3d"))
+    pairs = critical_pairs(sew, unsew, 8)
+    assert pairs and {cp.kind for cp in pairs} == {"orbit overlap"}
+    assert "diverge" in {cp.outcome for cp in pairs}
+    for cp in pairs:
+        assert cp.witness.dimension == 3
+        assert _engine_outcome(cp, "sew_a3_3d", "unsew_a3_3d", rules) == cp.outcome
+    twice = critical_pairs(unsew, unsew, 4)
+    assert twice and {cp.outcome for cp in twice} == {"disable"}
 
 
 @pytest.mark.parametrize("a,b", list(BOUNDS))
