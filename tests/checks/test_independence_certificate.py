@@ -16,6 +16,7 @@ from gmaprewrite.data import BLUE
 from gmaprewrite.engine import Engine, apply_batch
 from gmaprewrite.engine import batch as batch_module
 from gmaprewrite.engine.errors import ConflictError, EngineError
+from gmaprewrite.engine.plan import compile_rule
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.build import grid_quads, grid_triangles
 from gmaprewrite.gmap.constraints import GMapGraph
@@ -169,3 +170,16 @@ def test_front_door(cert4):
     )
     assert a0.applied == a1.applied == 12
     _same(_state(M0), _state(M1))
+
+
+def test_a_compiled_rule_keeps_its_certificate(cert4):
+    """The engine compiles the scheme completed to the map's embeddings; the certificate
+    of the scheme still applies to it (the proof reads L's arcs only)."""
+    M = grid_triangles(3, 2, col=BLUE)
+    plan = compile_rule(TRI["triangulate"], M.embeddings)
+    assert cert4.violations(plan.scheme) == []
+    r = apply_batch(
+        Engine(M), plan, M.representatives("<0 1>"), mode="simultaneous", vectorise=False,
+        certificate=cert4,
+    )  # fmt: skip
+    assert r.applied == 12 and M.is_valid()
