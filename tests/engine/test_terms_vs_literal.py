@@ -14,6 +14,7 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -37,7 +38,11 @@ from ._kit import jitter_positions
 
 RULE = load_library()["translate_vertex"]  # L = one node a, parameter $v : vector2D
 PARAMS = {"v": Vector(0.5, -0.25)}
-M = jitter_positions(grid_quads(2, 2), seed=3)
+#: One topology (the darts are the same), several float positions: kernels that differ
+#: in their float operations (e.g. p + (q − p)/2 against (p + q)/2) differ on some of them.
+MAPS = [jitter_positions(grid_quads(2, 2), seed=s) for s in range(8)]
+M = MAPS[0]
+maps = st.sampled_from(MAPS)
 
 _FAILS = (GmapRewriteError, ArithmeticError, ValueError)
 
@@ -114,8 +119,8 @@ def _outcome(f: Any) -> Any:
         return exc
 
 
-@given(t=any_term, dart=st.sampled_from(M.darts().tolist()))
-def test_compiled_evaluators_equal_the_literal_one(t: Term, dart: int) -> None:
+@given(t=any_term, dart=st.sampled_from(M.darts().tolist()), M=maps)
+def test_compiled_evaluators_equal_the_literal_one(t: Term, dart: int, M: Any) -> None:
     comp = TermCompiler(RULE, M)
     ct = comp.compile(t)
     lit = _outcome(
@@ -182,3 +187,82 @@ def test_the_raw_path_is_taken() -> None:
         App("norm", (App("vec", (LabelOf(NodeVar("a"), "pos"), LabelOf(NodeVar("a"), "pos"))),)),
     ):
         assert comp.compile(text).raw is not None, text
+
+
+@given(
+    t=any_term, darts=st.lists(st.sampled_from(M.darts().tolist()), min_size=2, max_size=4), M=maps
+)
+def test_the_vector_evaluator_on_a_batch_is_the_literal_one_per_match(
+    t: Term, darts: list[int], M: Any
+) -> None:
+    """One vector call over several matches: column j is the literal value at match j."""
+    ct = TermCompiler(RULE, M).compile(t)
+    if ct.vector is None:
+        return
+    lits = [
+        _outcome(
+            lambda d=d: evaluate_node_term(
+                t, assignment={"a": d}, view=M, algebra=RULE.algebra, params=PARAMS
+            )
+        )
+        for d in darts
+    ]
+    if any(isinstance(v, Exception) for v in lits):
+        return
+    out = np.asarray(ct.vector(M, np.array([[d] for d in darts]), PARAMS), dtype=np.float64)
+    for j, lit in enumerate(lits):
+        want = _bits(_as_float(lit))
+        if isinstance(want, str):  # a real: one value per match (or a constant)
+            got = out if out.ndim == 0 else out.reshape(-1)[j if out.size > 1 else 0]
+            assert float(got).hex() == want, (t, j)
+        else:
+            col = out[:, j] if out.shape[1] > 1 else out[:, 0]
+            assert tuple(float(x).hex() for x in col) == want[1], (t, j)
+
+
+_P0 = LabelOf(NodeVar("a"), "pos")
+_P1 = LabelOf(Neighbour(NodeVar("a"), 0), "pos")
+_P2 = LabelOf(Neighbour(Neighbour(NodeVar("a"), 1), 0), "pos")
+_V = App("vec", (_P0, _P1))
+STOCK_TERMS = [
+    App("center", (_P0, _P1)),
+    App("+", (_P0, App("/", (App("vec", (_P2, _P1)), Const(3, "real"))))),
+    App("-", (_P2, Param("v"))),
+    App("*", (Const(0.1, "real"), _V)),
+    App("*", (_V, Const(Fraction(1, 3), "real"))),
+    App("-", (App("-", (_P1, _P2)),)),
+    App("norm", (App("+", (_V, App("vec", (_P0, _P2)))),)),
+    App("dot", (_V, App("vec", (_P2, _P0)))),
+    App("bary", (Collect("pos", OrbitType((0, 1)), NodeVar("a")),)),
+    App(
+        "center",
+        (App("bary", (Collect("pos", OrbitType((1, 2)), Neighbour(NodeVar("a"), 0)),)), _P2),
+    ),
+]
+
+
+@pytest.mark.parametrize("t", STOCK_TERMS, ids=str)
+def test_every_stock_kernel_at_every_dart_of_every_map(t: Term) -> None:
+    """Each stock function on float labels, at every dart of every map: the raw and vector
+    evaluators give the literal value's floats exactly (a kernel doing other float
+    operations than its implementation differs somewhere here)."""
+    checked = 0
+    for M in MAPS:
+        ct = TermCompiler(RULE, M).compile(t)
+        assert ct.raw is not None, t
+        darts = M.darts().tolist()
+        vec = None if ct.vector is None else ct.vector(M, np.array([[d] for d in darts]), PARAMS)
+        for j, d in enumerate(darts):
+            lit = evaluate_node_term(
+                t, assignment={"a": d}, view=M, algebra=RULE.algebra, params=PARAMS
+            )
+            want = _bits(_as_float(lit))
+            assert _bits(to_value(ct.sort, _floats(ct.raw(Reader(M), [d], PARAMS)))) == want
+            if vec is not None:
+                got = np.asarray(vec, dtype=np.float64)
+                if isinstance(want, str):
+                    assert float(got.reshape(-1)[j]).hex() == want
+                else:
+                    assert tuple(float(x).hex() for x in got[:, j]) == want[1]
+            checked += 1
+    assert checked == len(MAPS) * len(M.darts())
