@@ -98,7 +98,13 @@ def point_of(label: Any, kind: str = "pos") -> tuple[float, float] | None:
     if len(c) == 2:
         return (c[0], c[1])
     if len(c) == 3:
-        return (c[0] + 0.45 * c[2], c[1] + 0.3 * c[2])
+        p = (c[0] + 0.45 * c[2], c[1] + 0.3 * c[2])
+        if all(map(math.isfinite, c)) and not all(map(math.isfinite, p)):
+            raise EmbeddingError(  # finite coordinates whose projection overflows
+                f"cannot draw the point {clip(str(value), 120)}: its oblique projection "
+                "(x + 0.45 z, y + 0.3 z) is beyond the floating-point range"
+            )
+        return p
     return None
 
 

@@ -360,13 +360,30 @@ def test_draw_refuses_non_finite_positions_and_scales_huge_ones(tmp_path):
             f"gmap 2\nembedding pos: <1 2> -> {sort}\n{tri}0 5 : Point(1.0, 0.0)\n"
             f"1 2 : Point({x}, 0.8)\n3 4 : Point(-0.5, -0.8)\nend\n",
         )
-    inf, huge = run_bounded(
-        [["draw", "inf.gmap", "-o", "inf.svg"], ["draw", "huge.gmap", "-o", "huge.svg"]], tmp_path
+    _write(
+        tmp_path,
+        "huge3.gmap",
+        f"gmap 2\nembedding pos: <1 2> -> point3D\n{tri}0 5 : Point(1.0, 0.0, 0.0)\n"
+        "1 2 : Point(1.7e308, 0.8, 1.7e308)\n3 4 : Point(-0.5, -0.8, 0.0)\nend\n",
+    )
+    _write(
+        tmp_path,
+        "bigint.gmap",
+        f"gmap 2\nembedding pos: <1 2> -> point2D\n{tri}0 5 : Point(1, 0)\n"
+        f"1 2 : Point({10**400}, 1)\n3 4 : Point(0, 1)\nend\n",
+    )
+    inf, huge, huge3, bigint = run_bounded(
+        [["draw", f"{k}.gmap", "-o", f"{k}.svg"] for k in ("inf", "huge", "huge3", "bigint")],
+        tmp_path,
     )
     assert inf["code"] == 2, inf
     assert "cannot draw dart 1: its position (-inf, 0.8) is not a finite point" in inf["stderr"]
     assert huge["code"] == 0, huge
     assert (tmp_path / "huge.svg").stat().st_size > 1000
+    assert huge3["code"] == 2 and "oblique projection" in huge3["stderr"], huge3
+    assert bigint["code"] == 2 and "beyond the floating-point range" in bigint["stderr"], bigint
+    for res in (inf, huge3, bigint):
+        assert "internal error" not in res["stderr"] and len(res["stderr"]) < 1000, res
 
 
 def test_non_utf8_file_names_and_ascii_terminals(tmp_path):
