@@ -12,7 +12,7 @@ p + v
 (None, Point(1, 2))
 """
 
-from .algebra import Algebra, Carrier
+from .algebra import Algebra, Carrier, rows_kernel, with_rows_kernel
 from .multiset import Multiset
 from .paper import (
     BLACK,
@@ -51,13 +51,24 @@ from .signature import (
     multiset_of,
 )
 from .symbolic import DEFAULT_NUMERIC_SORTS, terms_equal_symbolically, to_sympy
-from .terms import App, Const, Term, Var, format_number, sort_of
+from .terms import (
+    DATA_CASES,
+    App,
+    Const,
+    Term,
+    TermVisitor,
+    Var,
+    format_number,
+    sort_of,
+    term_constructors,
+)
 
 __all__ = [
     "BLACK",
     "BLUE",
     "COLOR_NAMES",
     "CYAN",
+    "DATA_CASES",
     "DEFAULT_NUMERIC_SORTS",
     "GREEN",
     "GREY",
@@ -80,6 +91,7 @@ __all__ = [
     "Signature",
     "Sort",
     "Term",
+    "TermVisitor",
     "Var",
     "Vector",
     "as_sort",
@@ -92,10 +104,13 @@ __all__ = [
     "multiset_of",
     "paper_algebra",
     "paper_signature",
+    "rows_kernel",
     "sort_of",
     "sprF",
     "spring_force_numpy",
+    "term_constructors",
     "terms_equal_symbolically",
     "to_sympy",
     "vec",
+    "with_rows_kernel",
 ]
