@@ -71,29 +71,36 @@ def _width(sort: str) -> int:
 
 
 def _meets2(Ai, Aj, d: int, other: tuple) -> bool:
-    """Whether the ⟨i j⟩-orbit of d (two involutions) holds a dart of *other*."""
+    """Whether the ⟨i j⟩-orbit of d (two involutions) holds a dart of *other* (the walk
+    unrolled by two: no swapping of the rows)."""
     x = d
-    a, b = Ai, Aj
     while True:
-        y = a[x]
+        y = Ai[x]
         if y == x:
             break
         if y == d:
             return False
         if y in other:
             return True
-        x = y
-        a, b = b, a
+        x = Aj[y]
+        if x == y:
+            break
+        if x == d:
+            return False
+        if x in other:
+            return True
     x = d
-    a, b = Aj, Ai
     while True:
-        y = a[x]
+        y = Aj[x]
         if y == x:
             return False
         if y in other:
             return True
-        x = y
-        a, b = b, a
+        x = Ai[y]
+        if x == y:
+            return False
+        if x in other:
+            return True
 
 
 def _meets(A, d: int, dims: tuple[int, ...], other: tuple) -> bool:
@@ -659,7 +666,7 @@ class _Gen:
             e = self.emb(emb)
             ew = _width(b.sorts[emb])
             first_walk: list[tuple[str, int]] = []  # (orbit local, term id) of earlier walks
-            for c in classes:
+            for ci, c in enumerate(classes):
                 j = c.term
                 if j not in vals or vals[j][0] != ew:
                     raise _NoInline
@@ -705,7 +712,8 @@ class _Gen:
                 else:
                     ovs = f"[{', '.join(f'ov{i}' for i in range(n + 1))}]" if ov_needed else "None"
                     E(f"{o} = _orbit(A, {ovs}, {start}, {c.dims!r})", ind)
-                E(f"{o}s = set({o})", ind)
+                if ci < len(classes) - 1:  # (a later class of the embedding may meet it)
+                    E(f"{o}s = set({o})", ind)
                 first_walk.append((o, j))
                 writes.append((e, "walk", None, None, j, o))
         # values written must be floats a float64 column stores exactly

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from gmaprewrite.data import Point, Vector
 from gmaprewrite.engine import Engine, EngineError
+from gmaprewrite.engine.fast import _meets2
 from gmaprewrite.gmap.build import grid_quads, polygon
 from gmaprewrite.gmap.store import GMap
 from gmaprewrite.schemes.library import load_library
@@ -167,3 +168,26 @@ def test_a_failure_inside_the_generated_commit_is_rolled_back(monkeypatch):
         assert same_snapshot(before, snapshot(M)), name
         eng.apply(rule, hook, P)  # and the engine still works
         assert M.is_valid()
+
+
+@given(
+    st.integers(1, 4),
+    st.integers(1, 3),
+    st.lists(st.integers(0, 10**6), max_size=4),
+    st.lists(st.tuples(st.integers(0, 10**6), st.lists(st.integers(0, 10**6), max_size=5))),
+)
+def test_meets2_is_orbit_membership(w, h, cuts, probes):
+    """The generated appliers' overlap walk (unrolled by two) says whether a ⟨i j⟩-orbit
+    holds one of the given darts, on closed and open orbits (unsewn edges)."""
+    M = grid_quads(w, h)
+    for r in cuts:
+        d = r % len(M)
+        if M.alpha(d, 2) != d:
+            M.unsew(2, d)
+    rows = M.lowlevel().rows
+    for i, j in ((0, 1), (1, 2), (0, 2), (2, 1)):
+        for r, others in probes:
+            d = r % len(M)
+            other = tuple(x % len(M) for x in others if x % len(M) != d)
+            orbit = set(M.orbit(d, (i, j)).tolist())
+            assert _meets2(rows[i], rows[j], d, other) == any(x in orbit for x in other)
