@@ -1103,6 +1103,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     workers=args.workers,
                     store=args.store,
                     progress=bar,
+                    batch=args.batch,
                 )
                 if not any(r.verdict == "lost" for r in rows):
                     break  # else the cluster was lost (e.g. under heavy load): resume

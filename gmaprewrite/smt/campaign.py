@@ -697,6 +697,12 @@ def add_runner_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument(
         "--store", default=None, help="SQLite results store: a rerun skips what is done"
     )
+    ap.add_argument(
+        "--batch",
+        type=int,
+        default=1,
+        help="jobs per Dask task (default 1; more for many short jobs on a loaded machine)",
+    )
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -745,6 +751,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 workers=args.workers or args.processes,
                 store=args.store,
                 progress=bar,
+                batch=args.batch,
             )
     print(summary_table(rows))
     if args.plot:
