@@ -653,10 +653,19 @@ def summarise(
 
 
 def differences(
-    per_family: dict[tuple[int, int, int], dict], *, listed: int | None = None, level: str = "###"
+    per_family: dict[tuple[int, int, int], dict],
+    *,
+    listed: int | None = None,
+    level: str = "###",
+    described: bool = True,
 ) -> str:
     """The rules where the conditions and the solver differ, grouped by the clauses
-    that reject them (Markdown); ``listed`` caps the examples per group."""
+    that reject them (Markdown); ``listed`` caps the examples per group; without
+    *described* the codes only (:func:`describe` reads one)."""
+
+    def say(code: str) -> str:
+        return f" — {describe(code)}" if described else ""
+
     groups: dict[str, list[str]] = {}
     unsound: list[str] = []
     counted: Counter[str] = Counter()
@@ -671,7 +680,7 @@ def differences(
     out = []
     if unsound:
         out.append(f"{level} Accepted by the conditions but inconsistent: {len(unsound)}\n")
-        out += [f"- `{c}` — {describe(c)}" for c in sorted(unsound)]
+        out += [f"- `{c}` — {describe(c)}" for c in sorted(unsound)]  # always described
     else:
         out.append(f"{level} Accepted by the conditions but inconsistent: none\n")
     out.append("")
@@ -691,7 +700,7 @@ def differences(
                 f"shown, the first such R); {len(ws)} L's:"
             )
             shown = ws if listed is None else ws[:listed]
-            out += [f"  - `{c}` — {describe(c)}" for c in shown]
+            out += [f"  - `{c}`{say(c)}" for c in shown]
             if len(shown) < len(ws):
                 out.append(f"  - … {len(ws) - len(shown)} more (every one is in the results store)")
         out.append("")
@@ -704,7 +713,7 @@ def differences(
         )
         out.append(f"{level} Consistent but rejected — {shown_why}: {len(codes)}\n")
         shown = codes if listed is None else codes[:listed]
-        out += [f"- `{c}` — {describe(c)}" for c in shown]
+        out += [f"- `{c}`{say(c)}" for c in shown]
         if len(shown) < len(codes):
             out.append(f"- … {len(codes) - len(shown)} more (every one is in the results store)")
         out.append("")
@@ -852,7 +861,7 @@ def page(
         "",
         "Over every job done, in the finished families and the others.  "
         f"At most {listed} rules per group here; every one is in "
-        f"[{diffs}]({diffs}) (code and description).",
+        f"[{diffs}]({diffs}) (by code).",
         f"A code `k,a,b|L|R` gives, per label {';'.join(map(str, range(dim + 1)))}, each node's "
         "partner (−1: no arc; itself: a loop); nodes are `k0…` preserved, `d0…` removed, "
         "`n0…` added.",
@@ -861,7 +870,11 @@ def page(
     ]
     if dim != 2:
         lines.append(f"<!-- end census dim {dim} -->")
-    full = differences(per_family)
+    full = (
+        "Every rule where Theorem 1's conditions and the solver differ, by code (the format:\n"
+        "docs/census.md; `python -c \"from proofs.census import describe; print(describe('CODE'))\"`\n"
+        "reads one).\n\n" + differences(per_family, described=False)
+    )
     return "\n".join(lines) + "\n", full + "\n"
 
 
