@@ -425,8 +425,9 @@ def critical_pairs(
         with those found, each dart's orbit computed, the terms' reads recorded by
         evaluating them again) or ``"fast"`` (default: overlaps keyed by
         :func:`overlap_key`, orbit numbers computed once per map, reads from the terms'
-        shape, :func:`~gmaprewrite.schemes.independence.read_footprint`); the same pairs
-        with the same witnesses (property-tested).
+        shape, :func:`~gmaprewrite.schemes.independence.read_footprint`, a scheme's
+        application at the identity reused as the second of a self-pair); the same
+        pairs with the same witnesses (property-tested).
 
     Raises
     ------
@@ -612,11 +613,14 @@ def _critical_pairs(
             if x is not None:
                 fx = _footprint(x)
                 for m in find_kernel_matches(s2, G):
-                    try:
-                        y = scheme_step(s2, G, m, p2, reads=rd)
-                    except GmapRewriteError:
-                        refused = True
-                        continue
+                    if fast and s2 is s1 and p2 == p1 and dict(m.node_map) == x.node_map:
+                        y = x  # the same application: literal steps are deterministic
+                    else:
+                        try:
+                            y = scheme_step(s2, G, m, p2, reads=rd)
+                        except GmapRewriteError:
+                            refused = True
+                            continue
                     if fx & _footprint(y):
                         ys.append(y)  # otherwise nothing in common: independent
             ids_cache: dict[str, dict[Dart, int]] = {}
