@@ -11,7 +11,7 @@ Workloads (3-G-maps; the same darts, links and positions on both sides):
   (4 in full runs);
 - **sewing** — K unit cubes in a row: SewA3 of the K − 1 shared faces (hooks given),
   then UnSewA3 of them; ours one application per pair (a single application on a small
-  orbit takes the engine's local path, :mod:`gmaprewrite.orbitrules.local`) and one
+  orbit runs its shape plan on the engine, :mod:`gmaprewrite.orbitrules.plans`) and one
   batch (:func:`gmaprewrite.orbitrules.apply_batch`).  A second table gives the cost
   of one application (µs) of the one-by-one rows, side by side.  These rows take the
   best of ``max(R, 3)`` runs on both sides (they last milliseconds: load noise);

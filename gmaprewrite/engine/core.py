@@ -277,6 +277,24 @@ class BoundRule:
         f = self.fast_factory
         self.fast = f(reader, reader.M) if f is not None else None
 
+    def for_reader(self, reader: Reader) -> BoundRule:
+        """A copy bound to *reader* — another map with the same storage signature (its
+        compiled terms and generated factory are shared: they read the map through the
+        reader passed at each call)."""
+        new = object.__new__(BoundRule)
+        for k in BoundRule.__slots__:
+            setattr(new, k, getattr(self, k))
+        new.rebind(reader)
+        return new
+
+
+#: Bound compiled plans shared by every engine (``(id(plan), storage signature)`` →
+#: bound rule): a plan compiled once outside an engine — the shape plans of orbit rules
+#: (:mod:`gmaprewrite.orbitrules.plans`) — is bound and its applier generated once, not
+#: once per map.
+_SHARED: dict[tuple[int, tuple], BoundRule] = {}
+_SHARED_MAX = 512
+
 
 # -- application records ----------------------------------------------------------------------------
 class Application:
@@ -479,9 +497,18 @@ class Engine:
                 b.rebind(R)
                 return b
         plan = self.compile(rule)
-        b = self._bound[id(rule)] = BoundRule(
-            rule, plan, self.M, R, fast=self._fast and self.check_overlap
-        )
+        fast = self._fast and self.check_overlap
+        if isinstance(rule, CompiledRule):
+            key = (id(plan), R.storage_signature())
+            t = _SHARED.get(key)
+            if t is not None and t.plan is plan and (t.fast_factory is not None) == fast:
+                b = self._bound[id(rule)] = t.for_reader(R)
+                return b
+        b = self._bound[id(rule)] = BoundRule(rule, plan, self.M, R, fast=fast)
+        if isinstance(rule, CompiledRule):
+            if len(_SHARED) >= _SHARED_MAX:
+                _SHARED.clear()
+            _SHARED[key] = b
         return b
 
     # -- public API ---------------------------------------------------------------------------------

@@ -103,20 +103,52 @@ def _meets2(Ai, Aj, d: int, other: tuple) -> bool:
             return True
 
 
-def _meets(A, d: int, dims: tuple[int, ...], other: tuple) -> bool:
-    """Whether the ⟨dims⟩-orbit of d holds a dart of *other*."""
-    out = [d]
-    seen = {d}
+def _meets_own(A, dims: tuple[int, ...], starts: tuple, own: dict) -> bool:
+    """Whether two classes lie in one ⟨dims⟩-orbit: *starts* holds one dart per class,
+    *own* maps every dart of every class to its class.  The orbits are walked once each
+    (their union, the last class's excepted: an earlier walk would have met it), not
+    once per class against the others' darts."""
     rows = [A[i] for i in dims]
+    seen: set[int] = set()
+    last = len(starts) - 1
+    for ci, d in enumerate(starts):
+        if d in seen:  # an earlier class's orbit holds it
+            return True
+        if ci == last:
+            return False
+        seen.add(d)
+        out = [d]
+        for x in out:
+            for r in rows:
+                y = r[x]
+                if y not in seen:
+                    o = own.get(y)
+                    if o is not None and o != ci:
+                        return True
+                    seen.add(y)
+                    out.append(y)
+    return False
+
+
+def _orbit_ov(pairs: tuple, start: int) -> list[int]:
+    """The orbit of *start* on the virtual result: *pairs* holds, per dimension, its α
+    row and the overlay dict of the rule's relinks in that dimension (``None``: the
+    rule relinks nothing there); −1 is "no arc".  The same order as the engine's
+    generic walk (:meth:`Engine._orbit <gmaprewrite.engine.core.Engine._orbit>`)."""
+    out = [start]
+    seen = {start}
     for x in out:
-        for r in rows:
-            y = r[x]
-            if y not in seen:
-                if y in other:
-                    return True
+        for r, o in pairs:
+            if o is None:
+                y = r[x]
+            else:
+                y = o.get(x)
+                if y is None:
+                    y = r[x]
+            if y != -1 and y not in seen:
                 seen.add(y)
                 out.append(y)
-    return False
+    return out
 
 
 def _walk2(Ai, Aj, d: int):
@@ -415,12 +447,12 @@ class _Gen:
         return self.b.sorts[emb]
 
     def app(self, t: App, w: int, ind: int) -> list[str]:
-        name = t.name
-        if name == "bary" and len(t.args) == 1:
+        if t.name == "bary" and len(t.args) == 1:
             return self.bary(t, w, ind)
-        if name not in ("+", "-", "*", "/", "vec", "center", "mix"):
+        name = self.comp.kernel(t)  # the float kernel of the algebra's implementation
+        if name not in ("+", "-", "*", "/", "vec", "center", "midpoint", "mix"):
             raise _NoInline
-        if not self.reads_float(t) or not self.comp._paper_impl(t):
+        if not self.reads_float(t):
             raise _NoInline  # exact or object arithmetic: not the raw kernels
         args = []
         for a in t.args:
@@ -461,7 +493,7 @@ class _Gen:
             self.emit("return None", ind + 1)
             for x, p in zip(out, a):
                 self.emit(f"{x} = {p} / {b[0]}", ind)
-        elif name in ("vec", "center", "mix") and len(args) == 2:
+        elif name in ("vec", "center", "midpoint", "mix") and len(args) == 2:
             (wa, a), (wb, b) = args
             if not wa or wa != wb or wa != w:
                 raise _NoInline
@@ -470,7 +502,7 @@ class _Gen:
                     self.emit(f"{x} = {q} - {p}", ind)
                 elif name == "center":
                     self.emit(f"{x} = {p} + ({q} - {p}) / 2", ind)
-                else:
+                else:  # mix, midpoint
                     self.emit(f"{x} = ({p} + {q}) / 2", ind)
             if name == "mix":
                 self.emit(f"if not ({' and '.join(f'0 <= {x} <= 1' for x in out)}):", ind)
@@ -580,6 +612,7 @@ class _Gen:
                 used.update(j for _r, j in c.labelled)
         needed: set[int] = set()
         E("try:")
+        E("pass", 3)  # a rule without terms
         for j, (raw, _obj) in enumerate(b.evals):
             t = plan.terms[j]
             if raw is None:
@@ -634,14 +667,17 @@ class _Gen:
                     E(f"if _meets_pair(A, {dims!r}, m{c1[0]}, {t1}, m{c2[0]}, {t2}):")
                 E("return None", 3)
                 continue
-            for ci, cl in enumerate(classes[:-1]):
-                other = [f"m{k}" for cj, c2 in enumerate(classes) if cj != ci for k in c2]
-                tup = f"({', '.join(other)},)"
-                if len(dims) == 2:
+            if len(dims) == 2:
+                for ci, cl in enumerate(classes[:-1]):
+                    other = [f"m{k}" for cj, c2 in enumerate(classes) if cj != ci for k in c2]
+                    tup = f"({', '.join(other)},)"
                     E(f"if _meets2(A{dims[0]}, A{dims[1]}, m{cl[0]}, {tup}):")
-                else:
-                    E(f"if _meets(A, m{cl[0]}, {dims!r}, {tup}):")
-                E("return None", 3)
+                    E("return None", 3)
+                continue
+            own = ", ".join(f"m{k}: {ci}" for ci, cl in enumerate(classes) for k in cl)
+            starts = ", ".join(f"m{cl[0]}" for cl in classes)
+            E(f"if _meets_own(A, {dims!r}, ({starts},), {{{own}}}):")
+            E("return None", 3)
 
         # capacity: the generic path grows the arrays
         k_add, n_del = plan.n_added, len(plan.deleted)
@@ -710,8 +746,13 @@ class _Gen:
                 if len(c.dims) == 2:
                     self.orbit2(o, c.dims, start, ov_dims if ov_needed else None, ind)
                 else:
-                    ovs = f"[{', '.join(f'ov{i}' for i in range(n + 1))}]" if ov_needed else "None"
-                    E(f"{o} = _orbit(A, {ovs}, {start}, {c.dims!r})", ind)
+                    if ov_needed:
+                        pairs = ", ".join(
+                            f"(A{i}, {f'ov{i}' if i in ov_dims else 'None'})" for i in c.dims
+                        )
+                        E(f"{o} = _orbit_ov(({pairs},), {start})", ind)
+                    else:
+                        E(f"{o} = _orbit(A, None, {start}, {c.dims!r})", ind)
                 if ci < len(classes) - 1:  # (a later class of the embedding may meet it)
                     E(f"{o}s = set({o})", ind)
                 first_walk.append((o, j))
@@ -858,7 +899,8 @@ def build_fast(b: Any, M: Any, helpers: dict[str, Any]) -> Callable | None:
         _meets2=_meets2,
         _meets2_pair=_meets2_pair,
         _meets_pair=_meets_pair,
-        _meets=_meets,
+        _meets_own=_meets_own,
+        _orbit_ov=_orbit_ov,
         _raw_of=raw_of,
         _Vector=Vector,
         _Point=Point,

@@ -205,6 +205,10 @@ def _v_center(p, q):
     return p + (q - p) / 2
 
 
+def _v_midpoint(p, q):
+    return (p + q) / 2
+
+
 def _v_mix(a, b):
     out = (a + b) / 2
     if np.any((out < 0) | (out > 1)):
@@ -254,6 +258,7 @@ _VEC = {
     "/": _v_div,
     "vec": _v_vec,
     "center": _v_center,
+    "midpoint": _v_midpoint,
     "mix": _v_mix,
     "sprF": _v_sprF,
     "norm": _v_norm,
@@ -359,16 +364,30 @@ class TermCompiler:
         return s
 
     def _paper_impl(self, t: App) -> bool:
+        return self.kernel(t) == t.name
+
+    def kernel(self, t: App) -> str | None:
+        """The name of the float kernel the vectorised path and the generated appliers
+        use for *t*'s function in this algebra: its own name when the implementation is
+        the paper's, the name an implementation declares in its ``raw_kernel``
+        attribute (the modeller's exactly commutative ``center``: ``"midpoint"``,
+        (p + q)/2 per coordinate — its rows kernel's operations), else ``None``."""
         try:
             arg_sorts = tuple(self.sort(a) for a in t.args)
             sig = self.algebra.signature
             sym = sig.lookup(t.name, arg_sorts)
             mine = self.algebra.implementation(sym)
+        except GmapRewriteError:
+            return None
+        declared = getattr(mine, "raw_kernel", None)
+        if declared in _VEC:
+            return declared
+        try:
             psym = PAPER_ALGEBRA.signature.lookup(t.name, arg_sorts)
             theirs = PAPER_ALGEBRA.implementation(psym)
         except GmapRewriteError:
-            return False
-        return mine is theirs
+            return None
+        return t.name if mine is theirs else None
 
     def rows_kernel(self, t: App) -> Callable[..., Any] | None:
         """The rows kernel of the profile of *t* in the scheme's algebra, or ``None``."""
@@ -916,9 +935,10 @@ class _VectorCompiler(_Compile):
                 return float(r)
 
             return "X", ground
-        if t.name not in _VEC or not comp._paper_impl(t):
+        kname = comp.kernel(t)
+        if kname not in _VEC:
             raise _NotRaw
-        kern = _VEC[t.name]
+        kern = _VEC[kname]
         fns = [p[1] for p in parts]
 
         def vapp(M, D, P):

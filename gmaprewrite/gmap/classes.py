@@ -1,9 +1,8 @@
 """One value per class: the inner loop of ``π⟨o′⟩(d)`` (Def 8) on raw α rows.
 
 :meth:`gmaprewrite.gmap.store.GMap.collect`, the engine's compiled collects
-(:mod:`gmaprewrite.engine.terms`) and the local path of orbit rules
-(:mod:`gmaprewrite.orbitrules.local`) all split the darts of an orbit into the classes of
-a smaller orbit and read one label per class; this is that loop, once.
+(:mod:`gmaprewrite.engine.terms`) split the darts of an orbit into the classes of a
+smaller orbit and read one label per class; this is that loop, once.
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """The store's one undo log, its transactions and its low-level view (SPEC §11).
 
 Every rule application path (the generic and generated appliers of
-:mod:`gmaprewrite.engine`, its batches, the numpy and local paths of
-:mod:`gmaprewrite.orbitrules`) writes the store inside a :class:`Transaction`:
+:mod:`gmaprewrite.engine`, its batches — orbit rules' shape plans included — and the
+numpy path of :mod:`gmaprewrite.orbitrules`) writes the store inside a :class:`Transaction`:
 
 - ``with M.transaction() as tx:`` … commits on exit, and on **any** exception
   (``BaseException`` included: ``KeyboardInterrupt``, ``MemoryError``) restores the map
@@ -506,10 +506,13 @@ class StoreView:
     (6, 6)
     """
 
-    __slots__ = ("M",)
+    __slots__ = ("M", "state")
 
     def __init__(self, M: GMap) -> None:
         self.M = M
+        self.state: dict[str, Any] = {}
+        """Per-map state of application paths, kept with the store and dropped with it
+        (the orbit-rule executor keeps its engine here: ``state["engine"]``)."""
 
     @property
     def alpha(self) -> np.ndarray:

@@ -16,7 +16,8 @@ module                    what
 :mod:`.conditions`        the orbit-variable conditions implying Theorem 1
 :mod:`.consistency`       embedding consistency of expressions (E1–E4)
 :mod:`.unfold`            unfolding into an ordinary :class:`~gmaprewrite.schemes.RuleScheme`
-:mod:`.engine`            direct (and batch) application on the fast store
+:mod:`.engine`            direct application on the fast store: numpy (batches, large orbits)
+:mod:`.plans`             one engine plan per hook-orbit shape: single applications
 :mod:`.bounded`           bounded checks and counterexamples, replayed literally
 :mod:`.library`           the modeller's library (``*.orules``)
 ========================= =====================================================

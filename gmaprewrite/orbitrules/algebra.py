@@ -104,6 +104,12 @@ def center(p: Point, q: Point) -> Point:
     return Point(*(int(x) if isinstance(x, Fraction) and x.denominator == 1 else x for x in out))
 
 
+center.raw_kernel = "midpoint"  # type: ignore[attr-defined]
+"""The name of the engine's kernel computing ``center`` on floats (its rows kernel's
+operations, inlined by the generated appliers: :meth:`TermCompiler.kernel
+<gmaprewrite.engine.terms.TermCompiler.kernel>`)."""
+
+
 def loop_beta(k: int) -> Fraction:
     """Warren's weight β(k) for Loop's vertex rule."""
     return Fraction(3, 16) if k == 3 else Fraction(3, 8 * k)

@@ -7,9 +7,10 @@ aligned with X; a letter is one vectorised ``link_many``, an explicit arc anothe
 The same pipeline applied to the disjoint union of several hook orbits is the **batch**
 path (:func:`apply_batch`, :func:`apply_everywhere`): triangulating every face, or a
 whole-mesh subdivision, is one pass of numpy over all darts.  A single application
-(:func:`apply`) on a small orbit takes the **local** path instead
-(:mod:`.local`: the same semantics in plain Python, with per-rule and per-orbit-shape
-plans cached), where numpy's fixed cost per call would dominate.
+(:func:`apply`) on a small orbit runs on the engine of rule schemes instead
+(:mod:`.plans`: the unfolding of the hook-orbit shape compiled once into an engine plan
+and applied by :class:`gmaprewrite.engine.Engine`), where numpy's fixed cost per call
+would dominate; whatever the plan does not decide comes back here.
 
 Semantics (the same as :func:`~gmaprewrite.orbitrules.unfold.apply_unfolded`,
 property-tested against it): the match follows the hooks and the explicit L arcs; the
@@ -66,11 +67,13 @@ from ..gmap.store import GMap
 from ..gmap.transaction import Journal
 from ..limits import current as current_limits
 from ..schemes.terms import Collect, Param
-from .local import apply_local, plan_for, uses_stock
+from .algebra import uses_stock
+from .plans import OrbitApplication, apply_planned
 from .preconditions import require_preconditions
 from .rule import OrbitRule
 from .terms import evaluate_expression
 from .unfold import hooks_of
+from .vector import Unsupported, compile_expression
 
 __all__ = [
     "OrbitApplication",
@@ -154,7 +157,7 @@ class Compiled:
     R_nodes: tuple[str, ...]
     R_letters: tuple[tuple[str, int, int], ...]
     R_arcs: tuple[tuple[str, str, int], ...]
-    cache: dict[str, Any] = field(default_factory=dict, repr=False)  # the local plan
+    cache: dict[Any, Any] = field(default_factory=dict, repr=False)  # the shape plans (.plans)
 
 
 @lru_cache(maxsize=256)
@@ -193,59 +196,6 @@ def compile_rule(rule: OrbitRule) -> Compiled:
         R_letters,
         rule.right_arcs,
     )
-
-
-class OrbitApplication:
-    """The record of one (batch) application: result darts per R node, created and
-    deleted darts (int64 arrays; given as lists by the local path and converted on
-    first access), number of matched orbits, number of darts outside the rule that got
-    a value."""
-
-    __slots__ = ("_added", "_darts", "_deleted", "instances", "rule", "touched", "values")
-
-    def __init__(
-        self,
-        rule: OrbitRule,
-        darts: Mapping[str, Any],
-        added: Any,
-        deleted: Any,
-        instances: int,
-        touched: int = 0,
-        values: dict[str, int] | None = None,
-    ) -> None:
-        self.rule = rule
-        self._darts = darts
-        self._added = added
-        self._deleted = deleted
-        self.instances = instances
-        self.touched = touched
-        self.values = {} if values is None else values
-
-    @staticmethod
-    def _array(x: Any) -> np.ndarray:
-        return x if isinstance(x, np.ndarray) else np.asarray(x, dtype=np.int64)
-
-    @property
-    def darts(self) -> dict[str, np.ndarray]:
-        if not all(isinstance(v, np.ndarray) for v in self._darts.values()):
-            self._darts = {a: self._array(v) for a, v in self._darts.items()}
-        return self._darts  # type: ignore[return-value]
-
-    @property
-    def added(self) -> np.ndarray:
-        self._added = self._array(self._added)
-        return self._added
-
-    @property
-    def deleted(self) -> np.ndarray:
-        self._deleted = self._array(self._deleted)
-        return self._deleted
-
-    def __repr__(self) -> str:
-        return (
-            f"<OrbitApplication {self.rule.name}: {self.instances} match(es), "
-            f"{len(self._added)} created, {len(self._deleted)} deleted>"
-        )
 
 
 # -- matching -----------------------------------------------------------------------------------
@@ -721,8 +671,6 @@ def _vectorised(
     vectorise: bool | str,
 ) -> np.ndarray | None:
     """Every class value at once (numpy), or ``None`` to evaluate class by class."""
-    from .vector import Unsupported, compile_expression
-
     n_classes = len(roots)
     if vectorise is False:
         return None
@@ -1115,10 +1063,10 @@ def apply(
     False) chooses numpy evaluation of the expressions (:mod:`.vector`) — "auto" when
     there are many orbits to value and the columns are float columns.
 
-    A match of at most :data:`.local.LIMIT` slots (hook-orbit darts × nodes) is applied
-    by the local path (:func:`.local.apply_local`); there ``vectorise=False`` evaluates
-    expressions with the algebra and otherwise float columns are computed on their rows
-    (the same floats).
+    A match of at most :data:`.plans.LIMIT` slots (hook-orbit darts × nodes) is applied
+    through its shape plan by the engine (:func:`.plans.apply_planned`; float columns
+    are computed by the engine's float kernels, the algebra's floats exactly, whatever
+    *vectorise*); the numpy path below decides everything else.
     """
     C = _prepare(rule, M, unsafe)
     names = C.rule.hooks
@@ -1129,10 +1077,10 @@ def apply(
     else:
         hs = hooks_of(C.rule, hooks)
     require_preconditions(rule, M, hs)  # before any write (pre-conditions)
-    local = apply_local(plan_for(C), M, hs, params, verify, vectorise)
-    if local is not None:
-        DR, added, deleted, touched = local
-        return OrbitApplication(C.rule, DR, added, deleted, 1, touched)
+    if not verify:
+        done = apply_planned(C, M, hs, params)
+        if done is not None:
+            return done
     X, steps, D, _sizes = _instances(C, M, [hs])
     return _core(C, M, X, steps, D, 1, params, verify, vectorise)
 

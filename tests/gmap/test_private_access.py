@@ -5,8 +5,7 @@ the one low-level view :meth:`GMap.lowlevel`.
 
 The test walks the AST of every module of the package outside ``gmap/``, and of the
 sources generated at run time (the engine's straight-line appliers for every library
-rule scheme, the orbit-rule local path's match, value and walk functions for the
-library's orbit rules).  ``self.x`` / ``cls.x`` inside another class are that class's
+rule scheme and for the shape plans of the library's orbit rules).  ``self.x`` / ``cls.x`` inside another class are that class's
 own attributes and are not flagged.
 """
 
@@ -24,7 +23,6 @@ from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.build import grid_quads
 from gmaprewrite.gmap.store import GMap
 from gmaprewrite.orbitrules import apply, load_orbit_library
-from gmaprewrite.orbitrules import local as local_mod
 from gmaprewrite.schemes.library import load_library
 
 from ..engine._kit import PALETTE_FLOAT, colour_faces
@@ -82,7 +80,6 @@ def generated_sources(monkeypatch) -> list[tuple[str, str]]:
         return compile(src, fname, *a, **k)
 
     monkeypatch.setattr(fast_mod, "compile", capture, raising=False)
-    monkeypatch.setattr(local_mod, "compile", capture, raising=False)
     for rule in load_library().values():
         M = colour_faces(grid_quads(3, 3), PALETTE_FLOAT)
         with contextlib.suppress(GmapRewriteError):
@@ -101,7 +98,9 @@ def generated_sources(monkeypatch) -> list[tuple[str, str]]:
 def test_generated_sources_touch_no_private_of_the_store(monkeypatch):
     sources = generated_sources(monkeypatch)
     kinds = {f.split(" ")[0] for f, _ in sources}
-    assert "<engine" in kinds and "<local" in kinds, kinds
+    assert "<engine" in kinds, kinds
+    # orbit rules run on engine plans: their appliers are generated there too
+    assert any("_unfolded" in f for f, _ in sources), [f for f, _ in sources][:5]
     found = []
     for fname, src in sources:
         found += violations(ast.parse(src), fname)

@@ -2,7 +2,7 @@
 
 A fault (``KeyboardInterrupt``, ``MemoryError``, ``ValueError``, a library error) is
 injected at every write position — before each journalled write, after each store write
-— of the local path, the numpy path (single applications, batches, everywhere) and of
+— of the plan path, the numpy path (single applications, batches, everywhere) and of
 the plain Python and numpy evaluations; the map stays bit-identical and valid, and the
 same application then succeeds exactly as on an untouched map
 (:func:`tests._faults.check_every_position`).
@@ -18,7 +18,7 @@ import pytest
 from gmaprewrite.data.paper import Point
 from gmaprewrite.gmap.build import disjoint_union, grid_quads, polygon
 from gmaprewrite.orbitrules import apply, load_orbit_library
-from gmaprewrite.orbitrules import local as local_path
+from gmaprewrite.orbitrules import plans as plans_mod
 from gmaprewrite.orbitrules.engine import apply_batch, apply_everywhere
 
 from .._faults import check_every_position
@@ -29,12 +29,12 @@ LIB = load_orbit_library()
 
 @contextlib.contextmanager
 def numpy_path():
-    old = local_path.LIMIT
-    local_path.LIMIT = 0
+    old = plans_mod.LIMIT
+    plans_mod.LIMIT = 0
     try:
         yield
     finally:
-        local_path.LIMIT = old
+        plans_mod.LIMIT = old
 
 
 def coloured_grid(w=2, h=2):
@@ -67,14 +67,15 @@ LOCAL = [
 
 @pytest.mark.parametrize("vectorise", [False, "auto"])
 @pytest.mark.parametrize(("name", "make", "hooks"), LOCAL, ids=[c[0] for c in LOCAL])
-def test_local_path_rolls_back_at_every_write(monkeypatch, name, make, hooks, vectorise):
+def test_plan_path_rolls_back_at_every_write(monkeypatch, name, make, hooks, vectorise):
     rule = LIB[name]
     params = params_for(rule)
 
     def run(state):
         apply(rule, state[0], hooks, params, vectorise=vectorise)
 
-    assert check_every_position(monkeypatch, lambda: (make(),), run) >= 2
+    # the engine journals a rule's relinks in one entry: unsew_a2 has one position
+    assert check_every_position(monkeypatch, lambda: (make(),), run) >= 1
 
 
 @pytest.mark.parametrize(("name", "make", "hooks"), LOCAL, ids=[c[0] for c in LOCAL])

@@ -1,12 +1,13 @@
-"""The local path of the engine (one application on a small orbit in plain Python,
-:mod:`gmaprewrite.orbitrules.local`) against the literal unfolding and the numpy path.
+"""Orbit rules on engine plans (one plan per hook-orbit shape, :mod:`gmaprewrite.orbitrules.plans`)
+against the literal unfolding and the numpy path.
 
-On random maps and hooks every library rule is applied literally (unfold + DPO), by the
-local path and by the numpy path (forced with ``LIMIT = 0``): all fail or all succeed
-with isomorphic results (values compared exactly).  The row evaluation of expressions
-(float columns, ``vectorise="auto"``) gives exactly the algebra's values.  A failed local
-application — on the match, on a value, or on a clash found after the relinks — leaves
-the map equal to what it was (``==``: darts, α, names, values).
+On random maps and hooks every library rule is applied literally (unfold + DPO), through
+its shape plan by the engine (generated applier or generic path; ``vectorise`` False
+and "auto") and by the numpy path (forced with ``plans.LIMIT = 0``): all fail or all
+succeed with isomorphic results (values compared exactly); sequences on one map give
+equal maps (``==``: darts, α, names, values) on the plan and numpy paths.  A failed
+application — on the match, on a value, or on a clash found in the result — leaves the
+map equal to what it was.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from gmaprewrite.data.paper import Point
 from gmaprewrite.errors import EmbeddingError, GmapRewriteError, MatchError
 from gmaprewrite.gmap.build import cube, disjoint_union, grid_quads, polygon
 from gmaprewrite.orbitrules import apply, engine, load_orules
-from gmaprewrite.orbitrules import local as local_path
+from gmaprewrite.orbitrules import plans as plans_mod
 from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
 
 from ._kit import EMB, LIB, LOCAL_2D, WHOLE_2D, both, params_for, same_map
@@ -32,12 +33,12 @@ LOCAL_3D = ["extrude_3d", "cone_3d", "insert_vertex_3d", "triangulate_3d", "unse
 
 @contextlib.contextmanager
 def numpy_path():
-    old = local_path.LIMIT
-    local_path.LIMIT = 0
+    old = plans_mod.LIMIT
+    plans_mod.LIMIT = 0
     try:
         yield
     finally:
-        local_path.LIMIT = old
+        plans_mod.LIMIT = old
 
 
 def run(rule, M, hooks, params=None, **kw):
@@ -91,7 +92,7 @@ def _jittered(M, seed):
 # -- the three paths agree ------------------------------------------------------------------------
 @settings(max_examples=60)
 @given(st.data())
-def test_local_numpy_and_literal_agree_on_random_maps(data):
+def test_plan_numpy_and_literal_agree_on_random_maps(data):
     M = data.draw(embedded_gmaps(EMB, maps=gmaps(dim=2, max_darts=8)))
     rule = LIB[data.draw(st.sampled_from(LOCAL_2D + WHOLE_2D))]
     ds = M.darts().tolist()
@@ -101,8 +102,9 @@ def test_local_numpy_and_literal_agree_on_random_maps(data):
 
 @settings(max_examples=30)
 @given(st.data())
-def test_local_numpy_and_literal_agree_on_partial_maps(data):
-    """Some orbits unlabelled: row reads fall back, inherited values may be ⊥."""
+def test_plan_numpy_and_literal_agree_on_partial_maps(data):
+    """Some orbits unlabelled: the engine refuses (an evaluation of ⊥) where the
+    orbit semantics inherits ⊥, and the numpy path decides."""
     M = data.draw(embedded_gmaps(EMB, maps=gmaps(dim=2, max_darts=8), total=False))
     rule = LIB[data.draw(st.sampled_from(LOCAL_2D))]
     ds = M.darts().tolist()
@@ -120,8 +122,8 @@ def test_local_numpy_and_literal_agree_on_partial_maps(data):
 
 @settings(max_examples=40)
 @given(st.data())
-def test_row_evaluation_is_the_algebra_on_float_surfaces(data):
-    """Float positions (jittered): the row evaluation of the local path gives the
+def test_float_evaluation_is_the_algebra_on_float_surfaces(data):
+    """Float positions (jittered): the engine's float kernels on the plan path give the
     algebra's floats exactly; the literal and numpy paths agree."""
     M = _jittered(data.draw(surfaces(max_size=3)), data.draw(st.integers(0, 99)))
     name = data.draw(
@@ -149,7 +151,8 @@ def test_row_evaluation_is_the_algebra_on_float_surfaces(data):
 @settings(max_examples=30)
 @given(st.data())
 def test_sewing_two_float_polygons_all_paths(data):
-    """Sewings merge vertices at their middle (``center``): float rows, exact."""
+    """Sewings merge vertices at their middle (the modeller's ``center``, the engine's
+    ``midpoint`` kernel): float values, exact."""
     ks = data.draw(st.tuples(st.integers(1, 5), st.integers(1, 5)))
     A = _jittered(polygon(ks[0]), data.draw(st.integers(0, 99)))
     B = _jittered(polygon(ks[1]), data.draw(st.integers(0, 99)))
@@ -246,7 +249,7 @@ def test_a_clash_after_the_relinks_is_undone():
 
 @settings(max_examples=60)
 @given(st.data())
-def test_failed_local_applications_leave_the_map_equal(data):
+def test_failed_applications_leave_the_map_equal(data):
     M = data.draw(
         st.one_of(
             embedded_gmaps(EMB, maps=gmaps(dim=2, max_darts=8)),
@@ -285,8 +288,8 @@ def test_an_inconsistent_rule_applied_unsafely_is_undone():
 
 # -- the row evaluation only mirrors the stock algebra ----------------------------------------------
 def test_a_user_function_is_evaluated_by_its_algebra():
-    """An algebra overriding ``center``: the local path must call it, not the float
-    arithmetic of the stock one."""
+    """An algebra overriding ``center``: the plan path must call it, not the float
+    kernel of the stock one."""
     from gmaprewrite.orbitrules import OrbitRule
 
     base = LIB["sew_a2"]
@@ -323,24 +326,44 @@ def test_plans_are_cached_per_rule_and_embeddings():
     apply(LIB["triangulate"], M, 0)
     C = engine._prepare(LIB["triangulate"], M, False)
     assert engine._prepare(LIB["triangulate"], M, False) is C
-    P = local_path.plan_for(C)
-    assert local_path.plan_for(C) is P
+    P = plans_mod.plans_of(C, M.embeddings)
+    assert plans_mod.plans_of(C, M.embeddings) is P
     n = len(P.shapes)
     apply(LIB["triangulate"], polygon(5), 0)
     assert len(P.shapes) == n  # the same face shape
     apply(LIB["triangulate"], polygon(7), 0)
     assert len(P.shapes) == n + 1
+    Q = grid_quads(1, 1)
+    Q.add_embedding(EMB[1])  # other embeddings: other plans
+    assert plans_mod.plans_of(C, Q.embeddings) is not P
 
 
-def test_the_local_path_is_taken_for_small_orbits_only(monkeypatch):
+def test_the_plan_path_is_taken_for_small_orbits_only(monkeypatch):
     calls = []
     real = engine._instances
     monkeypatch.setattr(engine, "_instances", lambda *a: calls.append(1) or real(*a))
     apply(LIB["triangulate"], polygon(6), 0)
     assert not calls
-    big = polygon(local_path.LIMIT)  # 2 * LIMIT darts in the face
+    big = polygon(plans_mod.LIMIT)  # 2 * LIMIT darts in the face
     apply(LIB["triangulate"], big, 0)
     assert calls and not big.validate()
+
+
+def test_a_shape_plan_is_replayed_and_a_new_shape_traversed(monkeypatch):
+    """The last shape's plan is tried first (its match proves the shape); a face of
+    another size fails it, is traversed and gets its own plan; results equal the numpy
+    path's bit for bit."""
+    traversals = []
+    real = plans_mod._shape
+    monkeypatch.setattr(plans_mod, "_shape", lambda *a: traversals.append(1) or real(*a))
+    M = disjoint_union(polygon(4), polygon(4), polygon(3), polygon(4))
+    ref = M.copy()
+    for h in (0, 8, 16, 22):
+        apply(LIB["triangulate"], M, h)
+        with numpy_path():
+            apply(LIB["triangulate"], ref, h)
+        assert ref == M
+    assert len(traversals) <= 3  # first quad (unless cached), the triangle, the quad again
 
 
 @settings(max_examples=25)
@@ -362,7 +385,7 @@ def test_verify_evaluates_every_slot_and_changes_nothing_else(data):
 
 def _unsafe_sew():
     """sew_a2 without L's 2-loop on n1: a rule with a violation (n1 gains dimension 2),
-    applied unsafely; the spread then steps along every dimension (``_spread_all``)."""
+    applied unsafely (the numpy path: rules with violations have no plans)."""
     base = LIB["sew_a2"]
     from gmaprewrite.orbitrules import OrbitRule, rule_violations
 
@@ -402,102 +425,15 @@ def test_an_unsafe_rule_spreads_like_the_numpy_path(data):
         assert same_map(loc, num)
 
 
-# -- replayed walks (generated straight-line code, local._walk_safe) --------------------------------
-@contextlib.contextmanager
-def walks_only():
-    """The breadth-first walk at every application (no replayed walk)."""
-    real = local_path._walk_safe
-
-    def walk(P, M, name, col, E, ES, vals, rows_mode, flat):
-        out_d, out_k = [], []
-        local_path._spread_safe(P, M, name, col, E, ES, vals, rows_mode, flat, out_d, out_k, [])
-        return out_d, out_k
-
-    local_path._walk_safe = walk
-    try:
-        yield
-    finally:
-        local_path._walk_safe = real
-
-
-def _counting_walks(monkeypatch):
-    calls = []
-    real = local_path._spread_safe
-    monkeypatch.setattr(local_path, "_spread_safe", lambda *a: calls.append(1) or real(*a))
-    return calls
-
-
-def test_a_repeated_walk_is_replayed(monkeypatch):
-    """Sewing a row of cubes: every sewing walks the same outside darts (by their
-    positions around the rule), so after two walks the generated replay does it."""
-    calls = _counting_walks(monkeypatch)
-    M = _row(6)
-    ref = M.copy()
-    for a, b in _pairs(M, 6):
-        apply(LIB["sew_a3_3d"], M, [a, b])
-        with numpy_path():
-            apply(LIB["sew_a3_3d"], ref, [a, b])
-        assert ref == M
-    assert len(calls) <= 2
-
-
-def test_a_replayed_walk_declines_on_other_values(monkeypatch):
-    """sew_a2 of two edges of one square sharing a vertex, every vertex at one point:
-    the two merged vertices meet outside the rule with one value (no clash), twice, so
-    the walk is replayed next; with distinct points the same darts are reached but the
-    values differ: the replay declines and the walk raises the clash, undone."""
-    calls = _counting_walks(monkeypatch)
-    for _ in range(3):
-        M = polygon(4, pos=[Point(0, 0)] * 4)
-        apply(LIB["sew_a2"], M, [0, 2])
-        assert not M.validate()
-    n = len(calls)
-    M = polygon(4)
-    before = M.copy()
-    with pytest.raises(EmbeddingError, match="Lemma 2"):
-        apply(LIB["sew_a2"], M, [0, 2])
-    assert before == M
-    assert len(calls) == n + 1  # the replay declined, the walk ran
-
-
-@settings(max_examples=40)
-@given(st.data())
-def test_replayed_walks_give_the_walks_results(data):
-    """Sequences of applications on one map, with replayed walks and with the walk
-    only: the same maps and the same failures (a failure leaves the map equal)."""
-    M = _jittered(data.draw(surfaces(max_size=3)), data.draw(st.integers(0, 99)))
-    rule = LIB[data.draw(st.sampled_from(LOCAL_2D))]
-    dim = M.embedding("pos").sort[-2:]
-    params = params_for(rule, dim, exact=False)
-    ref = M.copy()
-    for _ in range(6):
-        ds = M.darts().tolist()
-        hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
-        before = M.copy()
-        got = want = None
-        try:
-            apply(rule, M, hooks, params)
-        except GmapRewriteError as exc:
-            got = type(exc)
-            assert before == M
-        with walks_only():
-            try:
-                apply(rule, ref, hooks, params)
-            except GmapRewriteError as exc:
-                want = type(exc)
-        assert got == want
-        assert ref == M
-
-
-def test_the_generated_match_declines_and_the_errors_stay_precise():
-    """From the second application with one hook-orbit shape the match runs as generated
-    code; a hook pair that does not match still gets the generic path's error."""
+def test_the_generated_applier_declines_and_the_errors_stay_precise():
+    """The shape plan runs as the engine's generated applier; a hook pair that does not
+    match gets the numpy path's precise error, and the map is untouched."""
     M = _row(3)
     (a, b), (c, _d) = _pairs(M, 3)
-    for _ in range(3):
-        apply(LIB["sew_a3_3d"], M.copy(), [a, b])
-    P = local_path.plan_for(engine._prepare(LIB["sew_a3_3d"], M, False))
-    assert P.last is not None and P.last.fast is not None
+    apply(LIB["sew_a3_3d"], M.copy(), [a, b])
+    P = plans_mod.plans_of(engine._prepare(LIB["sew_a3_3d"], M, False), M.embeddings)
+    assert P.last is not None
+    assert plans_mod.engine_of(M).bind(P.last.plan).fast is not None
     before = M.copy()
     with pytest.raises(MatchError, match="injectively"):
         apply(LIB["sew_a3_3d"], M, [a, M.alpha(a, 0)])  # one face twice

@@ -1,0 +1,304 @@
+"""Orbit rules on the one executor: an engine plan per hook-orbit shape (issue 13 item 2).
+
+An orbit rule applied at a match *is* its unfolding there (:mod:`.unfold`): an ordinary
+rule scheme whose nodes are the pairs (rule node, dart of the first hook orbit).  That
+scheme depends on the match only through the **shape** of the first hook orbit — the
+step table of its breadth-first traversal along the orbit's dimensions
+(:attr:`~.unfold.HookOrbit.steps`: ``steps[p][m]`` is the index of α_{o_p}(x_m)), a
+canonical form of the rooted orbit: two hook orbits have the same table exactly when an
+isomorphism of rooted orbits maps one onto the other.  So the unfolding on the shape
+(:func:`~.unfold.unfold_shape`, no map needed) is compiled **once per shape** into an
+engine plan (:func:`gmaprewrite.engine.compile_rule`, Theorems 1 and 4 checked on it)
+and run by the engine that runs rule schemes (:class:`gmaprewrite.engine.Engine`): its
+generated straight-line applier (:mod:`gmaprewrite.engine.fast`, declining before any
+write), else its generic reference path (:mod:`gmaprewrite.engine.core`), inside one
+store transaction.
+
+:func:`apply_planned` is the single application of :func:`.engine.apply`; it returns
+``None`` — nothing written — whenever the plan does not decide, and the numpy path of
+:mod:`.engine` (the orbit rule's own vectorised executor, for large orbits, batches and
+whole maps) then applies the rule or raises its precise error:
+
+- the rule breaks the orbit-variable conditions or embedding consistency (``unsafe``
+  applications), or the unfolding is not a rule scheme Theorem 1 accepts;
+- the hook orbit has more than :data:`LIMIT` slots (darts × nodes of the larger side),
+  or a gather, which unfolds only at a match (:class:`~.terms.NotExpressible`);
+- the engine refuses the match (:class:`~gmaprewrite.engine.EngineError`): no match,
+  a missing parameter, an evaluation error, an overlap of Lemma 2 — the orbit
+  semantics propagates with clash detection instead of refusing overlaps, so the numpy
+  path decides these.
+
+The last shape of a rule is replayed without traversing the hook orbit first when
+every hook's L word is the orbit itself (Jerboa's convention): a successful match of
+the unfolded L then *proves* the hook orbits have that shape (the pattern holds every
+step of the table and is injective); on a failure the orbit is traversed and its own
+plan tried.
+
+Results are the unfolding's, bit for bit with the numpy path (created darts in R-node
+order, then hook-orbit order, as :meth:`GMap.add_darts` numbers them) — property-tested
+in ``tests/orbitrules/test_plans.py`` and ``tests/test_all_paths.py``.
+
+Examples
+--------
+>>> from gmaprewrite.gmap.build import polygon
+>>> from gmaprewrite.orbitrules.library import load_orbit_library
+>>> from gmaprewrite.orbitrules.engine import _prepare
+>>> tri = load_orbit_library()["triangulate"]
+>>> M = polygon(4)
+>>> C = _prepare(tri, M, False)
+>>> app = apply_planned(C, M, {"n0": 0}, None)
+>>> M.cell_counts(), len(app.added), M.is_valid()
+((5, 8, 4), 16, True)
+>>> P = plans_of(C, M.embeddings)
+>>> sp = P.last
+>>> sp.N, sp.plan.n_left, sp.plan.n_added, sp.plan.hooks
+(8, 8, 16, ('n0__0',))
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+
+from ..engine import Engine, EngineError, compile_rule
+from ..engine.plan import CompiledRule
+from ..errors import InstantiationError, RuleError, UnsafeRuleError
+from ..gmap.store import GMap
+from .rule import OrbitRule
+from .terms import NotExpressible
+from .unfold import HookOrbit, unfold_shape, unfolded_name
+
+__all__ = [
+    "LIMIT",
+    "OrbitApplication",
+    "OrbitPlans",
+    "ShapePlan",
+    "apply_planned",
+    "engine_of",
+    "plans_of",
+]
+
+#: The plan path is taken when (darts of the hook orbit) × (nodes of the larger side)
+#: is at most this; larger matches go to the numpy path.
+LIMIT = 512
+
+_SHAPES_PER_RULE = 256
+
+
+class OrbitApplication:
+    """The record of one (batch) application of an orbit rule, whichever path ran it:
+    result darts per R node (in hook-orbit order), created and deleted darts (int64
+    arrays; the plan path gives lists, converted on first access), the number of
+    matched orbits, and ``touched``: darts that got a value by propagation (the numpy
+    path counts those outside the rule, the plan path every dart the engine
+    relabelled)."""
+
+    __slots__ = ("_added", "_darts", "_deleted", "instances", "rule", "touched", "values")
+
+    def __init__(
+        self,
+        rule: OrbitRule,
+        darts: Mapping[str, Any] | Callable[[], Mapping[str, Any]],
+        added: Any,
+        deleted: Any,
+        instances: int,
+        touched: int = 0,
+        values: dict[str, int] | None = None,
+    ) -> None:
+        self.rule = rule
+        self._darts = darts
+        self._added = added
+        self._deleted = deleted
+        self.instances = instances
+        self.touched = touched
+        self.values = {} if values is None else values
+
+    @staticmethod
+    def _array(x: Any) -> np.ndarray:
+        return x if isinstance(x, np.ndarray) else np.asarray(x, dtype=np.int64)
+
+    @property
+    def darts(self) -> dict[str, np.ndarray]:
+        if callable(self._darts):  # the plan path builds them on first access
+            self._darts = self._darts()
+        if not all(isinstance(v, np.ndarray) for v in self._darts.values()):
+            self._darts = {a: self._array(v) for a, v in self._darts.items()}
+        return self._darts  # type: ignore[return-value]
+
+    @property
+    def added(self) -> np.ndarray:
+        self._added = self._array(self._added)
+        return self._added
+
+    @property
+    def deleted(self) -> np.ndarray:
+        self._deleted = self._array(self._deleted)
+        return self._deleted
+
+    def __repr__(self) -> str:
+        return (
+            f"<OrbitApplication {self.rule.name}: {self.instances} match(es), "
+            f"{len(self._added)} created, {len(self._deleted)} deleted>"
+        )
+
+
+class ShapePlan:
+    """The engine plan of an orbit rule for one hook-orbit shape, and where each rule
+    node's darts sit in the engine's :class:`~gmaprewrite.engine.Application`."""
+
+    __slots__ = ("N", "deleted", "plan", "rows")
+
+    def __init__(self, plan: CompiledRule, rule: Any, N: int) -> None:
+        self.plan = plan
+        self.N = N
+        ix = plan.index
+        self.rows: dict[str, list[int]] = {
+            a: [ix[unfolded_name(a, m)] for m in range(N)] for a in rule.right
+        }
+        """R node → indices of its darts (hook-orbit order) in ``Application.darts``."""
+        self.deleted: list[int] = [ix[unfolded_name(a, m)] for a in rule.deleted for m in range(N)]
+
+
+class OrbitPlans:
+    """The shape plans of one compiled orbit rule (cached on it, :func:`plans_of`)."""
+
+    __slots__ = ("embeddings", "last", "replay", "rule", "shapes", "usable", "width")
+
+    def __init__(self, C: Any, embeddings: tuple[Any, ...]) -> None:
+        rule = C.rule
+        self.rule = rule
+        self.embeddings = embeddings
+        self.usable = not C.violations and bool(C.consistent)
+        self.width = max(len(rule.left), len(rule.right), 1)
+        orbit = tuple(rule.orbit)
+        self.replay = all(tuple(rule.left[h]) == orbit for h in rule.hooks)
+        self.shapes: dict[tuple[tuple[int, ...], ...], ShapePlan | None] = {}
+        self.last: ShapePlan | None = None
+
+    def plan(self, steps: tuple[tuple[int, ...], ...]) -> ShapePlan | None:
+        """The plan of the shape *steps* (compiled on first use), ``None`` when the
+        unfolding has no engine plan (see the module docstring)."""
+        if steps in self.shapes:
+            return self.shapes[steps]
+        if len(self.shapes) >= _SHAPES_PER_RULE:
+            self.shapes.clear()
+        N = len(steps[0]) if steps else 1
+        sp = None
+        try:
+            scheme = unfold_shape(self.rule, HookOrbit(tuple(range(N)), steps, ()), self.embeddings)
+            try:
+                plan = compile_rule(scheme, self.embeddings)
+            except UnsafeRuleError as exc:
+                if any("Theorem 1" in v.condition for v in exc.violations):
+                    raise
+                plan = compile_rule(scheme, self.embeddings, checks=False)  # clashes per match
+            if not plan.dangling:
+                sp = ShapePlan(plan, self.rule, N)
+        except (NotExpressible, UnsafeRuleError, InstantiationError, RuleError):
+            sp = None
+        self.shapes[steps] = sp
+        return sp
+
+
+def plans_of(C: Any, embeddings: tuple[Any, ...]) -> OrbitPlans:
+    """The shape plans of the compiled orbit rule *C* for a map with *embeddings*
+    (cached on C per embeddings)."""
+    key = ("plans", tuple(embeddings))
+    P = C.cache.get(key)
+    if P is None:
+        if len(C.cache) >= 16:
+            C.cache.clear()
+        P = C.cache[key] = OrbitPlans(C, key[1])
+    return P
+
+
+def engine_of(M: GMap) -> Engine:
+    """The engine the executor runs plans with on *M* (one per map, kept with it)."""
+    state = M.lowlevel().state
+    eng = state.get("engine")
+    if eng is None:
+        eng = state["engine"] = Engine(M, history=0)
+    return eng
+
+
+def _shape(M: GMap, d: int, orbit: tuple[int, ...], cap: int) -> tuple | None:
+    """The step table of the breadth-first traversal of ⟨orbit⟩(d), or ``None`` past
+    *cap* darts."""
+    rows = M.lowlevel().rows
+    rs = [rows[i] for i in orbit]
+    darts = [d]
+    index = {d: 0}
+    steps: list[list[int]] = [[] for _ in rs]
+    k = 0
+    while k < len(darts):
+        x = darts[k]
+        for r, st in zip(rs, steps):
+            y = r[x]
+            j = index.get(y)
+            if j is None:
+                j = len(darts)
+                if j >= cap:
+                    return None
+                index[y] = j
+                darts.append(y)
+            st.append(j)
+        k += 1
+    return tuple(map(tuple, steps))
+
+
+def _record(rule: Any, sp: ShapePlan, app: Any) -> OrbitApplication:
+    darts = app.darts
+    rows = sp.rows
+
+    def per_node() -> dict[str, list[int]]:
+        return {a: [darts[i] for i in ix] for a, ix in rows.items()}
+
+    return OrbitApplication(
+        rule,
+        per_node,
+        app.created,
+        [darts[i] for i in sp.deleted],
+        1,
+        app.relabelled,
+    )
+
+
+def apply_planned(C: Any, M: GMap, hs: Mapping[str, int], params: Mapping[str, Any] | None) -> Any:
+    """Apply the compiled orbit rule *C* at the hooks *hs* through its shape plan and
+    the engine: the :class:`~.engine.OrbitApplication`, or ``None`` with nothing
+    written when the plan does not decide (see the module docstring)."""
+    P = plans_of(C, M.embeddings)
+    if not P.usable:
+        return None
+    rule = P.rule
+    try:
+        hl = [int(hs[h]) for h in rule.hooks]
+    except (TypeError, ValueError):
+        return None
+    eng = engine_of(M)
+    pv = params if params is not None else {}
+    cap = LIMIT // P.width
+    tried = None
+    sp = P.last
+    if sp is not None and P.replay and cap >= sp.N:
+        tried = sp
+        try:
+            return _record(rule, sp, eng.apply(sp.plan, hl, pv))
+        except EngineError:
+            pass
+    d = hl[0]
+    if not M.is_dart(d):
+        return None
+    steps = _shape(M, d, tuple(rule.orbit), cap) if cap > 0 else None
+    if steps is None:
+        return None
+    sp = P.plan(steps)
+    if sp is None or sp is tried:
+        return None
+    P.last = sp
+    try:
+        return _record(rule, sp, eng.apply(sp.plan, hl, pv))
+    except EngineError:
+        return None
