@@ -210,6 +210,7 @@ class BoundRule:
         "extra",
         "fast",
         "fast_factory",
+        "overlap",
         "params",
         "plan",
         "raw_cols",
@@ -221,10 +222,19 @@ class BoundRule:
     )
 
     def __init__(
-        self, rule: Any, plan: CompiledRule, M: GMap, reader: Reader, *, fast: bool = False
+        self,
+        rule: Any,
+        plan: CompiledRule,
+        M: GMap,
+        reader: Reader,
+        *,
+        fast: bool = False,
+        overlap: bool = True,
     ) -> None:
         self.rule = rule
         self.plan = plan
+        self.overlap = overlap
+        """Whether the engine checks Lemma 2's non-overlap (else its applier does not)."""
         self.reader = reader
         self.signature = reader.storage_signature()
         comp = TermCompiler(plan.scheme, M, plan.index)
@@ -292,7 +302,7 @@ class BoundRule:
 #: bound rule): a plan compiled once outside an engine — the shape plans of orbit rules
 #: (:mod:`gmaprewrite.orbitrules.plans`) — is bound and its applier generated once, not
 #: once per map.
-_SHARED: dict[tuple[int, tuple], BoundRule] = {}
+_SHARED: dict[tuple[int, tuple, bool], BoundRule] = {}
 _SHARED_MAX = 512
 
 
@@ -497,14 +507,21 @@ class Engine:
                 b.rebind(R)
                 return b
         plan = self.compile(rule)
-        fast = self._fast and self.check_overlap
+        # without the non-overlap check every labelled class is walked with clash
+        # detection (Def 11): the generated applier does exactly that when every class
+        # is walked anyway ("traverse")
+        fast = self._fast and (
+            self.check_overlap or all(c.mode == "traverse" for c in plan.classes)
+        )
         if isinstance(rule, CompiledRule):
-            key = (id(plan), R.storage_signature())
+            key = (id(plan), R.storage_signature(), self.check_overlap)
             t = _SHARED.get(key)
             if t is not None and t.plan is plan and (t.fast_factory is not None) == fast:
                 b = self._bound[id(rule)] = t.for_reader(R)
                 return b
-        b = self._bound[id(rule)] = BoundRule(rule, plan, self.M, R, fast=fast)
+        b = self._bound[id(rule)] = BoundRule(
+            rule, plan, self.M, R, fast=fast, overlap=self.check_overlap
+        )
         if isinstance(rule, CompiledRule):
             if len(_SHARED) >= _SHARED_MAX:
                 _SHARED.clear()

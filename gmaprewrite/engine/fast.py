@@ -21,8 +21,10 @@ failures keep the map bit-identical, and the generic path stays the reference: t
 tests compare the two bit for bit (``tests/engine/test_fast.py``), and both with the
 literal instantiation.
 
-Not generated (the generic path runs): safe plans and engines without the non-overlap
-check, rules that always fail the dangling condition, rules writing or checking an
+Not generated (the generic path runs): safe plans, engines without the non-overlap
+check unless every class of the rule is walked anyway (then the applier skips the
+check and its walks compare the values meeting in a result orbit, as the generic path
+does without it), rules that always fail the dangling condition, rules writing or checking an
 embedding stored as objects or exact numbers, terms without a raw evaluator.
 
 Examples
@@ -655,8 +657,9 @@ class _Gen:
             E(f"if not ({' and '.join(conds)}):")
             E("return None", 3)
 
-        # non-overlap (Lemma 2)
-        for dims, classes, _embs in plan.overlap:
+        # non-overlap (Lemma 2); without it (an engine not checking it) every class is
+        # walked and the walks compare the values meeting in one result orbit (Def 11)
+        for dims, classes, _embs in plan.overlap if b.overlap else ():
             if len(classes) == 2:  # both orbits walked in lockstep
                 c1, c2 = classes
                 t1 = f"({', '.join(f'm{k}' for k in c1)},)"

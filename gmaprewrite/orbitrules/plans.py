@@ -26,7 +26,8 @@ whole maps) then applies the rule or raises its precise error:
 - the engine refuses the match (:class:`~gmaprewrite.engine.EngineError`): no match,
   a missing parameter, an evaluation error, an overlap of Lemma 2 — the orbit
   semantics propagates with clash detection instead of refusing overlaps, so the numpy
-  path decides these.
+  path decides these.  (A plan whose every class is walked anyway — SewA3's — runs on
+  an engine without the non-overlap check: the walks find the clashes.)
 
 The last shape of a rule is replayed without traversing the hook orbit first when
 every hook's L word is the orbit itself (Jerboa's convention): a successful match of
@@ -148,11 +149,15 @@ class ShapePlan:
     """The engine plan of an orbit rule for one hook-orbit shape, and where each rule
     node's darts sit in the engine's :class:`~gmaprewrite.engine.Application`."""
 
-    __slots__ = ("N", "deleted", "plan", "rows")
+    __slots__ = ("N", "deleted", "overlap", "plan", "rows")
 
     def __init__(self, plan: CompiledRule, rule: Any, N: int) -> None:
         self.plan = plan
         self.N = N
+        self.overlap = not all(c.mode == "traverse" for c in plan.classes)
+        """Whether the engine checks Lemma 2's non-overlap for this plan: not when every
+        class is walked anyway — the walks then find the clashes, as the orbit
+        semantics does, and overlapping matches without a clash apply."""
         ix = plan.index
         self.rows: dict[str, list[int]] = {
             a: [ix[unfolded_name(a, m)] for m in range(N)] for a in rule.right
@@ -214,12 +219,14 @@ def plans_of(C: Any, embeddings: tuple[Any, ...]) -> OrbitPlans:
     return P
 
 
-def engine_of(M: GMap) -> Engine:
-    """The engine the executor runs plans with on *M* (one per map, kept with it)."""
+def engine_of(M: GMap, overlap: bool = True) -> Engine:
+    """The engine the executor runs plans with on *M* (one per map and *overlap* mode,
+    kept with the map)."""
     state = M.lowlevel().state
-    eng = state.get("engine")
+    key = "engine" if overlap else "engine, no overlap check"
+    eng = state.get(key)
     if eng is None:
-        eng = state["engine"] = Engine(M, history=0)
+        eng = state[key] = Engine(M, history=0, check_overlap=overlap)
     return eng
 
 
@@ -277,7 +284,6 @@ def apply_planned(C: Any, M: GMap, hs: Mapping[str, int], params: Mapping[str, A
         hl = [int(hs[h]) for h in rule.hooks]
     except (TypeError, ValueError):
         return None
-    eng = engine_of(M)
     pv = params if params is not None else {}
     cap = LIMIT // P.width
     tried = None
@@ -285,7 +291,7 @@ def apply_planned(C: Any, M: GMap, hs: Mapping[str, int], params: Mapping[str, A
     if sp is not None and P.replay and cap >= sp.N:
         tried = sp
         try:
-            return _record(rule, sp, eng.apply(sp.plan, hl, pv))
+            return _record(rule, sp, engine_of(M, sp.overlap).apply(sp.plan, hl, pv))
         except EngineError:
             pass
     d = hl[0]
@@ -299,6 +305,6 @@ def apply_planned(C: Any, M: GMap, hs: Mapping[str, int], params: Mapping[str, A
         return None
     P.last = sp
     try:
-        return _record(rule, sp, eng.apply(sp.plan, hl, pv))
+        return _record(rule, sp, engine_of(M, sp.overlap).apply(sp.plan, hl, pv))
     except EngineError:
         return None

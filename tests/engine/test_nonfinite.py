@@ -100,7 +100,7 @@ def test_orbit_rules_refuse_an_overflow_everywhere(vectorise):
     assert before == M and M.validate() == []
 
 
-def test_orbit_rule_local_path_refuses_an_overflow():
+def test_orbit_rule_plan_path_refuses_an_overflow():
     from gmaprewrite.orbitrules.text import load_orules
 
     grow = load_orules(_GROW)["grow"]

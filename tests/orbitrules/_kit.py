@@ -52,14 +52,7 @@ def both(rule: Any, M: GMap, hooks: Any, params: Any = None) -> tuple[Any, Any]:
     Returns ``(literal result or exception, direct result or exception)``; results are
     stores.  Names of darts are the literal map's node ids.
     """
-    G = literal(M)
-    try:
-        lit_hooks = _names(M, hooks)
-        app = apply_unfolded(rule, G, lit_hooks, params)
-        H = app.result(total=False)
-        lit: Any = GMap.from_graph(H.graph, H.dimension, H.embeddings)
-    except GmapRewriteError as exc:
-        lit = exc
+    lit = unfolded_result(rule, M, hooks, params)
     D = M.copy()
     try:
         apply(rule, D, hooks, params, vectorise=False)
@@ -67,6 +60,18 @@ def both(rule: Any, M: GMap, hooks: Any, params: Any = None) -> tuple[Any, Any]:
     except GmapRewriteError as exc:
         direct = exc
     return lit, direct
+
+
+def unfolded_result(rule: Any, M: GMap, hooks: Any, params: Any = None) -> Any:
+    """The literal application (unfold + DPO) of *rule* on *M* as a store, or the
+    exception."""
+    G = literal(M)
+    try:
+        app = apply_unfolded(rule, G, _names(M, hooks), params)
+        H = app.result(total=False)
+        return GMap.from_graph(H.graph, H.dimension, H.embeddings)
+    except GmapRewriteError as exc:
+        return exc
 
 
 def _names(M: GMap, hooks: Any) -> Any:
@@ -96,4 +101,4 @@ def is_embedded(M: GMap) -> bool:
     return not M.validate()
 
 
-__all__ = ["both", "is_embedded", "literal", "np", "positions", "same_map"]
+__all__ = ["both", "is_embedded", "literal", "np", "positions", "same_map", "unfolded_result"]

@@ -433,7 +433,7 @@ def test_the_generated_applier_declines_and_the_errors_stay_precise():
     apply(LIB["sew_a3_3d"], M.copy(), [a, b])
     P = plans_mod.plans_of(engine._prepare(LIB["sew_a3_3d"], M, False), M.embeddings)
     assert P.last is not None
-    assert plans_mod.engine_of(M).bind(P.last.plan).fast is not None
+    assert plans_mod.engine_of(M, P.last.overlap).bind(P.last.plan).fast is not None
     before = M.copy()
     with pytest.raises(MatchError, match="injectively"):
         apply(LIB["sew_a3_3d"], M, [a, M.alpha(a, 0)])  # one face twice

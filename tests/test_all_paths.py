@@ -1,0 +1,267 @@
+"""Issue 13, must show: every application path gives the same map, and a failure
+injected at any write leaves the map bit-identical.
+
+Random maps (:mod:`gmaprewrite.strategies`: legal sewings of isolated darts with
+consistent random labels, and surfaces with float positions), random rules of the
+libraries (the paper's rule schemes, the modeller's orbit rules) and random hook darts.
+
+Rule schemes run by the engine's generic reference path (``Engine(fast=False)``), its
+generated applier (``Engine()``), as a batch of one (``sequential`` and
+``simultaneous``, vectorised when it applies and not) and literally
+(:func:`~gmaprewrite.schemes.apply_scheme` on the literal graph).  Orbit rules run
+through their shape plan on the generated applier and on the generic path, by the numpy
+path (single application and batch of one) and literally (the unfolding by DPO).
+
+The store paths are compared **bit for bit** (:func:`tests.engine._kit.snapshot`: α,
+liveness, free list, high-water mark, counts, names, every column's mask, data and
+storage): they all fail, or all succeed with the same arrays.  The literal paths are
+compared **up to isomorphism** (structure and every value, exactly): the literal layer
+rewrites graphs, whose created nodes get fresh names and which have no slot numbering,
+free list or capacity, so there is nothing to compare bit for bit.  Then a fault
+(``KeyboardInterrupt``, ``MemoryError``, ``ValueError``, a library error) is injected at
+every write position of a store path (:func:`tests._faults.check_every_position`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from gmaprewrite.data import Vector
+from gmaprewrite.engine import Engine, apply_batch
+from gmaprewrite.errors import GmapRewriteError
+from gmaprewrite.gmap.store import GMap
+from gmaprewrite.orbitrules import apply as orbit_apply
+from gmaprewrite.orbitrules import apply_batch as orbit_batch
+from gmaprewrite.orbitrules import load_orbit_library
+from gmaprewrite.orbitrules import plans as plans_mod
+from gmaprewrite.schemes.library import load_library
+from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
+
+from ._faults import check_every_position
+from .engine._kit import isomorphic, literal_result, same_snapshot, snapshot
+from .orbitrules._kit import params_for, unfolded_result
+
+SCHEMES = load_library()
+ORBIT = load_orbit_library()
+EMB = ["pos: <1 2> -> point2D", "col: <0 1> -> color"]
+SCHEME_PARAMS = {"v": Vector(0.5, -0.25), "w": Vector(0, 1)}
+
+#: The library's 2D rule schemes (spring rules need their own embeddings).
+SCHEME_NAMES = sorted(
+    n
+    for n, r in SCHEMES.items()
+    if r.dimension == 2 and not n.startswith(("stretch", "shear", "bending"))
+)
+#: The modeller's 2D orbit rules at one orbit, and on whole components.
+ORBIT_NAMES = [
+    "triangulate",
+    "triangulate_color",
+    "cone_face",
+    "extrude_face",
+    "insert_vertex",
+    "collapse_edge",
+    "sew_a0",
+    "sew_a1",
+    "sew_a2",
+    "unsew_a0",
+    "unsew_a1",
+    "unsew_a2",
+    "dual",
+    "catmull_clark",
+]
+
+maps = st.one_of(
+    embedded_gmaps(EMB, maps=gmaps(dim=2, max_darts=8)),
+    embedded_gmaps(EMB, maps=gmaps(dim=2, max_darts=8), total=False),
+    surfaces(max_size=2),
+)
+
+
+def outcome(run, M: GMap):
+    """``(snapshot after, None)`` or ``(snapshot after, the error type)`` of *run* on a
+    copy of *M*; the copy."""
+    D = M.copy()
+    try:
+        run(D)
+    except GmapRewriteError as exc:
+        return (snapshot(D), type(exc)), D
+    return (snapshot(D), None), D
+
+
+def same(a, b) -> bool:
+    (sa, ea), (sb, eb) = a, b
+    return (ea is None) == (eb is None) and same_snapshot(sa, sb)
+
+
+# -- rule schemes --------------------------------------------------------------------------------
+def scheme_paths(rule, hooks):
+    """The store paths of a rule scheme at *hooks* (name → run)."""
+    hl = list(hooks)
+    row = [hl] if len(hl) > 1 else hl
+
+    def single(fast):
+        return lambda D: Engine(D, fast=fast).apply(rule, hl, SCHEME_PARAMS)
+
+    def batch(mode, vectorise):
+        def run(D):
+            r = apply_batch(Engine(D), rule, row, SCHEME_PARAMS, mode=mode, vectorise=vectorise)
+            if r.applied != 1:  # the batch skipped the place: the single paths raise
+                raise GmapRewriteError(f"skipped: {r.skipped}")
+
+        return run
+
+    return {
+        "generic": single(False),
+        "generated": single(True),
+        "sequential": batch("sequential", False),
+        "simultaneous": batch("simultaneous", False),
+        "vectorised sequential": batch("sequential", "auto"),
+        "vectorised simultaneous": batch("simultaneous", "auto"),
+    }
+
+
+@settings(max_examples=80)
+@given(st.data())
+def test_every_path_of_a_rule_scheme_gives_the_same_map(data):
+    M = data.draw(maps)
+    rule = SCHEMES[data.draw(st.sampled_from(SCHEME_NAMES))]
+    ds = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+    got = {name: outcome(run, M) for name, run in scheme_paths(rule, hooks).items()}
+    ref, R = got["generic"]
+    for name, (res, _D) in got.items():
+        assert same(res, ref), (rule.name, hooks, name, res[1], ref[1])
+    if ref[1] is not None:
+        assert same_snapshot(ref[0], snapshot(M))  # a failure changed nothing
+        return
+    lit = literal_result(rule, M, dict(zip(rule.hooks, hooks)), SCHEME_PARAMS)
+    # the literal layer may also succeed where the engine refuses (an overlap the
+    # engine refuses per Lemma 2): only the engine's successes are compared with it
+    assert not isinstance(lit, GmapRewriteError), (rule.name, hooks, lit)
+    assert isomorphic(lit, R), (rule.name, hooks)
+
+
+# -- orbit rules ----------------------------------------------------------------------------------
+@contextlib.contextmanager
+def plan_limit(limit):
+    old = plans_mod.LIMIT
+    plans_mod.LIMIT = limit
+    try:
+        yield
+    finally:
+        plans_mod.LIMIT = old
+
+
+@contextlib.contextmanager
+def generic_engine():
+    """Shape plans run by the engine's generic path (no generated applier)."""
+    real = plans_mod.engine_of
+    plans_mod.engine_of = lambda M, overlap=True: Engine(
+        M, history=0, fast=False, check_overlap=overlap
+    )
+    try:
+        yield
+    finally:
+        plans_mod.engine_of = real
+
+
+def orbit_paths(rule, hooks, params):
+    def plan(D):
+        orbit_apply(rule, D, hooks, params)
+
+    def plan_generic(D):
+        with generic_engine():
+            orbit_apply(rule, D, hooks, params)
+
+    def numpy(D):
+        with plan_limit(0):
+            orbit_apply(rule, D, hooks, params)
+
+    def numpy_by_class(D):
+        with plan_limit(0):
+            orbit_apply(rule, D, hooks, params, vectorise=False)
+
+    def batch(D):
+        orbit_batch(rule, D, [hooks], params)
+
+    return {
+        "plan, generated": plan,
+        "plan, generic": plan_generic,
+        "numpy": numpy,
+        "numpy, per class": numpy_by_class,
+        "numpy batch of one": batch,
+    }
+
+
+@settings(max_examples=80)
+@given(st.data())
+def test_every_path_of_an_orbit_rule_gives_the_same_map(data):
+    M = data.draw(maps)
+    rule = ORBIT[data.draw(st.sampled_from(ORBIT_NAMES))]
+    ds = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+    dim = M.embedding("pos").sort[-2:]
+    params = params_for(rule, dim)
+    got = {name: outcome(run, M) for name, run in orbit_paths(rule, hooks, params).items()}
+    ref, R = got["numpy"]
+    for name, (res, _D) in got.items():
+        assert same(res, ref), (rule.name, hooks, name, res[1], ref[1])
+    if ref[1] is not None:
+        assert same_snapshot(ref[0], snapshot(M))
+    if not M.is_valid():
+        return  # the literal unfolding reads embedded G-maps (Def 5: every dart labelled)
+    lit = unfolded_result(rule, M, hooks, params)
+    assert isinstance(lit, GmapRewriteError) == (ref[1] is not None), (rule.name, hooks, lit)
+    if ref[1] is None:
+        assert isomorphic(lit, R), (rule.name, hooks)
+
+
+# -- faults at every write position ----------------------------------------------------------------
+def succeeding(data, M, rule, paths_of, tries=24):
+    """Hooks (drawn) at which the store paths of *rule* succeed, and those paths; or
+    ``None`` when none of *tries* drawn places does."""
+    ds = M.darts().tolist()
+    for _ in range(tries):
+        hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+        paths = paths_of(hooks)
+        if outcome(next(iter(paths.values())), M)[0][1] is None:
+            return paths
+    return None
+
+
+@settings(max_examples=15)
+@given(st.data())
+def test_a_fault_at_any_write_of_a_scheme_path_changes_nothing(monkeypatch_module, data):
+    M = data.draw(surfaces(max_size=2))
+    rule = SCHEMES[data.draw(st.sampled_from(SCHEME_NAMES))]
+    paths = succeeding(data, M, rule, lambda hooks: scheme_paths(rule, hooks))
+    if paths is None:
+        return  # the rule applies nowhere here: nothing is written
+    name = data.draw(st.sampled_from(sorted(paths)))
+    check_every_position(monkeypatch_module, lambda: (M.copy(),), lambda s: paths[name](s[0]))
+
+
+@settings(max_examples=15)
+@given(st.data())
+def test_a_fault_at_any_write_of_an_orbit_path_changes_nothing(monkeypatch_module, data):
+    M = data.draw(surfaces(max_size=2))
+    rule = ORBIT[data.draw(st.sampled_from(ORBIT_NAMES))]
+    params = params_for(rule, M.embedding("pos").sort[-2:])
+    paths = succeeding(data, M, rule, lambda hooks: orbit_paths(rule, hooks, params))
+    if paths is None:
+        return
+    name = data.draw(st.sampled_from(sorted(paths)))
+    check_every_position(monkeypatch_module, lambda: (M.copy(),), lambda s: paths[name](s[0]))
+
+
+@pytest.fixture(scope="module")
+def monkeypatch_module():
+    """One monkeypatch for a Hypothesis test (function-scoped fixtures are not reset
+    between its examples; check_every_position undoes its own patches)."""
+    mp = pytest.MonkeyPatch()
+    yield mp
+    mp.undo()
