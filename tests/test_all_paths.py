@@ -124,6 +124,31 @@ def scheme_paths(rule, hooks):
     }
 
 
+@settings(max_examples=60)
+@given(st.data())
+def test_without_the_overlap_check_generic_and_generated_agree(data):
+    """An engine without Lemma 2's check propagates every class with clash detection
+    (the literal Defs 10–11 on overlapping matches); its generated applier (rules whose
+    every class is walked) and its generic path give the same map, and on a match the
+    checking engine accepts, the same map as it."""
+    M = data.draw(maps)
+    rule = SCHEMES[data.draw(st.sampled_from(SCHEME_NAMES))]
+    ds = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+    paths = scheme_paths(rule, hooks)
+    hl = list(hooks)
+
+    def free(fast):
+        return lambda D: Engine(D, fast=fast, check_overlap=False).apply(rule, hl, SCHEME_PARAMS)
+
+    generic, _ = outcome(free(False), M)
+    generated, _ = outcome(free(True), M)
+    assert same(generic, generated), (rule.name, hooks, generic[1], generated[1])
+    checked, _ = outcome(paths["generated"], M)
+    if checked[1] is None:
+        assert same(checked, generated), (rule.name, hooks)
+
+
 @settings(max_examples=80)
 @given(st.data())
 def test_every_path_of_a_rule_scheme_gives_the_same_map(data):

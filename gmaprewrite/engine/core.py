@@ -1196,7 +1196,6 @@ class Engine:
 
 _FAST_HELPERS = {
     "_App": Application,
-    "_orbit": Engine._orbit,
 }
 
 

@@ -132,27 +132,6 @@ def _meets_own(A, dims: tuple[int, ...], starts: tuple, own: dict) -> bool:
     return False
 
 
-def _orbit_ov(pairs: tuple, start: int) -> list[int]:
-    """The orbit of *start* on the virtual result: *pairs* holds, per dimension, its α
-    row and the overlay dict of the rule's relinks in that dimension (``None``: the
-    rule relinks nothing there); −1 is "no arc".  The same order as the engine's
-    generic walk (:meth:`Engine._orbit <gmaprewrite.engine.core.Engine._orbit>`)."""
-    out = [start]
-    seen = {start}
-    for x in out:
-        for r, o in pairs:
-            if o is None:
-                y = r[x]
-            else:
-                y = o.get(x)
-                if y is None:
-                    y = r[x]
-            if y != -1 and y not in seen:
-                seen.add(y)
-                out.append(y)
-    return out
-
-
 def _walk2(Ai, Aj, d: int):
     """The darts of the ⟨i j⟩-orbit of d after d (a path or a cycle of two involutions),
     both ways from d, lazily."""
@@ -536,6 +515,27 @@ class _Gen:
         self.cache[t] = res
         return res
 
+    def orbit_inline(self, o: str, dims: tuple[int, ...], s: str, ov: set[int], ind: int):
+        """``o`` = the ⟨dims⟩-orbit of *s* (on the virtual result for the dimensions in
+        *ov*: overlay dicts ``ov{i}`` first, −1 is "no arc"), ``o + "s"`` its set: the
+        walk of :meth:`Engine._orbit <gmaprewrite.engine.core.Engine._orbit>` written
+        out, in the same order."""
+        E = self.emit
+        E(f"{o} = [{s}]", ind)
+        E(f"{o}s = {{{s}}}", ind)
+        E(f"for x in {o}:", ind)
+        for i in dims:
+            if i in ov:
+                E(f"y = ov{i}.get(x)", ind + 1)
+                E("if y is None:", ind + 1)
+                E(f"y = A{i}[x]", ind + 2)
+                E(f"if y != -1 and y not in {o}s:", ind + 1)
+            else:
+                E(f"y = A{i}[x]", ind + 1)
+                E(f"if y not in {o}s:", ind + 1)
+            E(f"{o}s.add(y)", ind + 2)
+            E(f"{o}.append(y)", ind + 2)
+
     def orbit2(self, o: str, dims: tuple[int, ...], s: str, ov: set[int] | None, ind: int):
         """``o = _orbit2(...)`` (or ``_orbit2_ov`` on the virtual result) inlined: the
         orbit of two involutions walked both ways from *s*, in the same order."""
@@ -748,16 +748,10 @@ class _Gen:
                     ind = 2
                 if len(c.dims) == 2:
                     self.orbit2(o, c.dims, start, ov_dims if ov_needed else None, ind)
+                    if ci < len(classes) - 1:  # (a later class of the embedding may meet it)
+                        E(f"{o}s = set({o})", ind)
                 else:
-                    if ov_needed:
-                        pairs = ", ".join(
-                            f"(A{i}, {f'ov{i}' if i in ov_dims else 'None'})" for i in c.dims
-                        )
-                        E(f"{o} = _orbit_ov(({pairs},), {start})", ind)
-                    else:
-                        E(f"{o} = _orbit(A, None, {start}, {c.dims!r})", ind)
-                if ci < len(classes) - 1:  # (a later class of the embedding may meet it)
-                    E(f"{o}s = set({o})", ind)
+                    self.orbit_inline(o, c.dims, start, ov_dims if ov_needed else set(), ind)
                 first_walk.append((o, j))
                 writes.append((e, "walk", None, None, j, o))
         # values written must be floats a float64 column stores exactly
@@ -884,8 +878,8 @@ def build_fast(b: Any, M: Any, helpers: dict[str, Any]) -> Callable | None:
     """The factory ``factory(reader, M) → fast`` of bound rule *b*, or ``None`` when the
     rule is not one the generator handles (the generic path then always runs).
 
-    *helpers* supplies the engine's ``_App`` (Application) and ``_orbit``
-    (the two-involution walks ``_orbit2``/``_orbit2_ov`` are written out inline).
+    *helpers* supplies the engine's ``_App`` (Application); the walks of result
+    orbits (``_orbit2``/``_orbit2_ov``, ``Engine._orbit``) are written out inline.
     """
     plan = b.plan
     if plan.safe or plan.dangling:
@@ -903,7 +897,6 @@ def build_fast(b: Any, M: Any, helpers: dict[str, Any]) -> Callable | None:
         _meets2_pair=_meets2_pair,
         _meets_pair=_meets_pair,
         _meets_own=_meets_own,
-        _orbit_ov=_orbit_ov,
         _raw_of=raw_of,
         _Vector=Vector,
         _Point=Point,

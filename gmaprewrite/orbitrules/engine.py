@@ -68,7 +68,7 @@ from ..gmap.transaction import Journal
 from ..limits import current as current_limits
 from ..schemes.terms import Collect, Param
 from .algebra import uses_stock
-from .plans import OrbitApplication, apply_planned
+from .plans import OrbitApplication, apply_batch_planned, apply_planned
 from .preconditions import require_preconditions
 from .rule import OrbitRule
 from .terms import evaluate_expression
@@ -1096,7 +1096,12 @@ def apply_batch(
     vectorise: bool | str = "auto",
 ) -> OrbitApplication:
     """Apply *rule* at several pairwise disjoint matches in one vectorised pass (the
-    result is the sequential application in any order, the matches being disjoint)."""
+    result is the sequential application in any order, the matches being disjoint).
+
+    A purely topological rule (no values to compute) whose matches share one hook-orbit
+    shape runs match by match on its shape plan instead
+    (:func:`.plans.apply_batch_planned`): a few µs per match on the engine against the
+    numpy pass's fixed cost; the darts it creates are numbered match by match."""
     C = _prepare(rule, M, unsafe)
     hs = C.rule.hooks
     arr = None
@@ -1122,6 +1127,10 @@ def apply_batch(
     if not len(sets[hs[0]]):
         return OrbitApplication(C.rule, {}, np.zeros(0, np.int64), np.zeros(0, np.int64), 0)
     require_preconditions(rule, M, sets)  # before any write (pre-conditions)
+    if not verify:
+        done = apply_batch_planned(C, M, sets, params)
+        if done is not None:
+            return done
     X, steps, D, sizes = _aligned(C, M, sets)
     return _core(C, M, X, steps, D, len(sizes), params, verify, vectorise)
 

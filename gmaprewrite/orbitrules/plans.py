@@ -76,6 +76,7 @@ __all__ = [
     "OrbitApplication",
     "OrbitPlans",
     "ShapePlan",
+    "apply_batch_planned",
     "apply_planned",
     "engine_of",
     "plans_of",
@@ -308,3 +309,66 @@ def apply_planned(C: Any, M: GMap, hs: Mapping[str, int], params: Mapping[str, A
         return _record(rule, sp, engine_of(M, sp.overlap).apply(sp.plan, hl, pv))
     except EngineError:
         return None
+
+
+class _Decline(Exception):
+    """The batch is not the plan path's to decide (everything is rolled back)."""
+
+
+def apply_batch_planned(
+    C: Any, M: GMap, sets: Mapping[str, np.ndarray], params: Mapping[str, Any] | None
+) -> OrbitApplication | None:
+    """A batch of a purely topological rule (its plan computes no value: no terms, no
+    classes) whose matches share the first one's hook-orbit shape, applied match by
+    match by the engine inside one store transaction; ``None`` with nothing written
+    when the plan path does not decide (then the numpy batch applies or raises).
+
+    Matches must be pairwise disjoint, as in the numpy batch: the darts each match and
+    creates are checked against those of the earlier ones; on an overlap, a failed
+    match (another shape, no match) or any engine refusal everything is rolled back.
+    Without values to read or write, disjoint matches applied one after another are
+    the batch: each reads and writes only its own darts.
+    """
+    P = plans_of(C, M.embeddings)
+    if not P.usable:
+        return None
+    rule = P.rule
+    first = rule.hooks[0]
+    n = len(sets[first])
+    rows = np.stack([np.asarray(sets[h], dtype=np.int64) for h in rule.hooks], axis=1).tolist()
+    d0 = rows[0][0]
+    if not M.is_dart(d0):
+        return None
+    cap = LIMIT // P.width
+    steps = _shape(M, d0, tuple(rule.orbit), cap) if cap > 0 else None
+    sp = P.plan(steps) if steps is not None else None
+    if sp is None or sp.plan.terms or sp.plan.classes:
+        return None
+    plan = sp.plan
+    eng = engine_of(M, sp.overlap)
+    pv = params if params is not None else {}
+    nl = plan.n_left
+    seen: set[int] = set()
+    apps = []
+    try:
+        with M.transaction(f"batch {rule.name}") as tx:
+            entries = tx.journal.entries
+            for hl in rows:
+                b = eng.bind(plan)  # rebound when the arrays grew
+                # the generated applier writes into the batch's journal; when it
+                # declines, the engine's apply (generic path) decides this match
+                app = b.fast(hl, pv, entries) if b.fast is not None else None
+                if app is None:
+                    app = eng.apply(plan, hl, pv)
+                mine = app.darts[:nl]
+                if not seen.isdisjoint(mine):
+                    raise _Decline  # overlapping matches: the numpy batch reports it
+                seen.update(mine)
+                seen.update(app.created)
+                apps.append(app)
+    except (_Decline, EngineError):
+        return None
+    darts = {a: [app.darts[i] for app in apps for i in ix] for a, ix in sp.rows.items()}
+    added = [d for app in apps for d in app.created]
+    deleted = [app.darts[i] for app in apps for i in sp.deleted]
+    return OrbitApplication(rule, darts, added, deleted, n, 0)

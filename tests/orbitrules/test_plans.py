@@ -443,3 +443,32 @@ def test_the_generated_applier_declines_and_the_errors_stay_precise():
     with pytest.raises(MatchError, match="L arc n0–3–n0 has no image"):  # a is 3-sewn now
         apply(LIB["sew_a3_3d"], M, [a, c])
     assert after == M
+
+
+def test_a_topological_batch_runs_match_by_match_on_its_plan(monkeypatch):
+    """UnSewA3 (no values) at many disjoint faces: the batch runs its shape plan match
+    by match — the same map, bit for bit, as the single applications one after another,
+    isomorphic to the numpy batch; overlapping matches are refused (MatchError), the map
+    untouched."""
+    M = _row(5)
+    pairs = _pairs(M, 5)
+    for a, b in pairs:
+        apply(LIB["sew_a3_3d"], M, [a, b])
+    hooks = [a for a, _b in pairs]
+    calls = []
+    real = engine._aligned
+    monkeypatch.setattr(engine, "_aligned", lambda *a: calls.append(1) or real(*a))
+    batch, seq = M.copy(), M.copy()
+    r = engine.apply_batch(LIB["unsew_a3_3d"], batch, hooks)
+    for h in hooks:
+        apply(LIB["unsew_a3_3d"], seq, h)
+    assert not calls and r.instances == len(hooks)
+    assert batch == seq and not batch.validate()
+    with numpy_path():
+        num = M.copy()
+        engine.apply_batch(LIB["unsew_a3_3d"], num, hooks)
+    assert calls and same_map(num, batch)
+    before = M.copy()
+    with pytest.raises(MatchError):
+        engine.apply_batch(LIB["unsew_a3_3d"], M, [hooks[0], M.alpha(hooks[0], 0)])
+    assert before == M
