@@ -10,12 +10,14 @@ generated applier (``Engine()``), as a batch of one (``sequential`` and
 ``simultaneous``, vectorised when it applies and not) and literally
 (:func:`~gmaprewrite.schemes.apply_scheme` on the literal graph).  Orbit rules run
 through their shape plan on the generated applier and on the generic path, by the numpy
-path (single application and batch of one) and literally (the unfolding by DPO).
+path (single application, per-class evaluation, batch of one) and literally (the
+unfolding by DPO).
 
 The store paths are compared **bit for bit** (:func:`tests.engine._kit.snapshot`: α,
 liveness, free list, high-water mark, counts, names, every column's mask, data and
-storage): they all fail, or all succeed with the same arrays.  The literal paths are
-compared **up to isomorphism** (structure and every value, exactly): the literal layer
+storage): they all fail, or all succeed with the same arrays — except a batch, which
+numbers a hook orbit in another traversal order (said at the comparison).  The literal
+paths are compared **up to isomorphism** (structure and every value, exactly): the literal layer
 rewrites graphs, whose created nodes get fresh names and which have no slot numbering,
 free list or capacity, so there is nothing to compare bit for bit.  Then a fault
 (``KeyboardInterrupt``, ``MemoryError``, ``ValueError``, a library error) is injected at
@@ -210,16 +212,21 @@ def orbit_paths(rule, hooks, params):
         with plan_limit(0):
             orbit_apply(rule, D, hooks, params, vectorise=False)
 
-    def batch(D):
-        orbit_batch(rule, D, [hooks], params)
-
     return {
         "plan, generated": plan,
         "plan, generic": plan_generic,
         "numpy": numpy,
         "numpy, per class": numpy_by_class,
-        "numpy batch of one": batch,
     }
+
+
+def batch_of_one(rule, hooks, params):
+    """The numpy batch at one match (a purely topological rule's batch runs its plan)."""
+
+    def run(D):
+        orbit_batch(rule, D, [hooks], params)
+
+    return run
 
 
 @settings(max_examples=80)
@@ -237,6 +244,20 @@ def test_every_path_of_an_orbit_rule_gives_the_same_map(data):
         assert same(res, ref), (rule.name, hooks, name, res[1], ref[1])
     if ref[1] is not None:
         assert same_snapshot(ref[0], snapshot(M))
+    # the batch traverses all hook orbits at once, level by level and dimension by
+    # dimension (vectorised), so it numbers a hook orbit — hence the created darts — in
+    # another order than the single application's dart-by-dart traversal: the same map
+    # up to that renumbering (isomorphic), and bit for bit when no dart is created or
+    # deleted (the free list keeps the deletion order)
+    (bres, berr), B = outcome(batch_of_one(rule, hooks, params), M)
+    assert (berr is None) == (ref[1] is None), (rule.name, hooks, berr, ref[1])
+    if berr is None:
+        assert isomorphic(B, R), (rule.name, hooks)
+        before = snapshot(M)
+        if bres["size"] == before["size"] and bres["count"] == before["count"]:
+            assert same_snapshot(bres, ref[0]), (rule.name, hooks)
+    else:
+        assert same_snapshot(bres, snapshot(M))
     if not M.is_valid():
         return  # the literal unfolding reads embedded G-maps (Def 5: every dart labelled)
     lit = unfolded_result(rule, M, hooks, params)
@@ -276,7 +297,15 @@ def test_a_fault_at_any_write_of_an_orbit_path_changes_nothing(monkeypatch_modul
     M = data.draw(surfaces(max_size=2))
     rule = ORBIT[data.draw(st.sampled_from(ORBIT_NAMES))]
     params = params_for(rule, M.embedding("pos").sort[-2:])
-    paths = succeeding(data, M, rule, lambda hooks: orbit_paths(rule, hooks, params))
+    paths = succeeding(
+        data,
+        M,
+        rule,
+        lambda hooks: {
+            **orbit_paths(rule, hooks, params),
+            "batch": batch_of_one(rule, hooks, params),
+        },
+    )
     if paths is None:
         return
     name = data.draw(st.sampled_from(sorted(paths)))

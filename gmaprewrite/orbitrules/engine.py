@@ -330,41 +330,46 @@ def _aligned(
     phis = {h: [sets[h]] for h in others}
     front, f_inst = reps, np.arange(n)
     f_phi = {h: phis[h][0] for h in others}
-    k = len(rule.orbit)
-    orbit_arr = np.asarray(rule.orbit, dtype=np.int64)
     while len(front):
-        # every neighbour of the front, keyed (front position, orbit position): the order
-        # in which the one-orbit traversal (_bfs, hook_orbit) discovers darts, so that a
-        # batch of one numbers the orbit, hence the created darts, as a single application
-        nbs = [A[i, front].astype(np.int64) for i in rule.orbit]
-        cand = np.stack(nbs, axis=1).reshape(-1) if k else np.zeros(0, np.int64)
-        src = np.repeat(np.arange(len(front)), k)
-        pos_of = np.tile(np.arange(k), len(front))
-        o = owner[cand]
-        if ((o >= 0) & (o != f_inst[src])).any():
-            raise MatchError(
-                f"{rule.name!r}: two hooks are in the same {rule.orbit}-orbit; the "
-                "matches of a batch must be disjoint"
-            )
-        fresh = np.flatnonzero(o < 0)
-        if not len(fresh):
+        new_x, new_i, new_phi = [], [], {h: [] for h in others}
+        for i in rule.orbit:
+            nb = A[i, front].astype(np.int64)
+            o = owner[nb]
+            clash = (o >= 0) & (o != f_inst)
+            if clash.any():
+                raise MatchError(
+                    f"{rule.name!r}: two hooks are in the same {rule.orbit}-orbit; the "
+                    "matches of a batch must be disjoint"
+                )
+            fresh = o < 0
+            if not fresh.any():
+                continue
+            cand = nb[fresh]
+            at = _first_occurrences(cand, scratch)
+            uniq = cand[at]
+            src = np.flatnonzero(fresh)[at]
+            owner[uniq] = f_inst[src]
+            if (owner[cand] != f_inst[fresh]).any():  # two instances reach one dart here
+                raise MatchError(
+                    f"{rule.name!r}: two hooks are in the same {rule.orbit}-orbit; the "
+                    "matches of a batch must be disjoint"
+                )
+            new_x.append(uniq)
+            new_i.append(f_inst[src])
+            for h in others:
+                new_phi[h].append(A[i, f_phi[h][src]].astype(np.int64))
+        if not new_x:
             break
-        # a dart found several times in one round keeps its first finder in that order
-        at = fresh[_first_occurrences(cand[fresh], scratch)]
-        old_inst = f_inst
-        front = cand[at]
-        f_inst = f_inst[src[at]]
-        owner[front] = f_inst
-        if (owner[cand[fresh]] != old_inst[src[fresh]]).any():  # two instances met
-            raise MatchError(
-                f"{rule.name!r}: two hooks are in the same {rule.orbit}-orbit; the "
-                "matches of a batch must be disjoint"
-            )
+        front = np.concatenate(new_x)
+        f_inst = np.concatenate(new_i)
+        # a dart found twice in one round (from two positions) keeps its first finder
+        at = _first_occurrences(front, scratch)
+        front = front[at]
+        f_inst = f_inst[at]
         xs.append(front)
         inst.append(f_inst)
-        dims_at = orbit_arr[pos_of[at]]
-        for h in others:  # φ_h of each new dart: its finder's φ_h along the same step
-            f_phi[h] = A[dims_at, f_phi[h][src[at]]].astype(np.int64)
+        for h in others:
+            f_phi[h] = np.concatenate(new_phi[h])[at]
             phis[h].append(f_phi[h])
     X_all = np.concatenate(xs)
     I_all = np.concatenate(inst)

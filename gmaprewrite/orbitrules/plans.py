@@ -329,6 +329,8 @@ def apply_batch_planned(
     Without values to read or write, disjoint matches applied one after another are
     the batch: each reads and writes only its own darts.
     """
+    if any(C.rule.expressions.values()):
+        return None  # values to compute: not purely topological
     P = plans_of(C, M.embeddings)
     if not P.usable:
         return None
