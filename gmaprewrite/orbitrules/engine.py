@@ -64,7 +64,7 @@ from ..gmap import _store_kernels as K
 from ..gmap.codecs import sort_problem
 from ..gmap.orbit_type import Embedding
 from ..gmap.store import GMap
-from ..gmap.transaction import Journal
+from ..gmap.transaction import LAYOUT, Journal
 from ..limits import current as current_limits
 from ..schemes.terms import Collect, Param
 from .algebra import uses_stock
@@ -1033,14 +1033,20 @@ def _propagate(
 def _prepare(rule: OrbitRule, M: GMap, unsafe: bool) -> Compiled:
     """The compiled rule for the map's embeddings, cached on the rule object (the
     rule-level checks run once per rule and embeddings)."""
-    check_dimension(rule.name, rule.dimension, M.n, kind="orbit rule")
-    embs = M.embeddings
-    cache = rule._engine
-    C = cache.get(embs)
-    if C is None:
-        if len(cache) >= 16:
-            cache.clear()
-        C = cache[embs] = compile_rule(for_map(rule, embs))
+    state = M.lowlevel().state
+    hit = state.get(id(rule))
+    if hit is not None and hit[0] is rule and hit[1] == LAYOUT[0]:
+        C = hit[2]  # this map's embeddings have not changed since (LAYOUT would have moved)
+    else:
+        check_dimension(rule.name, rule.dimension, M.n, kind="orbit rule")
+        embs = M.embeddings
+        cache = rule._engine
+        C = cache.get(embs)
+        if C is None:
+            if len(cache) >= 16:
+                cache.clear()
+            C = cache[embs] = compile_rule(for_map(rule, embs))
+        state[id(rule)] = (rule, LAYOUT[0], C)
     if C.violations and not unsafe:
         raise UnsafeOrbitRuleError(
             f"orbit rule {rule.name!r} breaks the conditions of Theorem 1 for orbit variables; "

@@ -67,6 +67,7 @@ from ..engine import Engine, EngineError, compile_rule
 from ..engine.plan import CompiledRule
 from ..errors import InstantiationError, RuleError, UnsafeRuleError
 from ..gmap.store import GMap
+from ..gmap.transaction import LAYOUT
 from .rule import OrbitRule
 from .terms import NotExpressible
 from .unfold import HookOrbit, unfold_shape, unfolded_name
@@ -211,12 +212,25 @@ class OrbitPlans:
 def plans_of(C: Any, embeddings: tuple[Any, ...]) -> OrbitPlans:
     """The shape plans of the compiled orbit rule *C* for a map with *embeddings*
     (cached on C per embeddings)."""
-    key = ("plans", tuple(embeddings))
+    key = ("plans", embeddings)
     P = C.cache.get(key)
     if P is None:
         if len(C.cache) >= 16:
             C.cache.clear()
         P = C.cache[key] = OrbitPlans(C, key[1])
+    return P
+
+
+def _plans_here(C: Any, M: GMap) -> OrbitPlans:
+    """:func:`plans_of` for *M*'s embeddings, remembered in the map's state while its
+    layout (hence its embeddings) does not change."""
+    state = M.lowlevel().state
+    key = ("plans", id(C))
+    hit = state.get(key)
+    if hit is not None and hit[0] is C and hit[1] == LAYOUT[0]:
+        return hit[2]
+    P = plans_of(C, M.embeddings)
+    state[key] = (C, LAYOUT[0], P)
     return P
 
 
@@ -277,7 +291,7 @@ def apply_planned(C: Any, M: GMap, hs: Mapping[str, int], params: Mapping[str, A
     """Apply the compiled orbit rule *C* at the hooks *hs* through its shape plan and
     the engine: the :class:`~.engine.OrbitApplication`, or ``None`` with nothing
     written when the plan does not decide (see the module docstring)."""
-    P = plans_of(C, M.embeddings)
+    P = _plans_here(C, M)
     if not P.usable:
         return None
     rule = P.rule
@@ -331,7 +345,7 @@ def apply_batch_planned(
     """
     if any(C.rule.expressions.values()):
         return None  # values to compute: not purely topological
-    P = plans_of(C, M.embeddings)
+    P = _plans_here(C, M)
     if not P.usable:
         return None
     rule = P.rule

@@ -19,7 +19,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gmaprewrite.data.paper import Point
+from gmaprewrite.data.paper import Color, Point
 from gmaprewrite.errors import EmbeddingError, GmapRewriteError, MatchError
 from gmaprewrite.gmap.build import cube, disjoint_union, grid_quads, polygon
 from gmaprewrite.orbitrules import apply, engine, load_orules
@@ -472,3 +472,20 @@ def test_a_topological_batch_runs_match_by_match_on_its_plan(monkeypatch):
     with pytest.raises(MatchError):
         engine.apply_batch(LIB["unsew_a3_3d"], M, [hooks[0], M.alpha(hooks[0], 0)])
     assert before == M
+
+
+def test_an_embedding_added_after_an_application_is_planned_for():
+    """The compiled rule and its plans are remembered per map while its layout holds;
+    an embedding added to the map moves it, so the next application plans with it."""
+    M, ref = polygon(4), polygon(4)
+    apply(LIB["triangulate_color"], M, 0)
+    with numpy_path():
+        apply(LIB["triangulate_color"], ref, 0)
+    for G in (M, ref):
+        G.add_embedding(EMB[1])
+        for d in G.representatives("<0 1>").tolist():
+            G.set_orbit_label(d, "col", Color(0.5, 0.25, 1.0))
+    apply(LIB["triangulate_color"], M, 1)
+    with numpy_path():
+        apply(LIB["triangulate_color"], ref, 1)
+    assert ref == M and not M.validate()
