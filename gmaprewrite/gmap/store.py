@@ -534,7 +534,8 @@ class GMap:
 
     def _colviews(self) -> tuple:
         """Memoryviews of the columns for dart-by-dart writers, cached while the arrays
-        live: ``(key, alive, alive view, [(name, mask, rows or None, objects or None)])``
+        live: ``(key, alive, alive view, [(name, mask, rows or None, objects or None)],
+        alive bytes view)``
         — *key* the layout generation (:data:`~.transaction.LAYOUT`) they were read at,
         *rows* the row views of a numeric column, *objects* the array of an object
         column."""
@@ -548,12 +549,8 @@ class GMap:
                 views.append((name, memoryview(c.mask), tuple(memoryview(r) for r in c.data), None))
             else:
                 views.append((name, memoryview(c.mask), None, c.data))
-        cv = self._cv = (
-            LAYOUT[0],
-            self._alive,
-            memoryview(self._alive),
-            views,
-        )
+        alive_mv = memoryview(self._alive)
+        cv = self._cv = (LAYOUT[0], self._alive, alive_mv, views, alive_mv.cast("B"))
         return cv
 
     def alpha(self, d: int, i: int) -> int:
@@ -1928,9 +1925,7 @@ class GMap:
             # masks False, objects None, no names: _grow, add_embedding and the "fresh"
             # undo keep them so), only liveness to set
             out = list(range(a, b))
-            alive = self._colviews()[2]
-            for d in out:
-                alive[d] = True
+            self._colviews()[4][a:b] = b"\x01" * k  # one slice of the liveness bytes
         elif k:  # a few: dart by dart through memoryviews
             out = popped + list(range(a, b))
             for row in self._rows_mv():
