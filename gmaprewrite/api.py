@@ -982,10 +982,13 @@ def _orbit_rule_report(rule: Any) -> Any:
     return RuleReport(rule.name, "orbit rule", rule.dimension, tuple(names), tuple(verdicts))
 
 
-def check(rules: Any) -> Any:
+def check(rules: Any, **options: Any) -> Any:
     """The static :class:`~gmaprewrite.checks.report.Report` of a rule or of
-    ``{name: rule}``: Theorems 1, 2, 4 and Lemma 2's overlap risks for rule schemes;
-    the orbit-variable conditions of Theorem 1 and E1–E4 for orbit rules.
+    ``{name: rule}``: Theorems 1, 2, 4 and Lemma 2's overlap risks for rule schemes (and
+    DPO rules of Def 1); the orbit-variable conditions of Theorem 1 and E1–E4 for orbit
+    rules.  *options* go to :func:`gmaprewrite.checks.check_rules` for the rules that are
+    not orbit rules (``overlap=False``; ``dimension=n`` and ``embeddings=`` for a DPO
+    rule, which does not know its dimension).
 
     Examples
     --------
@@ -996,6 +999,9 @@ def check(rules: Any) -> Any:
     >>> rep = gr.check(gr.load_rules("modeller2d")["triangulate"])
     >>> rep.safe, str(rep["triangulate"]).splitlines()[1]
     (True, '  Thm 1 orbit words     pass')
+    >>> from gmaprewrite.examples import negative
+    >>> gr.check(negative.fig15a().rule, dimension=2).safe        # a DPO rule (Fig 15a)
+    False
     """
     from .checks import check_rules
     from .checks.report import Report
@@ -1018,7 +1024,7 @@ def check(rules: Any) -> Any:
         else:
             schemes[name] = r
             out.append(("s", name, r))
-    by_name = {rr.name: rr for rr in check_rules(schemes)} if schemes else {}
+    by_name = {rr.name: rr for rr in check_rules(schemes, **options)} if schemes else {}
     return Report(
         tuple(by_name[name] if kind == "s" else _orbit_rule_report(r) for kind, name, r in out)
     )

@@ -143,3 +143,10 @@ def test_unknown_names_suggest_the_closest():
     assert gr.example("example:two_faces") == gr.example("two_faces")
     with pytest.raises(gr.errors.FileFormatError, match=r"gr\.example\('two_faces'\)"):
         gr.read("example:two_faces")
+
+
+def test_check_passes_the_layer_options():
+    assert not gr.check(FIG15A, dimension=2).safe
+    rep = gr.check(gr.load_rules("paper"), overlap=False)
+    assert all(v.theorem != "Lemma 2" for r in rep for v in r.verdicts)
+    assert any(v.theorem == "Lemma 2" for r in gr.check(gr.load_rules("paper")) for v in r.verdicts)
