@@ -15,6 +15,7 @@ module                    what
 :mod:`.text`              the ``.orules`` format
 :mod:`.conditions`        the orbit-variable conditions implying Theorem 1
 :mod:`.consistency`       embedding consistency of expressions (E1–E4)
+:mod:`.preconditions`     stated pre-conditions on the matched map (``requires triangles``)
 :mod:`.unfold`            unfolding into an ordinary :class:`~gmaprewrite.schemes.RuleScheme`
 :mod:`.engine`            direct application on the fast store: numpy (batches, large orbits)
 :mod:`.plans`             one engine plan per hook-orbit shape: single applications
@@ -39,6 +40,7 @@ from .conditions import is_valid, rule_violations, topological_violations
 from .consistency import embedding_violations
 from .engine import OrbitApplication, apply, apply_batch, apply_everywhere, for_map
 from .library import load_orbit_library
+from .preconditions import Precondition, precondition_violations, require_preconditions
 from .rule import OrbitRule
 from .terms import Gather, parse_expression
 from .text import dump_orules, load_orules, load_orules_file
@@ -49,6 +51,7 @@ __all__ = [
     "Gather",
     "OrbitApplication",
     "OrbitRule",
+    "Precondition",
     "Unfolding",
     "apply",
     "apply_batch",
@@ -64,6 +67,8 @@ __all__ = [
     "load_orules_file",
     "parse_expression",
     "parse_word",
+    "precondition_violations",
+    "require_preconditions",
     "rule_violations",
     "topological_violations",
     "unfold",
