@@ -671,8 +671,10 @@ class _Gen:
                 E("return None", 3)
                 continue
             if len(dims) == 2:
+                # orbits are equal or disjoint: class ci is tested against the later ones
+                # only (an earlier class's walk already tested the pair)
                 for ci, cl in enumerate(classes[:-1]):
-                    other = [f"m{k}" for cj, c2 in enumerate(classes) if cj != ci for k in c2]
+                    other = [f"m{k}" for cj, c2 in enumerate(classes) if cj > ci for k in c2]
                     tup = f"({', '.join(other)},)"
                     E(f"if _meets2(A{dims[0]}, A{dims[1]}, m{cl[0]}, {tup}):")
                     E("return None", 3)
