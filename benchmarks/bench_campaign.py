@@ -51,7 +51,9 @@ def empty(i: int = 0) -> dict:
 def census_work(n: int = 100) -> list:
     from proofs.census import census_jobs
 
-    fams = [(1, 1, 1), (0, 2, 1), (1, 0, 1), (1, 1, 0)]
+    # jobs of real size (every R of one L through the checker and the solver: 1–3 s
+    # each), not the never-applicable ones that take milliseconds
+    fams = [(2, 0, 0), (1, 1, 1)]
     return census_jobs(2, 8, fams=fams, shortcut=False, mirror=False, reduce=False)[:n]
 
 

@@ -201,6 +201,19 @@ def _r_canonical(
             yield s
 
 
+@cache
+def r_count(k: int, b: int, stab_k: tuple[tuple[int, ...], ...], dim: int = 2) -> int:
+    """How many R :func:`_r_canonical` gives (it depends on the stabiliser only: many
+    L share one, e.g. every L without preserved nodes).
+
+    Examples
+    --------
+    >>> r_count(0, 1, ((),)), r_count(1, 0, ((0,),), 3)
+    (8, 16)
+    """
+    return sum(1 for _R in _r_canonical(k, b, stab_k, dim))
+
+
 def _swap(s: Struct) -> Struct:
     """Labels i and n − i exchanged (a symmetry of n-G-maps: αiαj is an involution iff
     α(n−j)α(n−i) is, for the reversed map; in dimension 2, 0 ↔ 2)."""
@@ -480,7 +493,7 @@ def check_family_l(
         }
 
     if shortcut and not applicable_l(k, a, L):
-        n = sum(1 for _R in _r_canonical(k, b, stab, dim))
+        n = r_count(k, b, stab, dim)
         counts.update(rules=n, accepted=0, consistent=n, unknown=0)
         counted["removed"] = n
         return result("proved", f"{n} rules, never applicable (counted)")
@@ -722,7 +735,7 @@ def differences(
 
 def family_size(k: int, a: int, b: int, dim: int = 2) -> int:
     """How many rules (isomorphism classes) family ``(k, a, b)`` has."""
-    return sum(sum(1 for _R in _r_canonical(k, b, st, dim)) for _L, st in l_orbits(k, a, dim))
+    return sum(r_count(k, b, st, dim) for _L, st in l_orbits(k, a, dim))
 
 
 def store_name(dim: int) -> str:
@@ -879,7 +892,7 @@ def page(
 
 
 def splice(text: str, section: str, dim: int) -> str:
-    """*text* (the census page) with its dimension-*dim* section replaced by *section*
+    r"""*text* (the census page) with its dimension-*dim* section replaced by *section*
     (or *section* appended).
 
     Examples
