@@ -500,6 +500,16 @@ def _r_center(p: Any, q: Any) -> Any:
     return tuple([a + (b - a) / 2 for a, b in zip(p, q)])
 
 
+def _r_midpoint(p: Any, q: Any) -> Any:
+    # (p + q)/2 per coordinate: the kernel of the modeller's exactly commutative center
+    # (gmaprewrite.orbitrules.algebra.center), kept here beside the paper's kernels
+    if len(p) == 3:
+        a0, a1, a2 = p
+        b0, b1, b2 = q
+        return ((a0 + b0) / 2, (a1 + b1) / 2, (a2 + b2) / 2)
+    return tuple([(a + b) / 2 for a, b in zip(p, q)])
+
+
 def _r_bary(ms: Any) -> Any:
     n = len(ms)
     if not n:
@@ -542,6 +552,26 @@ def _r_sum(vs: Any) -> Any:
     for v in vs[1:]:
         total = tuple([x + y for x, y in zip(total, v)])
     return total
+
+
+#: The stock rows kernels by name: the names under which the engine's vectorised and
+#: generated paths keep their numpy and inline versions of these very operations
+#: (:meth:`gmaprewrite.engine.terms.TermCompiler.kernel`).
+STOCK_KERNELS: dict[str, Any] = {
+    "+": _r_plus,
+    "-": _r_minus,
+    "*": _r_times,
+    "/": _r_divide,
+    "vec": _r_vec,
+    "center": _r_center,
+    "midpoint": _r_midpoint,
+    "bary": _r_bary,
+    "mix": _r_mix,
+    "sprF": _r_sprF,
+    "norm": _r_norm,
+    "dot": _r_dot,
+    "sum": _r_sum,
+}
 
 
 # -- the paper's functions -------------------------------------------------------------

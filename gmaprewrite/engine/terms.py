@@ -58,7 +58,7 @@ from typing import Any
 import numpy as np
 
 from ..data.multiset import Multiset
-from ..data.paper import PAPER_ALGEBRA, Color, Point, Vector
+from ..data.paper import STOCK_KERNELS, Color, Point, Vector
 from ..data.terms import App, Const, Term, TermVisitor, Var
 from ..errors import DataError, EmbeddingError, EvaluationError, GmapRewriteError, Violation
 from ..gmap.classes import class_values
@@ -251,6 +251,9 @@ def _v_bary_fixed(vals: list[np.ndarray]):
     return total / c
 
 
+#: The stock rows kernels' names (their numpy versions in _VEC, inline ones in fast.py).
+_KERNEL_NAMES = {k: name for name, k in STOCK_KERNELS.items()}
+
 _VEC = {
     "+": _v_add,
     "-": _v_sub,
@@ -367,27 +370,12 @@ class TermCompiler:
         return self.kernel(t) == t.name
 
     def kernel(self, t: App) -> str | None:
-        """The name of the float kernel the vectorised path and the generated appliers
-        use for *t*'s function in this algebra: its own name when the implementation is
-        the paper's, the name an implementation declares in its ``raw_kernel``
-        attribute (the modeller's exactly commutative ``center``: ``"midpoint"``,
-        (p + q)/2 per coordinate — its rows kernel's operations), else ``None``."""
-        try:
-            arg_sorts = tuple(self.sort(a) for a in t.args)
-            sig = self.algebra.signature
-            sym = sig.lookup(t.name, arg_sorts)
-            mine = self.algebra.implementation(sym)
-        except GmapRewriteError:
-            return None
-        declared = getattr(mine, "raw_kernel", None)
-        if declared in _VEC:
-            return declared
-        try:
-            psym = PAPER_ALGEBRA.signature.lookup(t.name, arg_sorts)
-            theirs = PAPER_ALGEBRA.implementation(psym)
-        except GmapRewriteError:
-            return None
-        return t.name if mine is theirs else None
+        """The name of the float kernel the vectorised path (``_VEC``) and the generated
+        appliers (:mod:`.fast`) use for *t*'s function in this algebra: the name of its
+        rows kernel among :data:`~gmaprewrite.data.paper.STOCK_KERNELS` (the paper's
+        ``"center"`` is p + (q − p)/2, the modeller's exactly commutative ``center`` has
+        the kernel ``"midpoint"``, (p + q)/2), else ``None`` (a user's implementation)."""
+        return _KERNEL_NAMES.get(self.rows_kernel(t))
 
     def rows_kernel(self, t: App) -> Callable[..., Any] | None:
         """The rows kernel of the profile of *t* in the scheme's algebra, or ``None``."""

@@ -36,7 +36,7 @@ from typing import Any
 
 from ..data.algebra import Algebra, with_rows_kernel
 from ..data.multiset import Multiset
-from ..data.paper import Point, bary, paper_algebra
+from ..data.paper import STOCK_KERNELS, Point, bary, paper_algebra
 from ..errors import DataError
 
 __all__ = [
@@ -76,16 +76,7 @@ def cc_vertex(S: Point, faces: Multiset, mids: Multiset) -> Point:
     return S + ((Q - S) + (R - S) * 2) / k
 
 
-def _r_center(p: Any, q: Any) -> Any:
-    # center's float specialisation (gmaprewrite.data.algebra.with_rows_kernel)
-    if len(p) == 3:
-        a0, a1, a2 = p
-        b0, b1, b2 = q
-        return ((a0 + b0) / 2, (a1 + b1) / 2, (a2 + b2) / 2)
-    return tuple([(a + b) / 2 for a, b in zip(p, q)])
-
-
-@with_rows_kernel(_r_center)
+@with_rows_kernel(STOCK_KERNELS["midpoint"])  # (p + q)/2 on floats: the same operations
 def center(p: Point, q: Point) -> Point:
     """The midpoint (p + q)/2, computed coordinate-wise so that it is *exactly*
     commutative in floating point too (the paper's ``p + vec(p, q)/2`` is the same
@@ -102,12 +93,6 @@ def center(p: Point, q: Point) -> Point:
             t / 2 if isinstance(t, float) else Fraction(t, 2) if isinstance(t, int) else t / 2
         )
     return Point(*(int(x) if isinstance(x, Fraction) and x.denominator == 1 else x for x in out))
-
-
-center.raw_kernel = "midpoint"  # type: ignore[attr-defined]
-"""The name of the engine's kernel computing ``center`` on floats (its rows kernel's
-operations, inlined by the generated appliers: :meth:`TermCompiler.kernel
-<gmaprewrite.engine.terms.TermCompiler.kernel>`)."""
 
 
 def loop_beta(k: int) -> Fraction:
