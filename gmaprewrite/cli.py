@@ -431,7 +431,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
         raise CommandError(f"--out {args.out}: give a folder for the Lemma 2 witness maps")
     # the Lemma 2 warnings' witness maps (.gmap and a picture), as verify writes them
     witnesses = {
-        rr.name: lemma2_witnesses(rr.name, rr.overlap, out)
+        rr.name: lemma2_witnesses(rr.name, rr.overlap, out, pictures=args.pictures)
         for rr in report
         if getattr(rr, "overlap", ())
     }
@@ -906,13 +906,13 @@ def _verify_scheme(args: argparse.Namespace, scheme: Any) -> tuple[int, float, d
     rec = verdict_record(scheme.name, result)
     if isinstance(result, Counterexample):
         code = EXIT_VIOLATION
-        files = save_counterexample(result, out, scheme.name)
+        files = save_counterexample(result, out, scheme.name, pictures=args.pictures)
         rec["files"] = [str(f) for f in files]
         for f in files:
             print(f"  written {f}")
     elif isinstance(result, Unknown):
         code = EXIT_VIOLATION  # inconclusive is never a pass
-    rec["lemma2"] = _overlap_warnings(scheme, out)
+    rec["lemma2"] = _overlap_warnings(scheme, out, pictures=args.pictures)
     rec["exit"] = code
     return code, float(getattr(result, "seconds", 0.0)), rec
 
@@ -987,7 +987,7 @@ def verdict_record(name: str, result: Any) -> dict[str, Any]:
     return rec
 
 
-def _overlap_warnings(scheme: Any, out: Path) -> list[dict[str, Any]]:
+def _overlap_warnings(scheme: Any, out: Path, *, pictures: bool = True) -> list[dict[str, Any]]:
     """The Lemma 2 warnings of ``verify``, one line per embedding whose L-orbits can
     overlap.  A harmful overlap (different terms meet in one orbit: ``apply`` refuses
     such matches) is a warning, and its witness map is written like a counterexample
@@ -996,7 +996,7 @@ def _overlap_warnings(scheme: Any, out: Path) -> list[dict[str, Any]]:
     embedding (``verify --json``)."""
     from .checks.overlap import overlap_risks
 
-    records = lemma2_witnesses(scheme.name, overlap_risks(scheme), out)
+    records = lemma2_witnesses(scheme.name, overlap_risks(scheme), out, pictures=pictures)
     for rec in records:
         name, pairs, bad = rec["embedding"], rec["pairs"], rec["harmful"]
         if not bad:
@@ -1015,13 +1015,14 @@ def _overlap_warnings(scheme: Any, out: Path) -> list[dict[str, Any]]:
 
 
 def lemma2_witnesses(
-    rule_name: str, risks: Sequence[Any], out: Path | None
+    rule_name: str, risks: Sequence[Any], out: Path | None, *, pictures: bool = True
 ) -> list[dict[str, Any]]:
     """Per embedding of *risks* (:class:`~gmaprewrite.checks.overlap.OverlapRisk`): how
     many pairs of L-orbits can overlap, how many harmfully, one harmful example, and —
     when *out* is a folder — the files of the first harmful witness map written there
     (``RULE-overlap-EMB-V-W.gmap`` and ``.png``, :func:`save_witness`).  Shared by
-    ``verify`` and ``check --out``."""
+    ``verify`` and ``check --out``; ``pictures=False`` (``--no-pictures``) writes the
+    ``.gmap`` only."""
     by_emb: dict[str, list[Any]] = {}
     for r in risks:
         by_emb.setdefault(r.embedding.name, []).append(r)
@@ -1038,22 +1039,26 @@ def lemma2_witnesses(
         W = next((r for r in bad if r.witness is not None), None)
         if W is not None and out is not None:
             tag = "-".join(str(x) for x in (name, *W.nodes))
-            files = save_witness(W.witness, out, f"{rule_name}-overlap-{tag}")
+            files = save_witness(W.witness, out, f"{rule_name}-overlap-{tag}", pictures=pictures)
             rec["files"] = [str(f) for f in files]
         records.append(rec)
     return records
 
 
-def save_witness(W: Any, out: Path, name: str) -> list[Path]:
+def save_witness(W: Any, out: Path, name: str, *, pictures: bool = True) -> list[Path]:
     """Write an overlap witness (a :class:`~gmaprewrite.gmap.GMapGraph`) into *out* as
-    ``NAME.gmap`` and ``NAME.png``, as counterexamples are written."""
-    from . import draw
+    ``NAME.gmap`` and (unless ``pictures=False``) ``NAME.png``, as counterexamples are
+    written."""
     from .gmap import io as gio
     from .gmap.store import GMap
 
     out.mkdir(parents=True, exist_ok=True)
     p = out / f"{name}.gmap"
     gio.write(GMap.from_graph(W.graph, W.dimension, W.embeddings), p)
+    if not pictures:
+        return [p]
+    from . import draw  # matplotlib: only when a picture is written
+
     pic = out / f"{name}.png"
     draw.save(W.graph, pic, title=f"{name}: overlap witness")
     return [p, pic]
@@ -1107,11 +1112,12 @@ def _verify_orbit_rule(args: argparse.Namespace, rule: Any) -> tuple[int, float,
         G = cex.G
         flat = SimpleNamespace(G=G.graph, embeddings=G.embeddings, dimension=G.dimension)
         flat.H = cex.H.graph if hasattr(cex.H, "graph") else cex.H
-        files = save_counterexample(flat, out, rule.name)
+        files = save_counterexample(flat, out, rule.name, pictures=args.pictures)
         hooks = out / f"{rule.name}-counterexample-hooks.txt"
         hooks.write_text("".join(f"{h} {d!r}\n" for h, d in cex.hooks.items()), encoding="utf-8")
         files.append(hooks)
-        files.append(cex.draw(out / f"{rule.name}-counterexample-derivation.png"))
+        if args.pictures:
+            files.append(cex.draw(out / f"{rule.name}-counterexample-derivation.png"))
         rec["files"] = [str(f) for f in files]
         for f in files:
             print(f"  written {f}")
@@ -1144,16 +1150,18 @@ def _verify_orbit_consistency(args: argparse.Namespace, rule: Any, k: int, out: 
     for r in rep.results:
         if getattr(r.verdict, "kind", "") == "counterexample":
             print("  " + str(r.verdict).replace("\n", "\n  "))
-            for f in save_counterexample(r.verdict, out, f"{rule.name}-embedding-{r.size}"):
+            name = f"{rule.name}-embedding-{r.size}"
+            for f in save_counterexample(r.verdict, out, name, pictures=args.pictures):
                 print(f"  written {f}")
             break
     return code
 
 
-def save_counterexample(result: Any, out: Path, name: str) -> list[Path]:
+def save_counterexample(result: Any, out: Path, name: str, *, pictures: bool = True) -> list[Path]:
     """Write a :class:`~gmaprewrite.smt.Counterexample` into *out*: its map G as a
-    ``.gmap`` file, with its embeddings, and pictures of G and of the replayed result H
-    (when the replay produced one).
+    ``.gmap`` file, with its embeddings, and (unless ``pictures=False``:
+    ``--no-pictures``) pictures of G and of the replayed result H (when the replay
+    produced one).
 
     Values of the solver's uninterpreted sorts are written as
     ``Sym(sort='color', index=0)`` (read back by gmaprewrite once
@@ -1162,7 +1170,6 @@ def save_counterexample(result: Any, out: Path, name: str) -> list[Path]:
     with a value that has no text form is left out of the file, and a line on stderr
     says which one and why.
     """
-    from . import draw
     from .category.labels import Labels
     from .errors import DataError, EmbeddingError
     from .gmap import io as gio
@@ -1201,6 +1208,10 @@ def save_counterexample(result: Any, out: Path, name: str) -> list[Path]:
             file=sys.stderr,
         )
     files.append(p)
+    if not pictures:
+        return files
+    from . import draw  # matplotlib: only when a picture is written
+
     for tag, graph in (("G", result.G), ("H", result.H)):
         if graph is None:
             continue
@@ -1208,6 +1219,18 @@ def save_counterexample(result: Any, out: Path, name: str) -> list[Path]:
         draw.save(graph, pic, title=f"{name}: counterexample {tag}")
         files.append(pic)
     return files
+
+
+def _pictures_flag(p: argparse.ArgumentParser, what: str) -> None:
+    """``--no-pictures``: write the ``.gmap`` files of *what* without their ``.png``
+    (drawing loads matplotlib and costs about a second per run; a campaign hunting
+    counterexamples in bulk does not need it)."""
+    p.add_argument(
+        "--no-pictures",
+        dest="pictures",
+        action="store_false",
+        help=f"write the .gmap files of {what} without their .png pictures (faster)",
+    )
 
 
 def _picture_options(p: argparse.ArgumentParser) -> None:
@@ -1547,6 +1570,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="write the witness map of each harmful Lemma 2 overlap there (.gmap and a "
         ".png, as verify writes them)",
     )
+    _pictures_flag(check, "Lemma 2 witnesses")
     check.add_argument(
         "--rule",
         action="append",
@@ -1660,6 +1684,7 @@ def build_parser() -> argparse.ArgumentParser:
         "(default 4); --max-darts bounds the maps Z3 searches around each unfolding",
     )
     verify.add_argument("--out", default="verify-out", help="folder for counterexamples")
+    _pictures_flag(verify, "counterexamples and Lemma 2 witnesses")
     verify.add_argument(
         "--json",
         action="store_true",

@@ -20,3 +20,32 @@ def test_verifying_a_rule_loads_no_heavy_module(tmp_path) -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp_path
     )
     assert out.stdout.strip() == "0 []", out.stdout + out.stderr
+
+
+def _verify(args: list[str], cwd) -> int:
+    """Run ``gmaprewrite verify ARGS`` in a fresh interpreter: its exit code."""
+    code = (
+        "import contextlib, io\n"
+        "from gmaprewrite.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    code = main({['verify', *args]!r})\n"
+        "print(code)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=cwd
+    )
+    return int(out.stdout.strip())
+
+
+def test_a_counterexample_without_pictures_writes_the_same_map_and_no_picture(tmp_path) -> None:
+    args = ["paper.rules", "remove_edge_inconsistent", "--max-darts", "12"]
+    assert _verify([*args, "--out", "bare", "--no-pictures"], tmp_path) == 1
+    bare = sorted(p.name for p in (tmp_path / "bare").iterdir())
+    assert bare == ["remove_edge_inconsistent-counterexample.gmap"]
+    # with pictures (the default) the same run also draws G and H
+    assert _verify([*args, "--out", "drawn"], tmp_path) == 1
+    drawn = sorted(p.name for p in (tmp_path / "drawn").iterdir())
+    assert [n for n in drawn if not n.endswith(".png")] == bare
+    assert len(drawn) > len(bare)
+    # the map is the same file either way
+    assert (tmp_path / "bare" / bare[0]).read_bytes() == (tmp_path / "drawn" / bare[0]).read_bytes()
