@@ -57,7 +57,7 @@ def with_rows_kernel(
     the implementation's result bit for bit whenever the arguments' coordinates are
     floats; where the implementation raises, the kernel raises (an ``ArithmeticError``,
     ``ValueError`` or :class:`~gmaprewrite.errors.GmapRewriteError`).  The fast paths
-    (the engine's compiled terms, the orbit rules' local path) use the kernel of
+    (the engine's compiled terms, which also run the orbit rules' shape plans) use the kernel of
     :meth:`Algebra.rows_kernel`; the definition stays the implementation, the kernel
     sits beside it and is property-tested equal to it (``tests/data/test_kernels.py``).
 

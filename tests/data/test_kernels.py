@@ -1,7 +1,7 @@
 """Rows kernels (``data.algebra.with_rows_kernel``) equal their implementations.
 
 A kernel is the float specialisation of one implementation, defined beside it; the fast
-paths (the engine's compiled terms, the orbit rules' local path) call the kernel.  Here,
+paths (the engine's compiled terms, orbit rules' shape plans included) call the kernel.  Here,
 for every profile of the paper's and of the modeller's algebra whose implementation
 has a kernel: on float arguments the kernel gives the rows of the implementation's
 result bit for bit, or both raise.
