@@ -167,14 +167,14 @@ LOCAL_OPS = {
 def local_costs(
     sizes: list[int], k: int = 2000, repeat: int = 3, history: int = 0
 ) -> dict[str, dict[int, float]]:
-    """µs per application, ``{op: {darts: µs}}``."""
+    """µs per application, ``{op: {darts: µs}}``.  The R rounds are the outer loop (every
+    size and rule once per round, best kept), so that a burst of load on a shared
+    machine spoils one round of a measurement, not all of its R."""
     out: dict[str, dict[int, float]] = {op: {} for op in LOCAL_OPS}
-    for n in sizes:
-        for op in LOCAL_OPS:
-            rule = LIB[op]
-            best = math.inf
-            N0 = 0
-            for rep in range(repeat):
+    for rep in range(repeat):
+        for n in sizes:
+            for op in LOCAL_OPS:
+                rule = LIB[op]
                 M, w = paper_grid(n)
                 N0 = len(M)
                 M.reserve(len(M) + 16 * k)
@@ -183,8 +183,8 @@ def local_costs(
                 kk = min(k, w * w // 4) if op in ("remove_edge", "triangulate_4") else k
                 hooks, P = local_hooks(op, M, w, kk, rng)
                 eng.apply(rule, hooks[0], P)  # compile and bind outside the timing
-                best = min(best, chunked(partial(eng.apply, rule, params=P), hooks[1:]))
-            out[op][N0] = best * 1e6
+                t = chunked(partial(eng.apply, rule, params=P), hooks[1:]) * 1e6
+                out[op][N0] = min(out[op].get(N0, math.inf), t)
     return out
 
 
@@ -241,16 +241,12 @@ def whole_map(sizes: list[int], repeat: int = 3) -> dict[str, dict[int, tuple[fl
         "remove marked edges": remove_marked,
     }
     out: dict[str, dict[int, tuple[float, bool]]] = {k: {} for k in ops}
-    for n in sizes:
-        for name, fn in ops.items():
-            best = math.inf
-            vec = False
-            N = 0
-            for _ in range(repeat):
+    for _ in range(repeat):  # rounds outermost, as in local_costs
+        for n in sizes:
+            for name, fn in ops.items():
                 N, dt, r = fn(n)
-                best = min(best, dt)
-                vec = r.vectorised
-            out[name][N] = (N / best, vec)
+                rate = out[name].get(N, (0.0, False))[0]
+                out[name][N] = (max(rate, N / dt), r.vectorised)
     return out
 
 
