@@ -35,7 +35,8 @@ best of ``--repeat`` runs, with the verdict and the load average before and afte
 then one ``verify FILE`` per library file (one process, the axioms shared), with its
 total.  Target: ≤ 2 s per rule on an idle machine, counterexamples ≤ 1 s of checking.
 
-    python benchmarks/bench_smt.py --cli                  # every library rule, best of 3
+    python benchmarks/bench_smt.py --cli                  # every library rule, best of 3 (and
+    #                                                     each counterexample again with --no-pictures)
     python benchmarks/bench_smt.py --cli --cli-rules red_face flip_flap --repeat 5
 """
 
@@ -138,6 +139,7 @@ def cli_section(names: list[str] | None, repeat: int, N: int = 32) -> None:
     )
     print("rule".ljust(28) + "  verdict          best    worst  cpu best  checking")
     worst_best = 0.0
+    cex: list[str] = []
     for nm in names or list(where):
         f = where[nm]
         runs = [_verify_cli([f, nm, "--max-darts", str(N)]) for _ in range(repeat)]
@@ -145,6 +147,8 @@ def cli_section(names: list[str] | None, repeat: int, N: int = 32) -> None:
         cpu = min(c for _t, c, _ in runs)
         word, checking = _verdict(runs[0][2], nm)
         worst_best = max(worst_best, best)
+        if word == "Counterexample":
+            cex.append(nm)
         print(
             f"{nm.ljust(28)}  {word:14s}  {best:6.2f}  {max(t for t, _c, _ in runs):6.2f}  "
             f"{cpu:8.2f}  {checking:>8s}",
@@ -152,6 +156,24 @@ def cli_section(names: list[str] | None, repeat: int, N: int = 32) -> None:
         )
     print(f"slowest rule (best of {repeat}): {worst_best:.2f} s")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    if cex:
+        print()
+        print(
+            f"counterexamples, verify FILE RULE --max-darts {N} --no-pictures (the .gmap only: "
+            f"no matplotlib), best of {repeat}; target <= 1 s wall"
+        )
+        print("rule".ljust(28) + "  verdict          best  cpu best  verdict")
+        for nm in cex:
+            runs = [
+                _verify_cli([where[nm], nm, "--max-darts", str(N), "--no-pictures"])
+                for _ in range(repeat)
+            ]
+            best = min(t for t, _c, _ in runs)
+            cpu = min(c for _t, c, _ in runs)
+            word, _checking = _verdict(runs[0][2], nm)
+            ok = "met" if best <= 1.0 else "MISSED"
+            print(f"{nm.ljust(28)}  {word:14s}  {best:6.2f}  {cpu:8.2f}  {ok}", flush=True)
+        print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     print()
     print(f"gmaprewrite verify FILE --max-darts {N} (one process per file, axioms shared)")
     for f, rules in files.items():
