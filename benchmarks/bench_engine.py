@@ -241,12 +241,20 @@ def whole_map(sizes: list[int], repeat: int = 3) -> dict[str, dict[int, tuple[fl
         "remove marked edges": remove_marked,
     }
     out: dict[str, dict[int, tuple[float, bool]]] = {k: {} for k in ops}
-    for _ in range(repeat):  # rounds outermost, as in local_costs
-        for n in sizes:
-            for name, fn in ops.items():
+    for n in sizes:
+        for name, fn in ops.items():
+            # R runs in a row, best kept: after the first, the allocator reuses the
+            # memory of the previous run's map (a first run also pays the operating
+            # system's first touch of fresh pages, which dominates at 10⁶ darts on a
+            # fresh machine: up to half of the time, as system time)
+            best = math.inf
+            vec = False
+            N = 0
+            for _ in range(repeat):
                 N, dt, r = fn(n)
-                rate = out[name].get(N, (0.0, False))[0]
-                out[name][N] = (max(rate, N / dt), r.vectorised)
+                best = min(best, dt)
+                vec = r.vectorised
+            out[name][N] = (N / best, vec)
     return out
 
 

@@ -561,10 +561,13 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
         new = got.reshape(kg, plan.n_added)
         res.created = got.size
         A = M.lowlevel().alpha
-    full = Dg if new is None else np.concatenate([Dg, new], axis=1)
-    # one contiguous index row per node: numpy scatters and gathers along a contiguous
-    # index are ~4x faster than along a column of *full*
-    FT = np.ascontiguousarray(full.T)
+    # one contiguous index row per node (numpy scatters and gathers along a contiguous
+    # index are ~4x faster than along a strided column); full = its (match, node) view
+    FT = np.empty((nl + (0 if new is None else new.shape[1]), kg), dtype=np.int64)
+    FT[:nl] = Dg.T
+    if new is not None:
+        FT[nl:] = new.T
+    full = FT.T
     for i, r, t in plan.relinks:
         arr = FT[r]
         Ai = A[i]
