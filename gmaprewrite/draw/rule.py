@@ -20,6 +20,7 @@ from collections.abc import Hashable, Mapping
 from typing import Any
 
 from ..category.graph import Graph
+from ..limits import clip
 from ._common import (
     DrawError,
     finish_axes,
@@ -31,6 +32,10 @@ from ._common import (
 )
 from .geometry import layout_nodes
 from .graph import graph_axes
+
+#: the characters of a rule's name and doc shown above its picture (the rest is cut and
+#: its length said: a long doc is read in the rule file, not in the picture)
+TITLE_CHARS = 400
 
 __all__ = ["draw_rule", "rule_layout", "rule_sides"]
 
@@ -121,7 +126,8 @@ def draw_rule(
     if title is None:
         name = getattr(rule, "name", None) or ""
         doc = getattr(rule, "doc", "") or ""
-        title = name + (f" — {doc}" if doc else "")
+        # a 90 000-character doc took 15 s to lay out: the title says how long it was
+        title = clip(name + (f" — {doc}" if doc else ""), TITLE_CHARS)
     title_text = _wrap(title, int(3 * size * 14)) if title else ""
     title_lines = len(title_text.splitlines())
     top_in = 0.45 + 0.2 * title_lines

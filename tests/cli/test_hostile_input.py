@@ -481,3 +481,20 @@ def test_devices_symlinks_and_folders_as_input_paths(tmp_path, capsys):
         err = capsys.readouterr().err
         assert words in err and "internal error" not in err, (argv, err)
         assert time.process_time() - t0 < SECONDS, argv
+
+
+def test_draw_a_rule_with_a_huge_doc_or_name_quickly(tmp_path, capsys):
+    """Found from a slow case of the seed-8 campaign (a doc grown by deep_nesting, 2.4 s):
+    a 90 000-character doc without spaces took 15 s of CPU to lay out in the picture's
+    title; the title is cut at ``draw.rule.TITLE_CHARS`` and says the length."""
+    from gmaprewrite.cli import main
+
+    main(["draw", "example:two_faces", "-o", str(tmp_path / "warm.svg")])  # imports
+    body = "\n  dimension 2\n  L:\n    a\n  R:\n    a\nend\n"
+    _write(tmp_path, "doc.rules", 'rule r\n  doc "' + "x" * 90_000 + '"' + body)
+    _write(tmp_path, "name.rules", "rule r" + "x" * 90_000 + body)
+    for name in ("doc", "name"):
+        t0 = time.process_time()
+        assert main(["draw", str(tmp_path / f"{name}.rules"), "-o", str(tmp_path / "d.svg")]) == 0
+        assert time.process_time() - t0 < SECONDS, name
+    assert "internal error" not in capsys.readouterr().err
