@@ -146,10 +146,21 @@ SYMBOLIC_COLOURS: tuple[tuple[float, float, float], ...] = (
 )
 
 
+#: the characters of a node (dart) name shown in a picture; a longer name is cut, saying
+#: its length (a file may name its darts with 45 000 characters: 9 s of text layout)
+NODE_CHARS = 60
+
+
 def fmt_node(v: Any) -> str:
-    """A node id as text (strings bare)."""
+    """A node id as text (strings bare; cut after :data:`NODE_CHARS` characters).
+
+    Examples
+    --------
+    >>> fmt_node("a"), fmt_node(("a", 2)), fmt_node("x" * 100)[-25:]
+    ('a', '(a, 2)', 'xxxxxxx… (100 characters)')
+    """
     if isinstance(v, str):
-        return v
+        return v if len(v) <= NODE_CHARS else clip(v, NODE_CHARS - 20)
     if isinstance(v, tuple):
         return "(" + ", ".join(fmt_node(x) for x in v) + ")"
     return repr(v) if not isinstance(v, int) else str(v)

@@ -428,7 +428,10 @@ def test_non_utf8_file_names_and_ascii_terminals(tmp_path):
         (["info", "--max-memory", "²", "example:two_faces"], "'²' is not a natural number"),
         (["check", "--max-file-size", "-1", "paper.rules"], "'-1' is not a natural number"),
         (["verify", "paper.rules", "red_face", "--max-darts", "4", "--timeout", "inf"], "at most"),
-        (["verify", "paper.rules", "red_face", "--max-darts", "4", "--timeout", "1e308"], "at most"),
+        (
+            ["verify", "paper.rules", "red_face", "--max-darts", "4", "--timeout", "1e308"],
+            "at most",
+        ),
     ],
 )
 def test_odd_limits_on_the_command_line_are_usage_errors(argv, words, capsys):
@@ -483,18 +486,27 @@ def test_devices_symlinks_and_folders_as_input_paths(tmp_path, capsys):
         assert time.process_time() - t0 < SECONDS, argv
 
 
-def test_draw_a_rule_with_a_huge_doc_or_name_quickly(tmp_path, capsys):
+def test_draw_huge_docs_rule_names_and_dart_names_quickly(tmp_path, capsys, monkeypatch):
     """Found from a slow case of the seed-8 campaign (a doc grown by deep_nesting, 2.4 s):
     a 90 000-character doc without spaces took 15 s of CPU to lay out in the picture's
-    title; the title is cut at ``draw.rule.TITLE_CHARS`` and says the length."""
+    title; the title is cut at ``draw.rule.TITLE_CHARS`` and says the length; dart names
+    at ``draw._common.NODE_CHARS``."""
+    monkeypatch.chdir(tmp_path)
     from gmaprewrite.cli import main
 
     main(["draw", "example:two_faces", "-o", str(tmp_path / "warm.svg")])  # imports
     body = "\n  dimension 2\n  L:\n    a\n  R:\n    a\nend\n"
     _write(tmp_path, "doc.rules", 'rule r\n  doc "' + "x" * 90_000 + '"' + body)
     _write(tmp_path, "name.rules", "rule r" + "x" * 90_000 + body)
-    for name in ("doc", "name"):
+    long = "x" * 45_000  # dart names: 8.8 s (map style), 12 s (graph style)
+    _write(
+        tmp_path, "darts.gmap", f"gmap 0\ndarts 2 named\na{long} a{long}\nb{long} b{long}\nend\n"
+    )
+    for name, style in (("doc.rules", []), ("name.rules", []), ("darts.gmap", [])):
         t0 = time.process_time()
-        assert main(["draw", str(tmp_path / f"{name}.rules"), "-o", str(tmp_path / "d.svg")]) == 0
+        assert main(["draw", str(tmp_path / name), *style, "-o", str(tmp_path / "d.svg")]) == 0
         assert time.process_time() - t0 < SECONDS, name
+    t0 = time.process_time()
+    assert main(["draw", str(tmp_path / "darts.gmap"), "--style", "graph", "-o", "g.svg"]) == 0
+    assert time.process_time() - t0 < SECONDS
     assert "internal error" not in capsys.readouterr().err
