@@ -405,9 +405,17 @@ class _Gen:
         if not classes or _width(self.embs_sort(c.embedding)) != w:
             raise _NoInline
         e = self.emb(c.embedding)
+        names = {k: nm for nm, k in self.plan.index.items()}
         pts = []
         for cls in classes:
             q = self.tmp("q")
+            # the class's first dart read already (``u.π`` inlined above: labelled, or
+            # the applier declined there): its values, no second read
+            hit = self.cache.get(LabelOf(NodeVar(names[cls[0]]), c.embedding))
+            if hit is not None and hit[0] == w:
+                self.emit(f"{q} = ({', '.join(hit[1])},)", ind)
+                pts.append(q)
+                continue
             for z, k in enumerate(cls):
                 self.emit(f"{'el' if z else ''}if mk{e}[m{k}]:", ind)
                 comps = ", ".join(f"rw{e}_{cc}[m{k}]" for cc in range(w))
