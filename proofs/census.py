@@ -1023,6 +1023,28 @@ def stored_rows(path: str, jobs: Sequence[Any]) -> list[Any]:
             return [r for r in st.rows() if r.key in keys]
 
 
+def compact_copy(src: str, dest: str) -> None:
+    """A copy of the store *src* at *dest* made small for committing: the rows and
+    their verdicts, counts and payloads unchanged (a run resumes from it as from
+    *src*), times rounded (``finished`` to the second, ``seconds`` to the
+    millisecond), and the job starts dropped for the jobs that finished at their
+    first start (their row names the worker); then ``VACUUM``."""
+    import sqlite3
+
+    s = sqlite3.connect(f"file:{src}?mode=ro", uri=True)
+    d = sqlite3.connect(dest)
+    try:
+        s.backup(d)
+        d.execute("PRAGMA journal_mode=DELETE")
+        d.execute("UPDATE rows SET finished = round(finished), seconds = round(seconds, 3)")
+        d.execute("DELETE FROM attempts WHERE key IN (SELECT key FROM rows WHERE attempt = 1)")
+        d.commit()
+        d.execute("VACUUM")
+    finally:
+        s.close()
+        d.close()
+
+
 def differing_rules(acc: dict) -> set[str]:
     """Every rule of a family's merged rows that the conditions reject although it is
     consistent, the counted groups of :func:`check_family_l` expanded (every R breaking
@@ -1107,8 +1129,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         help="compare the finished families with a store of the unreduced census (counts and "
         "differing rules) and keep the verdict beside the store for the page",
     )
+    ap.add_argument(
+        "--compact-into",
+        default=None,
+        metavar="PATH",
+        help="write a small copy of --store here (compact_copy: for committing) and stop",
+    )
     add_runner_arguments(ap)
     args = ap.parse_args(argv)
+    if args.compact_into:
+        if not args.store:
+            ap.error("--compact-into copies a --store")
+        compact_copy(args.store, args.compact_into)
+        return 0
     fams = _parse_families(args.families) if args.families else None
     jobs = census_jobs(
         args.max_nodes, args.max_darts, fams=fams, timeout=args.timeout, dim=args.dim

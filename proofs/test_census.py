@@ -166,3 +166,21 @@ def test_the_page_keeps_a_dimension_3_section_and_the_cross_check(tmp_path, caps
     assert c.main([*args, "--store", str(new), "--report-only", "--table", str(md)]) == 0
     again = md.read_text()
     assert again.count("## Dimension 3") == 1 and again == text  # the section kept
+
+
+def test_a_compact_copy_keeps_every_row_and_resumes(tmp_path):
+    from gmaprewrite.smt.store import ResultStore
+
+    db, small = tmp_path / "c.sqlite", tmp_path / "small.sqlite"
+    jobs = c.census_jobs(1, 4)
+    rows = run_campaign(jobs, scheduler="serial", store=db)
+    c.compact_copy(str(db), str(small))
+    with ResultStore(db) as a, ResultStore(small) as b:
+        ra, rb = {r.key: r for r in a.rows()}, {r.key: r for r in b.rows()}
+        assert ra.keys() == rb.keys() and len(rb) == len(jobs)
+        assert all((ra[k].verdict, ra[k].payload) == (rb[k].verdict, rb[k].payload) for k in ra)
+        assert b.attempts() == []  # every job finished at its first start
+    again = run_campaign(jobs, scheduler="serial", store=small)  # nothing left to run
+    assert [r.outcome() for r in again] == [r.outcome() for r in rows]
+    with ResultStore(small) as b:
+        assert b.runs()[-1][3] == len(jobs)
