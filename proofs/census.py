@@ -840,6 +840,7 @@ def page(
             "",
         ]
     lines += [
+        "",
         summarise({f: per_family[f] for f in done}, expected_jobs),
         "",
     ]
@@ -886,7 +887,8 @@ def page(
     full = (
         "Every rule where Theorem 1's conditions and the solver differ, by code (the format:\n"
         "docs/census.md; `python -c \"from proofs.census import describe; print(describe('CODE'))\"`\n"
-        "reads one).\n\n" + differences(per_family, described=False)
+        "reads one).\n\n"
+        + differences(per_family, described=False, listed=None if dim == 2 else 1500)
     )
     return "\n".join(lines) + "\n", full + "\n"
 
@@ -1025,10 +1027,11 @@ def stored_rows(path: str, jobs: Sequence[Any]) -> list[Any]:
 
 def compact_copy(src: str, dest: str) -> None:
     """A copy of the store *src* at *dest* made small for committing: the rows and
-    their verdicts, counts and payloads unchanged (a run resumes from it as from
-    *src*), times rounded (``finished`` to the second, ``seconds`` to the
-    millisecond), and the job starts dropped for the jobs that finished at their
-    first start (their row names the worker); then ``VACUUM``."""
+    their verdicts, counts, seconds and payloads unchanged (a run resumes from it as
+    from *src*); ``seconds`` rounded to 10 ms; for the jobs that finished at
+    their first start, the starts, the worker and the finishing time dropped (nothing
+    happened to them worth keeping; a retried job keeps all three); then ``VACUUM``.
+    The dimension-3 store of 46 637 rows is 16.5 MB plain, under 1 MB with ``xz -9e``."""
     import sqlite3
 
     s = sqlite3.connect(f"file:{src}?mode=ro", uri=True)
@@ -1036,7 +1039,8 @@ def compact_copy(src: str, dest: str) -> None:
     try:
         s.backup(d)
         d.execute("PRAGMA journal_mode=DELETE")
-        d.execute("UPDATE rows SET finished = round(finished), seconds = round(seconds, 3)")
+        d.execute("UPDATE rows SET seconds = round(seconds, 2)")
+        d.execute("UPDATE rows SET finished = 0, worker = '' WHERE attempt = 1")
         d.execute("DELETE FROM attempts WHERE key IN (SELECT key FROM rows WHERE attempt = 1)")
         d.commit()
         d.execute("VACUUM")
