@@ -1815,16 +1815,23 @@ def _add_conflicts(add: Callable[..., argparse.ArgumentParser]) -> None:
 
 def _cmd_conflicts(args: argparse.Namespace) -> int:
     from .checks.critical_pairs import conflict_matrix
+    from .smt.progress import progress_printer
 
-    rules, where = load_rules_arg(args.rules)
+    rules, where, orbit = load_any_rules_arg(args.rules)
+    if orbit:
+        raise CommandError(
+            f"{where}: orbit rules are analysed on an unfolding, not directly: unfold each "
+            "rule on a hook-orbit shape into a rule scheme "
+            "(gmaprewrite.orbitrules.unfold.unfold_shape(rule, shape), shapes from "
+            "gmaprewrite.orbitrules.bounded.hook_orbit_shapes) and pass the schemes to "
+            "gmaprewrite.checks.critical_pairs.conflict_matrix or critical_pairs"
+        )
     names = [pick_rule(rules, n, where).name for n in args.names] if args.names else list(rules)
-    cm = conflict_matrix(
-        rules,
-        args.max_darts,
-        names=names,
-        progress=lambda msg: print(f"  {msg}", file=sys.stderr, flush=True),
-        essential=args.essential,
-    )
+    # progress only on a terminal (a bar), nothing in a log or a pipe
+    with progress_printer("conflicts") as bar:
+        cm = conflict_matrix(
+            rules, args.max_darts, names=names, progress=bar, essential=args.essential
+        )
     if args.json:
         print(cm.to_json())
     else:

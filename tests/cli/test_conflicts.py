@@ -53,3 +53,21 @@ def test_essential(capsys):
     assert row1.split()[1:] == ["1C"]  # the orbit overlap; sharing the dart only adds to it
     assert "essential critical pairs by outcome" in out
     assert "#1 translate_vertex × translate_vertex: orbit overlap" in out and "#2" not in out
+
+
+def test_orbit_rules_are_refused_with_the_way_to_analyse_them(capsys):
+    # an orbit-rule file used to reach exit 3 (AttributeError: 'OrbitRule' object has no 'L')
+    for argv in (["modeller2d", "sew_a2", "unsew_a2"], ["modeller2d.orules"]):
+        code = main(["conflicts", *argv])
+        err = capsys.readouterr().err
+        assert code == 2, err
+        assert "internal error" not in err
+        assert "orbit rules are analysed on an unfolding" in err and "unfold_shape" in err
+
+
+def test_progress_is_silent_when_stderr_is_not_a_terminal(capsys):
+    code = main(["conflicts", "paper.rules", "translate_vertex", "red_face", "--max-darts", "2"])
+    captured = capsys.readouterr()
+    assert code == 0
+    assert captured.err == ""  # no "  translate_vertex × red_face" lines in a log or a pipe
+    assert "1 = translate_vertex" in captured.out
