@@ -28,7 +28,7 @@ max_darts           None     darts a file may declare (``None``: only the file-s
 max_memory          None     bytes the store of a read map may take (estimated before
                              allocating; ``None``: unbounded)
 allow_nonfinite     False    accept NaN / ±inf in the exact numeric sorts (``real``,
-                             ``point2D`` …); refused by default, at their line
+                             ``point2D`` …) and in OFF / OBJ coordinates; refused by default, at their line
 =================== ======== ================================================================
 
 The limits in force are a context (:func:`current`); :func:`limits` overrides some of

@@ -1394,7 +1394,11 @@ class GMap:
             for k in range(col.codec.width):
                 row = col.data[k]
                 vx = row[:N] if ident else np.take(row, xs)
-                diff |= vx != np.take(row, ys)
+                vy = np.take(row, ys)
+                d = vx != vy
+                if row.dtype.kind == "f" and d.any():  # one NaN (allow_nonfinite) is one value
+                    d &= ~(np.isnan(vx) & np.isnan(vy))
+                diff |= d
             if ident:
                 return diff
             return diff & np.take(col.mask, xs) & np.take(col.mask, ys)

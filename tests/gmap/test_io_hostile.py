@@ -5,12 +5,14 @@ time; writers atomic under a file-size limit."""
 from __future__ import annotations
 
 import io
+import math
 import os
 import subprocess
 import sys
 import textwrap
 import time
 
+import numpy as np
 import pytest
 
 from gmaprewrite.errors import FileFormatError
@@ -200,3 +202,33 @@ def test_off_integers_with_too_many_digits_are_located(old, new, where):
     e = _err(read_off, SQUARE.replace(old, new))
     assert (e.line, e.column) == where
     assert "digits, above the limit" in str(e)
+
+
+@pytest.mark.parametrize("token", ["nan", "-inf", "Infinity", "1e999"])  # 1e999: the numpy path
+@pytest.mark.parametrize("reader", [read_off, read_obj])
+def test_nonfinite_coordinates_only_with_allow_nonfinite(reader, token):
+    if reader is read_off:
+        text = SQUARE.replace("1 1 0", f"1 {token} 0", 1)
+    else:
+        text = TRI_OBJ.replace("v 1 0 0", f"v 1 {token} 0", 1) + "f 1 2 3\n"
+    e = _err(reader, text)
+    assert "is not a finite number" in e.message, e
+    with limits(allow_nonfinite=True):
+        M = reader(io.StringIO(text))
+    data, defined = M.values("pos")
+    assert bool(defined.all())
+    assert not all(math.isfinite(float(c)) for c in np.asarray(data, dtype=np.float64).ravel())
+    assert _err(reader, text).message == e.message  # the default refuses again
+
+
+def test_cli_allow_nonfinite_reaches_off_and_obj(tmp_path):
+    off = tmp_path / "nan.off"
+    off.write_text(SQUARE.replace("1 1 0", "1 nan 0", 1))
+    obj = tmp_path / "inf.obj"
+    obj.write_text(TRI_OBJ.replace("v 1 0 0", "v 1 inf 0", 1) + "f 1 2 3\n")
+    for f in (off, obj):
+        cmd = [sys.executable, "-m", "gmaprewrite", "info", str(f)]
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        assert r.returncode == 2 and "is not a finite number" in r.stderr, r
+        r = subprocess.run([*cmd, "--allow-nonfinite"], capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r

@@ -101,7 +101,8 @@ def _ascii_hint(tok: str, example: str = "1.5 or -2e3") -> str:
 
 def parse_float(tok: str, path: str, line: int, col: int, what: str) -> float:
     """A finite number written with ASCII digits (``1.5``, ``-2e3``), or a located
-    :class:`~gmaprewrite.errors.FileFormatError`.
+    :class:`~gmaprewrite.errors.FileFormatError`; ``nan``, ``inf`` and overflowing
+    numbers only with ``limits(allow_nonfinite=True)`` (``--allow-nonfinite``).
 
     Examples
     --------
@@ -109,8 +110,19 @@ def parse_float(tok: str, path: str, line: int, col: int, what: str) -> float:
     Traceback (most recent call last):
     ...
     gmaprewrite.errors.FileFormatError: f.off:3:1: vertex 0: '1_0' is not a number (ASCII digits only, e.g. 1.5 or -2e3)
+    >>> parse_float("-inf", "f.off", 3, 1, "vertex 0")
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.FileFormatError: f.off:3:1: vertex 0: '-inf' is not a finite number
+    >>> from gmaprewrite.limits import limits
+    >>> with limits(allow_nonfinite=True):
+    ...     parse_float("-inf", "f.off", 3, 1, "vertex 0"), parse_float("1e999", "f.off", 3, 1, "x")
+    (-inf, inf)
     """
+    allow = current().allow_nonfinite
     if not _FLOAT_TEXT.match(tok):
+        if _NONFINITE.match(tok) and allow:
+            return float(tok)
         if _NONFINITE.match(tok):
             raise FileFormatError(
                 f"{what}: {shown(tok)} is not a finite number", path=path, line=line, column=col
@@ -122,7 +134,7 @@ def parse_float(tok: str, path: str, line: int, col: int, what: str) -> float:
             column=col,
         )
     v = float(tok)
-    if not np.isfinite(v):
+    if not np.isfinite(v) and not allow:
         raise FileFormatError(
             f"{what}: {shown(tok)} is not a finite number", path=path, line=line, column=col
         )
@@ -313,7 +325,8 @@ class Tokens:
             return None
 
     def floats(self, a: int, b: int) -> np.ndarray | None:
-        """Tokens ``[a, b)`` as float64 (``None`` when one is not a number)."""
+        """Tokens ``[a, b)`` as float64 (``None`` when one is not a number, or not
+        finite without ``limits(allow_nonfinite=True)``)."""
         if a >= b:
             return np.zeros(0, dtype=np.float64)
         lo, hi = int(self.start[a]), int(self.end[b - 1])
@@ -324,21 +337,7 @@ class Tokens:
             out = np.array(parts, dtype=np.float64)
         except ValueError:
             return None
-        return out if bool(np.isfinite(out).all()) else None
-
-
-_INT = re.compile(r"[+-]?\d+\Z")
-_FRAC = re.compile(r"[+-]?\d+/\d+\Z")
-
-
-def parse_exact_number(tok: str) -> int | float | Fraction:
-    """``"3"`` → 3, ``"1/2"`` → Fraction(1, 2), otherwise a float (``ValueError`` if none)."""
-    if _INT.match(tok):
-        return int(tok)
-    if _FRAC.match(tok):
-        f = Fraction(tok)
-        return f.numerator if f.denominator == 1 else f
-    return float(tok)
+        return out if current().allow_nonfinite or bool(np.isfinite(out).all()) else None
 
 
 def format_number(x: Any) -> str:

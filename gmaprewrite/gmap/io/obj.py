@@ -154,7 +154,8 @@ def _obj_vertices(vrows: list[str], vlines: list[int], raw: _RawLines, path: str
     shape_ok = len(T.first) == nv and bool(((T.count >= 3) & (T.count <= 7)).all())
     if shape_ok and T.bad_bytes(0, len(T), b"0123456789.eE+-") is None:
         vals = T.floats(0, len(T))
-    if vals is None:  # locate the culprit
+    if vals is None:  # the slow way: locate the culprit, or read nan/inf when allowed
+        slow = []
         for v, ln in enumerate(vlines):
             toks = raw[ln]
             if len(toks) < 4 or len(toks) > 8:
@@ -164,9 +165,10 @@ def _obj_vertices(vrows: list[str], vlines: list[int], raw: _RawLines, path: str
                     line=ln,
                     column=toks[0][1],
                 )
-            for t, c in toks[1:]:
-                parse_float(t, path, ln, c, f"vertex {v + 1}")
-        raise FileFormatError("unreadable vertex coordinates", path=path)  # pragma: no cover
+            slow.extend(parse_float(t, path, ln, c, f"vertex {v + 1}") for t, c in toks[1:])
+        if not shape_ok:  # pragma: no cover - the loop above refuses every such row
+            raise FileFormatError("unreadable vertex coordinates", path=path)
+        vals = np.array(slow, dtype=np.float64)
     if bool((T.count == 3).all()):
         return vals.reshape(nv, 3)
     cols = np.repeat(T.first, 3) + np.tile(np.arange(3), nv)

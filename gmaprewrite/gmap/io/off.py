@@ -224,11 +224,15 @@ def _vertices(T: Tokens, path: str, j: int, nv: int, extra: bool) -> tuple[np.nd
     vals = None
     if T.bad_bytes(a, b, b"0123456789.eE+-") is None:
         vals = T.floats(a, b)
-    if vals is None:  # locate the culprit (the slow way, only on an error)
-        for v in range(nv):
-            for k in range(int(first[v]), int(first[v] + count[v])):
+    if vals is None:  # the slow way: locate the culprit, or read nan/inf when allowed
+        vals = np.array(
+            [
                 parse_float(T.text(k), path, *T.where(k), f"vertex {v}")
-        raise FileFormatError("unreadable vertex coordinates", path=path)  # pragma: no cover
+                for v in range(nv)
+                for k in range(int(first[v]), int(first[v] + count[v]))
+            ],
+            dtype=np.float64,
+        )
     if extra:  # keep x y z of each line
         cols = np.concatenate([np.arange(f, f + 3) for f in (first - a).tolist()])
         vals = vals[cols]
