@@ -62,7 +62,7 @@ def test_moebius_plain_round_trip(tmp_path, moebius_off):
     gr.write(gr.read(tmp_path / "m.gmap"), tmp_path / "m.obj")
     gr.write(gr.read(tmp_path / "m.obj"), tmp_path / "back.off")
     back = gr.read(tmp_path / "back.off")
-    assert back.is_isomorphic(M) or back.cell_counts() == M.cell_counts()
+    assert back.is_isomorphic(M)
     assert back.cell_counts() == M.cell_counts() and not back.is_orientable()
 
 
