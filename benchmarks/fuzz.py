@@ -28,6 +28,7 @@ import argparse
 import hashlib
 import os
 import random
+import resource
 import sys
 import tempfile
 import time
@@ -93,8 +94,17 @@ def campaign(minutes: float, seed: int, formats: list[str], keep: Path, commands
             k += 1
             name, data = rnd.choice(seeds()[ext])
             ops = [(rnd.choice(names), rnd.randrange(2**32)) for _ in range(rnd.randint(1, 4))]
-            case = mutate(data, ops)
+            try:
+                case = mutate(data, ops)
+            except MemoryError:  # a mutation too large to make under the memory cap
+                case = None
             command = rnd.choice(commands)
+            keep.mkdir(parents=True, exist_ok=True)
+            # the case being run, so that a run killed from outside still says which one
+            (keep / "last-case.txt").write_text(recipe_text(name, ops, command) + "\n")
+            if case is None:
+                counts[ext]["unmade"] += 1
+                continue
             out = run_case(ext, case, folder, command=None if command == "read" else command)
             c = counts[ext]
             c["cases"] += 1
@@ -134,7 +144,7 @@ def report(counts, slow, found, keep, t_start, seed, formats, *, final: bool) ->
     elapsed = time.monotonic() - t_start
     load = os.getloadavg()[0]
     cols = ["cases", "read", "apply", "draw", "exit 0", "exit 1", "exit 2", "exit 3", "hang"]
-    cols += ["ill-typed", "wall > 10 s"]
+    cols += ["ill-typed", "wall > 10 s", "unmade"]
     print(
         f"fuzz campaign{'' if final else ' (running)'}: {elapsed / 60:.1f} min, seed {seed}, "
         f"load average {load:.1f} on {os.cpu_count()} cores"
@@ -187,7 +197,16 @@ def main(argv: list[str] | None = None) -> int:
         metavar="TXT",
         help="make the cases of these recipes (crashers' .txt files) again and run them",
     )
+    ap.add_argument(
+        "--memory-gb",
+        type=float,
+        default=8.0,
+        help="address-space cap of the campaign (RLIMIT_AS): a case exhausting it is an "
+        "'out of memory' refusal, kept as a crasher, instead of the machine's OOM killer",
+    )
     args = ap.parse_args(argv)
+    cap = int(args.memory_gb * 2**30)
+    resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
     if args.replay:
         return replay(args.replay)
     return campaign(args.minutes, args.seed, args.formats, args.keep, args.commands)

@@ -398,6 +398,8 @@ class Outcome:
             return f"internal error: {self.message}"
         if self.code not in (0, 1, 2):
             return f"exit {self.code}: {self.message}"
+        if "out of memory" in self.message:  # the CLI's MemoryError net, not a refusal
+            return f"memory exhausted: {self.message}"
         if self.ill_typed:
             return f"ill-typed value accepted: {self.ill_typed}"
         if self.cpu > HANG_SECONDS:
