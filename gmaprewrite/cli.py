@@ -649,6 +649,17 @@ def _cmd_verify(args: argparse.Namespace) -> int:
             f"--max-darts {args.max_darts}: the bound on the darts of the maps must be a "
             "positive integer, e.g. --max-darts 16"
         )
+    if not args.out.strip() or Path(args.out).is_file():
+        raise CommandError(  # before the search, as check --out (it used to fail after it)
+            f"--out {args.out}: give a folder for the counterexamples (not an existing file)"
+        )
+    if args.scheduler is not None and args.scheduler not in ("threads", "processes") and (
+        "://" not in args.scheduler
+    ):
+        raise CommandError(
+            f"--scheduler {args.scheduler}: accepted: 'threads', 'processes' (a local Dask "
+            "cluster) or the address of a Dask cluster such as tcp://host:8786"
+        )
     if args.timeout is not None and not 0 < args.timeout <= VERIFY_MAX_TIMEOUT:
         raise CommandError(  # inf or 1e308 overflowed the process pool's wait (exit 3)
             f"--timeout {args.timeout:g}: give a positive number of seconds per rule, at most "
@@ -1701,7 +1712,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     verify.add_argument(
         "--workers",
-        type=int,
+        type=_positive_int,
         default=None,
         metavar="N",
         help="verify the rules in parallel on a local Dask cluster of N workers",

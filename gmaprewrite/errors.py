@@ -38,6 +38,7 @@ __all__ = [
     "NoPushoutError",
     "NotAGMapError",
     "NotAMorphismError",
+    "OptionalDependencyError",
     "ParseError",
     "PreconditionError",
     "PushoutComplementError",
@@ -47,6 +48,7 @@ __all__ = [
     "TermError",
     "TypeCheckError",
     "UnknownNameError",
+    "UnknownOptionError",
     "UnsafeOrbitRuleError",
     "UnsafeRuleError",
     "Violation",
@@ -441,3 +443,13 @@ class UnknownNameError(GmapRewriteError, KeyError):
 
     def __str__(self) -> str:  # KeyError would quote the message
         return GmapRewriteError.__str__(self)
+
+
+class UnknownOptionError(GmapRewriteError, ValueError):
+    """An option outside its accepted values (e.g. a campaign's scheduler); the message
+    names the accepted ones."""
+
+
+class OptionalDependencyError(GmapRewriteError, ImportError):
+    """An optional dependency is not installed; the message names the extra to install
+    (e.g. ``gmaprewrite[campaign]`` for ``dask.distributed``)."""

@@ -68,6 +68,8 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
+from gmaprewrite.errors import OptionalDependencyError, UnknownOptionError
+
 __all__ = [
     "brute_force_consistent",
     "census_jobs",
@@ -1160,14 +1162,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     else:
         with progress_printer("census") as bar:
             for _round in range(args.rounds if args.store else 1):
-                rows = run_campaign(
-                    jobs,
-                    scheduler=args.scheduler,
-                    workers=args.workers,
-                    store=args.store,
-                    progress=bar,
-                    batch=args.batch,
-                )
+                try:
+                    rows = run_campaign(
+                        jobs,
+                        scheduler=args.scheduler,
+                        workers=args.workers,
+                        store=args.store,
+                        progress=bar,
+                        batch=args.batch,
+                    )
+                except (UnknownOptionError, OptionalDependencyError) as exc:
+                    ap.error(str(exc))  # exit 2: no dask.distributed, an unknown scheduler
                 if not any(r.verdict == "lost" for r in rows):
                     break  # else the cluster was lost (e.g. under heavy load): resume
     expected = Counter(

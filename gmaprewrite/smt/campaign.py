@@ -64,6 +64,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..errors import OptionalDependencyError, UnknownOptionError
 from .report import plot_campaign
 from .store import ResultStore, StoredRow, job_key
 
@@ -462,8 +463,26 @@ def _run(
 
 
 def _client(scheduler: Any, workers: int | None) -> tuple[Any, Callable[[], None]]:
-    """A Dask client for *scheduler* and how to close what was opened for it."""
-    from distributed import Client, LocalCluster
+    """A Dask client for *scheduler* and how to close what was opened for it.
+
+    An unknown *scheduler* raises :class:`~gmaprewrite.errors.UnknownOptionError`, a
+    missing ``dask.distributed`` :class:`~gmaprewrite.errors.OptionalDependencyError`
+    (both before a cluster starts)."""
+    if (
+        isinstance(scheduler, str)
+        and scheduler not in ("processes", "threads")
+        and ("://" not in scheduler)
+    ):
+        raise UnknownOptionError(
+            f"unknown scheduler {scheduler!r}: use None, 'processes', 'threads', 'serial', "
+            "an address such as 'tcp://host:8786', or a distributed.Client"
+        )
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise OptionalDependencyError(
+            "install gmaprewrite[campaign] (dask.distributed) to use --workers/--scheduler"
+        ) from None
 
     if isinstance(scheduler, Client):
         return scheduler, lambda: None
@@ -486,7 +505,7 @@ def _client(scheduler: Any, workers: int | None) -> tuple[Any, Callable[[], None
     if isinstance(scheduler, str) and "://" in scheduler:
         client = Client(scheduler)
         return client, client.close
-    raise ValueError(
+    raise UnknownOptionError(
         f"unknown scheduler {scheduler!r}: use None, 'processes', 'threads', 'serial', "
         "an address such as 'tcp://host:8786', or a distributed.Client"
     )
@@ -683,11 +702,21 @@ def library_jobs(
     return [Job(f"lib:{nm}", c, b, timeout) for nm in names for c in checks for b in bounds]
 
 
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive number, not {text}")
+    return value
+
+
 def add_runner_arguments(ap: argparse.ArgumentParser) -> None:
     """``--workers N``, ``--scheduler ADDR`` and ``--store PATH`` (shared by the
     campaign, the proofs modules and the census)."""
     ap.add_argument(
-        "--workers", type=int, default=None, help="local Dask workers (default: one per core)"
+        "--workers",
+        type=_positive_int,
+        default=None,
+        help="local Dask workers (default: one per core)",
     )
     ap.add_argument(
         "--scheduler",
