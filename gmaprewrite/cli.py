@@ -72,7 +72,7 @@ from pathlib import Path
 from typing import Any
 
 from . import limits as _limits
-from .errors import DataError, GmapRewriteError
+from .errors import DataError, GmapRewriteError, json_value
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -928,16 +928,7 @@ def _verify_scheme(args: argparse.Namespace, scheme: Any) -> tuple[int, float, d
     return code, float(getattr(result, "seconds", 0.0)), rec
 
 
-def _json_value(x: Any) -> Any:
-    """A dart name, an arc (a tuple) or a number as JSON: numbers and strings as they
-    are, tuples and lists as lists, anything else as its text."""
-    if isinstance(x, bool) or x is None:
-        return x
-    if isinstance(x, (int, float, str)):
-        return x
-    if isinstance(x, (tuple, list)):
-        return [_json_value(y) for y in x]
-    return str(x)
+_json_value = json_value  # dart names, arcs (tuples), numbers as JSON values
 
 
 def _json_map(G: Any) -> dict[str, Any]:

@@ -53,6 +53,7 @@ __all__ = [
     "UnsafeRuleError",
     "Violation",
     "check_dimension",
+    "json_value",
 ]
 
 
@@ -87,14 +88,45 @@ class Violation:
         return f"[{head}] {self.message}"
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-friendly dictionary (element ids and details rendered with ``repr``)."""
+        """A dictionary of JSON values (:func:`json_value`): element ids and details as
+        they are (dart names, numbers, lists), never their ``repr``.
+
+        Examples
+        --------
+        >>> v = Violation("Thm 2", "arc ('a', 'b')", (("a", "b"), 3), details=(("by", "r"),))
+        >>> v.to_dict()["elements"], v.to_dict()["details"]
+        ([['a', 'b'], 3], {'by': 'r'})
+        """
         return {
             "condition": self.condition,
             "clause": self.clause,
             "message": self.message,
-            "elements": [repr(e) for e in self.elements],
-            "details": {k: repr(v) for k, v in self.details},
+            "elements": [json_value(e) for e in self.elements],
+            "details": {k: json_value(v) for k, v in self.details},
         }
+
+
+def json_value(x: Any) -> Any:
+    """``x`` as a JSON value: ``str``, ``int``, ``float``, ``bool`` and ``None`` as they
+    are, tuples and lists as lists (recursively), sets as lists sorted by ``repr``,
+    dictionaries with their keys as text, anything else as its ``str``.
+
+    Examples
+    --------
+    >>> json_value(("a", 1, [2.5, None, True]))
+    ['a', 1, [2.5, None, True]]
+    >>> json_value({("a", "b"): frozenset({"y", "x"})}), json_value(object) == str(object)
+    ({"('a', 'b')": ['x', 'y']}, True)
+    """
+    if x is None or isinstance(x, (bool, int, float, str)):
+        return x
+    if isinstance(x, (tuple, list)):
+        return [json_value(y) for y in x]
+    if isinstance(x, (set, frozenset)):
+        return [json_value(y) for y in sorted(x, key=repr)]
+    if isinstance(x, dict):
+        return {k if isinstance(k, str) else str(k): json_value(v) for k, v in x.items()}
+    return str(x)
 
 
 class GmapRewriteError(Exception):

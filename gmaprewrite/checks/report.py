@@ -77,7 +77,7 @@ class Verdict:
     >>> v.label, v.status, v.ok, len(v.violations)
     ('Thm 4 col', 'fail', False, 2)
     >>> v.to_dict()["violations"][0]["elements"]
-    ["'c'", "'i'"]
+    ['c', 'i']
     """
 
     theorem: str

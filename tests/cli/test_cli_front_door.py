@@ -10,9 +10,11 @@ from pathlib import Path
 
 import pytest
 
+from gmaprewrite.checks.report import check_rule
 from gmaprewrite.cli import EXIT_BAD_INPUT, EXIT_OK, EXIT_VIOLATION
 from gmaprewrite.gmap.build import mobius
 from gmaprewrite.gmap.io import read_obj, read_off, write_off
+from gmaprewrite.schemes.library import load_library
 
 
 @pytest.fixture
@@ -84,10 +86,45 @@ def test_every_json_output_parses_and_holds_the_text_numbers(run):
     assert f"{facts['relabelled']} darts relabelled" in text and facts["at"] == {"a": "h"}
     code, out, _ = run("check", "paper.rules", "--json")
     assert isinstance(json.loads(out), (dict, list))
-    code, out, _ = run("draw", "example:two_faces", "-o", "x.svg", "--json")
-    assert json.loads(out) == {"written": "x.svg", "replaced": False}
-    code, out, _ = run("draw", "example:two_faces", "-o", "x.svg", "--json")
-    assert json.loads(out)["replaced"] is True
+    code, draw, _ = run("draw", "example:two_faces", "-o", "x.svg", "--json")
+    assert json.loads(draw) == {"written": "x.svg", "replaced": False}
+    code, draw, _ = run("draw", "example:two_faces", "-o", "x.svg", "--json")
+    assert json.loads(draw)["replaced"] is True
+
+
+def _violations(report: dict, theorem: str) -> list[dict]:
+    (rule,) = report["rules"]
+    return [v for d in rule["verdicts"] if d["theorem"] == theorem for v in d["violations"]]
+
+
+def test_check_json_holds_the_dart_names_not_their_reprs(run):
+    """The elements of a violation in ``check --json`` are the violation's own dart
+    names (JSON strings ``"c"``, not ``"'c'"``), the ones the text output names."""
+    argv = ["check", "paper.rules", "--rule", "remove_edge_inconsistent"]
+    code, out, _ = run(*argv, "--json")
+    code_text, text, _ = run(*argv)
+    assert code == code_text == EXIT_VIOLATION
+    real = check_rule(load_library()["remove_edge_inconsistent"], overlap=False)
+    expected = [list(v.elements) for v in real.verdict("Thm 4", "col").violations]
+    got = _violations(json.loads(out), "Thm 4")
+    assert [v["elements"] for v in got] == expected == [["c", "i"], ["d", "j"]]
+    for v in got:
+        assert v["details"]["orbit"] == v["elements"] and v["details"]["embedding"] == "col"
+        assert "{" + ", ".join(v["elements"]) + "}" in text
+
+
+def test_conflicts_json_details_are_json_values(run):
+    _, out, _ = run("conflicts", "paper.rules", "translate_vertex", "red_face", "--json")
+    details = [
+        v["details"]
+        for p in json.loads(out)["pairs"]
+        for cp in p["critical_pairs"]
+        for v in cp["violations"]
+    ]
+    assert details and all(d["by"] in {"translate_vertex", "red_face"} for d in details)
+    text = json.dumps(details)
+    assert "\"'" not in text and "('" not in text  # no repr of a str or a tuple
+    assert all(isinstance(d["elements"], list) for d in details if "elements" in d)
 
 
 def test_output_name_and_replacement(run):

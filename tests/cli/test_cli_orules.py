@@ -83,7 +83,7 @@ def test_check_reports_every_violation(run, broken):
     half = next(r for r in data["rules"] if r["name"] == "half_sew")
     top = next(v for v in half["verdicts"] if v["theorem"] == "Thm 1 orbit words")
     assert code == EXIT_VIOLATION and top["status"] == "fail" and len(top["violations"]) == 2
-    assert top["violations"][0]["elements"] == ["'n0'"]
+    assert top["violations"][0]["elements"] == ["n0"]
 
 
 def test_check_bad_input_names_file_line_column(run, malformed):
