@@ -241,15 +241,20 @@ def load_object(spec: str, *, check: bool = False) -> Any:
         return gio.read(p, check=check)
     if ext in (".off", ".obj"):  # point2D when every z is 0 (one parse)
         return gio.read(p, pos_sort="auto")
-    from .interop import read_mesh
+    from .interop import mesh_formats, read_mesh
 
     try:
-        return read_mesh(p)
-    except GmapRewriteError as exc:
+        known = bool(mesh_formats(p))
+    except GmapRewriteError as exc:  # no meshio
+        known, why = False, f": {exc.message}"
+    else:
+        why = ""
+    if not known:
         raise CommandError(
             f"{spec}: unknown object format {ext!r} (use .off .obj .gmap .jba, or a mesh "
-            f"format with the 'mesh' extra): {exc.message}"
-        ) from None
+            f"format with the 'mesh' extra){why}"
+        )
+    return read_mesh(p)  # a known format with bad content: the file's error
 
 
 def literal_map(M: Any) -> Any:

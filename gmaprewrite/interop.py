@@ -26,6 +26,8 @@ True
 
 from __future__ import annotations
 
+import contextlib
+import io
 from collections.abc import Hashable
 from pathlib import Path
 from typing import Any
@@ -33,8 +35,9 @@ from typing import Any
 from .category.graph import Graph
 from .category.isomorphism import to_networkx as _to_networkx
 from .errors import FileFormatError, GmapRewriteError
+from .limits import clip
 
-__all__ = ["from_networkx", "read_mesh", "to_networkx", "write_mesh"]
+__all__ = ["from_networkx", "mesh_formats", "read_mesh", "to_networkx", "write_mesh"]
 
 
 def to_networkx(G: Graph):  # -> nx.MultiDiGraph
@@ -120,7 +123,9 @@ def read_mesh(path: str | Path, *, pos_sort: str | None = None, orientable: bool
     Raises
     ------
     FileFormatError
-        When meshio cannot read the file or the mesh is not a manifold surface.
+        When meshio does not know the format, cannot read the file (what meshio said is
+        part of the message) or the mesh is not a manifold surface (faces named by the
+        file's cell numbers, points and cells numbered from 0).
 
     Examples
     --------
@@ -138,16 +143,32 @@ def read_mesh(path: str | Path, *, pos_sort: str | None = None, orientable: bool
 
     meshio = _meshio()
     p = str(path)
-    try:
-        mesh = meshio.read(p)
-    except (Exception, SystemExit) as exc:  # meshio calls sys.exit on some bad files
-        why = str(exc) if not isinstance(exc, SystemExit) else "unreadable or unknown format"
-        raise FileFormatError(f"meshio cannot read this file: {why}", path=p) from None
+    if not mesh_formats(p):
+        raise FileFormatError(
+            f"unknown mesh format {''.join(Path(p).suffixes)!r} (meshio reads "
+            f"{' '.join(sorted(meshio.extension_to_filetypes))})",
+            path=p,
+        )
+    said_out, said_err = io.StringIO(), io.StringIO()
+    try:  # meshio prints its reasons and calls sys.exit on some bad files: keep them
+        with contextlib.redirect_stdout(said_out), contextlib.redirect_stderr(said_err):
+            mesh = meshio.read(p)
+    except (Exception, SystemExit) as exc:
+        said = (said_out.getvalue() + "\n" + said_err.getvalue()).splitlines()
+        if not isinstance(exc, SystemExit):
+            said.append(str(exc))
+        why = "; ".join(" ".join(x.split()) for x in said if x.strip()) or "unreadable"
+        raise FileFormatError(f"meshio cannot read this file: {clip(why)}", path=p) from None
     points = np.asarray(mesh.points, dtype=np.float64)
     faces: list[list[int]] = []
+    cells: list[int] = []  # the file's (0-based) cell number of each face
+    at = 0
     for block in mesh.cells:
+        rows = np.asarray(block.data)
         if block.type in _POLYGONS or block.type.startswith("polygon"):
-            faces += [[int(x) for x in row] for row in np.asarray(block.data)]
+            faces += [[int(x) for x in row] for row in rows]
+            cells += range(at, at + len(rows))
+        at += len(rows)
     if not faces:
         raise FileFormatError("the mesh has no polygon cells (triangles, quads, polygons)", path=p)
     if pos_sort is None:
@@ -155,16 +176,26 @@ def read_mesh(path: str | Path, *, pos_sort: str | None = None, orientable: bool
         pos_sort = "point2D" if flat else "point3D"
     if points.shape[1] < 3:
         points = np.column_stack([points, np.zeros((points.shape[0], 3 - points.shape[1]))])
-    lines = list(range(1, points.shape[0] + 1))
     return mesh_to_gmap(
-        p,
-        points,
-        faces,
-        lines,
-        list(range(1, len(faces) + 1)),
-        orientable=orientable,
-        pos_sort=pos_sort,
+        p, points, faces, None, None, orientable=orientable, pos_sort=pos_sort, cell_numbers=cells
     )
+
+
+def mesh_formats(path: str | Path) -> list[str]:
+    """The meshio formats the extension of *path* names (``[]``: none; meshio's own
+    rule, the longest compound suffix last).
+
+    Examples
+    --------
+    >>> mesh_formats("a.vtu"), mesh_formats("a.txt")
+    (['vtu'], [])
+    """
+    table = _meshio().extension_to_filetypes
+    ext, out = "", []
+    for suffix in reversed(Path(path).suffixes):
+        ext = (suffix + ext).lower()
+        out += table.get(ext, [])
+    return out
 
 
 def write_mesh(

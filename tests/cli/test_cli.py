@@ -333,6 +333,16 @@ def test_info_on_a_mesh_format_via_meshio(run, tmp_path):
     write_mesh(grid_quads(2, 2), tmp_path / "g.vtu")
     code, out, _ = run("info", "g.vtu")
     assert code == EXIT_OK and "9 vertices, 12 edges, 4 faces" in out
+    (tmp_path / "bad.vtk").write_text(
+        "# vtk DataFile Version 4.2\nbad\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+        "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 7\nCELL_TYPES 1\n5\n"
+    )
+    code, _, err = run("info", "bad.vtk")  # a known format with bad content
+    assert code == EXIT_BAD_INPUT and "unknown object format" not in err, err
+    assert "uses vertex 7" in err and "cell 0 of the file" in err, err
+    (tmp_path / "x.foo").write_text("x")
+    code, _, err = run("info", "x.foo")
+    assert code == EXIT_BAD_INPUT and "unknown object format '.foo'" in err, err
 
 
 # -- verify ---------------------------------------------------------------------------------------------

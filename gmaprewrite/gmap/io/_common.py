@@ -400,8 +400,12 @@ def mesh_to_gmap(
     *,
     orientable: bool,
     pos_sort: str,
+    cell_numbers: list[int] | None = None,
 ) -> GMap:
-    """Build the 2-G-map of a polygon mesh; mesh errors become FileFormatError with lines."""
+    """Build the 2-G-map of a polygon mesh; mesh errors become FileFormatError with lines
+    (OFF, OBJ), or, with *cell_numbers* (the file's 0-based cell number of each face, as
+    meshio numbers them; *vertex_lines* and *face_lines* are then unused), with the
+    file's cell numbers."""
     from ..build import from_faces
 
     if pos_sort not in ("point2D", "point3D", "auto"):
@@ -417,7 +421,7 @@ def mesh_to_gmap(
                 raise FileFormatError(
                     f"vertex {v} has z = {positions[v, 2]!r}; pos_sort='point2D' needs z = 0",
                     path=path,
-                    line=vertex_lines[v],
+                    line=None if cell_numbers is not None else vertex_lines[v],
                 )
         positions = positions[:, :2]
     try:
@@ -426,12 +430,24 @@ def mesh_to_gmap(
         return from_faces(faces, positions, orientable=orientable)
     except NotAGMapError as exc:
         det = dict(exc.violations[0].details) if exc.violations else {}
+        msg = exc.message.removeprefix("not a manifold mesh: ")
+        if cell_numbers is not None:  # no lines: the file's cells, numbered from 0
+            fs = [int(f) for f in det["faces"]] if "faces" in det else []
+            fs = fs or ([int(det["face"])] if "face" in det else [])
+            if len(fs) == 1:
+                msg += f" (face {fs[0]} is cell {cell_numbers[fs[0]]} of the file"
+            elif fs:
+                cs = ", ".join(str(cell_numbers[f]) for f in fs)
+                msg += f" (faces {', '.join(map(str, fs))} are cells {cs} of the file"
+            else:
+                msg += " (vertices are the file's points"
+            msg += "; points and cells numbered from 0)"
+            raise FileFormatError(f"not a manifold mesh: {msg}", path=path) from None
         line = None
         if "face" in det:
             line = face_lines[int(det["face"])]
         elif "vertex" in det:
             line = vertex_lines[int(det["vertex"])]
-        msg = exc.message.removeprefix("not a manifold mesh: ")
         if "faces" in det:
             others = ", ".join(str(face_lines[f]) for f in det["faces"])
             msg += f" (faces on lines {others})"
