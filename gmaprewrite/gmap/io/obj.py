@@ -169,6 +169,11 @@ def _obj_vertices(vrows: list[str], vlines: list[int], raw: _RawLines, path: str
         if not shape_ok:  # pragma: no cover - the loop above refuses every such row
             raise FileFormatError("unreadable vertex coordinates", path=path)
         vals = np.array(slow, dtype=np.float64)
+        counts = np.array([len(raw[ln]) - 1 for ln in vlines], dtype=np.int64)
+        if not np.array_equal(counts, T.count):  # Unicode spaces split the text's tokens
+            first = np.concatenate(([0], np.cumsum(counts)[:-1]))
+            cols = np.repeat(first, 3) + np.tile(np.arange(3), nv)
+            return vals[cols].reshape(nv, 3)
     if bool((T.count == 3).all()):
         return vals.reshape(nv, 3)
     cols = np.repeat(T.first, 3) + np.tile(np.arange(3), nv)
