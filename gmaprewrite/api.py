@@ -982,6 +982,31 @@ def _orbit_rule_report(rule: Any) -> Any:
     return RuleReport(rule.name, "orbit rule", rule.dimension, tuple(names), tuple(verdicts))
 
 
+def _z3_overlap_decider(scheme: Any, embedding: Any, v: Any, w: Any) -> Any:
+    """Lemma 2's Z3 decider (:func:`gmaprewrite.smt.overlap.overlap_decider`) for the
+    pairs of orbits the witness search of :func:`gmaprewrite.checks.overlap_risks`
+    leaves undecided, imported the first time such a pair comes (``gr.check``
+    registers it: ``import gmaprewrite`` and the rules the witness search decides never
+    start Z3).  Importing :mod:`gmaprewrite.smt` registers ``overlap_decider`` itself
+    (after this one, or before it): then this one answers ``None`` and the registered
+    one is asked, once.
+
+    Examples
+    --------
+    >>> import gmaprewrite as gr
+    >>> from gmaprewrite.checks import OVERLAP_DECIDERS
+    >>> _ = gr.check(gr.load_rules("paper")["red_face"])
+    >>> _z3_overlap_decider in OVERLAP_DECIDERS
+    True
+    """
+    from .checks import OVERLAP_DECIDERS
+    from .smt.overlap import overlap_decider  # Z3: only when a pair needs it
+
+    if overlap_decider in OVERLAP_DECIDERS:  # gmaprewrite.smt registered it on import
+        return None
+    return overlap_decider(scheme, embedding, v, w)
+
+
 def check(rules: Any, **options: Any) -> Any:
     """The static :class:`~gmaprewrite.checks.report.Report` of a rule or of
     ``{name: rule}``: Theorems 1, 2, 4 and Lemma 2's overlap risks for rule schemes (and
@@ -1003,9 +1028,10 @@ def check(rules: Any, **options: Any) -> Any:
     >>> gr.check(negative.fig15a().rule, dimension=2).safe        # a DPO rule (Fig 15a)
     False
     """
-    from .checks import check_rules
+    from .checks import check_rules, register_overlap_decider
     from .checks.report import Report
 
+    register_overlap_decider(_z3_overlap_decider)  # idempotent; Z3 loads when a pair needs it
     if isinstance(rules, (str, os.PathLike)):
         raise ArgumentTypeError(
             f"gr.check: rules must be a rule or {{name: rule}}, not {_shown(rules)}; load "

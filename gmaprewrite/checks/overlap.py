@@ -543,7 +543,8 @@ def complete_partial_gmap(
 # -- rule-level risks ---------------------------------------------------------------------------
 #: Extra deciders for undecided pairs: ``f(scheme, embedding, v, w)`` returning
 #: ``(GMapGraph, kernel match)`` for an overlap it found, ``False`` when it proved
-#: none exists, or ``None`` when it cannot tell.  The SMT layer registers here.
+#: none exists, or ``None`` when it cannot tell.  The SMT layer registers here (on
+#: import of gmaprewrite.smt; ``gr.check`` registers one that imports it on first use).
 OVERLAP_DECIDERS: list[Callable[..., Any]] = []
 
 

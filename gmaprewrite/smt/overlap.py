@@ -78,8 +78,9 @@ def overlap_decider(
     search cannot prove impossibility for every size; a time-out, after *timeout*
     seconds, gives ``None`` too: the pair stays undecided, the conservative answer).
 
-    Registered with :mod:`gmaprewrite.checks` when :mod:`gmaprewrite.smt` is imported
-    (the command line does), so ``overlap_risks`` asks it about the pairs its own
+    Registered with :mod:`gmaprewrite.checks` when :mod:`gmaprewrite.smt` is imported,
+    and, through a stand-in that imports it on first use, by ``gr.check`` (so by
+    ``gmaprewrite check`` too), so ``overlap_risks`` asks it about the pairs its own
     witness search leaves undecided; :func:`register_overlap_decider` is idempotent.
     """
     import z3
