@@ -129,6 +129,13 @@ class Counterexample:
     stage
         ``"derivation"`` (H is not a G-map / embedded G-map) or ``"instantiation"``
         (the scheme could not be instantiated: Def 11 propagation or Def 1).
+
+    Its ``repr`` is a summary, ``<Counterexample …>``, and is not evaluable: a
+    counterexample holds the algebra the solver found (values of uninterpreted
+    sorts, interpretations of functions) and the rule it refutes, which have no text
+    form to evaluate back.  Its files are its serialisation: ``verify --out`` writes
+    G as a ``.gmap`` (read back by :func:`gmaprewrite.read`), and ``str`` prints G,
+    the match, H and the violations.
     """
 
     G: Graph
@@ -157,6 +164,15 @@ class Counterexample:
     def darts(self) -> int:
         """Number of darts of G."""
         return len(self.G.nodes)
+
+    def __repr__(self) -> str:
+        name = getattr(self.rule, "name", None) or "rule"
+        bound = "" if self.bound is None else f" (bound {self.bound})"
+        return (
+            f"<Counterexample to {name} ({self.check}, {self.stage}): {self.darts} darts"
+            f"{bound}, match {_fmt_map(self.match.node_map)}, "
+            f"{len(self.violations)} violation(s)>"
+        )
 
     def __str__(self) -> str:
         name = getattr(self.rule, "name", None) or "rule"

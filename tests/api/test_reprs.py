@@ -137,3 +137,21 @@ def test_application_repr_is_an_informative_summary():
     assert "not evaluable" in gr.Application.__doc__
     batch = gr.apply_everywhere(gr.load_rules("modeller2d")["triangulate"], M)  # 1 quad, 4 triangles
     assert repr(batch).startswith("<Application triangulate, 5 applied: ")
+
+
+def test_a_counterexample_repr_is_a_summary_that_does_not_evaluate():
+    from gmaprewrite.smt import Counterexample
+
+    rule = gr.load_rules("paper")["remove_edge_inconsistent"]
+    cex = gr.verify(rule, 12, timeout=60)
+    assert isinstance(cex, Counterexample)
+    text = repr(cex)
+    assert text.startswith("<Counterexample to remove_edge_inconsistent (")
+    assert f"{cex.darts} darts" in text and f"{len(cex.violations)} violation(s)" in text
+    assert "not evaluable" in Counterexample.__doc__
+    try:
+        eval(text, {})
+    except SyntaxError:
+        pass
+    else:  # pragma: no cover - the point of the test
+        raise AssertionError("a summary repr must not evaluate")
