@@ -37,6 +37,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 HANG_SECONDS = 10.0
 #: wall-clock bound of one case (a case that blocks, e.g. on a pipe, uses no CPU)
 WALL_SECONDS = 120.0
@@ -178,8 +180,32 @@ def swap_lines(data: bytes, rnd: random.Random) -> bytes:
     return b"\n".join(ls)
 
 
-def _digit_spots(data: bytes) -> list[int]:
-    return [k for k, c in enumerate(data) if 48 <= c <= 57]
+class _DigitSpots:
+    """The positions of the ASCII digits of *data* as a sequence, found chunk by chunk
+    (a list of them took > 24 GB for a 3 GB case: the campaign was OOM-killed);
+    ``rnd.choice`` on it draws exactly what it drew on the list."""
+
+    def __init__(self, data: bytes) -> None:
+        self.data = data
+        self.n = sum(data.count(bytes([c])) for c in range(48, 58))
+
+    def __len__(self) -> int:
+        return self.n
+
+    def __getitem__(self, i: int) -> int:
+        step = 1 << 24
+        for lo in range(0, len(self.data), step):
+            count = min(step, len(self.data) - lo)
+            arr = np.frombuffer(self.data, dtype=np.uint8, count=count, offset=lo)
+            hits = np.flatnonzero((arr >= 48) & (arr <= 57))
+            if i < hits.size:
+                return lo + int(hits[i])
+            i -= hits.size
+        raise IndexError(i)
+
+
+def _digit_spots(data: bytes) -> _DigitSpots:
+    return _DigitSpots(data)
 
 
 def huge_number(data: bytes, rnd: random.Random) -> bytes:
