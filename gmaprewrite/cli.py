@@ -490,18 +490,17 @@ def _cmd_apply(args: argparse.Namespace) -> int:
             squares = _squares(rule, M, hooks, params)
         app = api.apply(rule, M, hooks, params, check=not args.unchecked)
     except MatchError as exc:
-        print(f"gmaprewrite: {rule.name} does not match at {at}: {exc}", file=sys.stderr)
-        return EXIT_VIOLATION
+        message = f"{rule.name} does not match at {at}: {exc}"
+        print(f"gmaprewrite: {message}", file=sys.stderr)
+        return _json_failure(args, EXIT_VIOLATION, message, exc)
     except UnsafeRuleError as exc:  # refused by the checks: the option that skips them
-        print(
-            f"gmaprewrite: {rule.name} cannot be applied at {at}: {exc}\n"
-            "(use --unchecked to apply it anyway)",
-            file=sys.stderr,
-        )
-        return EXIT_VIOLATION
+        message = f"{rule.name} cannot be applied at {at}: {exc}"
+        print(f"gmaprewrite: {message}\n(use --unchecked to apply it anyway)", file=sys.stderr)
+        return _json_failure(args, EXIT_VIOLATION, message, exc)
     except GmapRewriteError as exc:
-        print(f"gmaprewrite: {rule.name} cannot be applied at {at}: {exc}", file=sys.stderr)
-        return EXIT_VIOLATION
+        message = f"{rule.name} cannot be applied at {at}: {exc}"
+        print(f"gmaprewrite: {message}", file=sys.stderr)
+        return _json_failure(args, EXIT_VIOLATION, message, exc)
     facts = {
         "rule": rule.name,
         "at": {str(h): _jsonable(M.name(d)) for h, d in hooks.items()},
@@ -1918,33 +1917,90 @@ def main(argv: Sequence[str] | None = None) -> int:
         _quiet_stdout()
         return EXIT_OK
     except CommandError as exc:
-        print(f"gmaprewrite {args.command}: error: {exc.message}", file=sys.stderr)
-        return exc.code
+        return _fail(args, exc.code, exc.message, exc)
     except GmapRewriteError as exc:
-        print(f"gmaprewrite {args.command}: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return _fail(args, EXIT_BAD_INPUT, str(exc), exc)
     except OSError as exc:
         name = getattr(exc, "filename", None)
         where = f"{name}: " if name else ""
-        print(f"gmaprewrite {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except MemoryError:
-        print(
-            f"gmaprewrite {args.command}: error: out of memory; the input is too large for "
-            "this machine (lower --max-darts / --max-memory to refuse such files early)",
-            file=sys.stderr,
+        return _fail(args, EXIT_BAD_INPUT, f"{where}{exc.strerror or exc}", exc)
+    except MemoryError as exc:
+        return _fail(
+            args,
+            EXIT_BAD_INPUT,
+            "out of memory; the input is too large for this machine (lower --max-darts / "
+            "--max-memory to refuse such files early)",
+            exc,
         )
-        return EXIT_BAD_INPUT
     except Exception as exc:  # a bug: say so plainly, without a traceback wall
         import traceback
 
         last = traceback.extract_tb(exc.__traceback__)[-1]
-        print(
-            f"gmaprewrite {args.command}: internal error: {type(exc).__name__}: {exc} "
-            f"(at {Path(last.filename).name}:{last.lineno}); please report it",
-            file=sys.stderr,
+        message = (
+            f"{type(exc).__name__}: {exc} (at {Path(last.filename).name}:{last.lineno}); "
+            "please report it"
         )
-        return EXIT_INTERNAL
+        return _fail(args, EXIT_INTERNAL, message, exc, internal=True)
+
+
+def _fail(
+    args: argparse.Namespace,
+    code: int,
+    message: str,
+    exc: BaseException,
+    *,
+    internal: bool = False,
+) -> int:
+    """End a failed command: its message on stderr and, with ``--json``, one JSON
+    document on stdout too (``{"command", "exit", "error": {"type", "message",
+    "violations"}}``), so that a script reading stdout gets a document for every exit
+    code; return *code*.
+
+    Examples
+    --------
+    >>> import contextlib, io, json
+    >>> out, err = io.StringIO(), io.StringIO()
+    >>> with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+    ...     code = main(["apply", "paper.rules", "red_face", "example:two_faces", "--at", "z",
+    ...                  "--json"])
+    >>> doc = json.loads(out.getvalue())
+    >>> code, doc["exit"], doc["error"]["type"], doc["error"]["message"][:35]
+    (2, 2, 'CommandError', "--at z: the object has no dart 'z' ")
+    >>> err.getvalue().startswith("gmaprewrite apply: error: --at z")
+    True
+    """
+    kind = "internal error" if internal else "error"
+    print(f"gmaprewrite {args.command}: {kind}: {message}", file=sys.stderr)
+    return _json_failure(args, code, message, exc, internal=internal)
+
+
+def _json_failure(
+    args: argparse.Namespace,
+    code: int,
+    message: str,
+    exc: BaseException,
+    *,
+    internal: bool = False,
+) -> int:
+    """With ``--json``, the failure's JSON document on stdout (:func:`_fail`); the
+    commands that word their own stderr line for a refusal (``apply``: exit 1) call it
+    directly.  Returns *code*."""
+    if getattr(args, "json", False):
+        violations = getattr(exc, "violations", ()) or ()
+        doc = {
+            "command": args.command,
+            "exit": code,
+            "error": {
+                "type": type(exc).__name__,
+                "internal": internal,
+                "message": message,
+                "violations": [v.to_dict() for v in violations if hasattr(v, "to_dict")],
+            },
+        }
+        with contextlib.suppress(BrokenPipeError):
+            print(json.dumps(doc, ensure_ascii=False))
+            sys.stdout.flush()
+    return code
 
 
 if __name__ == "__main__":  # pragma: no cover
