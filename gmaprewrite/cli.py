@@ -72,6 +72,7 @@ from pathlib import Path
 from typing import Any
 
 from . import limits as _limits
+from ._files import check_output_path
 from .errors import DataError, GmapRewriteError, json_value
 
 __all__ = [
@@ -560,6 +561,10 @@ def _output_path(text: str | None) -> Path | None:
     output_kind(out)
     if out.is_dir():
         raise CommandError(f"-o {text}: is a folder, not a file to write")
+    try:  # a missing folder is bad input before any work, not after it
+        check_output_path(out)
+    except GmapRewriteError as exc:
+        raise CommandError(f"-o {exc.message}") from None
     return out
 
 

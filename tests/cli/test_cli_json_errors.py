@@ -56,3 +56,11 @@ def test_a_missing_file_and_a_bad_rule_file_have_json_documents(run, tmp_path):
 def test_without_json_a_failure_prints_nothing_on_stdout(run):
     code, out, err = run("apply", "paper.rules", "red_face", "example:two_faces", "--at", "z")
     assert code == EXIT_BAD_INPUT and out == "" and "no dart 'z'" in err
+
+
+def test_an_output_in_a_missing_folder_is_refused_before_any_work(run):
+    code, out, err = run(
+        "apply", "paper.rules", "red_face", "example:two_faces", "--at", "a", "-o", "no/such/x.gmap"
+    )
+    assert code == EXIT_BAD_INPUT and out == ""  # nothing applied, nothing said on stdout
+    assert "the folder no/such does not exist" in err
