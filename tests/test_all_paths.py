@@ -42,6 +42,7 @@ from gmaprewrite.orbitrules import load_orbit_library
 from gmaprewrite.orbitrules import plans as plans_mod
 from gmaprewrite.schemes.library import load_library
 from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
+from tests.orbitrules._kit import LOCAL_2D
 
 from ._faults import check_every_position
 from .engine._kit import isomorphic, literal_result, same_snapshot, snapshot
@@ -58,23 +59,9 @@ SCHEME_NAMES = sorted(
     for n, r in SCHEMES.items()
     if r.dimension == 2 and not n.startswith(("stretch", "shear", "bending"))
 )
-#: The modeller's 2D orbit rules at one orbit, and on whole components.
-ORBIT_NAMES = [
-    "triangulate",
-    "triangulate_color",
-    "cone_face",
-    "extrude_face",
-    "insert_vertex",
-    "collapse_edge",
-    "sew_a0",
-    "sew_a1",
-    "sew_a2",
-    "unsew_a0",
-    "unsew_a1",
-    "unsew_a2",
-    "dual",
-    "catmull_clark",
-]
+#: The modeller's 2D orbit rules at one orbit (the orbit-rule tests' list), and two on
+#: whole components.
+ORBIT_NAMES = [*LOCAL_2D, "dual", "catmull_clark"]
 
 maps = st.one_of(
     embedded_gmaps(EMB, maps=gmaps(dim=2, max_darts=8)),
