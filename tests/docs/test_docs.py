@@ -127,10 +127,22 @@ def _nbclient():
 
 
 def _kinds(cell) -> list[str]:
-    """The kinds of output of a code cell (stream, error, image/png, text/plain...)."""
+    """The kinds of output of a code cell (stream, error, image/png, text/plain...).
+
+    Consecutive writes to one stream count once: a kernel splits a cell's printed text
+    into as many stream messages as it happened to flush (timing, not content), so
+    ``print(a); slow(); print(b)`` gives one or two ``stream`` outputs from run to run.
+    """
     out = []
+    last_stream = None
     for o in cell.get("outputs", []):
-        if o["output_type"] in ("stream", "error"):
+        if o["output_type"] == "stream":
+            if last_stream != o.get("name"):
+                out.append("stream")
+            last_stream = o.get("name")
+            continue
+        last_stream = None
+        if o["output_type"] == "error":
             out.append(o["output_type"])
         else:
             out += sorted(o.get("data", {}))
@@ -179,3 +191,18 @@ def test_notebook_runs_with_its_stored_outputs(nb, tmp_path):
             f"{nb.name} cell {k}: stored outputs {_kinds(a)}, a run gives {_kinds(b)}; "
             "re-run with GMAPREWRITE_UPDATE_NOTEBOOKS=1"
         )
+
+
+def test_kinds_counts_one_stream_split_by_the_kernel_once():
+    """The CI failure of stop 22: a run flushed two prints as one message, the stored
+    notebook had two; both are one ``stream`` (stdout) followed by what comes next."""
+
+    def out(*os):
+        return {"outputs": list(os)}
+
+    so = {"output_type": "stream", "name": "stdout", "text": "a\n"}
+    se = {"output_type": "stream", "name": "stderr", "text": "w\n"}
+    png = {"output_type": "display_data", "data": {"image/png": "", "text/plain": ""}}
+    assert _kinds(out(so, so)) == _kinds(out(so)) == ["stream"]
+    assert _kinds(out(so, se)) == ["stream", "stream"]
+    assert _kinds(out(so, png, so)) == ["stream", "image/png", "text/plain", "stream"]
