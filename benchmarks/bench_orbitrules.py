@@ -1,6 +1,11 @@
 """Orbit-variable rules (issue 9) beside jerboapy's shipped rules, on the same inputs.
 
-Run: ``python benchmarks/bench_orbitrules.py [--quick] [--no-peer] [--repeat R]``.
+Run: ``python benchmarks/bench_orbitrules.py [--quick] [--no-peer] [--repeat R] [--clock cpu|wall]``.
+
+Times are CPU time of the timing process (``time.process_time``, on jerboapy's side too)
+unless ``--clock wall`` (``time.perf_counter``, the old clock): the machine is shared, and
+CPU time does not count the time other processes hold the cores.  Every table is followed
+by the machine load (``os.getloadavg()``) when it was measured and its best-of-R.
 
 Workloads (3-G-maps; the same darts, links and positions on both sides):
 
@@ -58,6 +63,9 @@ from gmaprewrite.gmap.build import cube, disjoint_union  # noqa: E402
 from gmaprewrite.orbitrules import apply, apply_batch, load_orbit_library  # noqa: E402
 
 LIB = load_orbit_library()
+CLOCK = time.process_time
+"""The clock of our side (``--clock``); the peer script is given the same one."""
+CLOCK_NAME = "cpu"
 
 PEER_SCRIPT = r"""
 import json, sys, time, types
@@ -97,6 +105,7 @@ for _k in [x for x in dir(jb) if x.startswith("Expr3DEbd")]:
     setattr(jr, _k, _mk())
 
 task, args = sys.argv[1], json.loads(sys.argv[2])
+clock = time.perf_counter if args.get("clock") == "wall" else time.process_time
 data = json.load(open(args["cube"]))
 mod = jb.Modeler3D()
 
@@ -125,22 +134,22 @@ if task in ("menger", "doosabin"):
     cubes(g, 1)
     times = []
     for _ in range(args["levels"]):
-        t = time.perf_counter()
+        t = clock()
         g.apply(rule, [0])
-        times.append(time.perf_counter() - t)
+        times.append(clock() - t)
     out = {"seconds": times, "darts": g.size()}
 elif task == "sew":
     sew, unsew = jr.rule_sew_SewA3(), jr.rule_sew_UnSewA3()
     g = mod.make_gmap()
     cubes(g, args["k"])
-    t = time.perf_counter()
+    t = clock()
     for a, b in args["pairs"]:
         g.apply(sew, [a, b])
-    t1 = time.perf_counter() - t
-    t = time.perf_counter()
+    t1 = clock() - t
+    t = clock()
     for a, _b in args["pairs"]:
         g.apply(unsew, [a])
-    t2 = time.perf_counter() - t
+    t2 = clock() - t
     out = {"sew": t1, "unsew": t2, "darts": g.size()}
 print(json.dumps(out))
 """
@@ -183,6 +192,7 @@ class Peer:
         if self.py is None:
             return None, self.reason
         args["cube"] = self.cube
+        args["clock"] = CLOCK_NAME
         try:
             r = subprocess.run(
                 [str(self.py), str(self.script), task, json.dumps(args)],
@@ -219,9 +229,9 @@ def ours_levels(rule_name: str, levels: int, vectorise, repeat: int) -> tuple[li
         M = cube(dim=3)
         ts = []
         for _lvl in range(levels):
-            t = time.perf_counter()
+            t = CLOCK()
             apply(LIB[rule_name], M, 0, vectorise=vectorise)
-            ts.append(time.perf_counter() - t)
+            ts.append(CLOCK() - t)
         times.append(ts)
         size = len(M)
     return [min(t[k] for t in times) for k in range(levels)], size
@@ -294,10 +304,10 @@ def single_applications(w: int, k: int, reps: int) -> None:
         for _ in range(max(reps, 3)):
             M = base.copy()
             M.reserve(4 * len(M))
-            t = time.perf_counter()
+            t = CLOCK()
             for h in hooks:
                 apply(LIB[name], M, h, params)
-            best_t = min(best_t, time.perf_counter() - t)
+            best_t = min(best_t, CLOCK() - t)
         print(f"{label:32} {len(base):8d} {len(hooks):8d} {best_t / len(hooks) * 1e6:9.1f}")
 
 
@@ -314,14 +324,24 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="smaller sizes")
     ap.add_argument("--no-peer", action="store_true", help="do not install or run jerboapy")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument(
+        "--clock",
+        choices=["cpu", "wall"],
+        default="cpu",
+        help="CPU time (time.process_time, default) or wall-clock time (time.perf_counter)",
+    )
     a = ap.parse_args()
+    global CLOCK, CLOCK_NAME
+    CLOCK_NAME = a.clock
+    CLOCK = time.perf_counter if a.clock == "wall" else time.process_time
+    clock = "wall-clock time" if a.clock == "wall" else "CPU time"
     peer = Peer(not a.no_peer)
     if peer.reason:
         print(f"jerboapy: {peer.reason}")
     print(
         "jerboapy side: shipped rules of jerboapy_ext 0.5.396 with the shims listed in the docstring"
     )
-    print(f"best of {a.repeat} (sewing rows: of {max(a.repeat, 3)}); {load()}")
+    print(f"best of {a.repeat} (sewing rows: of {max(a.repeat, 3)}); {clock} (--clock); {load()}")
     print()
     head = f"{'workload':32} {'darts':>8} {'jerboapy s':>10} {'ours s':>9} {'ratio':>9} {'ours, no numpy':>14} {'ratio':>9}"
     print(head)
@@ -350,6 +370,7 @@ def main() -> None:
             )
         if why:
             print(f"  jerboapy: {why}")
+    print(f"  {load()} best of {a.repeat}, {clock}")
     k = 50 if a.quick else 1000
     M = cubes_row(k)
     pairs = row_of(M, k)
@@ -363,23 +384,23 @@ def main() -> None:
     t_sew = t_unsew = float("inf")
     for _ in range(reps):
         seq = M.copy()
-        t = time.perf_counter()
+        t = CLOCK()
         for x, y in pairs:
             apply(LIB["sew_a3_3d"], seq, [x, y])
-        t_sew = min(t_sew, time.perf_counter() - t)
-        t = time.perf_counter()
+        t_sew = min(t_sew, CLOCK() - t)
+        t = CLOCK()
         for x, _y in pairs:
             apply(LIB["unsew_a3_3d"], seq, x)
-        t_unsew = min(t_unsew, time.perf_counter() - t)
+        t_unsew = min(t_unsew, CLOCK() - t)
     b_sew = b_unsew = float("inf")
     for _ in range(reps):
         bat = M.copy()
-        t = time.perf_counter()
+        t = CLOCK()
         apply_batch(LIB["sew_a3_3d"], bat, pairs)
-        b_sew = min(b_sew, time.perf_counter() - t)
-        t = time.perf_counter()
+        b_sew = min(b_sew, CLOCK() - t)
+        t = CLOCK()
         apply_batch(LIB["unsew_a3_3d"], bat, [x for x, _ in pairs])
-        b_unsew = min(b_unsew, time.perf_counter() - t)
+        b_unsew = min(b_unsew, CLOCK() - t)
     js = ju = None
     why = ""
     for _ in range(reps):
@@ -402,7 +423,7 @@ def main() -> None:
     )
     if why:
         print(f"  jerboapy: {why}")
-    print(f"  {load()}")
+    print(f"  {load()} best of {reps}, {clock}")
     print()
     n = k - 1
     head2 = f"{'one application (µs)':32} {'darts':>8} {'jerboapy':>10} {'ours':>9} {'ratio':>9}"
@@ -414,12 +435,12 @@ def main() -> None:
             f"{label + f' (one of {n}, one by one)':32} {len(M):8d} "
             f"{'—' if jus is None else f'{jus:10.1f}'} {o / n * 1e6:9.1f} {ratio(jus, o / n * 1e6)}"
         )
-    print(f"  {load()}")
+    print(f"  {load()} best of {reps}, {clock}")
     print()
     single_applications(8 if a.quick else 16, 20 if a.quick else 60, reps)
-    print(f"  {load()}")
+    print(f"  {load()} best of {reps}, {clock}")
     print()
-    print(f"Targets (issue 13) {load()}")
+    print(f"Targets (issue 13) {load()} best of {reps}, {clock}")
     for label, j, o in (
         ("SewA3 one by one at least as fast as jerboapy", js, t_sew),
         ("UnSewA3 one by one at least as fast as jerboapy", ju, t_unsew),
