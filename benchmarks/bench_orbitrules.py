@@ -54,13 +54,12 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from gmaprewrite.gmap.build import cube, disjoint_union  # noqa: E402
+from gmaprewrite.gmap.build import cube  # noqa: E402
 from gmaprewrite.orbitrules import apply, apply_batch, load_orbit_library  # noqa: E402
+from tests.orbitrules._kit import cubes_row, sewing_pairs  # noqa: E402
 
 LIB = load_orbit_library()
 CLOCK = time.process_time
@@ -237,42 +236,6 @@ def ours_levels(rule_name: str, levels: int, vectorise, repeat: int) -> tuple[li
     return [min(t[k] for t in times) for k in range(levels)], size
 
 
-def row_of(M, k):
-    """Hook pairs sewing cube i's face x = 1 to cube i+1's face x = 0 (same flag)."""
-    n = 48
-
-    def key(d):
-        p = M.label(d, "pos")
-        q = M.label(M.alpha(d, 0), "pos")
-        r = M.label(M.alpha(M.alpha(d, 1), 0), "pos")
-        return (p.coords, q.coords, r.coords)
-
-    first = next(
-        d
-        for d in range(n)
-        if M.label(d, "pos").x == 1
-        and M.label(M.alpha(d, 0), "pos").x == 1
-        and M.label(M.alpha(M.alpha(d, 1), 0), "pos").x == 1
-    )
-    pairs = []
-    for c in range(k - 1):
-        a = first + n * c
-        ka = key(a)
-        b = next(e for e in range(n * (c + 1), n * (c + 2)) if key(e) == ka)
-        pairs.append((a, b))
-    return pairs
-
-
-def cubes_row(k):
-    parts = []
-    for c in range(k):
-        C = cube(dim=3)
-        d, _ = C.values("pos")
-        C.set_values(np.arange(len(C)), "pos", d.T + np.array([float(c), 0, 0]))
-        parts.append(C)
-    return disjoint_union(*parts)
-
-
 def single_applications(w: int, k: int, reps: int) -> None:
     """Other single applications (ours only), one after another on one map: every face
     of a w × w grid (its bottom edge for insert_vertex), one face of each of k cubes;
@@ -373,7 +336,7 @@ def main() -> None:
     print(f"  {load()} best of {a.repeat}, {clock}")
     k = 50 if a.quick else 1000
     M = cubes_row(k)
-    pairs = row_of(M, k)
+    pairs = sewing_pairs(M, k)
     warm = M.copy()  # first calls import and compile; time the steady state
     apply(LIB["sew_a3_3d"], warm, list(pairs[0]))
     apply(LIB["unsew_a3_3d"], warm, pairs[0][0])

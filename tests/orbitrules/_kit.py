@@ -2,15 +2,25 @@
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
 
-from gmaprewrite.data.paper import Vector
+from gmaprewrite.data.paper import Point, Vector
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap import GMapGraph
+from gmaprewrite.gmap.build import cube, disjoint_union
 from gmaprewrite.gmap.store import GMap, is_isomorphic
-from gmaprewrite.orbitrules import apply, apply_unfolded, load_orbit_library
+from gmaprewrite.orbitrules import (
+    OrbitRule,
+    apply,
+    apply_unfolded,
+    load_orbit_library,
+    load_orules,
+)
+from gmaprewrite.orbitrules import plans as plans_mod
 
 LIB = load_orbit_library()
 #: Library rules applied at one hook orbit (2D), and rules on a whole component.
@@ -101,4 +111,87 @@ def is_embedded(M: GMap) -> bool:
     return not M.validate()
 
 
-__all__ = ["both", "is_embedded", "literal", "np", "positions", "same_map", "unfolded_result"]
+@contextlib.contextmanager
+def numpy_path() -> Iterator[None]:
+    """Force the numpy path of :mod:`gmaprewrite.orbitrules.engine` (no shape plans)."""
+    old = plans_mod.LIMIT
+    plans_mod.LIMIT = 0
+    try:
+        yield
+    finally:
+        plans_mod.LIMIT = old
+
+
+def jittered(M: GMap, seed: int = 1) -> GMap:
+    """Move every vertex of *M* by a normal draw (σ = 0.1, float positions); returns *M*."""
+    rng = np.random.default_rng(seed)
+    for r in M.representatives(M.embedding("pos").orbit).tolist():
+        p = M.label(r, "pos")
+        M.set_orbit_label(r, "pos", Point(*[float(c) + rng.normal() * 0.1 for c in p.coords]))
+    return M
+
+
+def cubes_row(k: int) -> GMap:
+    """*k* unit 3-cubes in a row along x (cube c shifted by c), not sewn."""
+    parts = []
+    for c in range(k):
+        C = cube(dim=3)
+        d, _ = C.values("pos")
+        C.set_values(np.arange(len(C)), "pos", d.T + np.array([float(c), 0, 0]))
+        parts.append(C)
+    return disjoint_union(*parts)
+
+
+def sewing_pairs(M: GMap, k: int) -> list[tuple[int, int]]:
+    """Hook pairs of :func:`cubes_row` (*k* cubes) sewing cube c's face x = c + 1 to
+    cube c + 1's face x = c + 1 (the same flag: vertex, edge and face positions)."""
+    n = 48
+
+    def key(d: int) -> tuple[Any, ...]:
+        p = M.label(d, "pos")
+        q = M.label(M.alpha(d, 0), "pos")
+        r = M.label(M.alpha(M.alpha(d, 1), 0), "pos")
+        return (p.coords, q.coords, r.coords)
+
+    first = next(
+        d
+        for d in range(n)
+        if M.label(d, "pos").x == 1
+        and M.label(M.alpha(d, 0), "pos").x == 1
+        and M.label(M.alpha(M.alpha(d, 1), 0), "pos").x == 1
+    )
+    pairs = []
+    for c in range(k - 1):
+        a = first + n * c
+        ka = key(a)
+        b = next(e for e in range(n * (c + 1), n * (c + 2)) if key(e) == ka)
+        pairs.append((a, b))
+    return pairs
+
+
+def inconsistent_rule() -> OrbitRule:
+    """An orbit rule whose R node n0 keeps L's ``pos`` while n1, 0-linked to it, is new
+    and unlabelled: inconsistent, so only ``unsafe=True`` applies it (and the clash found
+    after the rewrite must be undone)."""
+    text = (
+        "dimension 2\nembedding pos: <1 2> -> point2D\n"
+        "rule r\n orbit <0 2>\n L:\n  n0 <0 2>\n R:\n  n0 <_ 2> [pos = n0.pos]\n  n1 <1 2>\n"
+        "  n0 -0- n1\nend"
+    )
+    return next(iter(load_orules(text).values()))
+
+
+__all__ = [
+    "both",
+    "cubes_row",
+    "inconsistent_rule",
+    "is_embedded",
+    "jittered",
+    "literal",
+    "np",
+    "numpy_path",
+    "positions",
+    "same_map",
+    "sewing_pairs",
+    "unfolded_result",
+]

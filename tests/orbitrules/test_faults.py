@@ -10,31 +10,16 @@ same application then succeeds exactly as on an untouched map
 
 from __future__ import annotations
 
-import contextlib
-
 import numpy as np
 import pytest
 
 from gmaprewrite.data.paper import Point
 from gmaprewrite.gmap.build import disjoint_union, grid_quads, polygon
-from gmaprewrite.orbitrules import apply, load_orbit_library
-from gmaprewrite.orbitrules import plans as plans_mod
+from gmaprewrite.orbitrules import apply
 from gmaprewrite.orbitrules.engine import apply_batch, apply_everywhere
 
 from .._faults import check_every_position
-from ._kit import EMB, params_for
-
-LIB = load_orbit_library()
-
-
-@contextlib.contextmanager
-def numpy_path():
-    old = plans_mod.LIMIT
-    plans_mod.LIMIT = 0
-    try:
-        yield
-    finally:
-        plans_mod.LIMIT = old
+from ._kit import EMB, LIB, numpy_path, params_for
 
 
 def coloured_grid(w=2, h=2):

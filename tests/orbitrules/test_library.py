@@ -11,11 +11,9 @@ from gmaprewrite.data.paper import BLUE, RED, YELLOW, Color, Point, Vector, mix
 from gmaprewrite.gmap.build import cube, disjoint_union, grid_quads, polygon
 from gmaprewrite.gmap.io import read
 from gmaprewrite.gmap.store import GMap
-from gmaprewrite.orbitrules import apply, apply_everywhere, load_orbit_library
+from gmaprewrite.orbitrules import apply, apply_everywhere
 
-from ._kit import is_embedded, positions
-
-LIB = load_orbit_library()
+from ._kit import LIB, cubes_row, is_embedded, positions, sewing_pairs
 
 
 def off():
@@ -296,40 +294,9 @@ def test_sew_and_unsew_a0():
 
 
 # -- 3D --------------------------------------------------------------------------------------------------
-def two_cubes():
-    A, B = cube(dim=3), cube(dim=3)
-    d, _ = B.values("pos")
-    B.set_values(np.arange(len(B)), "pos", d.T + np.array([1.0, 0, 0]))
-    return disjoint_union(A, B)
-
-
-def matching_dart(M, d, candidates):
-    """A dart of *candidates* with the same vertex and edge positions as *d*."""
-    key = (
-        M.label(d, "pos"),
-        M.label(M.alpha(d, 0), "pos"),
-        M.label(M.alpha(M.alpha(d, 1), 0), "pos"),
-    )
-    for e in candidates:
-        if (
-            M.label(e, "pos"),
-            M.label(M.alpha(e, 0), "pos"),
-            M.label(M.alpha(M.alpha(e, 1), 0), "pos"),
-        ) == key:
-            return e
-    raise AssertionError("no matching dart")
-
-
 def test_sew_and_unsew_a3():
-    M = two_cubes()
-    a = next(
-        d
-        for d in range(48)
-        if M.label(d, "pos").x == 1
-        and M.label(M.alpha(d, 0), "pos").x == 1
-        and M.label(M.alpha(M.alpha(d, 1), 0), "pos").x == 1
-    )
-    b = matching_dart(M, a, range(48, 96))
+    M = cubes_row(2)
+    [(a, b)] = sewing_pairs(M, 2)
     apply(LIB["sew_a3_3d"], M, [a, b])
     assert counts(M) == (12, 20, 11, 2) and is_embedded(M)
     apply(LIB["unsew_a3_3d"], M, a)
@@ -412,15 +379,8 @@ def _menger_point(i, j, k):
 
 def test_menger_on_a_volume_sewn_to_another():
     """The sewn face of two cubes is subdivided alike on both sides: still sewn."""
-    M = two_cubes()
-    a = next(
-        d
-        for d in range(48)
-        if M.label(d, "pos").x == 1
-        and M.label(M.alpha(d, 0), "pos").x == 1
-        and M.label(M.alpha(M.alpha(d, 1), 0), "pos").x == 1
-    )
-    apply(LIB["sew_a3_3d"], M, [a, matching_dart(M, a, range(48, 96))])
+    M = cubes_row(2)
+    apply(LIB["sew_a3_3d"], M, list(sewing_pairs(M, 2)[0]))
     apply(LIB["menger"], M, 0)
     assert counts(M)[3] == 40 and M.component_count() == 1 and is_embedded(M)
 

@@ -12,8 +12,6 @@ map equal to what it was.
 
 from __future__ import annotations
 
-import contextlib
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -22,23 +20,26 @@ from hypothesis import strategies as st
 from gmaprewrite.data.paper import Color, Point
 from gmaprewrite.errors import EmbeddingError, GmapRewriteError, MatchError
 from gmaprewrite.gmap.build import cube, disjoint_union, grid_quads, polygon
-from gmaprewrite.orbitrules import apply, engine, load_orules
+from gmaprewrite.orbitrules import apply, engine
 from gmaprewrite.orbitrules import plans as plans_mod
 from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
 
-from ._kit import EMB, LIB, LOCAL_2D, WHOLE_2D, both, params_for, same_map
+from ._kit import (
+    EMB,
+    LIB,
+    LOCAL_2D,
+    WHOLE_2D,
+    both,
+    cubes_row,
+    inconsistent_rule,
+    jittered,
+    numpy_path,
+    params_for,
+    same_map,
+    sewing_pairs,
+)
 
 LOCAL_3D = ["extrude_3d", "cone_3d", "insert_vertex_3d", "triangulate_3d", "unsew_a3_3d"]
-
-
-@contextlib.contextmanager
-def numpy_path():
-    old = plans_mod.LIMIT
-    plans_mod.LIMIT = 0
-    try:
-        yield
-    finally:
-        plans_mod.LIMIT = old
 
 
 def run(rule, M, hooks, params=None, **kw):
@@ -81,14 +82,6 @@ def check_all_paths(rule, M, hooks, dim="2D", exact=True):
     return True
 
 
-def _jittered(M, seed):
-    rng = np.random.default_rng(seed)
-    for r in M.representatives(M.embedding("pos").orbit).tolist():
-        p = M.label(r, "pos")
-        M.set_orbit_label(r, "pos", Point(*[float(c) + rng.normal() * 0.1 for c in p.coords]))
-    return M
-
-
 # -- the three paths agree ------------------------------------------------------------------------
 @settings(max_examples=60)
 @given(st.data())
@@ -125,7 +118,7 @@ def test_plan_numpy_and_literal_agree_on_partial_maps(data):
 def test_float_evaluation_is_the_algebra_on_float_surfaces(data):
     """Float positions (jittered): the engine's float kernels on the plan path give the
     algebra's floats exactly; the literal and numpy paths agree."""
-    M = _jittered(data.draw(surfaces(max_size=3)), data.draw(st.integers(0, 99)))
+    M = jittered(data.draw(surfaces(max_size=3)), data.draw(st.integers(0, 99)))
     name = data.draw(
         st.sampled_from(
             [
@@ -154,8 +147,8 @@ def test_sewing_two_float_polygons_all_paths(data):
     """Sewings merge vertices at their middle (the modeller's ``center``, the engine's
     ``midpoint`` kernel): float values, exact."""
     ks = data.draw(st.tuples(st.integers(1, 5), st.integers(1, 5)))
-    A = _jittered(polygon(ks[0]), data.draw(st.integers(0, 99)))
-    B = _jittered(polygon(ks[1]), data.draw(st.integers(0, 99)))
+    A = jittered(polygon(ks[0]), data.draw(st.integers(0, 99)))
+    B = jittered(polygon(ks[1]), data.draw(st.integers(0, 99)))
     M = disjoint_union(A, B)
     rule = LIB[data.draw(st.sampled_from(["sew_a0", "sew_a1", "sew_a2"]))]
     a = data.draw(st.integers(0, len(A) - 1))
@@ -171,46 +164,14 @@ def test_sewing_two_float_polygons_all_paths(data):
 def test_3d_rules_on_the_cube_all_paths():
     for name in LOCAL_3D:
         for d in (0, 7, 30):
-            check_all_paths(LIB[name], _jittered(cube(dim=3), d), d, "3D", exact=False)
-
-
-def _row(k):
-    parts = []
-    for c in range(k):
-        C = cube(dim=3)
-        dd, _ = C.values("pos")
-        C.set_values(np.arange(len(C)), "pos", dd.T + np.array([float(c), 0, 0]))
-        parts.append(C)
-    return disjoint_union(*parts)
-
-
-def _pairs(M, k):
-    def key(d):
-        p = M.label(d, "pos")
-        q = M.label(M.alpha(d, 0), "pos")
-        r = M.label(M.alpha(M.alpha(d, 1), 0), "pos")
-        return (p.coords, q.coords, r.coords)
-
-    first = next(
-        d
-        for d in range(48)
-        if M.label(d, "pos").x == 1
-        and M.label(M.alpha(d, 0), "pos").x == 1
-        and M.label(M.alpha(M.alpha(d, 1), 0), "pos").x == 1
-    )
-    out = []
-    for c in range(k - 1):
-        a = first + 48 * c
-        b = next(e for e in range(48 * (c + 1), 48 * (c + 2)) if key(e) == key(a))
-        out.append((a, b))
-    return out
+            check_all_paths(LIB[name], jittered(cube(dim=3), d), d, "3D", exact=False)
 
 
 def test_sewing_a_row_of_cubes_all_paths():
     """The benchmark's workload: SewA3 of the shared faces one by one, then UnSewA3;
     also with the second cube moved (the sewn vertices move to the middle)."""
-    M = _row(4)
-    pairs = _pairs(M, 4)
+    M = cubes_row(4)
+    pairs = sewing_pairs(M, 4)
     moved = M.copy()
     for d in range(48, 96):
         p = moved.label(d, "pos")
@@ -270,15 +231,7 @@ def test_failed_applications_leave_the_map_equal(data):
 
 
 def test_an_inconsistent_rule_applied_unsafely_is_undone():
-    bad = next(
-        iter(
-            load_orules(
-                "dimension 2\nembedding pos: <1 2> -> point2D\n"
-                "rule r\n orbit <0 2>\n L:\n  n0 <0 2>\n R:\n  n0 <_ 2> [pos = n0.pos]\n  n1 <1 2>\n"
-                "  n0 -0- n1\nend"
-            ).values()
-        )
-    )
+    bad = inconsistent_rule()
     M = grid_quads(2, 2)
     before = M.copy()
     with pytest.raises(GmapRewriteError):
@@ -371,7 +324,7 @@ def test_a_shape_plan_is_replayed_and_a_new_shape_traversed(monkeypatch):
 def test_verify_evaluates_every_slot_and_changes_nothing_else(data):
     """``verify=True`` evaluates each expression at every slot with the algebra (the
     library's rules are consistent: the same result as without)."""
-    M = _jittered(data.draw(surfaces(max_size=2)), data.draw(st.integers(0, 99)))
+    M = jittered(data.draw(surfaces(max_size=2)), data.draw(st.integers(0, 99)))
     rule = LIB[data.draw(st.sampled_from(["triangulate", "cone_face", "insert_vertex"]))]
     dim = M.embedding("pos").sort[-2:]
     hooks = [data.draw(st.sampled_from(M.darts().tolist())) for _ in rule.hooks]
@@ -410,8 +363,8 @@ def _unsafe_sew():
 def test_an_unsafe_rule_spreads_like_the_numpy_path(data):
     rule = _unsafe_sew()
     ks = data.draw(st.tuples(st.integers(1, 4), st.integers(1, 4)))
-    A = _jittered(polygon(ks[0]), data.draw(st.integers(0, 99)))
-    B = _jittered(polygon(ks[1]), data.draw(st.integers(0, 99)))
+    A = jittered(polygon(ks[0]), data.draw(st.integers(0, 99)))
+    B = jittered(polygon(ks[1]), data.draw(st.integers(0, 99)))
     M = disjoint_union(A, B) if data.draw(st.booleans()) else A
     ds = M.darts().tolist()
     hooks = [data.draw(st.sampled_from(ds)), data.draw(st.sampled_from(ds))]
@@ -428,8 +381,8 @@ def test_an_unsafe_rule_spreads_like_the_numpy_path(data):
 def test_the_generated_applier_declines_and_the_errors_stay_precise():
     """The shape plan runs as the engine's generated applier; a hook pair that does not
     match gets the numpy path's precise error, and the map is untouched."""
-    M = _row(3)
-    (a, b), (c, _d) = _pairs(M, 3)
+    M = cubes_row(3)
+    (a, b), (c, _d) = sewing_pairs(M, 3)
     apply(LIB["sew_a3_3d"], M.copy(), [a, b])
     P = plans_mod.plans_of(engine._prepare(LIB["sew_a3_3d"], M, False), M.embeddings)
     assert P.last is not None
@@ -450,8 +403,8 @@ def test_a_topological_batch_runs_match_by_match_on_its_plan(monkeypatch):
     by match — the same map, bit for bit, as the single applications one after another,
     isomorphic to the numpy batch; overlapping matches are refused (MatchError), the map
     untouched."""
-    M = _row(5)
-    pairs = _pairs(M, 5)
+    M = cubes_row(5)
+    pairs = sewing_pairs(M, 5)
     for a, b in pairs:
         apply(LIB["sew_a3_3d"], M, [a, b])
     hooks = [a for a, _b in pairs]

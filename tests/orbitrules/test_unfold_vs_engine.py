@@ -15,7 +15,17 @@ from gmaprewrite.orbitrules import apply, apply_batch, apply_everywhere
 from gmaprewrite.orbitrules.preconditions import meets_preconditions
 from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
 
-from ._kit import EMB, LIB, LOCAL_2D, WHOLE_2D, both, params_for, same_map
+from ._kit import (
+    EMB,
+    LIB,
+    LOCAL_2D,
+    WHOLE_2D,
+    both,
+    inconsistent_rule,
+    jittered,
+    params_for,
+    same_map,
+)
 
 
 def agree(rule, M, hooks, dim="2D"):
@@ -113,17 +123,7 @@ def test_batch_equals_sequential(data):
 def test_failed_application_leaves_the_map_unchanged():
     """A clash found after the rewrite (here an inconsistent rule applied unsafely)
     is undone: the engine is transactional."""
-    from gmaprewrite.orbitrules.text import load_orules
-
-    bad = next(
-        iter(
-            load_orules(
-                "dimension 2\nembedding pos: <1 2> -> point2D\n"
-                "rule r\n orbit <0 2>\n L:\n  n0 <0 2>\n R:\n  n0 <_ 2> [pos = n0.pos]\n  n1 <1 2>\n"
-                "  n0 -0- n1\nend"
-            ).values()
-        )
-    )
+    bad = inconsistent_rule()
     M = grid_quads(2, 2)
     before = M.copy()
     try:
@@ -133,18 +133,6 @@ def test_failed_application_leaves_the_map_unchanged():
     else:  # pragma: no cover
         raise AssertionError("the inconsistent rule was applied")
     assert same_map(M, before) and len(M) == len(before)
-
-
-def _jittered(M, seed=1):
-    import numpy as np
-
-    from gmaprewrite.data.paper import Point
-
-    rng = np.random.default_rng(seed)
-    for r in M.representatives(M.embedding("pos").orbit).tolist():
-        p = M.label(r, "pos")
-        M.set_orbit_label(r, "pos", Point(*[float(c) + rng.normal() * 0.1 for c in p.coords]))
-    return M
 
 
 def test_vectorised_expressions_agree_with_per_orbit_evaluation():
@@ -159,7 +147,7 @@ def test_vectorised_expressions_agree_with_per_orbit_evaluation():
         ("dual", cube(dim=2)),
     ]
     for name, M in cases:
-        a = _jittered(M)
+        a = jittered(M)
         b = a.copy()
         apply(LIB[name], a, 0, vectorise=True)
         apply(LIB[name], b, 0, vectorise=False)
