@@ -952,6 +952,12 @@ class Engine:
                     out.append(y)
         return out
 
+    def _map_orbit(self, A, start: int, dims: tuple[int, ...]) -> list[int]:
+        """The <dims>-orbit of *start* in the map's α arrays *A* (no overlay)."""
+        if len(dims) == 2:
+            return _orbit2(A[dims[0]], A[dims[1]], start)
+        return self._orbit(A, None, start, dims)
+
     def _check_overlap(self, b, R, m, dims, classes, embs, hooks) -> bool:
         """False when the L-classes hit distinct map orbits; True when they overlap
         harmlessly; an :class:`~.errors.OverlapError` when the overlap is harmful."""
@@ -975,13 +981,7 @@ class Engine:
             for k in cl:
                 cls_of[m[k]] = ci
         for ci, cl in enumerate(classes[:-1]):
-            start = m[cl[0]]
-            orbit = (
-                _orbit2(A[dims[0]], A[dims[1]], start)
-                if len(dims) == 2
-                else self._orbit(A, None, start, dims)
-            )
-            for x in orbit:
+            for x in self._map_orbit(A, m[cl[0]], dims):
                 cj = cls_of.get(x)
                 if cj is not None and cj != ci:
                     v = next(plan.names[k] for k in classes[cj] if m[k] == x)
@@ -1005,13 +1005,7 @@ class Engine:
         for cl in classes:
             if cl[0] in orbit_of:
                 continue
-            start = m[cl[0]]
-            orbit = (
-                _orbit2(A[dims[0]], A[dims[1]], start)
-                if len(dims) == 2
-                else self._orbit(A, None, start, dims)
-            )
-            for x in orbit:
+            for x in self._map_orbit(A, m[cl[0]], dims):
                 k = at.get(x)
                 if k is not None:
                     orbit_of[k] = cl[0]

@@ -174,6 +174,11 @@ def _unlabelled(term: Term, sub: Term, d: int, emb: str, M: GMap) -> EvaluationE
     )
 
 
+def _kernel_failed(term: Term, sub: Term, name: str, exc: Exception) -> EvaluationError:
+    """The error of a float kernel (raw or numpy) that raised *exc* on the subterm *sub*."""
+    return EvaluationError(f"in {term}, at {sub}: {name} failed: {type(exc).__name__}: {exc}")
+
+
 #: The functions whose raw argument is a collect (a list of rows in canonical order).
 _MULTISET_KERNELS = frozenset({"bary", "sum"})
 
@@ -814,9 +819,7 @@ class _RawCompiler(_Compile):
             except GmapRewriteError:
                 raise
             except Exception as exc:
-                raise EvaluationError(
-                    f"in {term}, at {t}: {name} failed: {type(exc).__name__}: {exc}"
-                ) from exc
+                raise _kernel_failed(term, t, name, exc) from exc
 
         if len(fns) == 2:
             f0, f1 = fns
@@ -829,9 +832,7 @@ class _RawCompiler(_Compile):
                 except GmapRewriteError:
                     raise
                 except Exception as exc:
-                    raise EvaluationError(
-                        f"in {term}, at {t}: {name} failed: {type(exc).__name__}: {exc}"
-                    ) from exc
+                    raise _kernel_failed(term, t, name, exc) from exc
 
             return "F", app2
         return "F", app
@@ -870,18 +871,7 @@ class _VectorCompiler(_Compile):
     visit_neighbour = visit_var = visit_node_var
 
     def visit_param(self, t: Param | Const) -> tuple[str, Callable]:
-        term = self.term
-        f = self.comp._object(term, t)
-
-        def exact(M, D, P):
-            r = raw_of(f(None, None, P))
-            if r is None:
-                raise EvaluationError(f"in {term}: {t} is not a numeric value")
-            if isinstance(r, tuple):
-                return np.array([float(x) for x in r], dtype=np.float64)[:, None]
-            return float(r)
-
-        return "X", exact
+        return "X", _vector_constant(self.term, t, self.comp._object(self.term, t))
 
     visit_const = visit_param
 
@@ -913,16 +903,7 @@ class _VectorCompiler(_Compile):
             obj = comp._object(term, t)
             if any(isinstance(s, (LabelOf, Collect, NodeVar, Neighbour)) for s in t.subterms()):
                 raise _NotRaw
-
-            def ground(M, D, P):
-                r = raw_of(obj(None, None, P))
-                if r is None:
-                    raise EvaluationError(f"in {term}: {t} is not a numeric value")
-                if isinstance(r, tuple):
-                    return np.array([float(x) for x in r], dtype=np.float64)[:, None]
-                return float(r)
-
-            return "X", ground
+            return "X", _vector_constant(term, t, obj)
         kname = comp.kernel(t)
         if kname not in _VEC:
             raise _NotRaw
@@ -937,14 +918,28 @@ class _VectorCompiler(_Compile):
             except GmapRewriteError:
                 raise
             except Exception as exc:
-                raise EvaluationError(
-                    f"in {term}, at {t}: {t.name} failed: {type(exc).__name__}: {exc}"
-                ) from exc
+                raise _kernel_failed(term, t, t.name, exc) from exc
 
         return "F", vapp
 
     def visit_other(self, t: Term) -> tuple[str, Callable]:
         raise _NotRaw
+
+
+def _vector_constant(term: Term, sub: Term, f: Callable) -> Callable:
+    """The vector mode of *sub*, a subterm of *term* that reads no dart: its object
+    evaluator *f*'s value as a float, or a point/vector as a (w, 1) float column (one value
+    for every match)."""
+
+    def constant(M, D, P):
+        r = raw_of(f(None, None, P))
+        if r is None:
+            raise EvaluationError(f"in {term}: {sub} is not a numeric value")
+        if isinstance(r, tuple):
+            return np.array([float(x) for x in r], dtype=np.float64)[:, None]
+        return float(r)
+
+    return constant
 
 
 def _as_raw(f: Callable) -> Callable:
