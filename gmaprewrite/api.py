@@ -944,12 +944,32 @@ def meets_preconditions(rule: Any, M: GMap, at: Any = None) -> bool:
 
 
 # -- checking and verifying ----------------------------------------------------------------------
+#: The hook orbits ``check`` examines for an orbit rule's Lemma 2 risks: every shape of
+#: at most this many darts (``verify``'s default ``--max-orbit``).
+ORBIT_OVERLAP_SHAPES = 4
+
+
 def _orbit_rule_report(rule: Any) -> Any:
     """The :class:`~gmaprewrite.checks.report.RuleReport` of an orbit rule: the
     orbit-variable conditions implying Theorem 1 (symbolic walks), the
-    expression-consistency conditions E1–E4 per embedding, and a warning for explicit
-    L arcs that only special orbits match."""
-    from .checks.report import RuleReport, Verdict
+    expression-consistency conditions E1–E4 per embedding, Lemma 2's overlap risks per
+    embedding on the unfoldings of every hook orbit of at most
+    :data:`ORBIT_OVERLAP_SHAPES` darts (:func:`~gmaprewrite.orbitrules.bounded.orbit_overlap_risks`:
+    an application refuses a harmful overlap, so the rule is "safe, may overlap" as a
+    scheme is; ``--out`` writes their witness maps), and a warning for explicit L arcs
+    that only special orbits match.
+
+    Examples
+    --------
+    >>> import gmaprewrite as gr
+    >>> rep = _orbit_rule_report(gr.load_rules("modeller2d")["sew_a2"])
+    >>> print(str(rep).splitlines()[0])
+    sew_a2: safe, may overlap (each match is checked) (dimension 2; pos, col)
+    >>> rep.verdict("Lemma 2", "pos").note
+    'hook orbits of at most 4 darts: 7 pairs of orbits can overlap (4 with conflicting terms)'
+    """
+    from .checks.report import RuleReport, Verdict, lemma2_verdict
+    from .orbitrules.bounded import orbit_overlap_risks
     from .orbitrules.conditions import matching_violations, topological_violations
     from .orbitrules.consistency import embedding_violations
 
@@ -965,6 +985,10 @@ def _orbit_rule_report(rule: Any) -> Any:
         verdicts.append(Verdict("E1-E4", None, "fail", rest))
     if not names:
         verdicts.append(Verdict("E1-E4", None, "skip", note="no embedding"))
+    risks = orbit_overlap_risks(rule, ORBIT_OVERLAP_SHAPES)
+    scope = f"hook orbits of at most {ORBIT_OVERLAP_SHAPES} darts"
+    for e in names:
+        verdicts.append(lemma2_verdict(risks, e, scope))
     for p in getattr(rule, "requires", ()):
         verdicts.append(
             Verdict(
@@ -979,7 +1003,9 @@ def _orbit_rule_report(rule: Any) -> Any:
         verdicts.append(
             Verdict("L matching", None, "warn", match, note="L matches special orbits only")
         )
-    return RuleReport(rule.name, "orbit rule", rule.dimension, tuple(names), tuple(verdicts))
+    return RuleReport(
+        rule.name, "orbit rule", rule.dimension, tuple(names), tuple(verdicts), tuple(risks)
+    )
 
 
 def _z3_overlap_decider(scheme: Any, embedding: Any, v: Any, w: Any) -> Any:
@@ -1060,6 +1086,13 @@ def find_counterexample(rule: Any, max_darts: int = 16, *, timeout: float = 60.0
     """Z3: a map of at most *max_darts* darts and a match on which *rule* does not give
     an embedded G-map (a ``Counterexample``, falsy), ``Proved(bound)`` or ``Unknown``.
 
+    The rule is checked **as applied**: a match that :func:`apply` refuses (a harmful
+    Lemma 2 overlap — two terms in one orbit — which no application path writes) is not
+    a counterexample; :func:`check` lists those risks under "Lemma 2".  Theorem 4
+    promises an embedded G-map only on non-overlapping matches; harmless overlaps are
+    applied and stay in the search.  ``applied=False`` searches every kernel match,
+    ``nonoverlap=True`` only Theorem 4's hypothesis.
+
     Rule schemes: :func:`gmaprewrite.smt.find_counterexample` (*kw* passes its options).
     Orbit rules: every hook-orbit shape of at most ``max_orbit`` darts (default 4) is
     unfolded, its Theorem 1 conditions checked and Z3 run on maps of at most
@@ -1073,12 +1106,19 @@ def find_counterexample(rule: Any, max_darts: int = 16, *, timeout: float = 60.0
     >>> v = gr.find_counterexample(gr.load_rules("paper")["remove_edge_inconsistent"], 8, timeout=30)
     >>> v.kind, bool(v)
     ('counterexample', False)
+    >>> sew = gr.load_rules("paper")["sew_edges"]       # refused overlaps only
+    >>> gr.find_counterexample(sew, 6, timeout=30).kind
+    'proved'
+    >>> gr.find_counterexample(sew, 6, timeout=30, applied=False).kind
+    'counterexample'
     """
     _require_rule(rule, "find_counterexample", plain=True)
     if is_orbit_rule(rule):
         return _verify_orbit_rule(rule, max_darts, timeout, **kw)
     from .smt import find_counterexample as smt_find
 
+    if not kw.get("nonoverlap") and not kw.get("overlap"):
+        kw.setdefault("applied", True)
     return smt_find(rule, max_darts, timeout=timeout, **kw)
 
 
@@ -1100,7 +1140,9 @@ def verify(rule: Any, max_darts: int = 16, *, timeout: float = 60.0, **kw: Any) 
     return find_counterexample(rule, max_darts, timeout=timeout, **kw)
 
 
-def _verify_orbit_rule(rule: Any, max_darts: int, timeout: float, max_orbit: int = 4) -> Any:
+def _verify_orbit_rule(
+    rule: Any, max_darts: int, timeout: float, max_orbit: int = 4, applied: bool = True
+) -> Any:
     import time
 
     from .orbitrules.bounded import bounded_check, verify_consistency
@@ -1119,7 +1161,9 @@ def _verify_orbit_rule(rule: Any, max_darts: int, timeout: float, max_orbit: int
         )
     reports = [rep]
     if rule.embeddings:
-        crep = verify_consistency(rule, max_orbit, smt=True, max_darts=max_darts, timeout=timeout)
+        crep = verify_consistency(
+            rule, max_orbit, smt=True, max_darts=max_darts, timeout=timeout, applied=applied
+        )
         reports.append(crep)
         for r in crep.results:
             if getattr(r.verdict, "kind", "") == "counterexample":

@@ -915,7 +915,13 @@ def _verify_scheme(args: argparse.Namespace, scheme: Any) -> tuple[int, float, d
     from .smt import Counterexample, Unknown, find_counterexample
 
     out = Path(args.out)
-    kw: dict[str, Any] = {"max_darts": args.max_darts, "max_memory_mb": args.max_memory}
+    # the rule as applied: a match apply refuses (a harmful Lemma 2 overlap) is the
+    # Lemma 2 warning below, not a failure (smt.schemes.scheme_counterexample)
+    kw: dict[str, Any] = {
+        "max_darts": args.max_darts,
+        "max_memory_mb": args.max_memory,
+        "applied": True,
+    }
     if args.dim is not None:
         kw["dim"] = args.dim
     if args.timeout is not None:
@@ -998,16 +1004,25 @@ def verdict_record(name: str, result: Any) -> dict[str, Any]:
     return rec
 
 
-def _overlap_warnings(scheme: Any, out: Path, *, pictures: bool = True) -> list[dict[str, Any]]:
+def _overlap_warnings(
+    scheme: Any, out: Path, *, pictures: bool = True, max_orbit: int | None = None
+) -> list[dict[str, Any]]:
     """The Lemma 2 warnings of ``verify``, one line per embedding whose L-orbits can
     overlap.  A harmful overlap (different terms meet in one orbit: ``apply`` refuses
-    such matches) is a warning, and its witness map is written like a counterexample
+    such matches, and the verdict above does not count them: it searched the rule as
+    applied) is a warning, and its witness map is written like a counterexample
     (``.gmap`` and a picture); harmless ones (``apply`` accepts them, Theorem 4 still
-    holds) are only counted.  A warning is not a failure.  Returns one record per
+    holds, the verdict covers them) are only counted.  A warning is not a failure.
+    An orbit rule (*max_orbit* given): the risks of its unfoldings on every hook orbit
+    of at most that many darts, as ``check`` lists them.  Returns one record per
     embedding (``verify --json``)."""
     from .checks.overlap import overlap_risks
+    from .orbitrules.bounded import orbit_overlap_risks
 
-    records = lemma2_witnesses(scheme.name, overlap_risks(scheme), out, pictures=pictures)
+    risks = (
+        overlap_risks(scheme) if max_orbit is None else orbit_overlap_risks(scheme, max_orbit)
+    )
+    records = lemma2_witnesses(scheme.name, risks, out, pictures=pictures)
     for rec in records:
         name, pairs, bad = rec["embedding"], rec["pairs"], rec["harmful"]
         if not bad:
@@ -1136,6 +1151,7 @@ def _verify_orbit_rule(args: argparse.Namespace, rule: Any) -> tuple[int, float,
         consistent = _verify_orbit_consistency(args, rule, k, out)
         rec["embedding"] = "proved" if consistent == EXIT_OK else "not proved"
         worst = max(worst, consistent)
+    rec["lemma2"] = _overlap_warnings(rule, out, pictures=args.pictures, max_orbit=k)
     rec["exit"] = worst
     return worst, time.perf_counter() - t0, rec
 
@@ -1150,7 +1166,8 @@ def _verify_orbit_consistency(args: argparse.Namespace, rule: Any, k: int, out: 
     kw: dict[str, Any] = {"max_darts": args.max_darts}
     if args.timeout is not None:
         kw["timeout"] = args.timeout
-    rep = verify_consistency(rule, k, smt=True, **kw)
+    # the rule as applied: harmful overlaps are refused (the Lemma 2 lines), not failures
+    rep = verify_consistency(rule, k, smt=True, applied=True, **kw)
     print(str(rep))
     code = EXIT_OK if rep.ok else EXIT_VIOLATION
     open_ = [r for r in rep.results if getattr(r.verdict, "kind", "") == "unknown"]

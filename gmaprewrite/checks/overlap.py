@@ -101,6 +101,7 @@ __all__ = [
     "overlap_risks",
     "overlap_witness",
     "register_overlap_decider",
+    "undecided_note",
 ]
 
 Node = Hashable
@@ -548,6 +549,32 @@ def complete_partial_gmap(
 OVERLAP_DECIDERS: list[Callable[..., Any]] = []
 
 
+#: The reason of a pair left undecided while no decider is registered: this layer does
+#: not import :mod:`gmaprewrite.smt` (it is above it); ``gr.check`` registers the Z3
+#: decider, importing :mod:`gmaprewrite.smt` does too.
+NO_DECIDER = (
+    "no overlap decider registered (gr.check registers the Z3 one; so does importing "
+    "gmaprewrite.smt)"
+)
+
+
+def undecided_note(risks: Iterable[OverlapRisk] = ()) -> str:
+    """What an ``"undecided"`` pair means in a report: the conservative answer — it is
+    counted as a possible overlap, so each match is checked and a harmful overlap
+    refused (apply never assumes the pair apart) — and, when the risks were computed
+    without any decider, that this is why.
+
+    Examples
+    --------
+    >>> undecided_note()
+    'counted as possible overlaps: each match is checked, a harmful one refused'
+    """
+    text = "counted as possible overlaps: each match is checked, a harmful one refused"
+    if any(NO_DECIDER in r.reason for r in risks):
+        text = f"undecided without a decider ({NO_DECIDER}): {text}"
+    return text
+
+
 def register_overlap_decider(decider: Callable[..., Any]) -> Callable[..., Any]:
     """Register *decider* (see :data:`OVERLAP_DECIDERS`); usable as a decorator.
 
@@ -644,7 +671,8 @@ class OverlapRisk:
         if self.status == "undecided":
             return (
                 f"{self.scheme} may overlap for {name} between the {o}-orbits of {fmt(v)} and "
-                f"{fmt(w)} (undecided: {self.reason})"
+                f"{fmt(w)} (undecided: {self.reason}; counted as possible: each match is "
+                "checked)"
             )
         where = "on every map" if self.status == "always" else "on maps where"
         head = (
@@ -939,7 +967,7 @@ def overlap_risks(
                     )
                     continue
                 decided = None
-                for decider in OVERLAP_DECIDERS:
+                for decider in OVERLAP_DECIDERS:  # live: a decider may register another
                     decided = decider(full, emb, v, w)
                     if decided is not None:
                         break
@@ -959,13 +987,11 @@ def overlap_risks(
                         )
                     )
                     continue
-                out.append(
-                    risk(
-                        "undecided",
-                        "both orbits are open in L and no witness was found within the bounds",
-                        **_effects(full, emb, c1, c2, v, w),
-                    )
+                why = "both orbits are open in L and no witness was found within the bounds"
+                why += "; " + (
+                    NO_DECIDER if not OVERLAP_DECIDERS else "the registered deciders cannot tell"
                 )
+                out.append(risk("undecided", why, **_effects(full, emb, c1, c2, v, w)))
     return out
 
 

@@ -42,11 +42,19 @@ from ..gmap.orbit_type import Embedding
 from ..schemes.scheme import RuleScheme
 from ._common import as_embedding
 from .embedding import theorem2_violations
-from .overlap import OverlapRisk, overlap_risks
+from .overlap import OverlapRisk, overlap_risks, undecided_note
 from .schemes import completed_scheme, labelled_embeddings, theorem4_violations
 from .topological import theorem1_violations
 
-__all__ = ["Report", "RuleReport", "Verdict", "check_file", "check_rule", "check_rules"]
+__all__ = [
+    "Report",
+    "RuleReport",
+    "Verdict",
+    "check_file",
+    "check_rule",
+    "check_rules",
+    "lemma2_verdict",
+]
 
 #: How many overlap risks the text lists per rule and embedding.
 SHOWN_RISKS = 3
@@ -226,7 +234,7 @@ class RuleReport:
         }
 
     def __str__(self) -> str:
-        warn = any(v.status == "warn" for v in self.verdicts)
+        warn = any(v.status == "warn" and v.theorem == "Lemma 2" for v in self.verdicts)
         head = "safe" if self.safe else "UNSAFE"
         if self.safe and warn:
             head += ", may overlap (each match is checked)"
@@ -332,10 +340,28 @@ def _verdict(theorem: str, emb: str | None, vs: list[Violation], note: str = "")
     return Verdict(theorem, emb, "fail" if vs else "pass", tuple(vs), note)
 
 
-def _lemma2(risks: list[OverlapRisk], emb: str) -> Verdict:
+def lemma2_verdict(risks: Iterable[OverlapRisk], emb: str, scope: str = "") -> Verdict:
+    """The ``"Lemma 2"`` verdict for embedding *emb* from the rule's overlap risks
+    (:func:`~gmaprewrite.checks.overlap.overlap_risks`): ``"pass"`` when no two
+    L-orbits can overlap, ``"fail"`` when every kernel match overlaps, else ``"warn"``
+    (harmful risks first; each match is checked and a harmful overlap refused).  A pair
+    left ``"undecided"`` counts as a possible overlap — the conservative answer — and
+    the note says so, and that no decider was registered when none was (see
+    :data:`~gmaprewrite.checks.overlap.OVERLAP_DECIDERS`).  *scope* prefixes the note
+    (orbit rules: the hook orbits examined).
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> from gmaprewrite.checks.overlap import overlap_risks
+    >>> v = lemma2_verdict(overlap_risks(load_library()["face_stretch"]), "pos")
+    >>> v.status, v.note
+    ('warn', '6 pairs of orbits can overlap (4 with conflicting terms)')
+    """
     mine = [r for r in risks if r.embedding.name == emb]
+    pre = f"{scope}: " if scope else ""
     if not mine:
-        return Verdict("Lemma 2", emb, "pass", (), "no two orbits of L can overlap")
+        return Verdict("Lemma 2", emb, "pass", (), f"{pre}no two orbits of L can overlap")
     always = [r for r in mine if r.status == "always"]
     if always:
         return Verdict(
@@ -343,17 +369,20 @@ def _lemma2(risks: list[OverlapRisk], emb: str) -> Verdict:
             emb,
             "fail",
             tuple(r.to_violation() for r in always),
-            "every kernel match overlaps",
+            f"{pre}every kernel match overlaps",
         )
     ordered = sorted(mine, key=lambda r: (not r.harmful, r.status != "possible"))
     harmful = sum(r.harmful for r in mine)
     undecided = sum(r.status == "undecided" for r in mine)
     note = f"{len(mine)} pair{'s' if len(mine) != 1 else ''} of orbits can overlap"
     if undecided:
-        note = f"{len(mine) - undecided} pairs can overlap, {undecided} undecided"
+        note = (
+            f"{len(mine) - undecided} pairs can overlap, {undecided} undecided "
+            f"({undecided_note(r for r in mine if r.status == 'undecided')})"
+        )
     if harmful:
         note += f" ({harmful} with conflicting terms)"
-    return Verdict("Lemma 2", emb, "warn", tuple(r.to_violation() for r in ordered), note)
+    return Verdict("Lemma 2", emb, "warn", tuple(r.to_violation() for r in ordered), pre + note)
 
 
 def check_rule(
@@ -377,7 +406,13 @@ def check_rule(
         For a scheme: the embeddings of the maps it will be applied to (default: its
         declared ones); for a plain rule: the embeddings to check (Theorem 2).
     overlap
-        Look for Lemma 2 overlap risks (schemes only).
+        Look for Lemma 2 overlap risks (schemes only).  A pair of orbits the witness
+        search cannot settle is asked of the registered deciders
+        (:data:`~gmaprewrite.checks.overlap.OVERLAP_DECIDERS`); this layer registers
+        none (the Z3 one lives above it: ``gr.check`` registers it, importing
+        :mod:`gmaprewrite.smt` does too).  Without one such a pair is reported
+        ``"undecided"`` and its note says so: the conservative answer — counted as a
+        possible overlap, each match checked and a harmful one refused.
     refine
         Theorem 4 compares normalised terms (see :mod:`gmaprewrite.checks.schemes`).
 
@@ -406,7 +441,7 @@ def check_rule(
             verdicts.append(_verdict("Thm 4", name, mine))
             if overlap and name in {e.name for e in embs}:
                 if name in labelled:
-                    verdicts.append(_lemma2(risks, name))
+                    verdicts.append(lemma2_verdict(risks, name))
                 else:
                     note = (
                         f"the rule has no {name} term: an overlap cannot make {name} inconsistent"

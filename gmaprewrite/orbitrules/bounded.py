@@ -58,6 +58,7 @@ __all__ = [
     "find_orbit_counterexample",
     "hook_orbit_shapes",
     "marked",
+    "orbit_overlap_risks",
     "rooted_gmaps",
     "unfolded_topology",
     "verify_consistency",
@@ -198,6 +199,14 @@ class BoundedReport:
             f"({self.seconds:.2f} s)"
         )
         lines = [head]
+        refused = [
+            r for r in self.results if "that apply refuses" in str(getattr(r.verdict, "note", ""))
+        ]
+        if refused:
+            lines.append(
+                f"  on {len(refused)} hook orbit(s) the matches apply refuses (harmful Lemma 2 "
+                "overlaps) were excluded: the rule as applied"
+            )
         for r in bad[:3]:
             why = "; ".join(str(v) for v in r.theorem[:2]) or "Z3 found a counterexample"
             lines.append(f"  orbit of {r.size} darts: {why}")
@@ -251,11 +260,20 @@ def verify_consistency(
     smt: bool = False,
     max_darts: int | None = None,
     timeout: float = 30.0,
+    applied: bool = False,
 ) -> BoundedReport:
     """Embedding consistency on every hook orbit of at most *max_orbit* darts: the
     unfolded scheme against Theorem 4 (literal checker, sound term normalisation) and,
     with *smt*, Theorem 4's conclusion searched by Z3 with uninterpreted data.
-    Rules with gathers unfold only at a match: they are reported as not checked."""
+    Rules with gathers unfold only at a match: they are reported as not checked.
+
+    ``applied=True`` (what ``gr.verify`` and ``gmaprewrite verify`` ask): Z3 searches
+    the matches application accepts (``find_counterexample(..., applied=True)``): a
+    harmful Lemma 2 overlap of the unfolding is refused by every application path (the
+    engine's plan decides it syntactically, as for schemes; the numpy path refuses a
+    clash of values in one orbit, and applies only where the values agree, which gives
+    a consistent map), so it is not a counterexample to the rule as applied — it is the
+    overlap risk that ``check`` reports (:func:`orbit_overlap_risks`)."""
     from ..checks import theorem4_violations
 
     t0 = time.perf_counter()
@@ -274,10 +292,45 @@ def verify_consistency(
             from ..smt import find_counterexample
 
             N = max_darts if max_darts is not None else len(scheme.L.nodes) + 2
-            verdict = find_counterexample(scheme, N, check="embedding", timeout=timeout)
+            verdict = find_counterexample(
+                scheme, N, check="embedding", timeout=timeout, applied=applied
+            )
         rep.results.append(ShapeResult(len(X), th, verdict))
     rep.seconds = time.perf_counter() - t0
     return rep
+
+
+def orbit_overlap_risks(rule: OrbitRule, max_orbit: int = 4) -> list[Any]:
+    """Lemma 2 at the rule level for an orbit rule: the overlap risks
+    (:func:`gmaprewrite.checks.overlap_risks`) of the unfolding of every hook-orbit
+    shape of at most *max_orbit* darts, in shape order.  An application unfolds the
+    rule on its hook orbit and refuses a match whose overlap is harmful (two terms in
+    one orbit), as for rule schemes; these are the risks ``check`` lists and ``verify``
+    does not count as failures.  Shapes that unfold only at a match (gathers) are
+    skipped.  Without a registered overlap decider (``gr.check`` registers the Z3 one),
+    a pair the witness search cannot settle stays ``"undecided"``: counted as a
+    possible overlap, and each match is checked.
+
+    Examples
+    --------
+    >>> from gmaprewrite.orbitrules.library import load_orbit_library
+    >>> lib = load_orbit_library()
+    >>> risks = orbit_overlap_risks(lib["sew_a2"], 2)
+    >>> len(risks), sum(r.harmful for r in risks)
+    (7, 4)
+    >>> orbit_overlap_risks(lib["unsew_a2"], 4)
+    []
+    """
+    from ..checks.overlap import overlap_risks
+
+    out: list[Any] = []
+    for X in hook_orbit_shapes(rule.orbit, max_orbit):
+        try:
+            scheme = unfold_shape(rule, X)
+        except (NotExpressible, GmapRewriteError):
+            continue  # unfolds only at a match, or malformed (E1-E4 / Thm 1 say why)
+        out += overlap_risks(scheme)
+    return out
 
 
 # -- counterexamples ---------------------------------------------------------------------------------

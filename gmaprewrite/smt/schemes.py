@@ -49,7 +49,7 @@ from ..category.graph import Graph
 from ..category.labels import Labels
 from ..category.morphism import Morphism
 from ..data.multiset import Multiset
-from ..errors import GmapRewriteError, InstantiationError, SolverError
+from ..errors import GmapRewriteError, InstantiationError, SolverError, Violation
 from ..gmap.constraints import GMapGraph
 from ..gmap.embedding import embedded_gmap_violations
 from ..gmap.orbit_type import Embedding
@@ -563,6 +563,8 @@ def scheme_counterexample(
     method: str = "auto",
     prefer_nondegenerate: bool = False,
     refinements: int = 6,
+    applied: bool = False,
+    max_refused: int = 64,
 ) -> Verdict:
     """Thm 4's conclusion for a rule scheme (module docstring); see
     :func:`gmaprewrite.smt.find_counterexample`.
@@ -572,6 +574,20 @@ def scheme_counterexample(
     ``method="bounded"`` and ``"auto"`` (which is the bounded search here) are
     accepted; ``method="unbounded"`` is refused rather than ignored (the topology of a
     scheme has one: ``find_counterexample(scheme, check="topology", method="unbounded")``).
+
+    ``applied=True`` searches **the rule as applied**: only kernel matches that
+    application accepts.  Theorem 4 promises an embedded G-map only on matches that
+    satisfy Lemma 2's non-overlap condition; on the others the library decides per
+    match (:func:`gmaprewrite.checks.overlap.harmful_overlap_violations`, the one
+    decision of ``apply_checked``, ``gr.apply`` and the engine): a *harmless* overlap
+    (the merged orbits keep one term) is applied — Theorem 4's argument holds with the
+    orbits united — and a *harmful* one is refused before any write.  A counterexample
+    at a refused match is therefore not a failure of the rule as applied (it is the
+    overlap that ``check`` lists under Lemma 2): its overlap pattern — which pairs of
+    L-orbits of that embedding the match joins, all that the decision depends on — is
+    excluded and the search goes on, at most *max_refused* times (then
+    :class:`Unknown`).  A ``Proved`` verdict then says how many patterns it excluded;
+    harmless overlaps stay in the search, so a counterexample there is a real failure.
 
     Examples
     --------
@@ -591,6 +607,11 @@ def scheme_counterexample(
         )
     if method not in ("auto", "bounded"):
         raise SolverError(f"unknown method {method!r}: use 'auto', 'bounded' or 'unbounded'")
+    if applied and (nonoverlap or overlap):
+        raise SolverError(
+            "applied=True searches the matches application accepts; it cannot be combined "
+            "with nonoverlap=True or overlap=True (they choose the matches themselves)"
+        )
     t0 = time.perf_counter()
     max_darts = check_bound(max_darts)
     timeout = check_timeout(timeout)
@@ -627,7 +648,12 @@ def scheme_counterexample(
         )
         prefer = [poly, flag]
     what = "bounded, collect abstracted" if enc.C else "bounded"
-    for _attempt in range(refinements + 1):
+    refused: list[Violation] = []
+    if applied:
+        blocks, refused = _harmful_patterns(scheme, enc)
+        goal += blocks
+    attempts = 0
+    while attempts <= refinements:
         left = None if timeout is None else max(0.1, timeout - (time.perf_counter() - t0))
         out = solve_bounded(
             M, goal, fixed=len(shape.order), timeout=left, minimise=minimise, prefer=prefer
@@ -635,10 +661,27 @@ def scheme_counterexample(
         if out.status == "unknown":
             return with_note(Unknown(f"solver: {out.reason}", time.perf_counter() - t0), raised)
         if out.status == "unsat":
-            return with_note(Proved(max_darts, time.perf_counter() - t0, what), raised)
+            proved = Proved(max_darts, time.perf_counter() - t0, what)
+            return with_note(with_note(proved, _refused_note(refused)), raised)
         verdict, refine = _replay(
             scheme, completed, enc, M, shape, out.model, t0, max_darts, overlap
         )
+        if applied and isinstance(verdict, Counterexample):
+            blocks, why = _refused_overlap_patterns(scheme, enc, verdict)
+            if blocks:
+                refused.append(why[0])
+                if len(refused) > max_refused:
+                    return with_note(
+                        Unknown(
+                            f"more than {max_refused} overlap patterns that apply refuses "
+                            "(Lemma 2) came up; pass nonoverlap=True to search Theorem 4's "
+                            "hypothesis only",
+                            time.perf_counter() - t0,
+                        ),
+                        raised,
+                    )
+                goal += blocks
+                continue
         if verdict is not None:
             return with_note(verdict, raised)
         if not refine:
@@ -650,11 +693,128 @@ def scheme_counterexample(
                 raised,
             )
         goal += refine
+        attempts += 1
     return with_note(
         Unknown(
             "no confirmed model after refining the collect abstraction", time.perf_counter() - t0
         ),
         raised,
+    )
+
+
+def _refused_overlap_patterns(
+    scheme: Any, enc: SchemeEncoding, cex: Counterexample
+) -> tuple[list[z3.BoolRef], list[Violation]]:
+    """The constraints that exclude *cex*'s overlap patterns that application refuses,
+    and the refused overlaps: for each embedding whose Lemma 2 overlaps at the
+    counterexample's match are harmful
+    (:func:`gmaprewrite.checks.overlap.harmful_overlap_violations`, the decision
+    ``apply_checked`` and the engine take), "not this partition of L's orbit classes"
+    — which classes the match puts into one orbit of the map, read on the replayed map
+    itself.  The decision depends on that partition only (the pairs it is asked about
+    are listed from it in L's order), so every map with the same pattern is refused
+    too.  Empty when the match is accepted."""
+    from ..checks.overlap import harmful_overlap_violations
+    from ..gmap.topological import orbit_representatives
+
+    embs = tuple(cex.embeddings)
+    bad = harmful_overlap_violations(scheme, GMapGraph(cex.G, cex.dimension, embs), cex.match)
+    names = {str(v.clause) for v in bad}
+    out = []
+    for emb in enc.embeddings:
+        if emb.name not in names:
+            continue
+        rep = orbit_representatives(cex.G, emb.orbit)
+        same = []
+        for e, a, b in enc.overlap_pairs():
+            if e != emb.name:
+                continue
+            x = enc.SG[e][a, b]
+            x = x if isinstance(x, z3.BoolRef) else z3.BoolVal(bool(x))
+            same.append(x if rep[cex.match.node(a)] == rep[cex.match.node(b)] else z3.Not(x))
+        out.append(z3.Not(z3.And(same)) if same else z3.BoolVal(False))
+    return out, list(bad)
+
+
+def _set_partitions(items: list[Any]) -> Iterable[list[list[Any]]]:
+    """Every partition of *items* into blocks (Bell(len(items)) of them)."""
+    if not items:
+        yield []
+        return
+    first, rest = items[0], items[1:]
+    for part in _set_partitions(rest):
+        yield [[first], *part]
+        for i in range(len(part)):
+            yield [*part[:i], [first, *part[i]], *part[i + 1 :]]
+
+
+#: Up to this many L-orbit classes per embedding the harmful overlap patterns are
+#: listed before the search (Bell(6) = 203 partitions); beyond, they are excluded as
+#: the search finds them.
+PARTITION_CLASSES = 6
+
+
+def _harmful_patterns(
+    scheme: Any, enc: SchemeEncoding
+) -> tuple[list[z3.BoolRef], list[Violation]]:
+    """The overlap patterns application refuses, listed up front: per embedding with
+    at most :data:`PARTITION_CLASSES` orbit classes in L, every partition of the classes
+    (which ones a match puts into one orbit of the map) whose Lemma 2 pairs — listed
+    from it in L's order, as :func:`gmaprewrite.schemes.instantiate.overlap_violations`
+    lists them for a match — :func:`gmaprewrite.checks.overlap.overlap_is_harmful`
+    finds harmful; one constraint "not this partition" each, and one violation per
+    refused pattern (for the verdict's note).  The search's replay excludes any pattern
+    left (:func:`_refused_overlap_patterns`): this only spares solver calls."""
+    from ..checks.overlap import overlap_is_harmful
+
+    embs = tuple(enc.scheme.embeddings)
+    out: list[z3.BoolRef] = []
+    why: list[Violation] = []
+    L = scheme.L
+    for emb in enc.embeddings:
+        classes = orbit_classes(enc.shape.L, emb.orbit)
+        if not 2 <= len(classes) <= PARTITION_CLASSES:
+            continue
+        of = {x: i for i, c in enumerate(classes) for x in c}
+        lit = {
+            (a, b): enc.SG[e][a, b] for e, a, b in enc.overlap_pairs() if e == emb.name
+        }
+        for part in _set_partitions(list(range(len(classes)))):
+            if len(part) == len(classes):
+                continue  # no overlap
+            block = {i: k for k, bl in enumerate(part) for i in bl}
+            seen: dict[int, Any] = {}
+            pairs = []
+            for v in L.nodes:
+                g = block[of[v]]
+                if g in seen and of[seen[g]] != of[v]:
+                    pairs.append((seen[g], v))
+                else:
+                    seen.setdefault(g, v)
+            if not overlap_is_harmful(scheme, emb.name, tuple(pairs), embs):
+                continue
+            same = []
+            for (a, b), x in lit.items():
+                x = x if isinstance(x, z3.BoolRef) else z3.BoolVal(bool(x))
+                same.append(x if block[of[a]] == block[of[b]] else z3.Not(x))
+            out.append(z3.Not(z3.And(same)))
+            why.append(
+                Violation("Lemma 2 non-overlap", "harmful", pairs[0], clause=emb.name)
+            )
+    return out, why
+
+
+def _refused_note(refused: list[Violation]) -> str:
+    """The note of an ``applied=True`` verdict that excluded refused overlap patterns
+    (*refused*: the first harmful overlap of each)."""
+    if not refused:
+        return ""
+    k = len(refused)
+    v = refused[0]
+    a, b = (str(x) for x in v.elements[:2])
+    return (
+        f"{k} overlap pattern{'s' if k != 1 else ''} that apply refuses (harmful Lemma 2 "
+        f"overlaps) excluded, e.g. {a} and {b} in one {v.clause} orbit"
     )
 
 

@@ -94,6 +94,7 @@ def find_counterexample(
     nonoverlap: bool = False,
     overlap: bool = False,
     max_memory_mb: float | None = DEFAULT_MAX_MEMORY_MB,
+    applied: bool = False,
 ) -> Verdict:
     """Search a counterexample to the conclusion of Thm 1 / Thm 2 / Thm 4 for *rule*.
 
@@ -136,6 +137,13 @@ def find_counterexample(
     overlap
         Schemes: only kernel matches *violating* the non-overlap condition
         (:func:`gmaprewrite.smt.overlap.find_overlap`).
+    applied
+        Schemes: the rule *as applied* — only kernel matches that application
+        accepts (non-overlapping ones and harmless overlaps); a match the library
+        refuses (a harmful Lemma 2 overlap) is not a failure and its overlap pattern is
+        excluded (:func:`gmaprewrite.smt.schemes.scheme_counterexample`).  What
+        ``gr.verify`` and ``gmaprewrite verify`` check.  A DPO rule applies at every
+        match: no effect there.
     max_memory_mb
         Refuse (before building anything) a bound whose estimated memory
         (:func:`gmaprewrite.smt.limits.estimate_memory`) exceeds this many MB; default
@@ -191,6 +199,7 @@ def find_counterexample(
                 method,
                 nonoverlap,
                 overlap,
+                applied,
             )
     except EncodingTimeout:
         return Unknown(
@@ -211,6 +220,7 @@ def _find(
     method: str,
     nonoverlap: bool,
     overlap: bool,
+    applied: bool = False,
 ) -> Verdict:
     if check == "topology":
         return topology_counterexample(
@@ -229,6 +239,7 @@ def _find(
                 nonoverlap=nonoverlap,
                 overlap=overlap,
                 method=method,
+                applied=applied,
             )
         from .embedding import embedding_counterexample
 

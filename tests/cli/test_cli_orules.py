@@ -60,8 +60,9 @@ def malformed(tmp_path):
 def test_check_library_orules_by_name_text_and_json(run):
     code, out, _ = run("check", "modeller2d.orules")
     assert code == EXIT_OK
-    assert "triangulate: safe (dimension 2; pos, col)" in out
-    assert "Thm 1 orbit words" in out and "E1-E4 pos" in out
+    assert "triangulate: safe, may overlap (each match is checked) (dimension 2; pos, col)" in out
+    assert "Thm 1 orbit words" in out and "E1-E4 pos" in out and "Lemma 2 pos" in out
+    assert "unsew_a2: safe (dimension 2; pos, col)" in out  # nothing can overlap
     code, out, _ = run("check", "modeller2d", "--json", "--rule", "sew_a2")
     data = json.loads(out)
     assert code == EXIT_OK and [r["name"] for r in data["rules"]] == ["sew_a2"]
@@ -152,9 +153,16 @@ def test_apply_orbit_rule_bad_inputs(run):
 def test_verify_orbit_rule_topology_then_consistency(run):
     code, out, err = run("verify", "modeller2d", "sew_a2", "--max-darts", "8", "--max-orbit", "2")
     assert "sew_a2: topology on 2 hook orbit(s) of at most 2 darts — ok" in out
-    # sewing two edges of one vertex overlaps (Lemma 2): Z3 says so, as for sew_edges.rules
-    assert "sew_a2: embedding consistency on 2 hook orbit(s) of at most 2 darts — 1 failing" in out
-    assert "[Lemma 2 non-overlap / pos]" in out and code == EXIT_VIOLATION
+    # sewing two edges of one vertex overlaps (Lemma 2) with two terms in one orbit: apply
+    # refuses such matches, so the rule as applied is proved and the overlap is a warning
+    # with its witness, as for sew_edges in paper.rules (and check lists it)
+    assert "sew_a2: embedding consistency on 2 hook orbit(s) of at most 2 darts — ok" in out
+    assert "the matches apply refuses (harmful Lemma 2 overlaps) were excluded" in out
+    assert "  Lemma 2 pos: 4 of 7 pair(s) of orbits can overlap harmfully" in out
+    assert code == EXIT_OK, out + err
+    code, out, _ = run("check", "modeller2d", "--rule", "sew_a2")
+    assert "sew_a2: safe, may overlap (each match is checked)" in out
+    assert "Lemma 2 pos           warn" in out and "4 with conflicting terms" in out
     code, out, err = run(
         "verify", "modeller2d", "triangulate", "--max-darts", "8", "--max-orbit", "2"
     )

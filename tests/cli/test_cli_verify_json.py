@@ -9,12 +9,13 @@ from importlib.resources import files
 
 from gmaprewrite.gmap import io as gio
 
-RULES = ("red_face", "sew_edges", "remove_edge")
+RULES = ("red_face", "sew_edges", "remove_edge_inconsistent", "remove_edge")
 
 
 def _three_rules(tmp_path) -> str:
-    """A rules file with three rules of paper.rules (a proof, a counterexample, a proof
-    with a harmless Lemma 2 warning): a whole-file run stays short in CI."""
+    """A rules file with four rules of paper.rules (a proof, a proof of the rule as
+    applied with harmful Lemma 2 overlaps refused, a counterexample, a proof with a
+    harmless Lemma 2 warning): a whole-file run stays short in CI."""
     text = (files("gmaprewrite.schemes.library") / "paper.rules").read_text(encoding="utf-8")
     head, *blocks = re.split(r"(?m)^(?=rule )", text)
     keep = [b for b in blocks if b.split()[1] in RULES]
@@ -45,9 +46,9 @@ def test_verify_json_parses_with_real_values(run, tmp_path) -> None:
         assert doc["total"]["wall_seconds"] == rec["wall_seconds"]
         if rec["verdict"] == "counterexample":
             G = rec["G"]
-            assert rec["darts"] == len(G["darts"]) == 4
+            assert rec["darts"] == len(G["darts"]) == 8
             assert all(isinstance(i, int) and u in G["darts"] for i, u, _v in G["links"])
-            assert rec["match"] == {d: d for d in ("a", "b", "c", "d")}
+            assert rec["match"] == {d: d for d in "cdefghij"}
             assert rec["violations"] and all(
                 isinstance(e, str) for v in rec["violations"] for e in v["elements"]
             )
@@ -58,7 +59,15 @@ def test_verify_json_parses_with_real_values(run, tmp_path) -> None:
         for lem in rec["lemma2"]:
             assert isinstance(lem["pairs"], int) and 0 <= lem["harmful"] <= lem["pairs"]
             assert all((tmp_path / f).is_file() for f in lem["files"])
-    assert codes == {"red_face": 0, "sew_edges": 1, "remove_edge": 0}
+        if name == "sew_edges":  # the overlaps apply refuses: warned, not counted
+            assert "that apply refuses" in rec["summary"]
+            assert sum(lem["harmful"] for lem in rec["lemma2"]) > 0
+    assert codes == {
+        "red_face": 0,
+        "sew_edges": 0,
+        "remove_edge_inconsistent": 1,
+        "remove_edge": 0,
+    }
 
 
 def test_verify_json_agrees_with_the_text(run, tmp_path) -> None:
