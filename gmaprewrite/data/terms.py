@@ -588,21 +588,20 @@ class SortOf(TermVisitor):
         self.signature = signature
         self.other = other
 
-    def visit_var(self, t: Var) -> Sort:
-        if not self.signature.has_sort(t.sort):
+    def _declared(self, sort: Sort, what: str) -> Sort:
+        """*sort*, the sort of *what*, when the signature declares it."""
+        if not self.signature.has_sort(sort):
             raise TypeCheckError(
-                f"in {self.term}: variable {t.name} has the undeclared sort {t.sort}; "
-                f"declare {str(t.sort).rstrip('•')!r} in the signature"
+                f"in {self.term}: {what} has the undeclared sort {sort}; "
+                f"declare {str(sort).rstrip('•')!r} in the signature"
             )
-        return t.sort
+        return sort
+
+    def visit_var(self, t: Var) -> Sort:
+        return self._declared(t.sort, f"variable {t.name}")
 
     def visit_const(self, t: Const) -> Sort:
-        if not self.signature.has_sort(t.sort):
-            raise TypeCheckError(
-                f"in {self.term}: constant {t} has the undeclared sort {t.sort}; "
-                f"declare {str(t.sort).rstrip('•')!r} in the signature"
-            )
-        return t.sort
+        return self._declared(t.sort, f"constant {t}")
 
     def visit_app(self, t: App) -> Sort:
         arg_sorts = [self.visit(a) for a in t.args]

@@ -465,20 +465,25 @@ class ExpressionChecker(TermChecker):
 
 
 # -- evaluation --------------------------------------------------------------------------------
-def _classes_in_orbit(view: Any, d: Any, orbit: Iterable[int], classes: Iterable[int]) -> list[Any]:
-    """One representative dart per ⟨o′ ∩ s⟩-class of the orbit ⟨o′⟩(d) (BFS order)."""
+def _classes_in_orbit(
+    view: Any, d: Any, orbit: Iterable[int], classes: Iterable[int]
+) -> tuple[list[Any], dict[Any, tuple[Any, int] | None]]:
+    """One representative dart per ⟨o′ ∩ s⟩-class of the orbit ⟨o′⟩(d) (the first one the
+    breadth-first traversal of ⟨o′⟩(d) reaches, in its order), and that traversal: each dart
+    of the orbit, in the order reached, mapped to the dart it was reached from and the
+    dimension (``None`` for *d*; :func:`_path_in` reads a dart's path from it)."""
     dims = tuple(sorted(set(orbit)))
     inner = tuple(i for i in dims if i in set(classes))
+    tree: dict[Any, tuple[Any, int] | None] = {d: None}
     order = [d]
-    seen = {d}
     k = 0
     while k < len(order):
         x = order[k]
         k += 1
         for i in dims:
             y = view.alpha(x, i)
-            if y not in seen:
-                seen.add(y)
+            if y not in tree:
+                tree[y] = (x, i)
                 order.append(y)
     reps = []
     done: set[Any] = set()
@@ -495,7 +500,18 @@ def _classes_in_orbit(view: Any, d: Any, orbit: Iterable[int], classes: Iterable
                 if z not in done:
                     done.add(z)
                     stack.append(z)
-    return reps
+    return reps, tree
+
+
+def _path_in(tree: Mapping[Any, tuple[Any, int] | None], x: Any) -> tuple[int, ...]:
+    """The dimensions from the root of a traversal of :func:`_classes_in_orbit` to *x*."""
+    path = []
+    step = tree[x]
+    while step is not None:
+        x, i = step
+        path.append(i)
+        step = tree[x]
+    return tuple(reversed(path))
 
 
 def evaluate_expression(
@@ -540,7 +556,7 @@ class ExpressionEvaluation(LiteralEvaluation):
     def visit_gather(self, t: Gather) -> Multiset:
         d = self.visit(t.node)
         values = []
-        for rep in _classes_in_orbit(self.view, d, t.orbit.dims, t.classes.dims):
+        for rep in _classes_in_orbit(self.view, d, t.orbit.dims, t.classes.dims)[0]:
             inner = dict(self.assignment)
             inner[t.var] = rep
             sub = ExpressionEvaluation(
@@ -574,39 +590,11 @@ def expand_gathers(
                 t.node, assignment=assignment, view=view, algebra=algebra, params=pvals
             )
             root, path = dart_path(t.node)
-            dims = tuple(sorted(t.orbit.dims))
-            inner = set(t.classes.dims) & set(dims)
-            # BFS with paths
-            order = [d]
-            paths = {d: ()}
-            k = 0
-            while k < len(order):
-                x = order[k]
-                k += 1
-                for i in dims:
-                    y = view.alpha(x, i)
-                    if y not in paths:
-                        paths[y] = (*paths[x], i)
-                        order.append(y)
-            reps = []
-            done: set[Any] = set()
-            for x in order:
-                if x in done:
-                    continue
-                reps.append(x)
-                stack = [x]
-                done.add(x)
-                while stack:
-                    y = stack.pop()
-                    for i in inner:
-                        z = view.alpha(y, i)
-                        if z not in done:
-                            done.add(z)
-                            stack.append(z)
+            reps, tree = _classes_in_orbit(view, d, t.orbit.dims, t.classes.dims)
             parts = []
             var = t.var
             for rep in reps:
-                chain = build_dart(root, (*path, *paths[rep]))
+                chain = build_dart(root, (*path, *_path_in(tree, rep)))
 
                 def bind(r: str, p: tuple[int, ...], ctx: Term, chain: Term = chain) -> Term:
                     if r != var:
