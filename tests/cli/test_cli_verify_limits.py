@@ -16,11 +16,15 @@ def _rule_wall(out: str) -> float:
 
 def test_timeout_bounds_the_encoding_of_a_large_bound(run) -> None:
     t0 = time.perf_counter()
-    code, out, _ = run("verify", "paper.rules", "red_face", "--max-darts", "200", "--timeout", "2")
+    code, out, _ = run("verify", "paper.rules", "red_face", "--max-darts", "400", "--timeout", "2")
     took = time.perf_counter() - t0
     assert code == EXIT_VIOLATION and "red_face: Unknown" in out and "Proved" not in out
-    assert _rule_wall(out) < 2 + 1.0, out
-    assert took < 2 + 6.0, took  # the command, start-up and parsing included (loaded CI)
+    # Bounds on a hang, not on the time-out's precision (checked between construction
+    # steps): the encoding at 400 darts alone takes tens of seconds, so 2 + 6 s per rule
+    # and 2 + 20 s for the command (start-up and parsing included, loaded CI) tell a
+    # stopped rule from a finished one on any machine.
+    assert _rule_wall(out) < 2 + 6.0, out
+    assert took < 2 + 20.0, took
 
 
 def test_timeout_stops_an_orbit_rule_with_a_large_max_orbit(run) -> None:
@@ -31,15 +35,16 @@ def test_timeout_stops_an_orbit_rule_with_a_large_max_orbit(run) -> None:
     took = time.perf_counter() - t0
     assert code == EXIT_VIOLATION and "dual: Unknown (stopped at the time-out" in out
     assert "grow exponentially" in err  # said up front
-    assert _rule_wall(out) < 2 + 1.0, out
-    assert took < 2 + 6.0, took
+    # unstopped, this rule still runs after 60 s (measured: stopped at a 60 s time-out)
+    assert _rule_wall(out) < 2 + 6.0, out
+    assert took < 2 + 20.0, took
 
 
 def test_a_bound_estimated_above_the_memory_limit_is_refused_with_the_figure(run) -> None:
     t0 = time.perf_counter()
     code, _, err = run("verify", "paper.rules", "red_face", "--max-darts", "10000")
     assert code == EXIT_BAD_INPUT and "needs about" in err and "limit of 4096 MB" in err
-    assert time.perf_counter() - t0 < 1.0  # refused before building anything
+    assert time.perf_counter() - t0 < 5.0  # refused before building (that would take minutes)
     code, _, err = run(
         "verify", "paper.rules", "red_face", "--max-darts", "400", "--max-memory", "1000"
     )

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
@@ -131,9 +129,11 @@ def test_disjoint_union():
         disjoint_union(polygon(3), cube())
 
 
-def test_a_million_dart_grid_builds_in_well_under_two_seconds():
-    t = time.perf_counter()
-    M = grid_quads(354, 353, col=YELLOW)
-    elapsed = time.perf_counter() - t
-    assert len(M) > 999_000
-    assert elapsed < 2.0, elapsed
+def test_a_million_dart_grid_has_the_cells_of_a_grid():
+    """At the size the benchmarks use (its build time is measured in
+    ``benchmarks/bench_gmap.py``, not asserted here): a w × h grid has (w+1)(h+1)
+    vertices, w(h+1) + h(w+1) edges and w·h faces."""
+    w, h = 354, 353
+    M = grid_quads(w, h, col=YELLOW)
+    assert len(M) == 8 * w * h > 999_000
+    assert M.cell_counts() == ((w + 1) * (h + 1), w * (h + 1) + h * (w + 1), w * h)

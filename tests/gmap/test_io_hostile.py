@@ -47,9 +47,9 @@ def test_off_only_ascii_finite_numbers(old, new, where):
 
 
 def test_off_declared_counts_are_checked_before_allocating():
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time: the work done, whatever the machine's load
     e = _err(read_off, "OFF\n1000000000000 1 0\n0 0 0\n")
-    assert time.perf_counter() - t0 < 2
+    assert time.process_time() - t0 < 2
     assert e.line == 2 and "declares 1000000000000 vertices" in e.message
     e = _err(read_off, "OFF\n3 99999999999 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
     assert e.line == 2 and "declares" in e.message
@@ -113,9 +113,9 @@ def test_obj_texture_and_normal_references_in_range_are_read():
 
 def test_obj_huge_unknown_statement_is_refused_fast():
     text = TRI_OBJ + "curv " + " ".join(["1"] * 6_000_000) + "\n"
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time: the work done, whatever the machine's load
     e = _err(read_obj, text)
-    assert time.perf_counter() - t0 < 3
+    assert time.process_time() - t0 < 3
     assert (e.line, e.column) == (4, 1) and "unsupported OBJ statement 'curv'" in e.message
 
 

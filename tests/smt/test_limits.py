@@ -16,9 +16,17 @@ LIB = load_library()
 
 
 def test_the_library_timeout_includes_building_the_encoding() -> None:
+    """The deadline is checked while the encoding is built: the verdict says so (the
+    deterministic part), and the call returns long before the build would end.  At 400
+    darts the build alone takes tens of seconds (about 15 s wall at 200 darts under load
+    10, quadratic in the bound), so a 10 s bound on a 1 s time-out tells the two apart on
+    any machine without timing the time-out's own precision (CI of stop 22 saw 2.3 s for
+    the 1 s time-out: the check runs between construction steps, not in them)."""
     t0 = time.perf_counter()
-    v = find_counterexample(LIB["red_face"], 200, timeout=1)
-    assert isinstance(v, Unknown) and time.perf_counter() - t0 < 2.0
+    v = find_counterexample(LIB["red_face"], 400, timeout=1)
+    took = time.perf_counter() - t0
+    assert isinstance(v, Unknown) and "while building the encoding" in v.reason, v
+    assert took < 10.0, took
 
 
 def test_memory_is_estimated_and_refused_before_building() -> None:
