@@ -38,6 +38,7 @@ from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.store import GMap
 from gmaprewrite.orbitrules import apply as orbit_apply
 from gmaprewrite.orbitrules import apply_batch as orbit_batch
+from gmaprewrite.orbitrules import apply_everywhere as orbit_everywhere
 from gmaprewrite.orbitrules import load_orbit_library
 from gmaprewrite.orbitrules import plans as plans_mod
 from gmaprewrite.schemes.library import load_library
@@ -207,13 +208,79 @@ def orbit_paths(rule, hooks, params):
     }
 
 
+@contextlib.contextmanager
+def per_match_batches():
+    """Orbit-rule batches on the engine's per-match batch path (never vectorised)."""
+    real = plans_mod.batch_executor
+
+    def per_match(*args, **kw):
+        return real(*args, **{**kw, "vectorise": False})
+
+    plans_mod.batch_executor = per_match
+    try:
+        yield
+    finally:
+        plans_mod.batch_executor = real
+
+
+def batch_paths(rule, places, params, everywhere=False):
+    """The batch paths of an orbit rule at *places* (or at every orbit): the engine's
+    batch executor (vectorised when it applies), its per-match path, the numpy batch."""
+
+    def run(D):
+        if everywhere:
+            return orbit_everywhere(rule, D, params)
+        return orbit_batch(rule, D, places, params)
+
+    def per_match(D):
+        with per_match_batches():
+            return run(D)
+
+    def numpy(D):
+        with plan_limit(0):
+            return run(D)
+
+    return {"engine batch": run, "engine batch, per match": per_match, "numpy batch": numpy}
+
+
 def batch_of_one(rule, hooks, params):
-    """The numpy batch at one match (a purely topological rule's batch runs its plan)."""
+    """The orbit rule's batch at one match."""
 
     def run(D):
         orbit_batch(rule, D, [hooks], params)
 
     return run
+
+
+def check_batch_paths(M, rule, paths):
+    """Every batch path fails or succeeds alike; the engine's two paths give the same
+    map bit for bit when both ran on the engine; the numpy batch an isomorphic one
+    (it numbers the hook orbits by its own vectorised traversal)."""
+    got, how = {}, {}
+    for name, run in paths.items():
+        D = M.copy()
+        try:
+            how[name] = run(D).path
+            got[name] = (snapshot(D), None)
+        except GmapRewriteError as exc:
+            got[name] = (snapshot(D), type(exc))
+            how[name] = "failed"
+        if got[name][1] is not None:
+            assert same_snapshot(got[name][0], snapshot(M)), name  # a failure changed nothing
+        got[name] = (got[name], D)
+    (ref, R) = got["numpy batch"]
+    for name, (res, D) in got.items():
+        assert (res[1] is None) == (ref[1] is None), (rule.name, name, res[1], ref[1])
+        if res[1] is None:
+            assert isomorphic(D, R), (rule.name, name)
+    (a, _), (b, _) = got["engine batch"], got["engine batch, per match"]
+    assert how["engine batch"].startswith("engine") == how["engine batch, per match"].startswith(
+        "engine"
+    ), how
+    if how["engine batch"].startswith("engine"):
+        assert not how["engine batch, per match"].endswith("vectorised"), how
+        assert same_snapshot(a[0], b[0]), (rule.name, how)
+    return how
 
 
 @settings(max_examples=80)
@@ -251,6 +318,83 @@ def test_every_path_of_an_orbit_rule_gives_the_same_map(data):
     assert isinstance(lit, GmapRewriteError) == (ref[1] is not None), (rule.name, hooks, lit)
     if ref[1] is None:
         assert isomorphic(lit, R), (rule.name, hooks)
+
+
+@settings(max_examples=60)
+@given(st.data())
+def test_a_batch_of_one_is_the_single_application(data):
+    """On the engine's batch executor, bit for bit; on the numpy batch, isomorphic (and
+    bit for bit when nothing is created or deleted: see the test above)."""
+    M = data.draw(maps)
+    rule = ORBIT[data.draw(st.sampled_from(ORBIT_NAMES))]
+    ds = M.darts().tolist()
+    hooks = [data.draw(st.sampled_from(ds)) for _ in rule.hooks]
+    params = params_for(rule, M.embedding("pos").sort[-2:])
+    (ref, err), _R = outcome(lambda D: orbit_apply(rule, D, hooks, params), M)
+    how = check_batch_paths(M, rule, batch_paths(rule, [hooks], params))
+    (bres, berr), _B = outcome(batch_of_one(rule, hooks, params), M)
+    assert (berr is None) == (err is None), (rule.name, hooks, berr, err)
+    if berr is None and how["engine batch"].startswith("engine"):
+        assert same_snapshot(bres, ref), (rule.name, hooks, how)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known, not fixed: the numpy path's vectorised bary sums a gathered multiset "
+    "in dart order (np.add.at), the per-class evaluation in the Multiset's canonical "
+    "order: 1 ulp apart on pentagons (found by this test file's Hypothesis run)",
+)
+def test_numpy_vectorised_and_per_class_evaluation_agree_on_pentagons():
+    from gmaprewrite.gmap.build import prism
+
+    A = prism(5, dim=2)
+    B = A.copy()
+    with plan_limit(0):
+        orbit_apply(ORBIT["catmull_clark"], A, 0)
+        orbit_apply(ORBIT["catmull_clark"], B, 0, vectorise=False)
+    assert same_snapshot(snapshot(A), snapshot(B))
+
+
+@settings(max_examples=60)
+@given(st.data())
+def test_every_batch_path_of_an_orbit_rule_gives_the_same_map(data):
+    """Batches at several places and at every orbit: the engine's batch executor
+    (vectorised or per match) and the numpy batch agree (see check_batch_paths)."""
+    M = data.draw(st.one_of(maps, surfaces(max_size=3)))
+    rule = ORBIT[data.draw(st.sampled_from(ORBIT_NAMES))]
+    params = params_for(rule, M.embedding("pos").sort[-2:])
+    if len(rule.hooks) == 1 and data.draw(st.booleans()):
+        check_batch_paths(M, rule, batch_paths(rule, None, params, everywhere=True))
+        return
+    ds = M.darts().tolist()
+    k = data.draw(st.integers(1, 4))
+    places = [[data.draw(st.sampled_from(ds)) for _ in rule.hooks] for _ in range(k)]
+    check_batch_paths(M, rule, batch_paths(rule, places, params))
+
+
+def test_the_batch_paths_are_taken():
+    """The engine's batch executor runs orbit-rule batches and whole-map applications
+    (vectorised on these), and a batch of one shape is the singles in hook order, bit
+    for bit."""
+    from gmaprewrite.gmap.build import grid_quads
+
+    G = grid_quads(4, 3)
+    faces = G.representatives("<0 1>").tolist()
+    params = params_for(ORBIT["cone_face"], "2D")
+    for name, p in (("triangulate", None), ("cone_face", params), ("extrude_face", params)):
+        rule = ORBIT[name]
+        B, S = G.copy(), G.copy()
+        assert orbit_batch(rule, B, faces, p).path == "engine batch, vectorised"
+        for f in faces:
+            assert orbit_apply(rule, S, f, p).path == "plan"
+        assert same_snapshot(snapshot(B), snapshot(S)), name
+        E = G.copy()
+        assert orbit_everywhere(rule, E, p).path == "engine batch, vectorised"
+        assert same_snapshot(snapshot(E), snapshot(S)), name
+    # another shape among the places: the numpy batch decides
+    S = G.copy()
+    orbit_apply(ORBIT["triangulate"], S, faces[0])
+    assert orbit_batch(ORBIT["triangulate"], S, faces[:3]).path == "numpy"
 
 
 # -- faults at every write position ----------------------------------------------------------------
@@ -291,6 +435,12 @@ def test_a_fault_at_any_write_of_an_orbit_path_changes_nothing(monkeypatch_modul
         lambda hooks: {
             **orbit_paths(rule, hooks, params),
             "batch": batch_of_one(rule, hooks, params),
+            **batch_paths(rule, [hooks], params),
+            **(
+                {f"{k}, everywhere": v for k, v in batch_paths(rule, None, params, True).items()}
+                if len(rule.hooks) == 1
+                else {}
+            ),
         },
     )
     if paths is None:

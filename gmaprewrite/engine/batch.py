@@ -27,7 +27,11 @@ path), deletions, allocations and relinks as scatters, relabelling through
 ``GMap.orbit_ids`` when an orbit is not closed in R — when it provably gives the
 result of the chosen semantics:
 
-- the rule has one hook, passes Theorems 1 and 4, every term has a numpy form;
+- the rule passes Theorems 1 and 4 (or, on a safe plan or an engine without the
+  non-overlap check, every class is walked with one term and the classes' result
+  orbits turn out pairwise distinct — checked after the relinks, which are then undone
+  if not), every term has a numpy form (any number of hooks: each hook column starts
+  the pattern walk);
 - the successful matches are disjoint in darts; for every embedding the rule rewrites,
   the matches touch pairwise distinct map orbits — except *accumulations*
   ``w.π + t`` (t not reading π, nothing else changing), which are summed per orbit
@@ -112,6 +116,10 @@ class BatchResult:
     vectorised: bool = False
     fallback: str = ""
     """Why the vectorised path was not taken (empty when it was, or not asked for)."""
+    darts: Any = field(default=None, repr=False)
+    """Per applied match (in hook order) its darts in ``plan.names`` order — the match,
+    then the created darts: an int64 array (applied × names) on the vectorised path, a
+    list of lists on the per-match paths."""
 
     def __repr__(self) -> str:
         return (
@@ -212,6 +220,7 @@ def apply_batch(
             if vectorise is True:
                 raise EngineError(f"{plan.name!r}: the vectorised path does not apply: {why}")
             res.fallback = why
+        res.darts = []
         if mode == "sequential":
             _sequential(engine, rule, rows, P, skip, res, journal, progress, progress_every)
         else:
@@ -271,6 +280,7 @@ def _sequential(engine, rule, rows, P, skip, res, journal, progress, every) -> N
         res.applied += 1
         res.created += len(app.created)
         res.deleted += len(app.deleted)
+        res.darts.append(app.darts)
         if progress is not None and (n + 1) % every == 0:
             progress(n + 1, total)
     if progress is not None:
@@ -334,6 +344,7 @@ def _simultaneous(engine, b, rows, P, skip, res, journal, progress, every, trust
         res.applied += 1
         res.created += len(app.created)
         res.deleted += len(app.deleted)
+        res.darts.append(app.darts)
         if progress is not None and (k + 1) % every == 0:
             progress(k + 1, total)
     if progress is not None:
@@ -352,22 +363,27 @@ def _vectorised(engine, b, rows, P, mode, skip, res, journal, progress) -> str |
     try:
         return _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress)
     except _Fallback as exc:
-        if len(journal.entries) > n0:  # pragma: no cover - every check precedes the writes
+        if len(journal.entries) > n0:  # only the clash check of unchecked plans follows writes
             part = Journal()
             part.entries = journal.entries[n0:]
             part.undo(engine.M)
             del journal.entries[n0:]
         res.applied = res.created = res.deleted = 0
         res.skipped.clear()
+        res.darts = None
+        M = engine.M
+        M.clear_caches()
         return str(exc)
 
 
 def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> None:
     plan = b.plan
     M = engine.M
-    if len(plan.hooks) != 1:
-        raise _Fallback("the rule has several hooks")
-    if plan.safe or not engine.check_overlap:
+    # safe plans and engines without Lemma 2's check walk every class with clash
+    # detection: vectorised when every class is walked with one term, and the result
+    # orbits of all classes turn out pairwise distinct (checked after the relinks)
+    unchecked = plan.safe or not engine.check_overlap
+    if unchecked and not all(c.mode == "traverse" and c.uniform for c in plan.classes):
         raise _Fallback("safe mode (Theorem 4 not certified or overlap checks off)")
     for p in b.params:
         if p not in P:
@@ -381,15 +397,14 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
     N = M.high_water
     if k == 0:
         return None
-    h = rows[:, 0]
     alive = M.lowlevel().alive
-    bad_hook = (h < 0) | (h >= N)
-    hc = np.where(bad_hook, 0, h)
-    bad_hook |= ~alive[hc]
+    out = (rows < 0) | (rows >= N)
+    hc = np.where(out, 0, rows)
+    bad_hook = out.any(axis=1) | ~alive[hc].all(axis=1)
     nl = plan.n_left
     # column-major: one contiguous column per pattern node (faster gathers)
     D = np.empty((k, nl), dtype=np.int64, order="F")
-    D[:, 0] = hc
+    D[:, : hc.shape[1]] = hc
     A = M.lowlevel().alpha
     for s, i, t in plan.walk:
         D[:, t] = A[i][D[:, s]]
@@ -417,7 +432,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
             got = ids_cache[dims] = M.orbit_ids(dims)
         return got
 
-    for dims, classes, _embs in plan.overlap:
+    for dims, classes, _embs in plan.overlap if engine.check_overlap else ():
         ids = ids_of(dims)
         reps = [ids[D[:, cl[0]]] for cl in classes]
         ov = np.zeros(k, dtype=bool)
@@ -578,6 +593,8 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
         M.clear_caches()
     sorts = b.sorts
     after_ids: dict[tuple[int, ...], np.ndarray] = {}
+    if unchecked:
+        _distinct_result_orbits(M, plan, full, after_ids)
     for c in plan.classes:
         if c.mode == "none":
             continue
@@ -613,9 +630,28 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
         _accumulate(M, b, Dg, extra, journal, ids_of)
     M.clear_caches()
     res.applied = kg
+    res.darts = full
     if progress is not None:
         progress(k, k)
     return None
+
+
+def _distinct_result_orbits(M, plan, full: np.ndarray, after_ids: dict) -> None:
+    """For an unchecked plan (every class walked with clash detection): no two classes
+    of one embedding — of one match or of two — may end in one result orbit, where the
+    per-match path compares their values; raise :class:`_Fallback` (the relinks are
+    then undone) so that it decides."""
+    by_emb: dict[str, list[np.ndarray]] = {}
+    for c in plan.classes:
+        dims = c.dims
+        if dims not in after_ids:
+            M.clear_caches()
+            after_ids[dims] = M.orbit_ids(dims)
+        by_emb.setdefault(c.emb, []).append(after_ids[dims][full[:, c.nodes[0]]])
+    for emb, ids in by_emb.items():
+        allv = np.concatenate(ids)
+        if len(np.unique(allv)) != len(allv):
+            raise _Fallback(f"two walked classes meet in one {emb} orbit of the result")
 
 
 def _rows_disjoint(T: np.ndarray) -> bool:

@@ -4,13 +4,15 @@ The engine works on the arrays of :class:`~gmaprewrite.gmap.store.GMap` with the
 unfolding's index arithmetic but never builds graphs: the hook orbit is an array X of
 darts with one step array per orbit position; every rule node is an array of darts
 aligned with X; a letter is one vectorised ``link_many``, an explicit arc another.
-The same pipeline applied to the disjoint union of several hook orbits is the **batch**
-path (:func:`apply_batch`, :func:`apply_everywhere`): triangulating every face, or a
-whole-mesh subdivision, is one pass of numpy over all darts.  A single application
-(:func:`apply`) on a small orbit runs on the engine of rule schemes instead
-(:mod:`.plans`: the unfolding of the hook-orbit shape compiled once into an engine plan
-and applied by :class:`gmaprewrite.engine.Engine`), where numpy's fixed cost per call
-would dominate; whatever the plan does not decide comes back here.
+The same pipeline applied to the disjoint union of several hook orbits is the numpy
+**batch** path (:func:`apply_batch`, :func:`apply_everywhere`).  Small orbits run on the
+engine of rule schemes instead (:mod:`.plans`: the unfolding of the hook-orbit shape
+compiled once into an engine plan): a single application (:func:`apply`) by
+:class:`gmaprewrite.engine.Engine`, a batch or a whole-map application whose matches
+share one shape by :func:`gmaprewrite.engine.apply_batch` (vectorised when provably
+equal to the per-match result).  Whatever the plans do not decide comes back here:
+orbits above :data:`.plans.LIMIT`, batches of several shapes, gathers, unsafe rules,
+``verify=True``, and every refusal of the engine (overlaps, clashes, conflicts).
 
 Semantics (the same as :func:`~gmaprewrite.orbitrules.unfold.apply_unfolded`,
 property-tested against it): the match follows the hooks and the explicit L arcs; the
@@ -1106,13 +1108,14 @@ def apply_batch(
     unsafe: bool = False,
     vectorise: bool | str = "auto",
 ) -> OrbitApplication:
-    """Apply *rule* at several pairwise disjoint matches in one vectorised pass (the
-    result is the sequential application in any order, the matches being disjoint).
+    """Apply *rule* at several pairwise disjoint matches at once (every match and value
+    read on the map before the change).
 
-    A purely topological rule (no values to compute) whose matches share one hook-orbit
-    shape runs match by match on its shape plan instead
-    (:func:`.plans.apply_batch_planned`): a few µs per match on the engine against the
-    numpy pass's fixed cost; the darts it creates are numbered match by match."""
+    Matches that share one hook-orbit shape run that shape's plan on the engine's batch
+    executor (:func:`.plans.apply_batch_planned`; created darts numbered match by
+    match, as the single applications in hook order number them); other batches, and
+    what the engine refuses, run the numpy pass below (``OrbitApplication.path`` says
+    which)."""
     C = _prepare(rule, M, unsafe)
     hs = C.rule.hooks
     arr = None
@@ -1120,12 +1123,12 @@ def apply_batch(
         arr = hook_sets.astype(np.int64).reshape(len(hook_sets), -1)
     else:
         hook_sets = list(hook_sets)
-        if hook_sets and all(
-            isinstance(h, (int, np.integer))
-            or (isinstance(h, (tuple, list)) and all(isinstance(x, (int, np.integer)) for x in h))
-            for h in hook_sets
-        ):
-            arr = np.asarray(hook_sets, dtype=np.int64).reshape(len(hook_sets), -1)
+        try:  # darts, or one sequence of darts per match (integers, bools included)
+            got = np.asarray(hook_sets) if hook_sets else None
+        except ValueError:  # ragged
+            got = None
+        if got is not None and got.dtype.kind in "iub" and got.ndim in (1, 2):
+            arr = got.astype(np.int64).reshape(len(hook_sets), -1)
     if arr is not None:
         if arr.shape[1] != len(hs):
             raise MatchError(
@@ -1156,10 +1159,18 @@ def apply_everywhere(
     vectorise: bool | str = "auto",
 ) -> OrbitApplication:
     """Apply a single-hook rule at every orbit of its orbit type at once (every face for
-    ⟨0 1⟩, every edge for ⟨0 2⟩, the whole map for ⟨0 … n⟩)."""
+    ⟨0 1⟩, every edge for ⟨0 2⟩, the whole map for ⟨0 … n⟩).
+
+    When every orbit has one shape, the engine's batch executor runs it, hooked at the
+    smallest dart of each orbit (:func:`.plans.apply_batch_planned`); otherwise the
+    numpy pass below."""
     C = _prepare(rule, M, unsafe)
     if len(C.rule.hooks) != 1:
         raise MatchError(f"{rule.name!r} has {len(C.rule.hooks)} hooks; apply_everywhere needs one")
     require_preconditions(rule, M, None)  # before any write (pre-conditions)
+    if not verify:
+        done = apply_batch_planned(C, M, None, params)
+        if done is not None:
+            return done
     X, steps, D, sizes = _whole(C, M, None)
     return _core(C, M, X, steps, D, len(sizes), params, verify, vectorise)

@@ -14,10 +14,13 @@ generated straight-line applier (:mod:`gmaprewrite.engine.fast`, declining befor
 write), else its generic reference path (:mod:`gmaprewrite.engine.core`), inside one
 store transaction.
 
-:func:`apply_planned` is the single application of :func:`.engine.apply`; it returns
+:func:`apply_planned` is the single application of :func:`.engine.apply`,
+:func:`apply_batch_planned` the batch of :func:`.engine.apply_batch` and
+:func:`.engine.apply_everywhere` when every match has one shape (the shape plan run by
+:func:`gmaprewrite.engine.apply_batch`, ``simultaneous``).  Both return
 ``None`` — nothing written — whenever the plan does not decide, and the numpy path of
-:mod:`.engine` (the orbit rule's own vectorised executor, for large orbits, batches and
-whole maps) then applies the rule or raises its precise error:
+:mod:`.engine` (the orbit rule's own vectorised executor, for large orbits and batches
+of several shapes) then applies the rule or raises its precise error:
 
 - the rule breaks the orbit-variable conditions or embedding consistency (``unsafe``
   applications), or the unfolding is not a rule scheme Theorem 1 accepts;
@@ -27,7 +30,11 @@ whole maps) then applies the rule or raises its precise error:
   a missing parameter, an evaluation error, an overlap of Lemma 2 — the orbit
   semantics propagates with clash detection instead of refusing overlaps, so the numpy
   path decides these.  (A plan whose every class is walked anyway — SewA3's — runs on
-  an engine without the non-overlap check: the walks find the clashes.)
+  an engine without the non-overlap check: the walks find the clashes.)  A batch is
+  also refused when two matches share a dart or an orbit one of them rewrites (the
+  engine's ``simultaneous`` conflicts), or has another shape;
+- a batch of more than :data:`PER_MATCH` matches that the engine's vectorised path
+  declines (the numpy pass is cheaper then).
 
 The last shape of a rule is replayed without traversing the hook orbit first when
 every hook's L word is the orbit itself (Jerboa's convention): a successful match of
@@ -64,6 +71,7 @@ from typing import Any
 import numpy as np
 
 from ..engine import Engine, EngineError, compile_rule
+from ..engine.batch import apply_batch as batch_executor
 from ..engine.plan import CompiledRule
 from ..errors import InstantiationError, RuleError, UnsafeRuleError
 from ..gmap.store import GMap
@@ -74,6 +82,7 @@ from .unfold import HookOrbit, unfold_shape, unfolded_name
 
 __all__ = [
     "LIMIT",
+    "PER_MATCH",
     "OrbitApplication",
     "OrbitPlans",
     "ShapePlan",
@@ -94,11 +103,13 @@ class OrbitApplication:
     """The record of one (batch) application of an orbit rule, whichever path ran it:
     result darts per R node (in hook-orbit order), created and deleted darts (int64
     arrays; the plan path gives lists, converted on first access), the number of
-    matched orbits, and ``touched``: darts that got a value by propagation (the numpy
+    matched orbits, ``touched``: darts that got a value by propagation (the numpy
     path counts those outside the rule, the plan path every dart the engine
-    relabelled)."""
+    relabelled), and ``path``: which executor ran it — ``"plan"`` (a single application
+    on the engine), ``"engine batch, vectorised"``, ``"engine batch, per match: <why
+    not vectorised>"`` or ``"numpy"``."""
 
-    __slots__ = ("_added", "_darts", "_deleted", "instances", "rule", "touched", "values")
+    __slots__ = ("_added", "_darts", "_deleted", "instances", "path", "rule", "touched", "values")
 
     def __init__(
         self,
@@ -109,8 +120,10 @@ class OrbitApplication:
         instances: int,
         touched: int = 0,
         values: dict[str, int] | None = None,
+        path: str = "numpy",
     ) -> None:
         self.rule = rule
+        self.path = path
         self._darts = darts
         self._added = added
         self._deleted = deleted
@@ -284,6 +297,7 @@ def _record(rule: Any, sp: ShapePlan, app: Any) -> OrbitApplication:
         [darts[i] for i in sp.deleted],
         1,
         app.relabelled,
+        path="plan",
     )
 
 
@@ -325,66 +339,80 @@ def apply_planned(C: Any, M: GMap, hs: Mapping[str, int], params: Mapping[str, A
         return None
 
 
-class _Decline(Exception):
-    """The batch is not the plan path's to decide (everything is rolled back)."""
+#: Batches up to this many matches may run match by match on the engine when its
+#: vectorised path declines; larger ones then go to the numpy path (its fixed cost is
+#: repaid).
+PER_MATCH = 16
 
 
 def apply_batch_planned(
-    C: Any, M: GMap, sets: Mapping[str, np.ndarray], params: Mapping[str, Any] | None
+    C: Any,
+    M: GMap,
+    sets: Mapping[str, np.ndarray] | None,
+    params: Mapping[str, Any] | None,
 ) -> OrbitApplication | None:
-    """A batch of a purely topological rule (its plan computes no value: no terms, no
-    classes) whose matches share the first one's hook-orbit shape, applied match by
-    match by the engine inside one store transaction; ``None`` with nothing written
-    when the plan path does not decide (then the numpy batch applies or raises).
+    """A batch of the compiled orbit rule *C* — at the hook arrays *sets*, or at every
+    orbit of its orbit type (*sets* ``None``, a single-hook rule: hooked at the smallest
+    dart of each orbit) — run by the engine's batch executor
+    (:func:`gmaprewrite.engine.apply_batch`, ``simultaneous``: every match and value
+    on the map before the change, vectorised when that provably gives the per-match
+    result) on the plan of the first match's hook-orbit shape; ``None`` with nothing
+    written when the plan path does not decide (then the numpy batch applies or
+    raises).
 
-    Matches must be pairwise disjoint, as in the numpy batch: the darts each match and
-    creates are checked against those of the earlier ones; on an overlap, a failed
-    match (another shape, no match) or any engine refusal everything is rolled back.
-    Without values to read or write, disjoint matches applied one after another are
-    the batch: each reads and writes only its own darts.
+    Every match must have that shape: when every hook's L word is the orbit, a
+    successful match of the unfolded L proves it; otherwise each hook orbit is
+    traversed first.  Any refusal of the engine — a match of another shape or none, two
+    matches sharing a dart or an orbit one of them rewrites, a clash, an evaluation
+    error — rolls the batch back and returns ``None``; so does a batch of more than
+    :data:`PER_MATCH` matches that the vectorised path declines.
+
+    The result is the singles' applied in hook order, bit for bit, when the matches
+    do not read what another one writes (created darts numbered match by match, each
+    match's as its single application numbers them); see ``tests/test_all_paths.py``.
     """
-    if any(C.rule.expressions.values()):
-        return None  # values to compute: not purely topological
     P = _plans_here(C, M)
     if not P.usable:
         return None
     rule = P.rule
-    first = rule.hooks[0]
-    n = len(sets[first])
-    rows = np.stack([np.asarray(sets[h], dtype=np.int64) for h in rule.hooks], axis=1).tolist()
-    d0 = rows[0][0]
+    orbit = tuple(rule.orbit)
+    if sets is None:
+        rows = M.representatives(orbit).astype(np.int64)[:, None]
+    else:
+        rows = np.stack([np.asarray(sets[h], dtype=np.int64) for h in rule.hooks], axis=1)
+    n = len(rows)
+    if n == 0:
+        return None
+    d0 = int(rows[0, 0])
     if not M.is_dart(d0):
         return None
     cap = LIMIT // P.width
-    steps = _shape(M, d0, tuple(rule.orbit), cap) if cap > 0 else None
+    steps = _shape(M, d0, orbit, cap) if cap > 0 else None
     sp = P.plan(steps) if steps is not None else None
-    if sp is None or sp.plan.terms or sp.plan.classes:
+    if sp is None:
         return None
-    plan = sp.plan
+    if not P.replay:
+        for d in rows[1:, 0].tolist():
+            if not M.is_dart(d) or _shape(M, d, orbit, cap) != steps:
+                return None
+    P.last = sp
     eng = engine_of(M, sp.overlap)
-    pv = params if params is not None else {}
-    nl = plan.n_left
-    seen: set[int] = set()
-    apps = []
     try:
-        with M.transaction(f"batch {rule.name}") as tx:
-            entries = tx.journal.entries
-            for hl in rows:
-                b = eng.bind(plan)  # rebound when the arrays grew
-                # the generated applier writes into the batch's journal; when it
-                # declines, the engine's apply (generic path) decides this match
-                app = b.fast(hl, pv, entries) if b.fast is not None else None
-                if app is None:
-                    app = eng.apply(plan, hl, pv)
-                mine = app.darts[:nl]
-                if not seen.isdisjoint(mine):
-                    raise _Decline  # overlapping matches: the numpy batch reports it
-                seen.update(mine)
-                seen.update(app.created)
-                apps.append(app)
-    except (_Decline, EngineError):
+        r = batch_executor(
+            eng,
+            sp.plan,
+            rows,
+            params,
+            mode="simultaneous",
+            skip=(),
+            vectorise="auto" if n <= PER_MATCH else True,
+        )
+    except EngineError:
         return None
-    darts = {a: [app.darts[i] for app in apps for i in ix] for a, ix in sp.rows.items()}
-    added = [d for app in apps for d in app.created]
-    deleted = [app.darts[i] for app in apps for i in sp.deleted]
-    return OrbitApplication(rule, darts, added, deleted, n, 0)
+    F = np.asarray(r.darts, dtype=np.int64).reshape(n, -1)
+    nl = sp.plan.n_left
+    darts = {a: F[:, ix].ravel() for a, ix in sp.rows.items()}
+    path = "engine batch, vectorised" if r.vectorised else f"engine batch, per match: {r.fallback}"
+    return OrbitApplication(
+        rule, darts, F[:, nl:].ravel(), F[:, sp.deleted].ravel(), n, 0, path=path
+    )

@@ -183,8 +183,18 @@ def test_progress_callback_and_vectorise_true():
         progress_every=100,
     )
     assert r.applied == 800 and seen[-1] == (800, 800) and len(seen) == 9
+    # several hooks are vectorised too (here: one non-injective match, skipped)
+    r = apply_batch(Engine(M), LIB["sew_edges"], np.zeros((1, 2), dtype=int), vectorise=True)
+    assert r.vectorised and r.skipped == [(0, "non-injective")]
+    # without the non-overlap check a class that is not walked needs the per-match path
     with pytest.raises(EngineError, match="vectorised path does not apply"):
-        apply_batch(Engine(M), LIB["sew_edges"], np.zeros((1, 2), dtype=int), vectorise=True)
+        apply_batch(
+            Engine(M, check_overlap=False),
+            LIB["fold_edge"],
+            [0],
+            {"w": Vector(0, 1)},
+            vectorise=True,
+        )
 
 
 def test_remove_marked_edges_vectorised():
