@@ -50,7 +50,10 @@ Exit codes
     bad input: unreadable file (the message names file, line and column), unknown rule,
     dart or parameter, bad option;
 3
-    internal error (a bug in gmaprewrite: the message says where).
+    internal error (a bug in gmaprewrite: the message says where);
+130
+    interrupted (Ctrl-C): one line on stderr, no traceback; output files are written
+    atomically, so an interrupted command leaves none half-written.
 
 Examples
 --------
@@ -78,6 +81,7 @@ from .errors import DataError, GmapRewriteError, json_value
 __all__ = [
     "EXIT_BAD_INPUT",
     "EXIT_INTERNAL",
+    "EXIT_INTERRUPTED",
     "EXIT_OK",
     "EXIT_VIOLATION",
     "CommandError",
@@ -92,6 +96,7 @@ EXIT_OK = 0
 EXIT_VIOLATION = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERNAL = 3
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report a command ended by Ctrl-C
 
 RULE_SUFFIX = ".rules"
 ORULE_SUFFIX = ".orules"
@@ -1842,7 +1847,7 @@ def _add_conflicts(add: Callable[..., argparse.ArgumentParser]) -> None:
 
 
 def _cmd_conflicts(args: argparse.Namespace) -> int:
-    from .checks.critical_pairs import conflict_matrix
+    from .checks.critical_pairs import MAX_EXTRA_DARTS, conflict_matrix, max_darts_limit
     from .smt.progress import progress_printer
 
     rules, where, orbit = load_any_rules_arg(args.rules)
@@ -1855,6 +1860,21 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
             "gmaprewrite.checks.critical_pairs.conflict_matrix or critical_pairs"
         )
     names = [pick_rule(rules, n, where).name for n in args.names] if args.names else list(rules)
+    if args.max_darts is not None:  # refused before any work (it used to run forever)
+        a, b = min(
+            ((a, b) for i, a in enumerate(names) for b in names[i:]),
+            key=lambda ab: max_darts_limit(rules[ab[0]], rules[ab[1]]),
+        )
+        limit = max_darts_limit(rules[a], rules[b])
+        if args.max_darts > limit:
+            raise CommandError(
+                f"--max-darts {args.max_darts}: above the limit of {limit} darts for {a} × {b} "
+                f"(its larger pattern + {MAX_EXTRA_DARTS}): every map of at most N darts "
+                "around each pair is enumerated and their number grows about 3–5 times per "
+                "dart (about 45 s of CPU at 9 darts around one dart), so a larger bound would "
+                f"run for hours; give --max-darts {limit} or less, or omit it (default: the "
+                "larger pattern + 2)"
+            )
     # progress only on a terminal (a bar), nothing in a log or a pipe
     with progress_printer("conflicts") as bar:
         cm = conflict_matrix(
@@ -1934,6 +1954,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             code = int(args.func(args))
         sys.stdout.flush()
         return code
+    except KeyboardInterrupt as exc:  # Ctrl-C: one line, no traceback wall
+        return _fail(args, EXIT_INTERRUPTED, "interrupted", exc)
     except BrokenPipeError:
         # the reader went away (``gmaprewrite … | head -1``): end quietly, as cat does
         _quiet_stdout()

@@ -33,6 +33,7 @@ __all__ = [
     "GmapRewriteError",
     "InstantiationError",
     "InvalidGraphError",
+    "LimitError",
     "MatchError",
     "NoMediatingMorphismError",
     "NoPushoutError",
@@ -464,6 +465,13 @@ class UnsafeOrbitRuleError(UnsafeRuleError, RuleError):
     An :class:`UnsafeRuleError` and, as before it had a type of its own, a
     :class:`RuleError`; carries the violations.
     """
+
+
+class LimitError(GmapRewriteError, ValueError):
+    """A bound asked of an exhaustive computation is above its documented limit (the
+    work would not end in reasonable time or memory); refused before any work, the
+    message names the bound, the limit, why, and how to lower the bound or raise the
+    limit."""
 
 
 class SolverError(GmapRewriteError):

@@ -38,6 +38,13 @@ overlaps up to isomorphism, each with the elements its violations name (its conf
 reason); ``essential=True`` keeps the **essential** ones only (:func:`essential_pairs`:
 those no other pair restricts, after Lambers, Ehrig and Orejas).
 
+**Bounded work**: the number of maps around a pattern grows about 3–5 times per dart
+(around one dart of a 2-G-map: 17 maps of at most 3 darts, 6 333 of at most 9, about
+45 s of CPU for one pair), so a bound more than :data:`MAX_EXTRA_DARTS` darts beyond
+the larger pattern (:func:`max_darts_limit`) would run for hours or forever; it is
+refused before any work with :class:`~gmaprewrite.errors.LimitError` (``max_extra=``
+raises the limit).
+
 Examples
 --------
 >>> from gmaprewrite.schemes.library import load_library
@@ -67,7 +74,7 @@ from ..category.isomorphism import is_isomorphic
 from ..category.labels import Labels
 from ..category.notation import fmt_element as _fmt
 from ..data.paper import Color, Point, Vector
-from ..errors import GmapRewriteError, Violation
+from ..errors import GmapRewriteError, LimitError, Violation
 from ..gmap.constraints import GMapGraph
 from ..gmap.enumeration import completions
 from ..gmap.orbit_type import Embedding
@@ -83,15 +90,18 @@ from ..schemes.instantiate import find_kernel_matches
 from ..schemes.scheme import RuleScheme, complete_scheme
 
 __all__ = [
+    "MAX_EXTRA_DARTS",
     "ConflictMatrix",
     "CriticalPair",
     "IndependenceCertificate",
+    "check_max_darts",
     "conflict_matrix",
     "critical_pairs",
     "essential_pairs",
     "generic_value",
     "independence_certificate",
     "label_map",
+    "max_darts_limit",
     "orbit_closed",
     "overlap_graph",
     "overlap_key",
@@ -99,6 +109,62 @@ __all__ = [
 ]
 
 Dart = Hashable
+
+MAX_EXTRA_DARTS = 8
+"""How many darts beyond the larger pattern a witness map may have (module docstring:
+bounded work); ``max_extra=`` of :func:`critical_pairs` overrides it."""
+
+
+def max_darts_limit(s1: RuleScheme, s2: RuleScheme, max_extra: int = MAX_EXTRA_DARTS) -> int:
+    """The largest *max_darts* :func:`critical_pairs` accepts for *s1* and *s2*: the
+    larger pattern plus *max_extra* darts.
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> lib = load_library()
+    >>> max_darts_limit(lib["translate_vertex"], lib["fold_edge"])   # |L| = 1 and 2
+    10
+    """
+    return max(len(s1.L.nodes), len(s2.L.nodes)) + max_extra
+
+
+def check_max_darts(
+    s1: RuleScheme, s2: RuleScheme, max_darts: int | None, max_extra: int = MAX_EXTRA_DARTS
+) -> None:
+    """Refuse a bound the enumeration cannot finish: :class:`~gmaprewrite.errors.LimitError`
+    when *max_darts* is above :func:`max_darts_limit` or not a positive integer
+    (``None``, the default bound, is always accepted).
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> lib = load_library()
+    >>> check_max_darts(lib["red_face"], lib["red_face"], 9)
+    >>> check_max_darts(lib["red_face"], lib["red_face"], 100000)
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.errors.LimitError: max_darts 100000 is above the limit of 9 darts for red_face × red_face: the larger pattern has 1 dart and a witness map may have at most 8 more (gmaprewrite.checks.critical_pairs.MAX_EXTRA_DARTS); the maps around a pattern grow about 3–5 times per dart, so a larger bound would run for hours; give max_darts ≤ 9 (default: the larger pattern + 2), or raise the limit with max_extra=
+    """
+    if max_darts is None:
+        return
+    if isinstance(max_darts, bool) or not isinstance(max_darts, int) or max_darts < 1:
+        raise LimitError(
+            f"max_darts {max_darts!r}: the bound on the witness maps must be a positive "
+            "integer, e.g. 4"
+        )
+    limit = max_darts_limit(s1, s2, max_extra)
+    if max_darts > limit:
+        big = max(len(s1.L.nodes), len(s2.L.nodes))
+        raise LimitError(
+            f"max_darts {max_darts} is above the limit of {limit} darts for {s1.name} × "
+            f"{s2.name}: the larger pattern has {big} dart{'s' if big != 1 else ''} and a "
+            f"witness map may have at most {max_extra} more "
+            "(gmaprewrite.checks.critical_pairs.MAX_EXTRA_DARTS); the maps around a pattern "
+            "grow about 3–5 times per dart, so a larger bound would run for hours; give "
+            f"max_darts ≤ {limit} (default: the larger pattern + 2), or raise the limit "
+            "with max_extra="
+        )
 
 
 def generic_value(sort: str, k: int) -> Any:
@@ -399,6 +465,7 @@ def critical_pairs(
     progress: Callable[[int], None] | None = None,
     essential: bool = False,
     method: str = "fast",
+    max_extra: int = MAX_EXTRA_DARTS,
 ) -> list[CriticalPair]:
     """The critical pairs of *s1* and *s2* on maps of at most *max_darts* darts (module
     docstring), one per isomorphism class of overlap, each with its smallest witness
@@ -428,9 +495,14 @@ def critical_pairs(
         shape, :func:`~gmaprewrite.schemes.independence.read_footprint`, a scheme's
         application at the identity reused as the second of a self-pair); the same
         pairs with the same witnesses (property-tested).
+    max_extra
+        How many darts beyond the larger pattern *max_darts* may allow (default
+        :data:`MAX_EXTRA_DARTS`; :func:`check_max_darts`).
 
     Raises
     ------
+    LimitError
+        Before any work, when *max_darts* is above :func:`max_darts_limit`.
     GmapRewriteError
         When the schemes have different dimensions or incompatible embeddings.
 
@@ -447,6 +519,12 @@ def critical_pairs(
         raise GmapRewriteError(
             f"{s1.name!r} is a rule of dimension {s1.dimension} and {s2.name!r} of "
             f"dimension {s2.dimension}; they do not run on one map"
+        )
+    check_max_darts(s1, s2, max_darts, max_extra)
+    if max_darts is None and margin > max_extra:
+        raise LimitError(
+            f"margin {margin} is above the limit of {max_extra} darts beyond the larger "
+            "pattern (gmaprewrite.checks.critical_pairs.MAX_EXTRA_DARTS; max_extra= raises it)"
         )
     embs = tuple(embeddings) if embeddings is not None else _embeddings(s1, s2)
     N = max_darts if max_darts is not None else max(len(s1.L.nodes), len(s2.L.nodes)) + margin
@@ -738,9 +816,16 @@ def conflict_matrix(
     margin: int = 2,
     progress: Callable[[str], None] | None = None,
     essential: bool = False,
+    max_extra: int = MAX_EXTRA_DARTS,
 ) -> ConflictMatrix:
     """The critical pairs of every unordered pair of *schemes* (or of *names*); with
     *essential*, the essential ones only (:func:`essential_pairs`).
+
+    Every pair's bound is checked before any enumeration (:func:`check_max_darts`:
+    :class:`~gmaprewrite.errors.LimitError` names the first pair above the limit).
+    *progress* is told ``[k/n] a × b`` as the pair a × b starts (k pairs done out of
+    n) and ``[k/n] a × b: m maps`` every 100 maps of it (what
+    :func:`gmaprewrite.smt.progress.progress_printer` shows as a bar with ETA).
 
     Examples
     --------
@@ -763,22 +848,34 @@ def conflict_matrix(
             f"no rule {', '.join(map(repr, missing))}; the rules are {', '.join(schemes)}"
         )
     modes = tuple(labellings)
+    todo = [(a, b) for i, a in enumerate(chosen) for b in chosen[i:]]
+    for a, b in todo:  # every bound before any work
+        check_max_darts(schemes[a], schemes[b], max_darts, max_extra)
     pairs: dict[tuple[str, str], tuple[CriticalPair, ...]] = {}
-    for i, a in enumerate(chosen):
-        for b in chosen[i:]:
-            if progress is not None:
-                progress(f"{a} × {b}")
-            pairs[(a, b)] = tuple(
-                critical_pairs(
-                    schemes[a],
-                    schemes[b],
-                    max_darts,
-                    params=params,
-                    labellings=modes,
-                    margin=margin,
-                    essential=essential,
-                )
+    for k, (a, b) in enumerate(todo):
+        step = f"[{k}/{len(todo)}] {a} × {b}"
+        tick = None
+        if progress is not None:
+            progress(step)
+
+            def tick(m: int, step: str = step, bar: Callable[[str], None] = progress) -> None:
+                bar(f"{step}: {m} maps")
+
+        pairs[(a, b)] = tuple(
+            critical_pairs(
+                schemes[a],
+                schemes[b],
+                max_darts,
+                params=params,
+                labellings=modes,
+                margin=margin,
+                essential=essential,
+                progress=tick,
+                max_extra=max_extra,
             )
+        )
+    if progress is not None and todo:
+        progress(f"[{len(todo)}/{len(todo)}] {todo[-1][0]} × {todo[-1][1]}")
     return ConflictMatrix(tuple(chosen), max_darts, pairs, margin, essential)
 
 

@@ -237,3 +237,62 @@ def test_fast_path_equals_the_literal_one_on_larger_patterns():
         _same_result(fast, critical_pairs(lib[a], lib[b], n, method="literal"))
     with pytest.raises(GmapRewriteError, match="method"):
         critical_pairs(lib["red_face"], lib["red_face"], 2, method="quick")
+
+
+@pytest.fixture
+def no_enumeration(monkeypatch):
+    import gmaprewrite.checks.critical_pairs as cp
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the maps were enumerated before the bound was checked")
+
+    monkeypatch.setattr(cp, "completions", refuse)
+
+
+def test_absurd_bounds_are_refused_before_any_work(no_enumeration):
+    from gmaprewrite.checks.critical_pairs import MAX_EXTRA_DARTS, max_darts_limit
+    from gmaprewrite.errors import LimitError
+
+    lib = load_library()
+    tv, fe = lib["translate_vertex"], lib["fold_edge"]
+    assert max_darts_limit(tv, fe) == 2 + MAX_EXTRA_DARTS  # the larger pattern + the margin
+    with pytest.raises(LimitError, match=r"max_darts 100000 is above the limit of 10 darts"):
+        critical_pairs(tv, fe, 100000)
+    with pytest.raises(LimitError, match=r"max_darts 11 is above the limit of 10 darts"):
+        critical_pairs(fe, tv, 11)
+    with pytest.raises(LimitError, match=r"margin 100000 is above the limit"):
+        critical_pairs(tv, fe, margin=100000)
+    for bad in (0, -3, 2.5, True):
+        with pytest.raises(LimitError, match="must be a positive integer"):
+            critical_pairs(tv, tv, bad)
+    # the matrix checks every pair before the first enumeration
+    with pytest.raises(LimitError, match="limit of 10 darts for fold_edge × fold_edge"):
+        conflict_matrix(lib, 11, names=["fold_edge", "translate_vertex"])
+    # an independence certificate asks the same
+    from gmaprewrite.checks.critical_pairs import independence_certificate
+
+    with pytest.raises(LimitError):
+        independence_certificate(fe, 10**6)
+
+
+def test_max_extra_raises_the_limit(monkeypatch):
+    import gmaprewrite.checks.critical_pairs as cp
+
+    lib = load_library()
+    calls = []
+    monkeypatch.setattr(cp, "completions", lambda L, n, N: calls.append(N) or iter(()))
+    assert critical_pairs(lib["red_face"], lib["red_face"], 20, max_extra=19) == []
+    assert calls == [20]
+
+
+def test_conflict_matrix_progress_counts_pairs():
+    lib = load_library()
+    seen = []
+    conflict_matrix(lib, 2, names=["translate_vertex", "red_face"], progress=seen.append)
+    starts = [s for s in seen if not s.endswith("maps")]
+    assert starts == [
+        "[0/3] translate_vertex × translate_vertex",
+        "[1/3] translate_vertex × red_face",
+        "[2/3] red_face × red_face",
+        "[3/3] red_face × red_face",
+    ]

@@ -71,3 +71,54 @@ def test_progress_is_silent_when_stderr_is_not_a_terminal(capsys):
     assert code == 0
     assert captured.err == ""  # no "  translate_vertex × red_face" lines in a log or a pipe
     assert "1 = translate_vertex" in captured.out
+
+
+def _no_enumeration(monkeypatch):
+    import gmaprewrite.checks.critical_pairs as cp
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the maps were enumerated before the bound was checked")
+
+    monkeypatch.setattr(cp, "completions", refuse)
+
+
+def test_an_absurd_bound_is_refused_before_any_work(monkeypatch, capsys):
+    # `conflicts FILE --max-darts 100000` used to enumerate forever
+    _no_enumeration(monkeypatch)
+    code = main(["conflicts", "paper.rules", "--max-darts", "100000"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "internal error" not in err
+    line = err.strip()
+    assert "--max-darts 100000: above the limit of 9 darts for " in line  # option, limit
+    assert "grows about 3–5 times per dart" in line  # why
+    assert "give --max-darts 9 or less, or omit it" in line  # the fix
+    # the pair named is one whose larger pattern has a single dart (limit 1 + 8)
+    assert " × " in line.split("for ", 1)[1]
+
+
+def test_the_limit_is_the_larger_pattern_plus_the_margin(monkeypatch, capsys):
+    from gmaprewrite.checks.critical_pairs import MAX_EXTRA_DARTS
+
+    _no_enumeration(monkeypatch)
+    # fold_edge has 2 darts: 2 + 8 = 10 is the limit of the pair
+    assert main(["conflicts", "paper.rules", "fold_edge", "--max-darts", "11"]) == 2
+    assert f"above the limit of {2 + MAX_EXTRA_DARTS} darts for fold_edge × fold_edge" in (
+        capsys.readouterr().err
+    )
+
+
+def test_ctrl_c_ends_with_one_line_and_exit_130(monkeypatch, capsys):
+    import gmaprewrite.checks.critical_pairs as cp
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cp, "conflict_matrix", interrupted)
+    for extra in ([], ["--json"]):
+        code = main(["conflicts", "paper.rules", "translate_vertex", *extra])
+        captured = capsys.readouterr()
+        assert code == 130
+        assert captured.err == "gmaprewrite conflicts: error: interrupted\n"
+        if extra:
+            assert json.loads(captured.out)["exit"] == 130
