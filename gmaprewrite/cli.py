@@ -33,7 +33,7 @@ Every command takes ``--json`` (real JSON values: numbers, lists, dart names) ex
 ``verify``, whose report is text.  Output files (``-o``, ``verify --out``) are written to
 a temporary file beside the target and renamed over it when complete: a failure leaves
 the previous file intact; replacing an existing file is said on stdout; an empty ``-o``
-is refused.  A closed pipe (``gmaprewrite … | head -1``) ends the command quietly.
+is refused; a symbolic link is written through (its target replaced, the link kept).  A closed pipe (``gmaprewrite … | head -1``) ends the command quietly.
 Meshes are read as they are: non-orientable and bordered surfaces are G-maps
 (``info --orientable`` requires orientability).
 
