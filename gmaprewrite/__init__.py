@@ -8,7 +8,10 @@ user's verbs, for rule schemes (``.rules``) and orbit rules (``.orules``) alike 
 :func:`precondition_violations` — with one argument
 order (rule, map, where), one flag ``check=`` and one result type
 :class:`Application`.  They are loaded on first use: ``import gmaprewrite`` imports
-neither numpy, sympy, matplotlib nor z3.
+neither numpy, sympy, matplotlib nor z3, and introspection (``hasattr(gr, "draw")``,
+``dir(gr)``, ``help(gr)``) imports none of sympy, matplotlib or z3 either: ``gr.draw``
+is the :mod:`gmaprewrite.draw` package, whose picture functions (and matplotlib) load
+on first use.
 
 Layers, bottom up: :mod:`gmaprewrite.category` (partially labelled graphs, morphisms,
 pushouts, pullbacks, DPO), :mod:`gmaprewrite.data` (signatures, terms, multisets,

@@ -7,7 +7,9 @@ squares L ← K → R over G ← D → H; quotients beside their G-map.  Generic
 labelled graphs are drawn with their labels, ⊥ written as such.
 
 No screen is needed: figures are :class:`matplotlib.figure.Figure` objects with an Agg
-canvas; nothing here imports pyplot or changes matplotlib's backend.
+canvas; nothing here imports pyplot or changes matplotlib's backend.  The names below
+are loaded on first use: ``import gmaprewrite.draw`` (and ``hasattr(gr, "draw")``,
+``dir(gr)``, ``help(gr)``) imports neither matplotlib nor sympy; the first picture does.
 
 =========================== ===========================================================
 function                    picture
@@ -38,30 +40,79 @@ Examples
 '<?xml'
 """
 
+import importlib
 import sys
 import types
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ._common import ALPHA_STYLES, DrawError
-from .constructions import (
-    ComplementFailure,
-    Cospan,
-    Mediation,
-    PushoutFailure,
-    Span,
-    complement,
-    draw_construction,
-    try_pushout,
-    universal,
-)
-from .derivation import draw_derivation
-from .display import figure, picture, repr_png, repr_svg, save, to_png, to_svg
-from .geometry import DartGeometry, FaceGeometry, MapGeometry, map_geometry
-from .gmap import draw_gmap
-from .graph import draw_graph, graph_layout
-from .legible import declutter, text_violations
-from .quotient import draw_quotient
-from .rule import draw_rule
+if TYPE_CHECKING:  # the names below are loaded on first use (__getattr__)
+    from ._common import ALPHA_STYLES, DrawError
+    from .constructions import (
+        ComplementFailure,
+        Cospan,
+        Mediation,
+        PushoutFailure,
+        Span,
+        complement,
+        draw_construction,
+        try_pushout,
+        universal,
+    )
+    from .derivation import draw_derivation
+    from .display import figure, picture, repr_png, repr_svg, save, to_png, to_svg
+    from .geometry import DartGeometry, FaceGeometry, MapGeometry, map_geometry
+    from .gmap import draw_gmap
+    from .graph import draw_graph, graph_layout
+    from .legible import declutter, text_violations
+    from .quotient import draw_quotient
+    from .rule import draw_rule
+
+#: where each public name lives: ``import gmaprewrite.draw`` imports none of them (nor
+#: matplotlib); the first use of a name imports its module (PEP 562)
+_WHERE = {
+    "ALPHA_STYLES": "_common",
+    "DrawError": "_common",
+    **dict.fromkeys(
+        (
+            "ComplementFailure",
+            "Cospan",
+            "Mediation",
+            "PushoutFailure",
+            "Span",
+            "complement",
+            "draw_construction",
+            "try_pushout",
+            "universal",
+        ),
+        "constructions",
+    ),
+    "draw_derivation": "derivation",
+    **dict.fromkeys(
+        ("figure", "picture", "repr_png", "repr_svg", "save", "to_png", "to_svg"), "display"
+    ),
+    **dict.fromkeys(("DartGeometry", "FaceGeometry", "MapGeometry", "map_geometry"), "geometry"),
+    "draw_gmap": "gmap",
+    "draw_graph": "graph",
+    "graph_layout": "graph",
+    "declutter": "legible",
+    "text_violations": "legible",
+    "draw_quotient": "quotient",
+    "draw_rule": "rule",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_WHERE})
+
 
 __all__ = [
     "ALPHA_STYLES",
@@ -102,7 +153,7 @@ class _DrawModule(types.ModuleType):
     :func:`picture` (the package's functions stay its attributes)."""
 
     def __call__(self, obj: Any, path: Any = None, **options: Any) -> Any:
-        return picture(obj, path, **options)
+        return self.picture(obj, path, **options)
 
 
 sys.modules[__name__].__class__ = _DrawModule

@@ -38,6 +38,26 @@ def test_import_is_light():
     assert out.stdout.strip() == "[]"
 
 
+def test_introspection_is_light():
+    # hasattr(gr, "draw") used to import matplotlib (the draw package imported every
+    # picture module); the names stay lazy for hasattr, dir, help and the package itself
+    code = (
+        "import sys, contextlib, io, inspect\n"
+        "import gmaprewrite as gr\n"
+        "assert hasattr(gr, 'draw') and callable(gr.draw) and 'draw' in dir(gr)\n"
+        "import gmaprewrite.draw as d\n"
+        "assert 'save' in dir(d) and d is gr.draw\n"
+        "with contextlib.redirect_stdout(io.StringIO()): help(gr)\n"
+        "inspect.getmembers(gr)\n"
+        "print(sorted(k for k in ('sympy', 'matplotlib', 'z3') if k in sys.modules))\n"
+        "gr.draw(gr.example('two_faces'))\n"  # the first picture loads matplotlib
+        "print('matplotlib' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["[]", "True"], out.stdout
+
+
 def test_help_is_light():
     code = (
         "import sys; from gmaprewrite.cli import main\n"
