@@ -1145,9 +1145,20 @@ def _verify_orbit_rule(
 ) -> Any:
     import time
 
-    from .orbitrules.bounded import bounded_check, verify_consistency
+    from .orbitrules.bounded import MAX_ORBIT, bounded_check, verify_consistency
     from .smt import Proved, Unknown
 
+    if (
+        isinstance(max_orbit, bool)
+        or not isinstance(max_orbit, int)
+        or not 1 <= max_orbit <= MAX_ORBIT
+    ):
+        raise ArgumentTypeError(
+            f"gr.verify: max_orbit={max_orbit!r}: give the bound on the hook orbit as an "
+            f"integer from 1 to {MAX_ORBIT} (the hook-orbit shapes grow exponentially; "
+            "the default is 4)",
+            argument="max_orbit",
+        )
     t0 = time.perf_counter()
     rep = bounded_check(rule, max_orbit, smt=True, max_darts=max_darts, timeout=timeout)
     if rep.counterexample is not None:

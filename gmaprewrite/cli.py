@@ -663,6 +663,7 @@ def _cmd_verify(args: argparse.Namespace) -> int:
             f"--max-darts {args.max_darts}: the bound on the darts of the maps must be a "
             "positive integer, e.g. --max-darts 16"
         )
+    _refuse_absurd_bounds(args)
     if not args.out.strip() or Path(args.out).is_file():
         raise CommandError(  # before the search, as check --out (it used to fail after it)
             f"--out {args.out}: give a folder for the counterexamples (not an existing file)"
@@ -816,6 +817,38 @@ def _print_verify_json(
 VERIFY_TIMEOUT = 60.0
 #: the largest ``--timeout`` (seconds, about 11 days): the OS waits at most 2³¹ ms.
 VERIFY_MAX_TIMEOUT = 1e6
+#: the largest ``--max-orbit`` (:data:`gmaprewrite.orbitrules.bounded.MAX_ORBIT`).
+VERIFY_MAX_ORBIT = 16
+#: the largest ``--max-memory`` (MB, 10 TB): the operating system's memory limit of the
+#: worker is a C long of bytes (1e300 overflowed it: the worker died without an answer).
+VERIFY_MAX_MEMORY_MB = 1e7
+#: the most ``--workers`` of a local Dask cluster (a larger cluster: ``--scheduler ADDR``).
+VERIFY_MAX_WORKERS = 64
+
+
+def _refuse_absurd_bounds(args: argparse.Namespace) -> None:
+    """Refuse up front (exit 2) the bounds of ``verify`` that could never finish or
+    overflow the operating system's limits, naming the option, its limit and the fix
+    (``--max-darts`` is bounded by its memory estimate, :func:`_refuse_memory`)."""
+    k = args.max_orbit
+    if k is not None and k > VERIFY_MAX_ORBIT:
+        raise CommandError(
+            f"--max-orbit {k}: at most {VERIFY_MAX_ORBIT} (the hook-orbit shapes grow "
+            "exponentially with the bound: a ⟨0 1 2⟩ hook already has 2796 shapes of at most "
+            "8 darts); give --max-orbit 4 (the default) to 8"
+        )
+    mem = args.max_memory
+    if not 0 < mem <= VERIFY_MAX_MEMORY_MB:  # also NaN
+        raise CommandError(
+            f"--max-memory {mem:g}: give a positive number of MB, at most "
+            f"{VERIFY_MAX_MEMORY_MB:g} (omit --max-memory for the default of 4096 MB)"
+        )
+    w = getattr(args, "workers", None)
+    if w is not None and w > VERIFY_MAX_WORKERS:
+        raise CommandError(
+            f"--workers {w}: at most {VERIFY_MAX_WORKERS} workers on a local Dask cluster; "
+            "give fewer (one per core is enough), or run a cluster and pass --scheduler ADDR"
+        )
 
 
 def _refuse_memory(args: argparse.Namespace, chosen: Sequence[Any], orbit: bool) -> None:
@@ -1714,7 +1747,8 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="K",
         help="orbit rules (.orules) only: check every hook-orbit shape of at most K darts "
-        "(default 4); --max-darts bounds the maps Z3 searches around each unfolding",
+        f"(default 4, at most {VERIFY_MAX_ORBIT}); --max-darts bounds the maps Z3 searches "
+        "around each unfolding",
     )
     verify.add_argument("--out", default="verify-out", help="folder for counterexamples")
     _pictures_flag(verify, "counterexamples and Lemma 2 witnesses")
@@ -1730,14 +1764,16 @@ def build_parser() -> argparse.ArgumentParser:
         default=4096,
         metavar="MB",
         help="refuse, before building anything, a bound whose estimated memory exceeds "
-        "this (default 4096 MB); a check that still grows past it is stopped",
+        f"this (default 4096 MB, at most {VERIFY_MAX_MEMORY_MB:g}); a check that still grows "
+        "past it is stopped",
     )
     verify.add_argument(
         "--workers",
         type=_positive_int,
         default=None,
         metavar="N",
-        help="verify the rules in parallel on a local Dask cluster of N workers",
+        help="verify the rules in parallel on a local Dask cluster of N workers (at most "
+        f"{VERIFY_MAX_WORKERS})",
     )
     verify.add_argument(
         "--scheduler",

@@ -50,6 +50,7 @@ from .terms import NotExpressible
 from .unfold import HookOrbit, apply_unfolded, hook_orbit, unfold_shape, unfolded_name
 
 __all__ = [
+    "MAX_ORBIT",
     "BoundedReport",
     "OrbitCounterexample",
     "ShapeResult",
@@ -63,6 +64,13 @@ __all__ = [
     "unfolded_topology",
     "verify_consistency",
 ]
+
+
+#: The largest hook-orbit bound ``gr.verify`` and ``gmaprewrite verify --max-orbit``
+#: accept: the shapes grow exponentially (a ⟨0 1 2⟩ hook has 2 796 shapes of at most 8
+#: darts, a ⟨0 1 2 3⟩ hook 3 183 of at most 7) and each unfolding has K darts per rule
+#: node; beyond this nothing would finish.
+MAX_ORBIT = 16
 
 
 # -- enumeration -------------------------------------------------------------------------------

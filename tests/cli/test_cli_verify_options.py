@@ -72,3 +72,38 @@ def test_out_an_existing_file_is_refused_before_the_search(run, tmp_path) -> Non
     assert code == EXIT_BAD_INPUT, err
     assert out == ""  # no verdict: refused before the search, as check --out
     assert "--out afile: give a folder" in err
+
+
+@pytest.mark.parametrize(
+    ("args", "said"),
+    [
+        (("modeller2d", "sew_a2", "--max-orbit", "1000000000"), ("--max-orbit 1000000000", "16")),
+        (("modeller2d", "sew_a2", "--max-orbit", "17"), ("--max-orbit 17", "at most 16")),
+        (("paper.rules", "red_face", "--max-memory", "1e300"), ("--max-memory 1e+300", "1e+07")),
+        (("paper.rules", "red_face", "--max-memory", "-1"), ("--max-memory -1", "positive")),
+        (("paper.rules", "red_face", "--max-memory", "nan"), ("--max-memory nan", "positive")),
+        (("paper.rules", "red_face", "--workers", "1000000000"), ("--workers 1000000000", "64")),
+    ],
+)
+def test_absurd_bounds_are_refused_up_front(run, tmp_path, args, said) -> None:
+    """The option, its limit and the fix, before anything is built (they used to run out
+    of memory, overflow the worker's memory limit, or start a billion workers)."""
+    code, out, err = run("verify", *args, "--max-darts", "8", "--out", "o")
+    assert code == EXIT_BAD_INPUT, err
+    assert out == "" and "internal error" not in err
+    assert all(s in err for s in said), err
+    assert "give" in err or "omit" in err  # the fix
+    assert not (tmp_path / "o").exists()
+
+
+def test_the_orbit_bound_is_the_library_s() -> None:
+    import gmaprewrite as gr
+    from gmaprewrite.cli import VERIFY_MAX_ORBIT
+    from gmaprewrite.errors import ArgumentTypeError
+    from gmaprewrite.orbitrules.bounded import MAX_ORBIT
+
+    assert VERIFY_MAX_ORBIT == MAX_ORBIT
+    rule = gr.load_rules("modeller2d")["sew_a2"]
+    for bad in (MAX_ORBIT + 1, 10**9, 0, 2.5, True):
+        with pytest.raises(ArgumentTypeError, match="max_orbit"):
+            gr.verify(rule, 8, max_orbit=bad)
