@@ -23,7 +23,9 @@ and prints darts/s, ns/dart and bytes/dart of the store (:meth:`GMap.nbytes`).  
 
 Mesh input/output and start-up (issue 14), each the best of *repeat* runs, with the
 load average printed beside it (the machine is shared): read a ~10⁶-dart OFF quad grid
-(target ≤ 1.5 s), write it (≤ 1 s), meshio's read of the same file side by side,
+(target ≤ 1.5 s), write it (≤ 1 s), meshio's read side by side (of the same OBJ; for
+OFF of the grid cut into triangles, read by both: meshio's OFF reader takes triangles
+only),
 ``gmaprewrite info`` on it as a command (≤ 3 s wall), ``python -c "import
 gmaprewrite"`` (≤ 0.3 s) and ``gmaprewrite --help`` (≤ 0.5 s).  Each row ends with its
 verdict.
@@ -116,6 +118,66 @@ def _command(argv: list[str]) -> Callable[[], object]:
     return go
 
 
+def meshio_refusal(path: str) -> str | None:
+    """Why ``meshio.read(path)`` refuses the file (its own message), or ``None`` when it
+    reads it.  meshio prints its reason and exits (``SystemExit(1)``: the benchmark used
+    to print that ``1`` as "refused (1)")."""
+    import contextlib
+    import io
+
+    import meshio
+
+    said = io.StringIO()
+    try:
+        with contextlib.redirect_stdout(said), contextlib.redirect_stderr(said):
+            meshio.read(path)
+    except (Exception, SystemExit) as exc:
+        lines = [ln.strip() for ln in said.getvalue().splitlines() if ln.strip()]
+        lines += [ln for ln in str(exc).splitlines() if ln.strip() and ln.strip() != "1"]
+        return "; ".join(lines) or type(exc).__name__
+    return None
+
+
+def meshio_off_rows(
+    M: GMap, tmp: str, quad_off: str, repeat: int, load: Callable[[], str]
+) -> list[tuple[str, float, float | None, str]]:
+    """meshio beside our OFF reader on a file both read.  meshio's OFF reader takes
+    triangles only ("Can only read triangular faces"), so the quad grid's OFF is not
+    such a file: the same grid cut into triangles (each quad along its diagonal, about
+    1.5 × the darts) is written as OFF and read by both, on the same file."""
+    from gmaprewrite.gmap.build import grid_triangles
+    from gmaprewrite.gmap.io import read_off, write_off
+
+    rows: list[tuple[str, float, float | None, str]] = []
+    why = meshio_refusal(quad_off)
+    if why is not None:
+        rows.append(
+            (
+                f"meshio.read of the quad OFF: not readable by meshio ({why.split('; ')[0][:60]})",
+                math.nan,
+                None,
+                load(),
+            )
+        )
+    w, h = grid_for(len(M))
+    T = grid_triangles(w, h)
+    t_off = os.path.join(tmp, "triangles.off")
+    write_off(T, t_off)
+    t = best(lambda: read_off(t_off), repeat)
+    rows.append((f"read OFF, the grid as triangles, {len(T):,} darts", t, None, load()))
+    why = meshio_refusal(t_off)
+    if why is not None:  # pragma: no cover - meshio reads triangle OFF
+        rows.append(
+            (f"meshio.read of the same triangle OFF: refused ({why[:70]})", math.nan, None, load())
+        )
+    else:
+        import meshio
+
+        t = best(lambda: meshio.read(t_off), repeat)
+        rows.append(("meshio.read of the same triangle OFF (no G-map built)", t, None, load()))
+    return rows
+
+
 def io_rows(darts: int, repeat: int) -> list[tuple[str, float, float | None, str]]:
     """``(what, best seconds, target or None, load average when measured)`` rows."""
     from gmaprewrite.gmap.io import read_off, write_off
@@ -138,12 +200,7 @@ def io_rows(darts: int, repeat: int) -> list[tuple[str, float, float | None, str
         except ImportError:  # pragma: no cover - the mesh extra is absent
             meshio = None
         if meshio is not None:
-            try:
-                t = best(lambda: meshio.read(p), repeat)
-                rows.append(("meshio.read of the same file (no G-map built)", t, None, load()))
-            except (Exception, SystemExit) as exc:  # meshio reads triangle OFF only
-                why = (str(exc).splitlines() or ["it exits"])[0][:60]
-                rows.append((f"meshio.read of the same file: refused ({why})", math.nan, None, load()))
+            rows.extend(meshio_off_rows(M, tmp, p, repeat, load))
         from gmaprewrite.gmap.io import read_obj, write_obj
 
         q = os.path.join(tmp, "grid.obj")
