@@ -4,22 +4,45 @@ for counterexamples and harmful overlaps) or sympy."""
 
 from __future__ import annotations
 
+import json
+import os
 import subprocess
 import sys
 
 
 def test_verifying_a_rule_loads_no_heavy_module(tmp_path) -> None:
+    # verify proves each rule in a forked worker (smt.limits.run_each): the modules are
+    # looked at where the work happens -- in the worker, when the rule is done (a spy
+    # around cli._verify_scheme writes them to a file) -- and in the parent afterwards
     code = (
-        "import sys, contextlib, io\n"
-        "from gmaprewrite.cli import main\n"
+        "import json, os, sys, contextlib, io\n"
+        "import gmaprewrite.cli as cli\n"
+        "HEAVY = ('networkx', 'matplotlib', 'sympy')\n"
+        "real = cli._verify_scheme\n"
+        "def spy(args, scheme):\n"
+        "    result = real(args, scheme)\n"
+        "    with open('worker.json', 'w') as f:\n"
+        "        json.dump({'pid': os.getpid(),\n"
+        "                   'heavy': sorted(k for k in HEAVY if k in sys.modules),\n"
+        "                   'z3': 'z3' in sys.modules}, f)\n"
+        "    return result\n"
+        "cli._verify_scheme = spy\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
-        "    code = main(['verify', 'paper.rules', 'red_face', '--max-darts', '4', '--out', 'w'])\n"
-        "print(code, sorted(k for k in ('networkx', 'matplotlib', 'sympy') if k in sys.modules))"
+        "    code = cli.main(['verify', 'paper.rules', 'red_face', '--max-darts', '4', '--out', 'w'])\n"
+        "print(json.dumps({'code': code, 'pid': os.getpid(),\n"
+        "                  'heavy': sorted(k for k in HEAVY if k in sys.modules)}))"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp_path
     )
-    assert out.stdout.strip() == "0 []", out.stdout + out.stderr
+    parent = json.loads(out.stdout)
+    worker = json.loads((tmp_path / "worker.json").read_text())
+    assert parent["code"] == 0, out.stdout + out.stderr
+    assert worker["z3"]  # the spy saw the real work (Z3 was used there)
+    if hasattr(os, "fork"):
+        assert worker["pid"] != parent["pid"]  # the work ran in the worker process
+    assert worker["heavy"] == [], worker
+    assert parent["heavy"] == [], parent
 
 
 def _verify(args: list[str], cwd) -> int:
