@@ -67,6 +67,7 @@ from .errors import (
     MatchError,
     UnknownNameError,
     UnsafeRuleError,
+    check_dimension,
 )
 from .gmap.store import GMap
 
@@ -309,6 +310,16 @@ def _require_map(M: Any, verb: str, arg: str = "M") -> None:
         f"gr.{verb}: {arg} must be a G-map (gmaprewrite.gmap.GMap), not {_shown(M)}; {fix}",
         argument=arg,
     )
+
+
+def _require_dimension(rule: Any, M: GMap) -> None:
+    """The one :class:`~gmaprewrite.errors.DimensionError` (naming both dimensions) of a
+    rule applied to a map of another dimension, *first*: before the places, the
+    parameters or anything else are looked at (issue 15)."""
+    n = getattr(rule, "dimension", None)
+    if n is not None:
+        kind = "orbit rule" if is_orbit_rule(rule) else "rule"
+        check_dimension(getattr(rule, "name", rule), n, M.n, kind=kind)
 
 
 def _did_you_mean(name: str, known: Iterable[str]) -> str:
@@ -689,6 +700,7 @@ def apply(
     """
     _require_rule(rule, "apply")
     _require_map(M, "apply")
+    _require_dimension(rule, M)
     P = _require_params(params, "apply")
     hooks = hooks_at(rule, M, at)
     if literal:
@@ -801,6 +813,7 @@ def apply_batch(
     """
     _require_rule(rule, "apply_batch")
     _require_map(M, "apply_batch")
+    _require_dimension(rule, M)
     P = _require_params(params, "apply_batch")
     if isinstance(at, (str, bytes)) or not isinstance(at, Iterable):
         raise ArgumentTypeError(
@@ -871,6 +884,7 @@ def apply_everywhere(
     """
     _require_rule(rule, "apply_everywhere")
     _require_map(M, "apply_everywhere")
+    _require_dimension(rule, M)
     P = _require_params(params, "apply_everywhere")
     if is_orbit_rule(rule):
         from .orbitrules import apply_everywhere as orbit_everywhere

@@ -6,7 +6,9 @@ from __future__ import annotations
 import pytest
 
 from gmaprewrite.checks import apply_checked
-from gmaprewrite.engine import Engine
+from gmaprewrite.data import Vector
+from gmaprewrite.engine import Engine, apply_once_everywhere
+from gmaprewrite.engine import apply_batch as engine_batch
 from gmaprewrite.errors import ApplicationError, DimensionError
 from gmaprewrite.examples.objects import COL, POS, two_faces
 from gmaprewrite.gmap import GMap, GMapGraph
@@ -87,3 +89,88 @@ def test_orbit_rule_paths_refuse_another_dimension() -> None:
     with pytest.raises(DimensionError) as info:
         orbit_apply(ORB["sew_a3_3d"], T, [0, 1])
     _both(info.value, 3, 2)
+
+
+# -- batches, the vectorised path and the front door (each refuses before anything else) ----
+_TV = LIB["translate_vertex"]
+_V = {"v": Vector(0, 1)}
+_TRI = ORB["triangulate"]
+
+
+def _gr():
+    import gmaprewrite as gr
+
+    return gr
+
+
+@pytest.mark.parametrize(
+    "path",
+    [
+        lambda M: engine_batch(Engine(M), _TV, M.representatives("<1 2>")[:3], _V, vectorise=True),
+        lambda M: engine_batch(Engine(M), _TV, [0, 1], _V),
+        lambda M: engine_batch(Engine(M), _TV, [0, 1], _V, vectorise=False),
+        lambda M: engine_batch(Engine(M), _TV, [0, 1], _V, mode="simultaneous"),
+        lambda M: Engine(M).apply_batch(_TV, [0, 1], _V),
+        lambda M: apply_once_everywhere(Engine(M), _TV, _V),
+        lambda M: _gr().apply_batch(_TV, M, [0, 1], _V),
+        lambda M: _gr().apply_batch(_TV, M, [0, 1], _V, check=False, mode="simultaneous"),
+        lambda M: _gr().apply_batch(_TRI, M, [0]),
+        lambda M: _gr().apply_everywhere(_TV, M, _V),
+        lambda M: _gr().apply_everywhere(_TV, M, _V, orbit="<1 2>"),
+        lambda M: _gr().apply_everywhere(_TRI, M),
+        lambda M: _gr().apply_everywhere(_TRI, M, check=False),
+        # first: before the places, the hook names and the parameters are looked at
+        lambda M: _gr().apply(_TV, M, 10**6, _V),
+        lambda M: _gr().apply_batch(_TV, M, [10**6], _V),
+        lambda M: _gr().apply_batch(_TV, M, [{"zz": 0}], _V),
+        lambda M: _gr().apply_batch(_TRI, M, [10**6]),
+        lambda M: _gr().apply_everywhere(_TV, M),
+        lambda M: _gr().apply_everywhere(ORB["extrude_face"], M),
+    ],
+    ids=[
+        "engine batch vectorised",
+        "engine batch auto",
+        "engine batch per match",
+        "engine batch simultaneous",
+        "Engine.apply_batch",
+        "apply_once_everywhere",
+        "gr.apply_batch scheme",
+        "gr.apply_batch unchecked simultaneous",
+        "gr.apply_batch orbit rule",
+        "gr.apply_everywhere scheme",
+        "gr.apply_everywhere scheme orbit=",
+        "gr.apply_everywhere orbit rule",
+        "gr.apply_everywhere orbit rule unchecked",
+        "gr.apply missing dart",
+        "gr.apply_batch missing dart",
+        "gr.apply_batch unknown hook",
+        "gr.apply_batch orbit rule missing dart",
+        "gr.apply_everywhere missing parameter",
+        "gr.apply_everywhere orbit rule missing parameter",
+    ],
+)
+def test_batch_paths_refuse_a_2d_rule_on_a_3_gmap_first(path) -> None:
+    M = cube()
+    before = M.to_graph()
+    with pytest.raises(DimensionError) as info:
+        path(M)
+    _both(info.value, 2, 3)
+    assert M.to_graph() == before
+
+
+def test_batch_paths_refuse_a_3d_rule_on_a_2_gmap() -> None:
+    s = LIB["stretch_spring_3d"]
+    M = GMap.from_graph(two_faces(), 2, [POS, COL])
+    before = M.to_graph()
+    rows = [[0] * len(s.hooks)]
+    for path in (
+        lambda: engine_batch(Engine(M), s, rows, vectorise=True),
+        lambda: engine_batch(Engine(M), s, rows, vectorise=False),
+        lambda: _gr().apply_batch(s, M, rows),
+        lambda: _gr().apply_everywhere(s, M),
+        lambda: _gr().apply_batch(ORB["sew_a3_3d"], M, [[0, 1]]),
+    ):
+        with pytest.raises(DimensionError) as info:
+            path()
+        _both(info.value, 3, 2)
+    assert M.to_graph() == before
