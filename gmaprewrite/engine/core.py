@@ -557,6 +557,8 @@ class Engine:
         plan = b.plan
         if type(hooks) is int and len(plan.hooks) == 1:
             hl = [hooks]
+        elif type(hooks) is list and len(hooks) == len(plan.hooks):
+            hl = list(map(int, hooks))  # what _hook_darts does, without its type tests
         else:
             hl = self._hook_darts(plan, hooks)
         P = params if params is not None else {}

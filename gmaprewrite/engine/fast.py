@@ -72,7 +72,7 @@ def _width(sort: str) -> int:
     return -1
 
 
-def _meets2(Ai, Aj, d: int, other: tuple) -> bool:
+def _meets2(Ai, Aj, d: int, other: tuple | set) -> bool:
     """Whether the ⟨i j⟩-orbit of d (two involutions) holds a dart of *other* (the walk
     unrolled by two: no swapping of the rows)."""
     x = d
@@ -281,6 +281,7 @@ class _Inline(TermVisitor):
         out = [g.tmp("x") for _ in range(n)]
         for c, x in enumerate(out):
             g.emit(f"{x} = rw{k}_{c}[{d}]", ind)
+        g.floats.update(out)  # read from a float64 view
         return out
 
     def visit_param(self, t: Param, w: int, n: int, ind: int) -> list[str]:
@@ -305,7 +306,9 @@ class _Inline(TermVisitor):
         r = raw_of(t.value)
         if r is None or (type(r) is tuple) != (w > 0) or (w and len(r) != w):
             raise _NoInline
-        return [self.g.const(x) for x in (r if w else (r,))]
+        out = [self.g.const(x) for x in (r if w else (r,))]
+        self.g.floats.update(k for k, x in zip(out, r if w else (r,)) if type(x) is float)
+        return out
 
     def visit_app(self, t: App, w: int, n: int, ind: int) -> list[str]:
         return self.g.app(t, w, ind)
@@ -336,6 +339,10 @@ class _Gen:
         self.emb_ix: dict[str, int] = {}
         self.float_cols = b.raw_cols
         self.sorts: dict[Term, str] = {}
+        self.floats: set[str] = set()
+        """Locals that are Python floats whatever the map and parameters: read from a
+        float64 view, a float constant, or float arithmetic (``+ - * /``, ``sum``) of
+        such locals only (a numpy scalar or an int parameter would change the type)."""
 
     # -- helpers -------------------------------------------------------------------------------
     def tmp(self, p: str = "t") -> str:
@@ -407,6 +414,7 @@ class _Gen:
         e = self.emb(c.embedding)
         names = {k: nm for nm, k in self.plan.index.items()}
         pts = []
+        certain = True  # the points' components are floats (else read from float64 views)
         for cls in classes:
             q = self.tmp("q")
             # the class's first dart read already (``u.π`` inlined above: labelled, or
@@ -415,6 +423,7 @@ class _Gen:
             if hit is not None and hit[0] == w:
                 self.emit(f"{q} = ({', '.join(hit[1])},)", ind)
                 pts.append(q)
+                certain = certain and all(x in self.floats for x in hit[1])
                 continue
             for z, k in enumerate(cls):
                 self.emit(f"{'el' if z else ''}if mk{e}[m{k}]:", ind)
@@ -430,6 +439,8 @@ class _Gen:
             items = ", ".join(f"{q}[{cc}]" for q in srt)
             # sum() as the kernel (Python ≥ 3.12 sums floats compensated)
             self.emit(f"{x} = sum(({items},), 0) / {len(srt)}", ind)
+        if certain:
+            self.floats.update(out)
         return out
 
     def embs_sort(self, emb: str) -> str:
@@ -498,6 +509,8 @@ class _Gen:
                 self.emit("return None", ind + 1)
         else:
             raise _NoInline
+        if all(x in self.floats for _w, comps in args for x in comps):
+            self.floats.update(out)  # float arithmetic of floats
         return out
 
     def closure_term(self, j: int, ind: int) -> tuple[int, list[str]]:
@@ -529,6 +542,10 @@ class _Gen:
         walk of :meth:`Engine._orbit <gmaprewrite.engine.core.Engine._orbit>` written
         out, in the same order."""
         E = self.emit
+        plain = [i for i in dims if i not in ov]
+        if len(dims) > 2 and len(plain) >= 2:
+            self.orbit_pieces(o, dims, plain[:2], s, ov, ind)
+            return
         E(f"{o} = [{s}]", ind)
         E(f"{o}s = {{{s}}}", ind)
         E(f"for x in {o}:", ind)
@@ -543,6 +560,61 @@ class _Gen:
                 E(f"if y not in {o}s:", ind + 1)
             E(f"{o}s.add(y)", ind + 2)
             E(f"{o}.append(y)", ind + 2)
+
+    def orbit_pieces(
+        self, o: str, dims: tuple[int, ...], pair: list[int], s: str, ov: set[int], ind: int
+    ) -> None:
+        """:meth:`orbit_inline` for three or more dimensions, two of which (*pair*) are
+        not relinked: the orbit is a union of ⟨pair⟩-orbits (paths or cycles of two
+        involutions of the map, walked both ways like :func:`~.core._orbit2`, no visited
+        set) joined by the other dimensions' arcs, which are the only ones looked up in
+        the set ``o + "s"`` (~30 % cheaper than the breadth-first walk for a vertex
+        orbit of a 3-map).  The same darts as the walk of
+        :meth:`Engine._orbit <gmaprewrite.engine.core.Engine._orbit>`, in another
+        order (only the set matters: it is written and journalled dart by dart)."""
+        E = self.emit
+        i0, i1 = pair
+        jumps = [i for i in dims if i not in pair]
+        E(f"{o} = []", ind)
+        E(f"{o}s = set()", ind)
+        E(f"st = [{s}]", ind)
+        E("for z in st:", ind)
+        k = ind + 1
+        E(f"if z in {o}s:", k)
+        E("continue", k + 1)
+        E("c = [z]", k)
+        E("x = z", k)
+        E("cyc = False", k)
+        E("while True:", k)
+        for i in (i0, i1):
+            E(f"y = A{i}[x]", k + 1)
+            E("if y == x:", k + 1)
+            E("break", k + 2)
+            E("if y == z:", k + 1)
+            E("cyc = True", k + 2)
+            E("break", k + 2)
+            E("c.append(y)", k + 1)
+            E("x = y", k + 1)
+        E("if not cyc:", k)
+        E("x = z", k + 1)
+        E("while True:", k + 1)
+        for i in (i1, i0):
+            E(f"y = A{i}[x]", k + 2)
+            E("if y == x:", k + 2)
+            E("break", k + 3)
+            E("c.append(y)", k + 2)
+            E("x = y", k + 2)
+        E(f"{o}s.update(c)", k)
+        E(f"{o} += c", k)
+        E("for x in c:", k)
+        for i in jumps:
+            if i in ov:
+                E(f"y = ov{i}[x] if x in ov{i} else A{i}[x]", k + 1)
+                E(f"if y != -1 and y not in {o}s:", k + 1)
+            else:
+                E(f"y = A{i}[x]", k + 1)
+                E(f"if y not in {o}s:", k + 1)
+            E("st.append(y)", k + 2)
 
     def orbit2(self, o: str, dims: tuple[int, ...], s: str, ov: set[int] | None, ind: int):
         """``o = _orbit2(...)`` (or ``_orbit2_ov`` on the virtual result) inlined: the
@@ -683,7 +755,8 @@ class _Gen:
                 # only (an earlier class's walk already tested the pair)
                 for ci, cl in enumerate(classes[:-1]):
                     other = [f"m{k}" for cj, c2 in enumerate(classes) if cj > ci for k in c2]
-                    tup = f"({', '.join(other)},)"
+                    # a set from three darts on (each step of the walk tests one)
+                    tup = f"{{{', '.join(other)}}}" if len(other) > 2 else f"({', '.join(other)},)"
                     E(f"if _meets2(A{dims[0]}, A{dims[1]}, m{cl[0]}, {tup}):")
                     E("return None", 3)
                 continue
@@ -773,9 +846,11 @@ class _Gen:
             conds = " and ".join(
                 f"type({x}) is float" + ("" if x in finite else f" and {x} == {x}")
                 for x in vals[j][1]
+                if x not in self.floats or x not in finite
             )
-            E(f"if not ({conds}):")
-            E("return None", 3)
+            if conds:  # (nothing to test: floats already tested finite)
+                E(f"if not ({conds}):")
+                E("return None", 3)
 
         # -- commit: the generic commit, unrolled (same journal entries) ------------------------
         A_all = [f"A{i}" for i in range(n + 1)]
@@ -807,6 +882,7 @@ class _Gen:
         # is as good: undo restores in reverse order)
         static_count = 0
         dyn: list[str] = []
+        walk_journalled: set[int] = set()
         static_olds: dict[int, list[str]] = {}
         for e, kind, _darts, olds, _j, _o in writes:
             if kind == "static":
@@ -832,25 +908,38 @@ class _Gen:
                         E(f"rw{e}_{c}[{x}] = {v}")
                     E(f"mk{e}[{x}] = True")
                 continue
-            ind = 2
+            if e not in walk_journalled:
+                # the first walked orbit of this embedding: the old values of all its
+                # walked orbits (disjoint: a later walk runs only outside the earlier
+                # ones) in one entry, before the first of their writes
+                walk_journalled.add(e)
+                mine = [ow for ke, kk, _d, _o, _j, ow in writes if ke == e and kk == "walk"]
+                for ow in mine:
+                    if k_add:
+                        E(f"if {ow} is not None:")
+                        E(f"{ow}n = [x if x >= 0 else created[-2 - x] for x in {ow}]", 3)
+                        E(f"{ow} = [x for x in {ow} if x >= 0]", 3)
+                    else:
+                        E(f"{ow}n = {ow}")
+                if len(mine) == 1:
+                    E(f"J = {mine[0]}")
+                else:
+                    E(
+                        "J = "
+                        + " + ".join(f"({ow} if {ow} is not None else [])" for ow in mine)
+                    )
+                E("if J:")
+                E("g = _gather(J)", 3)
+                E(
+                    f"E.append(('rawc', {emb!r}, J, g(mk{e}), "
+                    f"({', '.join(f'g(rw{e}_{c})' for c in range(len(comps)))},)))",
+                    3,
+                )
             E(f"if {o} is not None:")
-            ind = 3
-            if k_add:
-                E(f"{o}n = [x if x >= 0 else created[-2 - x] for x in {o}]", ind)
-                E(f"{o} = [x for x in {o} if x >= 0]", ind)
-            else:
-                E(f"{o}n = {o}", ind)
-            E(f"if {o}:", ind)
-            E(f"g = _gather({o})", ind + 1)
-            E(
-                f"E.append(('rawc', {emb!r}, {o}, g(mk{e}), "
-                f"({', '.join(f'g(rw{e}_{c})' for c in range(len(comps)))},)))",
-                ind + 1,
-            )
-            E(f"for x in {o}n:", ind)
+            E(f"for x in {o}n:", 3)
             for c, v in enumerate(comps):
-                E(f"rw{e}_{c}[x] = {v}", ind + 1)
-            E(f"mk{e}[x] = True", ind + 1)
+                E(f"rw{e}_{c}[x] = {v}", 4)
+            E(f"mk{e}[x] = True", 4)
             dyn.append(f"len({o}n)")
         E("V.touch()")
         if dyn:

@@ -1886,6 +1886,21 @@ class GMap:
         journalled in *E* when given; their indices, as a list (an int64 array with
         *array*)."""
         free = self._free
+        a = self._size
+        b = a + k
+        if not free and 0 < k <= 16 and b <= self._alpha.shape[1]:
+            # a few fresh slots (a local rule's created darts): pristine above the
+            # high-water mark (α loops, masks False, objects None, no names: _grow,
+            # add_embedding and the "fresh" undo keep them so), only liveness to set;
+            # one entry restores the slots, the mark and the count
+            if E is not None:
+                E.append(("fresh", a, b, self._count))
+            self._size = b
+            self._colviews()[4][a:b] = b"\x01" * k  # one slice of the liveness bytes
+            self._count += k
+            self._touch()
+            out = list(range(a, b))
+            return np.asarray(out, dtype=np.int64) if array else out
         n_free = len(free)
         take = min(k, n_free)
         popped = free[n_free - take :] if take else []

@@ -284,6 +284,8 @@ class Journal:
           :meth:`slot_state` / :meth:`small_state` of slots about to be reused or
           deleted, :meth:`deletion_state` of a few live darts about to be deleted;
         - ``("fresh", lo, hi)``: slots above the old high-water mark, back to never used;
+          ``("fresh", lo, hi, count)`` also sets the high-water mark back to *lo* and the
+          number of live darts to *count* (a few fresh slots taken with no free one);
         - ``("free_push", k)`` / ``("free_pop", popped, old_size)``: the free list and
           the high-water mark; ``("count", delta)``: the number of live darts; their
           absolute forms ``("free_len", n)``, ``("size", n_free, popped, old_size)``,
@@ -348,7 +350,10 @@ class Journal:
             elif op == "dslots":
                 self._restore_deletion(M, e[1])
             elif op == "fresh":
-                _, lo, hi = e
+                lo, hi = e[1], e[2]
+                if len(e) == 4:
+                    M._size = lo
+                    M._count = e[3]
                 M._alpha[:, lo:hi] = np.arange(lo, hi, dtype=np.int32)
                 M._alive[lo:hi] = False
                 for c in M._cols.values():
