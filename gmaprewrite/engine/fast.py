@@ -721,7 +721,13 @@ class _Gen:
         written = {j for c in plan.classes for _r, j in c.labelled}
         comps = [x for j in sorted(written & needed) for x in vals[j][1]]
         finite = set(comps)  # (x == x below is implied for these)
-        if comps:
+        if len(comps) > 2 and all(x in self.floats for x in comps):
+            # floats: their sum is finite when each is (a NaN or an infinity propagates;
+            # an overflow to ±inf only declines: the generic path then decides)
+            E(f"fin = {' + '.join(comps)}")
+            E("if fin - fin != 0:")
+            E("return None", 3)
+        elif comps:
             E(f"if {' or '.join(f'{x} - {x} != 0' for x in comps)}:")
             E("return None", 3)
 
@@ -898,9 +904,7 @@ class _Gen:
                     E(
                         f"E.append(('rawf', {emb!r}, ({', '.join(allold)},), "
                         f"({', '.join(f'mk{e}[{x}]' for x in allold)},), ("
-                        + ", ".join(
-                            f"rw{e}_{c}[{x}]" for x in allold for c in range(len(comps))
-                        )
+                        + ", ".join(f"rw{e}_{c}[{x}]" for x in allold for c in range(len(comps)))
                         + ",)))"
                     )
                 for x in darts:
@@ -924,10 +928,7 @@ class _Gen:
                 if len(mine) == 1:
                     E(f"J = {mine[0]}")
                 else:
-                    E(
-                        "J = "
-                        + " + ".join(f"({ow} if {ow} is not None else [])" for ow in mine)
-                    )
+                    E("J = " + " + ".join(f"({ow} if {ow} is not None else [])" for ow in mine))
                 E("if J:")
                 E("g = _gather(J)", 3)
                 E(

@@ -4,20 +4,26 @@ declines, the generic path reports)."""
 
 from __future__ import annotations
 
+import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
 from gmaprewrite.data import Point, Vector
 from gmaprewrite.engine import Engine, EngineError
 from gmaprewrite.engine.fast import _meets2
-from gmaprewrite.gmap.build import grid_quads, polygon
+from gmaprewrite.gmap.build import disjoint_union, grid_quads, polygon
 from gmaprewrite.gmap.store import GMap
+from gmaprewrite.orbitrules import load_orbit_library
+from gmaprewrite.orbitrules.engine import _prepare
+from gmaprewrite.orbitrules.plans import _plans_here, _shape
 from gmaprewrite.schemes.library import load_library
 
+from ..orbitrules._kit import cubes_row, sewing_pairs
 from ._kit import PALETTE_FLOAT, colour_faces, same_snapshot, snapshot
 from .test_vs_literal import PARAMS, fixed_maps, paper_maps, usable
 
 LIB = load_library()
+OLIB = load_orbit_library()
 
 #: the paper's small rules on float columns: these must get a generated applier
 FAST_RULES = ("translate_vertex", "remove_edge", "fold_edge", "triangulate_4", "face_stretch")
@@ -190,4 +196,51 @@ def test_meets2_is_orbit_membership(w, h, cuts, probes):
             d = r % len(M)
             other = tuple(x % len(M) for x in others if x % len(M) != d)
             orbit = set(M.orbit(d, (i, j)).tolist())
-            assert _meets2(rows[i], rows[j], d, other) == any(x in orbit for x in other)
+            expect = any(x in orbit for x in other)
+            assert _meets2(rows[i], rows[j], d, other) == expect
+            assert _meets2(rows[i], rows[j], d, set(other)) == expect  # (from 3 darts on)
+
+
+def _two_grids(w: int, h: int) -> tuple[GMap, list[tuple[int, int]]]:
+    """Two w × h grids of a 3-map (open surfaces: ⟨1 2⟩-orbits are paths on their
+    borders, cycles inside), the second shifted; the hook pairs sewing face f of the
+    first to face f of the second."""
+    A, B = grid_quads(w, h, dim=3), grid_quads(w, h, dim=3)
+    d, _ = B.values("pos")
+    B.set_values(np.arange(len(B)), "pos", d.T + np.array([0.25, 0.5]))
+    return disjoint_union(A, B), [(8 * f, 8 * f + len(A)) for f in range(w * h)]
+
+
+@given(st.booleans(), st.integers(2, 4), st.randoms(use_true_random=False))
+def test_result_orbits_of_three_dimensions_are_walked_in_pieces(cubes, k, rnd):
+    """The generated walk of a ⟨1 2 3⟩ result orbit (⟨1 2⟩ pieces — cycles on cubes,
+    paths on open grids — joined by α3 arcs, ``_Gen.orbit_pieces``) writes and
+    journals the darts of the generic walk: SewA3's shape plan applied by the generated
+    applier and by the generic path gives the same map bit for bit, pair after pair
+    in a random order (a vertex shared by sewn cells: several pieces), and both undo
+    to the map before."""
+    rule = OLIB["sew_a3_3d"]
+    if cubes:
+        M0 = cubes_row(k)
+        pairs = sewing_pairs(M0, k)
+    else:
+        M0, pairs = _two_grids(k, 2)
+    rnd.shuffle(pairs)
+    pairs = pairs[: rnd.randint(1, len(pairs))]
+    A, B = M0.copy(), M0.copy()
+    C = _prepare(rule, A, False)
+    plans = _plans_here(C, A)
+    ea = eb = None
+    for x, y in pairs:
+        sp = plans.plan(_shape(A, x, tuple(C.rule.orbit), 512))
+        ea = ea or Engine(A, check_overlap=sp.overlap, history=len(pairs))
+        eb = eb or Engine(B, check_overlap=sp.overlap, history=len(pairs), fast=False)
+        assert ea.bind(sp.plan).fast is not None
+        a, b = ea.apply(sp.plan, [x, y]), eb.apply(sp.plan, [x, y])
+        assert (a.darts, a.relabelled) == (b.darts, b.relabelled)
+        assert same_snapshot(snapshot(A), snapshot(B))
+    for _ in pairs:
+        ea.undo()
+        eb.undo()
+    assert same_snapshot(snapshot(A), snapshot(M0))
+    assert same_snapshot(snapshot(B), snapshot(M0))
