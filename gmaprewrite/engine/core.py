@@ -24,7 +24,7 @@ Cost: O(|rule| + the orbits the rule touches); no full-map scan, no array copy (
 arrays grow geometrically, as :meth:`GMap.add_darts` does).
 
 :meth:`Engine.apply` (and the per-match batch path) first runs the rule's generated
-applier (:mod:`.fast`: both phases unrolled, same checks, same journal entries); it
+applier (:mod:`.fast`: both phases unrolled, same checks, the same undo); it
 returns ``None`` before any write when the case is not plain, and the two phases
 below then decide — they are the reference the generated code is tested against.
 

@@ -9,8 +9,9 @@ bound rule, Python source doing the same work *unrolled*: the walk as assignment
 close and injectivity checks as comparisons, the raw terms inlined component-wise (the
 same floating-point operations in the same order as the kernels of :mod:`.terms`, so the
 values are bit-identical; other raw terms call their compiled closure), m*, non-overlap
-(Lemma 2), the result orbits, and the journalled writes in the order and format of
-``commit``.
+(Lemma 2), the result orbits, and the journalled writes of ``commit`` (undone to the
+same bytes; compact entries: the static writes' preserved darts in one ``rawf`` entry,
+the walked orbits of an embedding in one ``rawc`` entry).
 
 The applier ``fast(hooks, params, entries)`` returns the
 :class:`~gmaprewrite.engine.core.Application`, or ``None`` *before writing anything*
@@ -858,7 +859,7 @@ class _Gen:
                 E(f"if not ({conds}):")
                 E("return None", 3)
 
-        # -- commit: the generic commit, unrolled (same journal entries) ------------------------
+        # -- commit: the generic commit, unrolled (the same undo) -------------------------------
         A_all = [f"A{i}" for i in range(n + 1)]
         ncols = len(cols)
         if n_del:
