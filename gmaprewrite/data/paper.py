@@ -69,7 +69,7 @@ import numbers
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import Any, ClassVar
 
 from ..errors import DataError
 from ..limits import current as current_limits
@@ -155,33 +155,26 @@ def _fmt(x: Number) -> str:
 # -- value classes ---------------------------------------------------------------------
 
 
-@dataclass(frozen=True, order=True, init=False)
-class Point:
-    """A point of the plane or of space: ``Point(x, y)`` or ``Point(x, y, z)``.
-
-    Examples
-    --------
-    >>> p = Point(1, Fraction(1, 2))
-    >>> p, str(p), p.x, p.dim
-    (Point(1, Fraction(1, 2)), '(1, 1/2)', 1, 2)
-    >>> p - Point(0, 0), p - Vector(1, 1)
-    (Vector(1, Fraction(1, 2)), Point(0, Fraction(-1, 2)))
-    """
+class _Coordinates:
+    """What :class:`Point` and :class:`Vector` share: 2 or 3 exact or float coordinates
+    (``_kind`` names the class in messages)."""
 
     coords: tuple[Number, ...]
+    _kind: ClassVar[str]
 
     def __init__(self, *coords: Any) -> None:
         if len(coords) == 1 and isinstance(coords[0], (tuple, list)):
             coords = tuple(coords[0])
+        cls, kind = type(self).__name__, self._kind
         if len(coords) not in (2, 3):
             raise DataError(
-                f"Point{coords!r}: a point has 2 or 3 coordinates, write Point(x, y) or "
-                "Point(x, y, z)"
+                f"{cls}{coords!r}: a {kind} has 2 or 3 coordinates, write {cls}(x, y) or "
+                f"{cls}(x, y, z)"
             )
         object.__setattr__(
             self,
             "coords",
-            tuple(_num(c, f"coordinate {k} of a point") for k, c in enumerate(coords)),
+            tuple(_num(c, f"coordinate {k} of a {kind}") for k, c in enumerate(coords)),
         )
 
     @property
@@ -200,7 +193,7 @@ class Point:
     @property
     def z(self) -> Number:
         if self.dim < 3:
-            raise DataError(f"{self!r} is a 2D point: it has no z coordinate")
+            raise DataError(f"{self!r} is a 2D {self._kind}: it has no z coordinate")
         return self.coords[2]
 
     def _same_dim(self, other: Point | Vector, op: str) -> None:
@@ -208,6 +201,35 @@ class Point:
             raise DataError(
                 f"{self!r} {op} {other!r}: dimensions {self.dim} and {other.dim} differ"
             )
+
+    def to_numpy(self) -> Any:
+        """The coordinates as a float ``numpy`` array.
+
+        Examples
+        --------
+        >>> Point(1, 2).to_numpy().tolist(), Point(0, 0, 1).dim
+        ([1.0, 2.0], 3)
+        """
+        import numpy as np
+
+        return np.array([float(c) for c in self.coords])
+
+
+@dataclass(frozen=True, order=True, init=False)
+class Point(_Coordinates):
+    """A point of the plane or of space: ``Point(x, y)`` or ``Point(x, y, z)``.
+
+    Examples
+    --------
+    >>> p = Point(1, Fraction(1, 2))
+    >>> p, str(p), p.x, p.dim
+    (Point(1, Fraction(1, 2)), '(1, 1/2)', 1, 2)
+    >>> p - Point(0, 0), p - Vector(1, 1)
+    (Vector(1, Fraction(1, 2)), Point(0, Fraction(-1, 2)))
+    """
+
+    coords: tuple[Number, ...]
+    _kind = "point"
 
     def __add__(self, other: object) -> Point:
         if not isinstance(other, Vector):
@@ -224,18 +246,6 @@ class Point:
             return Point(*(a - b for a, b in zip(self.coords, other.coords)))
         return NotImplemented
 
-    def to_numpy(self) -> Any:
-        """The coordinates as a float ``numpy`` array.
-
-        Examples
-        --------
-        >>> Point(1, 2).to_numpy().tolist(), Point(0, 0, 1).dim
-        ([1.0, 2.0], 3)
-        """
-        import numpy as np
-
-        return np.array([float(c) for c in self.coords])
-
     def __repr__(self) -> str:
         return "Point(" + ", ".join(repr(c) for c in self.coords) + ")"
 
@@ -244,7 +254,7 @@ class Point:
 
 
 @dataclass(frozen=True, order=True, init=False)
-class Vector:
+class Vector(_Coordinates):
     """A vector of the plane or of space: ``Vector(x, y)`` or ``Vector(x, y, z)``.
 
     Examples
@@ -257,50 +267,12 @@ class Vector:
     """
 
     coords: tuple[Number, ...]
-
-    def __init__(self, *coords: Any) -> None:
-        if len(coords) == 1 and isinstance(coords[0], (tuple, list)):
-            coords = tuple(coords[0])
-        if len(coords) not in (2, 3):
-            raise DataError(
-                f"Vector{coords!r}: a vector has 2 or 3 coordinates, write Vector(x, y) or "
-                "Vector(x, y, z)"
-            )
-        object.__setattr__(
-            self,
-            "coords",
-            tuple(_num(c, f"coordinate {k} of a vector") for k, c in enumerate(coords)),
-        )
+    _kind = "vector"
 
     @classmethod
     def zero(cls, dim: int = 2) -> Vector:
         """The null vector of dimension *dim*."""
         return cls(*([0] * dim))
-
-    @property
-    def dim(self) -> int:
-        """2 or 3."""
-        return len(self.coords)
-
-    @property
-    def x(self) -> Number:
-        return self.coords[0]
-
-    @property
-    def y(self) -> Number:
-        return self.coords[1]
-
-    @property
-    def z(self) -> Number:
-        if self.dim < 3:
-            raise DataError(f"{self!r} is a 2D vector: it has no z coordinate")
-        return self.coords[2]
-
-    def _same_dim(self, other: Vector, op: str) -> None:
-        if other.dim != self.dim:
-            raise DataError(
-                f"{self!r} {op} {other!r}: dimensions {self.dim} and {other.dim} differ"
-            )
 
     def __add__(self, other: object) -> Any:
         if isinstance(other, Vector):
@@ -351,12 +323,6 @@ class Vector:
     def norm(self) -> Number:
         """The Euclidean norm: exact when it is rational, a float otherwise."""
         return _sqrt(self.norm2())
-
-    def to_numpy(self) -> Any:
-        """The coordinates as a float ``numpy`` array."""
-        import numpy as np
-
-        return np.array([float(c) for c in self.coords])
 
     def __repr__(self) -> str:
         return "Vector(" + ", ".join(repr(c) for c in self.coords) + ")"
