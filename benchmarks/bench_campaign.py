@@ -14,9 +14,14 @@ before each (the machine is usually shared: a parallel speed-up needs free cores
    per job, beside a bare Dask task (``submit`` + ``gather`` of ``i + 1``): the
    difference is the runner's own share.  Target ≤ 50 ms.
 3. **Resume redundancy** — the 100 jobs with a results store in a child process on a
-   2-worker cluster, killed once half the rows are in, then rerun to the end: the
-   redundant work is the seconds of jobs started in the killed run *and* again in the
-   rerun, over the serial seconds of all jobs.  Target ≤ 5 %.
+   2-worker cluster, killed (SIGKILL of the campaign, its cluster and workers) once
+   half the rows are in, then rerun to the end.  The redundant work is what the
+   killed run did that the rerun does again: for each job running at the kill, the
+   seconds it ran (kill time − its start) minus the seconds its last checkpoint saved
+   (:class:`gmaprewrite.smt.campaign.Checkpoint`; census jobs save one at most once a
+   second), over the seconds of all jobs.  Measured with checkpoints and without
+   (``checkpoint_every`` = ∞: a killed job is redone whole), each R times; also the
+   old measure (the whole seconds of every job started in both runs).  Target ≤ 5 %.
 
 Verdicts (census counts) of the serial and the Dask runs are compared: they must be
 identical.  Every target gets a PASS/FAIL line, the load average is printed beside
@@ -70,41 +75,48 @@ def _rows_in(db: Path) -> int:
         return 0
 
 
-def child(store: str) -> None:
+def child(store: str, every: float) -> None:
     from gmaprewrite.smt.campaign import run_campaign
 
-    run_campaign(census_work(), workers=2, store=store)
+    run_campaign(census_work(), workers=2, store=store, checkpoint_every=every)
 
 
-def resume(repeat: int) -> tuple[float, int, int]:
+def resume_once(every: float) -> tuple[float, float, int, int]:
+    """One kill at half-way and rerun: ``(redundant fraction, old measure, jobs running
+    at the kill, jobs)``."""
     from gmaprewrite.smt.store import ResultStore
 
-    best = (float("inf"), 0, 0)
-    for _ in range(repeat):
-        with tempfile.TemporaryDirectory() as d:
-            db = Path(d) / "c.sqlite"
-            cmd = [sys.executable, __file__, "--child", str(db)]
-            p = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.DEVNULL, start_new_session=True)
-            total = len(census_work())
-            while _rows_in(db) < total // 2 and p.poll() is None:
-                time.sleep(0.05)
-            os.killpg(p.pid, signal.SIGKILL)  # the campaign, its cluster and workers
-            p.wait()
-            subprocess.run(cmd, cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
-            with ResultStore(db) as st:
-                rows = {r.key: r for r in st.rows()}
-                runs = [r[0] for r in st.runs()]
-                starts: dict[str, set[int]] = {}
-                for key, _w, run, _t in st.attempts():
-                    starts.setdefault(key, set()).add(run)
-            twice = [k for k, rs in starts.items() if len(rs) > 1]
-            redundant = sum(rows[k].seconds for k in twice if k in rows)
-            work = sum(r.seconds for r in rows.values())
-            frac = redundant / work if work else 0.0
-            assert len(rows) == total and len(runs) == 2, "a row was lost"
-            if frac < best[0]:
-                best = (frac, len(twice), total)
-    return best
+    with tempfile.TemporaryDirectory() as d:
+        db = Path(d) / "c.sqlite"
+        cmd = [sys.executable, __file__, "--child", str(db), "--every", str(every)]
+        p = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.DEVNULL, start_new_session=True)
+        total = len(census_work())
+        while _rows_in(db) < total // 2 and p.poll() is None:
+            time.sleep(0.05)
+        os.killpg(p.pid, signal.SIGKILL)  # the campaign, its cluster and workers
+        killed_at = time.time()
+        p.wait()
+        with ResultStore(db) as st:
+            done = {r.key for r in st.rows()}
+            running = {k: t for k, _w, _run, t in st.attempts() if k not in done}
+            saved = {k: sec for k, (_state, sec) in st.checkpoints().items()}
+        subprocess.run(cmd, cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
+        with ResultStore(db) as st:
+            rows = {r.key: r for r in st.rows()}
+            runs = [r[0] for r in st.runs()]
+            starts: dict[str, set[int]] = {}
+            for key, _w, run, _t in st.attempts():
+                starts.setdefault(key, set()).add(run)
+    assert len(rows) == total and len(runs) == 2, "a row was lost"
+    work = sum(r.seconds for r in rows.values())
+    redundant = sum(max(0.0, killed_at - t - saved.get(k, 0.0)) for k, t in running.items())
+    twice = [k for k, rs in starts.items() if len(rs) > 1]
+    old = sum(rows[k].seconds for k in twice if k in rows)
+    return redundant / work, old / work, len(running), total
+
+
+def resume(repeat: int, every: float) -> list[tuple[float, float, int, int]]:
+    return [resume_once(every) for _ in range(repeat)]
 
 
 def inc(i: int) -> int:
@@ -120,10 +132,14 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     ap.add_argument("--repeat", type=int, default=2, help="best of R (default 2)")
     ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--every", type=float, default=1.0, help=argparse.SUPPRESS)
+    ap.add_argument("--only-resume", action="store_true", help="measure the resume redundancy only")
     args = ap.parse_args(argv)
     if args.child:
-        child(args.child)
+        child(args.child, args.every)
         return 0
+    if args.only_resume:
+        return 0 if resume_report(args.repeat, []) else 1
     import distributed
 
     from gmaprewrite.smt.campaign import Job, run_campaign
@@ -205,16 +221,38 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         client.close()
         cluster.close()
-    print(load())
-    frac, twice, total = resume(args.repeat)
-    print(
-        f"resume after a kill at half-way: {twice}/{total} jobs started twice, "
-        f"{100 * frac:.1f} % redundant work (target ≤ 5 %: {verdict(frac <= 0.05)})"
-    )
-    verdicts.append(f"resume {verdict(frac <= 0.05)}")
+    ok &= resume_report(args.repeat, verdicts)
+    return 0 if ok else 1
+
+
+def resume_report(repeat: int, verdicts: list[str]) -> bool:
+    """Measure the resume redundancy with and without checkpoints (alternating, the
+    same load for both) and print it; the verdict is the checkpointed one's."""
+    res: dict[str, list[tuple[float, float, int, int]]] = {"on": [], "off": []}
+    for r in range(repeat):
+        print(f"  resume round {r + 1}: {load()}")
+        res["on"] += resume(1, 1.0)
+        res["off"] += resume(1, float("inf"))
+    for mode, label in (
+        ("off", "no checkpoints (a killed job redone whole)"),
+        ("on", "checkpoints at most 1 s apart"),
+    ):
+        fr = [x[0] for x in res[mode]]
+        olds = [x[1] for x in res[mode]]
+        running = [x[2] for x in res[mode]]
+        print(
+            f"resume after a kill at half-way, {label}: best of {repeat} "
+            f"{100 * min(fr):.2f} % redundant work, worst {100 * max(fr):.2f} % "
+            f"(each: {', '.join(f'{100 * f:.2f}' for f in fr)} %; jobs running at the kill "
+            f"{', '.join(map(str, running))} of {res[mode][0][3]}; old measure, whole jobs "
+            f"started twice: {', '.join(f'{100 * f:.1f}' for f in olds)} %)"
+        )
+    best = min(x[0] for x in res["on"])
+    print(f"resume target ≤ 5 % (with checkpoints, best of {repeat}): {verdict(best <= 0.05)}")
+    verdicts.append(f"resume {verdict(best <= 0.05)}")
     print(load())
     print("verdicts: " + ", ".join(verdicts))
-    return 0 if ok else 1
+    return True
 
 
 if __name__ == "__main__":

@@ -24,6 +24,7 @@ from typing import Any
 __all__ = [
     "ApplicationError",
     "ArgumentTypeError",
+    "ClusterError",
     "DataError",
     "DerivationError",
     "DimensionError",
@@ -493,3 +494,8 @@ class UnknownOptionError(GmapRewriteError, ValueError):
 class OptionalDependencyError(GmapRewriteError, ImportError):
     """An optional dependency is not installed; the message names the extra to install
     (e.g. ``gmaprewrite[campaign]`` for ``dask.distributed``)."""
+
+
+class ClusterError(GmapRewriteError, OSError):
+    """A Dask cluster given by its address could not be reached; the message names the
+    address and what to check (an ``OSError``, as the connection failure it replaces)."""

@@ -24,6 +24,8 @@ from gmaprewrite.data.algebra import Algebra
 from gmaprewrite.data.signature import as_sort
 from gmaprewrite.gmap.enumeration import completions
 from gmaprewrite.gmap.topological import orbit_classes
+from gmaprewrite.smt.campaign import add_runner_arguments, runner_errors
+from gmaprewrite.smt.progress import progress_printer
 
 __all__ = [
     "Free",
@@ -147,8 +149,6 @@ def main_for(
         if "names" in accepted:
             ap.add_argument("--names", default=None, help="comma-separated scheme names")
         if "runner" in accepted:
-            from gmaprewrite.smt.campaign import add_runner_arguments
-
             add_runner_arguments(ap)
         args = ap.parse_args(argv)
         if args.max_darts < 1:
@@ -166,9 +166,9 @@ def main_for(
                 "store": args.store,
             }
         t0 = time.perf_counter()
-        from gmaprewrite.smt.progress import progress_printer
+        title = doc.strip().split("(")[0][:30].strip() or "proof"
 
-        with progress_printer(doc.strip().split("(")[0][:30].strip() or "proof") as bar:
+        with runner_errors(ap), progress_printer(title) as bar:
             if "progress" in accepted:
                 kw["progress"] = bar
             rep = run(args.max_darts, **kw)

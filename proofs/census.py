@@ -68,7 +68,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-from gmaprewrite.errors import OptionalDependencyError, UnknownOptionError
+from gmaprewrite.smt.campaign import Checkpoint
 
 __all__ = [
     "brute_force_consistent",
@@ -446,10 +446,17 @@ def check_family_l(
     weight: int = 1,
     dim: int = 2,
     reduce: bool = False,
+    checkpoint: Checkpoint | None = None,
 ) -> dict:
     """The census job of family ``(k, a, b)`` and the *index*-th L of
     :func:`l_orbits`: every R, checker against solver.  Returns the campaign's
     ``call`` mapping (``verdict``, ``detail``, ``payload``).
+
+    *checkpoint* (given by the campaign runner, :class:`~gmaprewrite.smt.campaign.Checkpoint`):
+    before each R the counts so far and the index of the next R are offered as the
+    job's state, and a job given a saved state continues from that R — a killed
+    census redoes at most about a second of a job, not the job (the R are enumerated
+    in a fixed order; the test suite compares resumed jobs with unbroken ones).
 
     With *shortcut*, an L with a removed node lacking an arc label is not run: each of
     its rules is counted rejected (the removed-node clause reads exactly that) and
@@ -500,7 +507,33 @@ def check_family_l(
         counted["removed"] = n
         return result("proved", f"{n} rules, never applicable (counted)")
     probe: tuple[str, str] | None = None  # (verdict, method) of the first rule breaking the clause
-    for R in _r_canonical(k, b, stab, dim):
+    start = 0
+    saved = checkpoint.state if checkpoint is not None else None
+    if saved:  # continue a killed start of this job from its last checkpoint
+        start = saved["next"]
+        counts.update(saved["counts"])
+        counted.update(saved["counted"])
+        unsound, unknown = list(saved["unsound"]), list(saved["unknown"])
+        stricter = {why: list(codes) for why, codes in saved["stricter"].items()}
+        witnesses = dict(saved["witnesses"])
+        probe = tuple(saved["probe"]) if saved["probe"] else None  # type: ignore[assignment]
+
+    def state(i: int) -> dict:
+        return {
+            "next": i,
+            "counts": dict(counts),
+            "counted": dict(counted),
+            "unsound": unsound,
+            "unknown": unknown,
+            "stricter": stricter,
+            "witnesses": witnesses,
+            "probe": list(probe) if probe else None,
+        }
+
+    rs = itertools.islice(_r_canonical(k, b, stab, dim), start, None)
+    for i, R in enumerate(rs, start):
+        if checkpoint is not None:
+            checkpoint(lambda i=i: state(i))  # R 0..i-1 done
         code = encode(k, a, b, L, R)
         counts["rules"] += 1
         if reduce and probe is not None and probe[0] in ("proved", "counterexample"):
@@ -1106,7 +1139,7 @@ def compare_unreduced(
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from gmaprewrite.smt.campaign import add_runner_arguments, run_campaign
+    from gmaprewrite.smt.campaign import add_runner_arguments, run_campaign, runner_errors
     from gmaprewrite.smt.progress import progress_printer
 
     ap = argparse.ArgumentParser(
@@ -1160,19 +1193,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             ap.error("--report-only reads a --store")
         rows = stored_rows(args.store, jobs)
     else:
-        with progress_printer("census") as bar:
+        with runner_errors(ap), progress_printer("census") as bar:
             for _round in range(args.rounds if args.store else 1):
-                try:
-                    rows = run_campaign(
-                        jobs,
-                        scheduler=args.scheduler,
-                        workers=args.workers,
-                        store=args.store,
-                        progress=bar,
-                        batch=args.batch,
-                    )
-                except (UnknownOptionError, OptionalDependencyError) as exc:
-                    ap.error(str(exc))  # exit 2: no dask.distributed, an unknown scheduler
+                rows = run_campaign(
+                    jobs,
+                    scheduler=args.scheduler,
+                    workers=args.workers,
+                    store=args.store,
+                    progress=bar,
+                    batch=args.batch,
+                )
                 if not any(r.verdict == "lost" for r in rows):
                     break  # else the cluster was lost (e.g. under heavy load): resume
     expected = Counter(

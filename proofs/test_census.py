@@ -4,9 +4,10 @@ unreduced run, and the store-backed command line."""
 
 from __future__ import annotations
 
+import json
 from collections import Counter
 
-from gmaprewrite.smt.campaign import run_campaign
+from gmaprewrite.smt.campaign import Checkpoint, run_campaign
 
 from . import census as c
 
@@ -184,3 +185,28 @@ def test_a_compact_copy_keeps_every_row_and_resumes(tmp_path):
     assert [r.outcome() for r in again] == [r.outcome() for r in rows]
     with ResultStore(small) as b:
         assert b.runs()[-1][3] == len(jobs)
+
+
+def _states(k, a, b, index, **kw):
+    """The unbroken job and every state it offers to its checkpoint (one before each R)."""
+    saved = []
+    cp = Checkpoint(None, lambda state, _s: saved.append(json.loads(json.dumps(state))), every=0.0)
+    return c.check_family_l(k, a, b, index, checkpoint=cp, **kw), saved
+
+
+def test_a_census_job_resumed_from_any_checkpoint_equals_the_unbroken_job():
+    # resume granularity: a killed job continues from its last state, with the same result
+    resumed = probes = 0
+    jobs = [(1, 1, 0, i) for i, (L, _st) in enumerate(c.l_orbits(1, 1)) if c.applicable_l(1, 1, L)]
+    for k, a, b, index in [*jobs[:6], (0, 1, 1, 7)]:
+        for reduce in (False, True):
+            kw = {"max_darts": 4, "timeout": 30.0, "reduce": reduce}
+            whole, states = _states(k, a, b, index, **kw)
+            assert whole == c.check_family_l(k, a, b, index, **kw)  # a checkpoint changes nothing
+            assert [s["next"] for s in states] == list(range(len(states)))
+            for state in states[1:]:
+                again = c.check_family_l(k, a, b, index, checkpoint=Checkpoint(state), **kw)
+                assert again == whole, (k, a, b, index, reduce, state["next"])
+                resumed += 1
+                probes += state["probe"] is not None
+    assert resumed > 50 and probes > 5  # the comparison ran, also with the reduction's probe

@@ -30,7 +30,8 @@ True
 (8, 'instantiation')
 """
 
-from .campaign import Job, Row, run_campaign, summary_table
+from typing import Any
+
 from .encoding import BoundedGMap
 from .laws import (
     Law,
@@ -50,6 +51,22 @@ from .semantic import Distinguished, semantic_consistency_violations, terms_equa
 # the Z3 overlap decider answers the pairs of orbits the syntactic witness search of
 # gmaprewrite.checks.overlap_risks leaves undecided (time-out: still undecided)
 register_overlap_decider()
+
+#: the campaign runner's names, imported on first use (PEP 562): ``python -m
+#: gmaprewrite.smt.campaign`` runs that module as ``__main__``, and Python warns on
+#: stderr when the package has imported it already
+_CAMPAIGN = ("Job", "Row", "run_campaign", "summary_table")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _CAMPAIGN:
+        from . import campaign
+
+        value = getattr(campaign, name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'gmaprewrite.smt' has no attribute {name!r}")
+
 
 __all__ = [
     "BoundedGMap",

@@ -55,20 +55,22 @@ import argparse
 import contextlib
 import hashlib
 import importlib
+import inspect
 import json
 import os
 import time
 import uuid
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import OptionalDependencyError, UnknownOptionError
+from ..errors import ClusterError, OptionalDependencyError, UnknownOptionError
 from .report import plot_campaign
 from .store import ResultStore, StoredRow, job_key
 
 __all__ = [
+    "Checkpoint",
     "Job",
     "Row",
     "Tick",
@@ -77,11 +79,16 @@ __all__ = [
     "resolve",
     "run_campaign",
     "run_job",
+    "runner_errors",
     "summary_table",
 ]
 
 #: the Dask event topic of job starts
 START_TOPIC = "gmaprewrite-campaign-start"
+#: the Dask event topic of the checkpoints of running jobs
+CHECKPOINT_TOPIC = "gmaprewrite-campaign-checkpoint"
+#: seconds between two saved checkpoints of a job (the most of its work a kill loses)
+CHECKPOINT_EVERY = 1.0
 
 
 @dataclass(frozen=True)
@@ -152,6 +159,69 @@ class Tick(str):
         return t
 
 
+class Checkpoint:
+    """The ``checkpoint`` argument of a ``call`` job whose function has a parameter of
+    that name: how a long job saves its progress, so that a killed campaign, restarted,
+    continues the job from there instead of redoing it whole.
+
+    ``state`` is what an earlier start of the job saved last (``None`` on its first
+    start, or when nothing was saved): the function continues from it.  The function
+    calls ``checkpoint(make_state)`` after each unit of its work (as often as it likes);
+    at most once every ``every`` seconds :meth:`__call__` saves ``make_state()``, a JSON
+    value that must let the function continue exactly where it was (the counts so far
+    and the next unit).  So a kill loses at most ``every`` seconds of the job, plus its
+    unit in progress.  ``seconds`` is the job's work before this start (its row's
+    seconds count it).  The campaign's store keeps the last state of each unfinished
+    job (table ``checkpoints``, :class:`~gmaprewrite.smt.store.ResultStore`); on a
+    Dask worker the state travels to the client as an event, like a job's start.
+
+    Examples
+    --------
+    >>> saved = []
+    >>> def count_to(n, checkpoint):
+    ...     i = checkpoint.state or 0
+    ...     while i < n:
+    ...         i += 1                      # one unit of work
+    ...         checkpoint(lambda: i)
+    ...     return i
+    >>> count_to(3, Checkpoint(None, lambda st, sec: saved.append(st), every=0.0)), saved
+    (3, [1, 2, 3])
+    >>> count_to(5, Checkpoint(2, lambda st, sec: saved.append(st), every=0.0)), saved[3:]
+    (5, [3, 4, 5])
+    """
+
+    def __init__(
+        self,
+        state: Any = None,
+        sink: Callable[[Any, float], None] | None = None,
+        *,
+        seconds: float = 0.0,
+        every: float = CHECKPOINT_EVERY,
+    ) -> None:
+        self.state = state
+        self.seconds = seconds
+        self.every = every
+        self.saves = 0
+        self._sink = sink
+        self._t0 = self._last = time.perf_counter()
+
+    def __call__(self, make_state: Callable[[], Any]) -> None:
+        """Save ``make_state()`` if the last save is ``every`` seconds old."""
+        now = time.perf_counter()
+        if self._sink is None or now - self._last < self.every:
+            return
+        self._last = now
+        self.saves += 1
+        self._sink(make_state(), self.seconds + now - self._t0)
+
+
+def _takes_checkpoint(fn: Callable[..., Any]) -> bool:
+    try:
+        return "checkpoint" in inspect.signature(fn).parameters
+    except (TypeError, ValueError):  # a builtin without a signature
+        return False
+
+
 def resolve(ref: str) -> tuple[Any, int | None, tuple[Any, ...]]:
     """The rule (or scheme), its dimension and embeddings for a reference string."""
     kind, _, rest = ref.partition(":")
@@ -192,11 +262,20 @@ def _rule_hash(rule: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def run_job(job: Job, cex_dir: str | Path | None = None, *, keep_text: bool = False) -> Row:
+def run_job(
+    job: Job,
+    cex_dir: str | Path | None = None,
+    *,
+    keep_text: bool = False,
+    checkpoint: Checkpoint | None = None,
+) -> Row:
     """Run one job (in the current process); a counterexample is written to
     ``cex_dir/<key>.txt`` if *cex_dir* is given, or kept in the row's
     ``counterexample_text`` with *keep_text* (a Dask task: the client writes it, so
-    that a remote worker needs no access to the store's directory)."""
+    that a remote worker needs no access to the store's directory).
+
+    A ``call`` job whose function takes a ``checkpoint`` gets *checkpoint* (or one
+    that saves nothing); the row's seconds then count its work before this start."""
     from .overlap import find_overlap
     from .search import find_counterexample
 
@@ -208,13 +287,19 @@ def run_job(job: Job, cex_dir: str | Path | None = None, *, keep_text: bool = Fa
                 raise ValueError(
                     f"a 'call' job needs a py:<module>:<function> reference, not {job.ref!r}"
                 )
-            out = _function(rest)(**dict(job.options))
+            fn = _function(rest)
+            kw = dict(job.options)
+            before = 0.0
+            if _takes_checkpoint(fn):
+                kw["checkpoint"] = checkpoint if checkpoint is not None else Checkpoint()
+                before = kw["checkpoint"].seconds
+            out = fn(**kw)
             return Row(
                 job.ref,
                 job.check,
                 job.bound,
                 str(out["verdict"]),
-                time.perf_counter() - t0,
+                before + time.perf_counter() - t0,
                 str(out.get("detail", "")),
                 payload=json.dumps(out.get("payload"), sort_keys=True),
             )
@@ -300,23 +385,61 @@ def _write_counterexample(path: Path, job: Job, v: Any) -> str:
     return _write_text(path, _counterexample_text(job, v))
 
 
-def _task(job: Job, run: int, cex_dir: str | None, tag: str = "") -> Row:
+#: a checkpoint handed to a task: ``(state as JSON text, seconds)``, or ``None``
+Resume = tuple[str, float] | None
+
+
+def _task(
+    job: Job,
+    resume: Resume,
+    run: int,
+    cex_dir: str | None,
+    tag: str = "",
+    every: float = CHECKPOINT_EVERY,
+) -> Row:
     """A job as a Dask task: its start is logged on the scheduler (so a retry after a
     worker died is visible; *tag* names the campaign: several may share a cluster),
-    its row says which worker finished it."""
+    its checkpoints too (*resume*: the one it starts from), its row says which worker
+    finished it."""
     from distributed import get_worker
 
     w = get_worker()
     msg = {"key": job.key, "run": run, "tag": tag, "worker": w.address, "t": time.time()}
     w.log_event(START_TOPIC, msg)
-    row = run_job(job, None, keep_text=cex_dir is not None)
+
+    def save(state: Any, seconds: float) -> None:
+        w.log_event(
+            CHECKPOINT_TOPIC,
+            {
+                "key": job.key,
+                "run": run,
+                "tag": tag,
+                "state": json.dumps(state),
+                "seconds": seconds,
+            },
+        )
+
+    cp = _checkpoint(resume, save, every)
+    row = run_job(job, None, keep_text=cex_dir is not None, checkpoint=cp)
     return _with(row, worker=w.address)
 
 
-def _batch_task(jobs: list[Job], run: int, cex_dir: str | None, tag: str = "") -> list[Row]:
+def _checkpoint(resume: Resume, sink: Callable[[Any, float], None], every: float) -> Checkpoint:
+    state, seconds = (None, 0.0) if resume is None else (json.loads(resume[0]), resume[1])
+    return Checkpoint(state, sink, seconds=seconds, every=every)
+
+
+def _batch_task(
+    jobs: list[Job],
+    resumes: list[Resume],
+    run: int,
+    cex_dir: str | None,
+    tag: str = "",
+    every: float = CHECKPOINT_EVERY,
+) -> list[Row]:
     """Several jobs as one Dask task (``batch=``): fewer messages per job when jobs
     are short and the scheduler is slow to hand tasks out (a loaded machine)."""
-    return [_task(job, run, cex_dir, tag) for job in jobs]
+    return [_task(job, r, run, cex_dir, tag, every) for job, r in zip(jobs, resumes)]
 
 
 def _with(row: Row, **kw: Any) -> Row:
@@ -369,9 +492,16 @@ def run_campaign(
     progress: Callable[[str], None] | None = None,
     processes: int | None = None,
     batch: int = 1,
+    checkpoint_every: float = CHECKPOINT_EVERY,
 ) -> list[Row]:
     """Run *jobs* (module docstring: where, how the store and progress work); rows in
     job order, those the store already had included.
+
+    Resume granularity: with a store, a killed campaign loses the jobs that were
+    running, whole — unless a job saves checkpoints (a ``call`` job whose function takes
+    a ``checkpoint``: :class:`Checkpoint`, e.g. the census's): its last state, at most
+    *checkpoint_every* seconds old, is kept in the store and the rerun continues the
+    job from it.
 
     ``batch=k`` runs k jobs per Dask task (their rows arrive, and are stored, when the
     task ends: a killed run redoes up to k − 1 finished jobs per worker; a time-out
@@ -391,7 +521,7 @@ def run_campaign(
     st = store if isinstance(store, ResultStore) or store is None else ResultStore(store)
     own_store = st is not None and not isinstance(store, ResultStore)
     try:
-        return _run(jobs, scheduler, workers, st, progress, max(1, int(batch)))
+        return _run(jobs, scheduler, workers, st, progress, max(1, int(batch)), checkpoint_every)
     finally:
         if own_store and st is not None:
             st.close()
@@ -404,6 +534,7 @@ def _run(
     st: ResultStore | None,
     progress: Callable[[str], None] | None,
     batch: int = 1,
+    every: float = CHECKPOINT_EVERY,
 ) -> list[Row]:
     rows: list[Row | None] = [None] * len(jobs)
     index: dict[str, list[int]] = {}
@@ -413,6 +544,9 @@ def _run(
     if st is not None:
         done_before = {r.key: r for r in st.rows() if r.key in index and r.verdict != "error"}
     todo = [key for key in index if key not in done_before]
+    resumes: dict[str, tuple[str, float]] = {}
+    if st is not None and todo:
+        resumes = st.checkpoints()
     for key, s in done_before.items():
         for k in index[key]:
             rows[k] = _row(s)
@@ -445,9 +579,15 @@ def _run(
     if scheduler == "serial":
         for key in todo:
             job = jobs[index[key][0]]
+            sink = None
             if st is not None:
                 st.record_start(key, "serial", run, time.time())
-            finish(key, _with(run_job(job, cex_dir), worker="serial"))
+
+                def sink(state: Any, seconds: float, key: str = key) -> None:
+                    st.save_checkpoint(key, run, json.dumps(state), seconds)
+
+            cp = _checkpoint(resumes.get(key), sink or (lambda _s, _t: None), every)
+            finish(key, _with(run_job(job, cex_dir, checkpoint=cp), worker="serial"))
         return rows  # type: ignore[return-value]
     _run_dask(
         [(key, jobs[index[key][0]]) for key in todo],
@@ -458,6 +598,8 @@ def _run(
         cex_dir,
         finish,
         batch,
+        resumes,
+        every,
     )
     return rows  # type: ignore[return-value]
 
@@ -467,7 +609,8 @@ def _client(scheduler: Any, workers: int | None) -> tuple[Any, Callable[[], None
 
     An unknown *scheduler* raises :class:`~gmaprewrite.errors.UnknownOptionError`, a
     missing ``dask.distributed`` :class:`~gmaprewrite.errors.OptionalDependencyError`
-    (both before a cluster starts)."""
+    (both before a cluster starts), an address where no scheduler answers
+    :class:`~gmaprewrite.errors.ClusterError`."""
     if (
         isinstance(scheduler, str)
         and scheduler not in ("processes", "threads")
@@ -503,7 +646,13 @@ def _client(scheduler: Any, workers: int | None) -> tuple[Any, Callable[[], None
 
         return client, close
     if isinstance(scheduler, str) and "://" in scheduler:
-        client = Client(scheduler)
+        try:
+            client = Client(scheduler)
+        except OSError as exc:  # nothing listens there, or not a Dask scheduler
+            raise ClusterError(
+                f"no Dask scheduler reached at {scheduler} ({exc}): start one "
+                "(dask scheduler; dask worker ADDRESS) or fix --scheduler"
+            ) from None
         return client, client.close
     raise UnknownOptionError(
         f"unknown scheduler {scheduler!r}: use None, 'processes', 'threads', 'serial', "
@@ -520,6 +669,8 @@ def _run_dask(
     cex_dir: str | None,
     finish: Callable[..., None],
     batch: int = 1,
+    resumes: dict[str, tuple[str, float]] | None = None,
+    every: float = CHECKPOINT_EVERY,
 ) -> None:
     """The jobs as Dask tasks, submitted in one graph; each finished result is read in
     batches (one round trip for all the results finished meanwhile) and the job starts
@@ -537,6 +688,11 @@ def _run_dask(
     seen: set[tuple[str, str, float]] = set()
     events: deque[Any] = deque()  # appended by the client's event thread
     done_q: queue.SimpleQueue[Any] = queue.SimpleQueue()
+    pending = set(keyed)  # the jobs without a row yet: their checkpoints are kept
+
+    def finished_job(key: str, row: Row, *, keep: bool = True) -> None:
+        pending.discard(key)
+        finish(key, row, keep=keep)
 
     def record_start(msg: dict) -> None:
         mark = (msg["key"], msg["worker"], msg["t"])
@@ -547,13 +703,21 @@ def _run_dask(
         if st is not None:
             st.record_start(msg["key"], msg["worker"], run, msg["t"])
 
+    def record_checkpoint(msg: dict) -> None:
+        if msg.get("tag") == tag and msg["key"] in pending and st is not None:
+            st.save_checkpoint(msg["key"], run, msg["state"], msg["seconds"])
+
     def drain_events() -> None:
         while events:
-            record_start(events.popleft()[1])
+            topic, msg = events.popleft()
+            if topic == CHECKPOINT_TOPIC:
+                record_checkpoint(msg)
+            else:
+                record_start(msg)
 
     def lost(key: str, why: str, attempt: int = 1) -> None:
         job = keyed[key]
-        finish(
+        finished_job(
             key,
             Row(job.ref, job.check, job.bound, "lost", 0.0, why[:80], attempt=attempt),
             keep=False,
@@ -567,7 +731,7 @@ def _run_dask(
             if row.counterexample_text and cex_dir is not None:
                 path = _write_text(Path(cex_dir) / f"{key}.txt", row.counterexample_text)
                 row = _with(row, counterexample=path, counterexample_text="")
-            finish(key, _with(row, attempt=attempt))
+            finished_job(key, _with(row, attempt=attempt))
         elif fut.status in ("cancelled", "finished"):
             lost(key, "not finished: the cluster was lost", attempt)
         else:
@@ -578,12 +742,19 @@ def _run_dask(
                 lost(key, f"every worker that ran it died ({attempt} starts)", attempt)
             else:
                 why = f"{type(exc).__name__}: {exc}"[:80]
-                finish(key, Row(job.ref, job.check, job.bound, "error", 0.0, why, attempt=attempt))
+                finished_job(
+                    key, Row(job.ref, job.check, job.bound, "error", 0.0, why, attempt=attempt)
+                )
 
+    resumes = resumes or {}
     subscribed = False
     try:
         try:
-            client.subscribe_topic(START_TOPIC, events.append)
+            client.subscribe_topic(START_TOPIC, lambda ev: events.append((START_TOPIC, ev[1])))
+            if st is not None:
+                client.subscribe_topic(
+                    CHECKPOINT_TOPIC, lambda ev: events.append((CHECKPOINT_TOPIC, ev[1]))
+                )
             subscribed = True
         except Exception:  # an old scheduler: the starts are fetched at the end
             pass
@@ -591,9 +762,14 @@ def _run_dask(
         futs = client.map(
             _batch_task if batch > 1 else _task,
             [[job for _k, job in g] if batch > 1 else g[0][1] for g in groups],
+            [
+                [resumes.get(k) for k, _j in g] if batch > 1 else resumes.get(g[0][0])
+                for g in groups
+            ],
             run=run,
             cex_dir=cex_dir,
             tag=tag,
+            every=every,
             key=[
                 f"campaign-{tag[:8]}-{g[0][0]}" + (f"+{len(g)}" if batch > 1 else "")
                 for g in groups
@@ -647,7 +823,7 @@ def _run_dask(
                     worker = begun[-1][0]
                     for key in keys:
                         job = keyed[key]
-                        finish(
+                        finished_job(
                             key,
                             Row(
                                 job.ref,
@@ -668,8 +844,9 @@ def _run_dask(
             pass
     finally:
         if subscribed:
-            with contextlib.suppress(Exception):
-                client.unsubscribe_topic(START_TOPIC)
+            for topic in (START_TOPIC, CHECKPOINT_TOPIC):
+                with contextlib.suppress(Exception):
+                    client.unsubscribe_topic(topic)
         close()
 
 
@@ -734,6 +911,33 @@ def add_runner_arguments(ap: argparse.ArgumentParser) -> None:
     )
 
 
+#: the errors of the runner that are the command line's input, not a bug (exit 2)
+RUNNER_ERRORS = (UnknownOptionError, OptionalDependencyError, ClusterError)
+
+
+@contextlib.contextmanager
+def runner_errors(ap: argparse.ArgumentParser) -> Iterator[None]:
+    """Inside, a runner error (:data:`RUNNER_ERRORS`: no ``dask.distributed``, an
+    unknown ``--scheduler``, no scheduler at its address) ends the command line of *ap*
+    with one line on stderr, ``PROG: error: MESSAGE`` naming the fix, and exit status 2
+    (argparse's for bad input), not a traceback.  The one handler of the campaign, the
+    census and the ``proofs/`` modules.
+
+    Examples
+    --------
+    >>> ap = argparse.ArgumentParser(prog="demo")
+    >>> with runner_errors(ap):  # stderr: demo: error: unknown scheduler 'nonsense': use …
+    ...     run_campaign([Job("lib:red_face")], scheduler="nonsense")
+    Traceback (most recent call last):
+    SystemExit: 2
+    """
+    try:
+        yield
+    except RUNNER_ERRORS as exc:
+        msg = " ".join(str(exc).split())  # one line
+        ap.exit(2, f"{ap.prog}: error: {msg}\n")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     from .progress import progress_printer
 
@@ -773,7 +977,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         with ResultStore(args.store) as st:
             rows = [_row(s) for s in st.rows() if s.key in keys]
     else:
-        with progress_printer("campaign") as bar:
+        with runner_errors(ap), progress_printer("campaign") as bar:
             rows = run_campaign(
                 jobs,
                 scheduler=args.scheduler,

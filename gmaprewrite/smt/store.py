@@ -22,6 +22,12 @@ Tables (SQLite through the standard library's :mod:`sqlite3`):
     a silent gap.
 ``runs``
     one line per campaign run (``run``, ``started``, ``jobs``, ``skipped``).
+``checkpoints``
+    the last saved progress of each *unfinished* job that saves it (``key``, ``run``,
+    ``state`` as JSON text, ``seconds`` of the job's work it stands for, ``saved``
+    Unix time; :class:`~gmaprewrite.smt.campaign.Checkpoint`): a restarted campaign
+    gives it back to the job, which continues from there; the row of the finished job
+    replaces it.
 
 A job lost for good (its workers kept dying) gets no row: it is reported by the
 campaign as ``lost`` and redone by the next run; an ``error`` row (the job raised) is
@@ -80,6 +86,13 @@ CREATE TABLE IF NOT EXISTS runs (
     started REAL NOT NULL,
     jobs INTEGER NOT NULL,
     skipped INTEGER NOT NULL
+);
+CREATE TABLE IF NOT EXISTS checkpoints (
+    key TEXT PRIMARY KEY,
+    run INTEGER NOT NULL,
+    state TEXT NOT NULL,
+    seconds REAL NOT NULL,
+    saved REAL NOT NULL
 );
 """
 
@@ -163,11 +176,42 @@ class ResultStore:
             row = StoredRow(**{**asdict(row), "finished": time.time()})
         cols = ", ".join(map(_quote, _COLUMNS))
         update = ", ".join(f"{_quote(c)} = excluded.{_quote(c)}" for c in _COLUMNS if c != "key")
-        with self._lock:
+        with self._lock, self._db:  # one transaction: the row replaces the checkpoint
+            self._db.execute("BEGIN")
             self._db.execute(
                 f"INSERT INTO rows ({cols}) VALUES ({', '.join('?' * len(_COLUMNS))}) "
                 f"ON CONFLICT(key) DO UPDATE SET {update} WHERE rows.verdict = 'error'",
                 [getattr(row, c) for c in _COLUMNS],
+            )
+            if row.verdict != "error":
+                self._db.execute("DELETE FROM checkpoints WHERE key = ?", (row.key,))
+
+    def save_checkpoint(self, key: str, run: int, state: str, seconds: float) -> None:
+        """Keep *state* (JSON text) as the last checkpoint of the unfinished job *key*,
+        standing for *seconds* of its work; ignored once the job has its row (a late
+        checkpoint of a finished job).
+
+        Examples
+        --------
+        >>> s = ResultStore(":memory:")
+        >>> s.save_checkpoint("k", 1, "[3]", 2.5)
+        >>> s.checkpoints()
+        {'k': ('[3]', 2.5)}
+        >>> s.record(StoredRow("k", "py:m:f", "", "call", 0, "proved", 4.0, run=1))
+        >>> s.checkpoints()
+        {}
+        """
+        with self._lock, self._db:
+            self._db.execute("BEGIN")
+            if self._db.execute(
+                "SELECT 1 FROM rows WHERE key = ? AND verdict != 'error'", (key,)
+            ).fetchone():
+                return
+            self._db.execute(
+                "INSERT INTO checkpoints (key, run, state, seconds, saved) VALUES (?, ?, ?, ?, ?) "
+                "ON CONFLICT(key) DO UPDATE SET run = excluded.run, state = excluded.state, "
+                "seconds = excluded.seconds, saved = excluded.saved",
+                (key, run, state, seconds, time.time()),
             )
 
     def record_start(self, key: str, worker: str, run: int, started: float) -> None:
@@ -203,6 +247,14 @@ class ResultStore:
             args = (key,)
         with self._lock:
             return list(self._db.execute(q + " ORDER BY started", args))
+
+    def checkpoints(self) -> dict[str, tuple[str, float]]:
+        """``{key: (state, seconds)}``: the last checkpoint of each unfinished job."""
+        with self._lock:
+            return {
+                k: (state, sec)
+                for k, state, sec in self._db.execute("SELECT key, state, seconds FROM checkpoints")
+            }
 
     def runs(self) -> list[tuple[int, float, int, int]]:
         """``(run, started, jobs, skipped)`` of every campaign run on this store."""

@@ -32,3 +32,20 @@ def fails_until(marker: str) -> dict:
     if not Path(marker).exists():
         raise RuntimeError("not yet")
     return {"verdict": "proved", "detail": "fixed", "payload": None}
+
+
+def units(n: int, sleep: float, log: str, checkpoint=None) -> dict:
+    """A long job of *n* units of *sleep* seconds, each noted in *log* as it finishes;
+    after each unit it offers ``{"next": i, "total": …}`` to its checkpoint and, given
+    a saved one, continues from there (the runner's resume granularity)."""
+    state = (checkpoint.state if checkpoint is not None else None) or {"next": 0, "total": 0}
+    i, total = state["next"], state["total"]
+    while i < n:
+        time.sleep(sleep)
+        total += i * i
+        i += 1
+        with open(log, "a", encoding="utf-8") as f:
+            f.write(f"{i - 1}\n")
+        if checkpoint is not None:
+            checkpoint(lambda i=i, total=total: {"next": i, "total": total})
+    return {"verdict": "proved", "detail": f"{n} units", "payload": {"total": total}}

@@ -3,6 +3,7 @@ row or redoing a finished job."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import sqlite3
@@ -15,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from gmaprewrite.smt.campaign import Job, run_campaign
-from gmaprewrite.smt.store import ResultStore
+from gmaprewrite.smt.store import ResultStore, StoredRow
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -93,7 +94,9 @@ def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(scheduler, tmp_
     with ResultStore(db) as st:
         after = {r.key: r for r in st.rows()}
         assert len(after) == 20  # no row lost
-        assert all(after[k] == r for k, r in before.items())  # finished rows untouched
+        assert [
+            (r, after[k]) for k, r in before.items() if after[k] != r
+        ] == []  # finished rows untouched
         run2 = st.runs()[-1][0]
         redone = {k for k, _w, run, _t in st.attempts() if run == run2}
     assert not redone & set(before)  # no finished job started again
@@ -130,3 +133,90 @@ def test_a_rule_of_a_rules_file_travels_by_reference(tmp_path):
     (row,) = run_campaign([Job(f"file:{path}:red_face", "topology", 8)], scheduler="serial")
     (lib,) = run_campaign([Job("lib:red_face", "topology", 8)], scheduler="serial")
     assert row.verdict == lib.verdict == "proved" and row.rule_hash == lib.rule_hash
+
+
+_LONG = """
+import sys
+from gmaprewrite.smt.campaign import Job, run_campaign
+job = Job("py:tests.smt._campaign_jobs:units", "call", 0, 60.0,
+          (("n", 40), ("sleep", 0.1), ("log", sys.argv[2])))
+run_campaign([job], scheduler=sys.argv[3], workers=1, store=sys.argv[1],
+             checkpoint_every=float(sys.argv[4]))
+"""
+
+
+def _units_done(log: Path) -> list[int]:
+    return [int(x) for x in log.read_text().split()] if log.exists() else []
+
+
+def _saved(db: Path) -> int:
+    """The next unit of the job's last checkpoint in the store (0: none yet)."""
+    try:
+        with sqlite3.connect(db) as c:
+            got = c.execute("SELECT state FROM checkpoints").fetchone()
+    except sqlite3.OperationalError:  # not created yet
+        return 0
+    return json.loads(got[0])["next"] if got else 0
+
+
+@pytest.mark.parametrize("scheduler", ["serial", "threads"])
+def test_a_job_killed_mid_way_continues_from_its_last_checkpoint(scheduler, tmp_path):
+    if scheduler != "serial" and not os.environ.get("CI"):
+        pytest.importorskip("distributed", reason="pip install -e '.[test]'")
+    db = tmp_path / "c.sqlite"
+    log = tmp_path / "log"
+    cmd = [sys.executable, "-c", _LONG, str(db), str(log), scheduler, "0"]  # save each unit
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    p = subprocess.Popen(cmd, cwd=ROOT, env=env)
+    deadline = time.time() + 180
+    while _saved(db) < 10 and time.time() < deadline and p.poll() is None:
+        time.sleep(0.02)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    killed = _units_done(log)
+    with ResultStore(db) as st:
+        assert st.rows() == [], "the job finished before the kill"
+        ((state, seconds),) = st.checkpoints().values()
+    saved = json.loads(state)["next"]
+    assert 10 <= saved <= len(killed) < 40 and seconds > 0
+    if scheduler == "serial":  # saved at once after each unit: only the one running is lost
+        assert len(killed) - saved <= 1
+    subprocess.run(cmd, cwd=ROOT, env=env, check=True, timeout=180)
+    # the rerun continued from the checkpoint: the units before it did not run again
+    assert _units_done(log)[len(killed) :] == list(range(saved, 40))
+    with ResultStore(db) as st:
+        (row,) = st.rows()
+        assert st.checkpoints() == {}  # the row replaced it
+        assert json.loads(row.payload) == {"total": sum(i * i for i in range(40))}
+        assert row.seconds >= seconds  # the work before the kill is counted
+        assert [r for _k, _w, r, _t in st.attempts()] == [1, 2]
+
+
+def test_without_checkpoints_the_job_is_redone_whole(tmp_path):
+    # the same job with checkpoint_every larger than the job: nothing saved, redone whole
+    db = tmp_path / "c.sqlite"
+    log = tmp_path / "log"
+    cmd = [sys.executable, "-c", _LONG, str(db), str(log), "serial", "1e9"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    p = subprocess.Popen(cmd, cwd=ROOT, env=env)
+    deadline = time.time() + 180
+    while len(_units_done(log)) < 10 and time.time() < deadline and p.poll() is None:
+        time.sleep(0.02)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    killed = len(_units_done(log))
+    with ResultStore(db) as st:
+        assert st.checkpoints() == {}
+    subprocess.run(cmd, cwd=ROOT, env=env, check=True, timeout=180)
+    assert _units_done(log)[killed:] == list(range(40))
+
+
+def test_a_checkpoint_of_a_finished_job_is_not_kept(tmp_path):
+    with ResultStore(tmp_path / "c.sqlite") as st:
+        st.save_checkpoint("k", 1, '{"next": 3}', 1.0)
+        assert st.checkpoints() == {"k": ('{"next": 3}', 1.0)}
+        st.record(StoredRow("k", "py:m:f", "", "call", 0, "error", 0.5, run=1))
+        assert "k" in st.checkpoints()  # an error row is redone: it may resume
+        st.record(StoredRow("k", "py:m:f", "", "call", 0, "proved", 2.0, run=2))
+        st.save_checkpoint("k", 2, '{"next": 9}', 3.0)  # late, after the row
+        assert st.checkpoints() == {}
