@@ -391,10 +391,52 @@ def test_the_batch_paths_are_taken():
         E = G.copy()
         assert orbit_everywhere(rule, E, p).path == "engine batch, vectorised"
         assert same_snapshot(snapshot(E), snapshot(S)), name
-    # another shape among the places: the numpy batch decides
+    # several shapes: every shape's plan at once (engine.apply_groups), the same map as
+    # the numpy batch up to the numbering of created darts (group by group)
     S = G.copy()
-    orbit_apply(ORBIT["triangulate"], S, faces[0])
-    assert orbit_batch(ORBIT["triangulate"], S, faces[:3]).path == "numpy"
+    orbit_apply(ORBIT["triangulate"], S, faces[0])  # face 0: now a triangle
+    for name in ("triangulate", "cone_face"):
+        B, N = S.copy(), S.copy()
+        p = params_for(ORBIT[name], "2D")
+        app = orbit_batch(ORBIT[name], B, [faces[0], *faces[2:]], p)
+        assert app.path == "engine batch, vectorised, 2 shapes"
+        with plan_limit(0):
+            assert orbit_batch(ORBIT[name], N, [faces[0], *faces[2:]], p).path == "numpy"
+        assert isomorphic(B, N) and B.is_valid(), name
+        assert sorted(app.added.tolist()) == list(range(len(S), len(B)))
+    E, N = G.copy(), G.copy()  # border and inner edges
+    assert orbit_everywhere(ORBIT["insert_vertex"], E).path == "engine batch, vectorised, 2 shapes"
+    with plan_limit(0):
+        orbit_everywhere(ORBIT["insert_vertex"], N)
+    assert isomorphic(E, N)
+    # a gather: the numpy batch decides
+    assert orbit_everywhere(ORBIT["catmull_clark"], G.copy()).path == "numpy"
+
+
+def test_walked_classes_meeting_after_the_relinks_go_per_match(monkeypatch):
+    """A plan without Lemma 2's check (sew_a2's: every class walked) on the vectorised
+    path: two classes that end in one result orbit are found after the relinks, which
+    are undone, and the per-match path decides — here equal values, so it applies,
+    bit for bit as the single application; a fault at any write of that batch
+    (the undone relinks included) leaves the map as it was."""
+    import numpy as np
+
+    from gmaprewrite.gmap.build import polygon
+
+    M = polygon(4)
+    M.set_values(M.darts(), "pos", np.zeros((len(M), 2)))  # every vertex at one place
+    rule = ORBIT["sew_a2"]
+    S, B = M.copy(), M.copy()
+    assert orbit_apply(rule, S, [0, 2]).path == "plan"
+    app = orbit_batch(rule, B, [[0, 2]])
+    assert (
+        app.path
+        == "engine batch, per match: two walked classes meet in one pos orbit of the result"
+    )
+    assert same_snapshot(snapshot(B), snapshot(S))
+    check_every_position(
+        monkeypatch, lambda: (M.copy(),), lambda s: orbit_batch(rule, s[0], [[0, 2]])
+    )
 
 
 # -- faults at every write position ----------------------------------------------------------------

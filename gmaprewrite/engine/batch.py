@@ -42,7 +42,9 @@ result of the chosen semantics:
   matter.
 
 Otherwise it falls back to the per-match path (``BatchResult.vectorised`` says which
-ran).  Progress is reported through ``progress(done, total)`` (no printing).
+ran).  :func:`apply_groups` runs several rules — or several plans of one rule, as the
+hook-orbit shapes of an orbit-rule batch — at their hooks simultaneously on the
+vectorised path (conflicts checked across the groups too).  Progress is reported through ``progress(done, total)`` (no printing).
 
 Examples
 --------
@@ -79,7 +81,7 @@ from ..schemes.terms import LabelOf, NodeVar
 from .core import Application, BoundRule, Engine, Journal, Prepared
 from .errors import ConflictError, EngineError
 
-__all__ = ["DEFAULT_SKIP", "BatchResult", "apply_batch"]
+__all__ = ["DEFAULT_SKIP", "BatchResult", "apply_batch", "apply_groups"]
 
 #: Failure reasons that mean "the rule does not apply at this hook" (skipped in batches).
 DEFAULT_SKIP = frozenset({"no-match", "non-injective", "dangling", "overlap", "no-m*"})
@@ -356,6 +358,111 @@ class _Fallback(Exception):
     pass
 
 
+class _Pending:
+    """A checked and evaluated vectorised batch whose writes are still to do: ``write()``,
+    the successful matches ``Dg`` (match × L node), the embeddings it rewrites (with
+    their orbit dimensions) and whether it accumulates."""
+
+    __slots__ = ("Dg", "dims", "rewritten", "use_acc", "write")
+
+    def __init__(self, write, Dg, rewritten, use_acc, dims) -> None:
+        self.write = write
+        self.Dg = Dg
+        self.rewritten = set(rewritten)
+        self.use_acc = use_acc
+        self.dims = dims
+
+    @classmethod
+    def nothing(cls, nl: int) -> _Pending:
+        return cls(lambda: None, np.zeros((0, nl), dtype=np.int64), (), False, {})
+
+
+def apply_groups(
+    engine: Engine,
+    groups: Iterable[tuple[Any, Any]],
+    params: Mapping[str, Any] | None = None,
+    *,
+    skip: Iterable[str] = DEFAULT_SKIP,
+) -> list[BatchResult]:
+    """Several rules — or several plans of one rule — each at its hooks, applied
+    **simultaneously** by the vectorised path: every group's matches found and terms
+    evaluated on the initial map (the checks of :func:`apply_batch`'s vectorised
+    ``simultaneous`` mode, group by group), then all written, group after group.
+
+    Across groups the matches must be disjoint in darts and must not touch one orbit
+    of an embedding that one of them rewrites (the ``simultaneous`` conflicts); an
+    accumulation is summed within one group only.  When any of this fails, or the
+    vectorised path does not apply to a group, an :class:`~.errors.EngineError` is
+    raised and nothing is written.  One entry of the engine's undo history.
+
+    Examples
+    --------
+    >>> from gmaprewrite.data import Vector
+    >>> from gmaprewrite.engine import Engine
+    >>> from gmaprewrite.gmap.build import grid_quads
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> lib = load_library()
+    >>> M = grid_quads(3, 1)
+    >>> quad, move = lib["triangulate_bary_4"], lib["translate_vertex"]
+    >>> r = apply_groups(Engine(M), [(quad, [0]), (move, [23])], {"v": Vector(0, 1)})
+    >>> [x.applied for x in r], M.cell_counts()
+    ([1, 1], (9, 14, 6))
+    >>> apply_groups(Engine(M), [(quad, [8]), (move, [8])], {"v": Vector(0, 1)})
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.engine.errors.EngineError: 'triangulate_bary_4+translate_vertex': the vectorised path does not apply to these groups: two matches share a dart
+    """
+    groups = list(groups)
+    P = dict(params or {})
+    skip = frozenset(skip)
+    R = engine.reader()
+    binds = [engine.bind(rule, R) for rule, _h in groups]
+    rows = [_hook_rows(b.plan, h) for b, (_r, h) in zip(binds, groups)]
+    out = [BatchResult(b.plan.name, "simultaneous", len(r)) for b, r in zip(binds, rows)]
+    name = "+".join(dict.fromkeys(b.plan.name for b in binds))
+    with _all_or_nothing(engine, f"batch {name}") as journal:
+        try:
+            pend = [
+                _vectorised_impl(engine, b, r, P, "simultaneous", skip, res, journal, None, True)
+                for b, r, res in zip(binds, rows, out)
+            ]
+            _groups_disjoint(engine.M, pend)
+            for p, res in zip(pend, out):
+                p.write()
+                res.vectorised = True
+        except _Fallback as exc:
+            raise EngineError(
+                f"{name!r}: the vectorised path does not apply to these groups: {exc}", rule=name
+            ) from None
+    return out
+
+
+def _groups_disjoint(M, pend: list[_Pending]) -> None:
+    """The ``simultaneous`` conflicts across groups (each group checked its own)."""
+    if len(pend) < 2:
+        return
+    if any(p.use_acc for p in pend):
+        raise _Fallback("an accumulation across groups")
+    flat = np.concatenate([p.Dg.ravel() for p in pend])
+    if len(flat) and np.bincount(flat, minlength=M.high_water).max() > 1:
+        raise _Fallback("two matches share a dart")
+    dims = {}
+    for p in pend:
+        dims.update(p.dims)
+    mid = np.concatenate(
+        [np.repeat(np.arange(len(p.Dg)) + 1_000_000 * g, p.Dg.shape[1]) for g, p in enumerate(pend)]
+    )
+    for emb in sorted(set().union(*(p.rewritten for p in pend))):
+        # an orbit a match rewrites must be touched by no other match
+        ids = M.orbit_ids(dims[emb])
+        width = int(mid[-1]) + 1
+        pairs = np.unique(ids[flat] * width + mid)  # distinct (orbit, match)
+        matches = np.bincount(pairs // width, minlength=M.high_water)
+        rew = np.concatenate([ids[p.Dg.ravel()] for p in pend if emb in p.rewritten])
+        if np.any(matches[rew] > 1):
+            raise _Fallback(f"two matches touch one {emb} orbit one of them rewrites")
+
+
 def _vectorised(engine, b, rows, P, mode, skip, res, journal, progress) -> str | None:
     """Run the batch with numpy, or return why it cannot be done exactly (then nothing
     has been written)."""
@@ -376,7 +483,9 @@ def _vectorised(engine, b, rows, P, mode, skip, res, journal, progress) -> str |
         return str(exc)
 
 
-def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> None:
+def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, defer=False):
+    """The vectorised batch; with *defer*, every check and evaluation is done and the
+    writes are returned as a :class:`_Pending` (for :func:`apply_groups`)."""
     plan = b.plan
     M = engine.M
     # safe plans and engines without Lemma 2's check walk every class with clash
@@ -446,7 +555,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
     good = np.flatnonzero(ok)
     if len(good) == 0:
         _finish_skips(reason, ok, skip, res, plan)
-        return None
+        return _Pending.nothing(nl) if defer else None
     Dg = np.asfortranarray(D[good])
     # disjointness of the successful matches
     flat = Dg.ravel()
@@ -507,7 +616,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
         flat = Dg.ravel()
         if len(good) == 0:
             _finish_skips(reason, ok, skip, res, plan)
-            return None
+            return _Pending.nothing(nl) if defer else None
     kg = len(good)
     # written embeddings, footprints
     traverse = [c for c in plan.classes if c.mode == "traverse"]
@@ -565,74 +674,91 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress) -> 
     _finish_skips(reason, ok, skip, res, plan)
     if progress is not None:
         progress(0, k)
+
     # -- writes (journalled) --------------------------------------------------------------------------
-    new = None
-    if plan.deleted:
-        dl = np.sort(Dg[:, list(plan.deleted)].ravel())
-        _delete_many(M, dl, journal)
-        res.deleted = len(dl)
-    if plan.n_added:
-        got = _allocate_many(M, kg * plan.n_added, journal)
-        new = got.reshape(kg, plan.n_added)
-        res.created = got.size
-        A = M.lowlevel().alpha
-    # one contiguous index row per node (numpy scatters and gathers along a contiguous
-    # index are ~4x faster than along a strided column); full = its (match, node) view
-    FT = np.empty((nl + (0 if new is None else new.shape[1]), kg), dtype=np.int64)
-    FT[:nl] = Dg.T
-    if new is not None:
-        FT[nl:] = new.T
-    full = FT.T
-    for i, r, t in plan.relinks:
-        arr = FT[r]
-        Ai = A[i]
-        if r < nl:  # created darts are restored with their slots
-            journal.entries.append(("alphas", i, arr, Ai[arr]))
-        Ai[arr] = FT[t] if t >= 0 else -1
-    if plan.topological:
-        M.clear_caches()
-    sorts = b.sorts
-    after_ids: dict[tuple[int, ...], np.ndarray] = {}
-    if unchecked:
-        _distinct_result_orbits(M, plan, full, after_ids)
-    for c in plan.classes:
-        if c.mode == "none":
-            continue
-        emb = c.emb
-        col = M.lowlevel().columns[emb]
-        val = xrows.get(c.term, vals[c.term])
-        if c.mode == "new":
-            targets = full[:, list(c.added)]
-            _write_cols(M, journal, emb, targets, val, sorts[emb], b, old=[False] * len(c.added))
-            continue
-        if c.accumulate is not None and use_acc:
-            continue
-        if c.closed:
-            targets = full[:, list(c.nodes)]
-            _write_cols(M, journal, emb, targets, val, sorts[emb], b, old=[r < nl for r in c.nodes])
-            continue
-        dims = c.dims
-        if dims not in after_ids:
+    def write() -> None:
+        new = None
+        if plan.deleted:
+            dl = np.sort(Dg[:, list(plan.deleted)].ravel())
+            _delete_many(M, dl, journal)
+            res.deleted = len(dl)
+        if plan.n_added:
+            got = _allocate_many(M, kg * plan.n_added, journal)
+            new = got.reshape(kg, plan.n_added)
+            res.created = got.size
+        A = M.lowlevel().alpha  # (grown by the allocation, or by an earlier group)
+        # one contiguous index row per node (numpy scatters and gathers along a contiguous
+        # index are ~4x faster than along a strided column); full = its (match, node) view
+        FT = np.empty((nl + (0 if new is None else new.shape[1]), kg), dtype=np.int64)
+        FT[:nl] = Dg.T
+        if new is not None:
+            FT[nl:] = new.T
+        full = FT.T
+        for i, r, t in plan.relinks:
+            arr = FT[r]
+            Ai = A[i]
+            if r < nl:  # created darts are restored with their slots
+                journal.entries.append(("alphas", i, arr, Ai[arr]))
+            Ai[arr] = FT[t] if t >= 0 else -1
+        if plan.topological:
             M.clear_caches()
-            after_ids[dims] = M.orbit_ids(dims)
-        ids = after_ids[dims]
-        N2 = M.high_water
-        slot = np.full(N2, -1, dtype=np.int64)
-        oid = ids[full[:, c.nodes[0]]]
-        slot[oid] = np.arange(kg)
-        which = slot[ids[:N2]]
-        darts = np.flatnonzero((which >= 0) & M.lowlevel().alive[:N2])
-        _write_cols(
-            M, journal, emb, darts[None, :], _rows(val, which[darts]), sorts[emb], b, per_dart=True
-        )
-        del col
-    if use_acc:
-        _accumulate(M, b, Dg, extra, journal, ids_of)
-    M.clear_caches()
-    res.applied = kg
-    res.darts = full
-    if progress is not None:
-        progress(k, k)
+        sorts = b.sorts
+        after_ids: dict[tuple[int, ...], np.ndarray] = {}
+        if unchecked:
+            _distinct_result_orbits(M, plan, full, after_ids)
+        for c in plan.classes:
+            if c.mode == "none":
+                continue
+            emb = c.emb
+            col = M.lowlevel().columns[emb]
+            val = xrows.get(c.term, vals[c.term])
+            if c.mode == "new":
+                targets = full[:, list(c.added)]
+                _write_cols(
+                    M, journal, emb, targets, val, sorts[emb], b, old=[False] * len(c.added)
+                )
+                continue
+            if c.accumulate is not None and use_acc:
+                continue
+            if c.closed:
+                targets = full[:, list(c.nodes)]
+                _write_cols(
+                    M, journal, emb, targets, val, sorts[emb], b, old=[r < nl for r in c.nodes]
+                )
+                continue
+            dims = c.dims
+            if dims not in after_ids:
+                M.clear_caches()
+                after_ids[dims] = M.orbit_ids(dims)
+            ids = after_ids[dims]
+            N2 = M.high_water
+            slot = np.full(N2, -1, dtype=np.int64)
+            oid = ids[full[:, c.nodes[0]]]
+            slot[oid] = np.arange(kg)
+            which = slot[ids[:N2]]
+            darts = np.flatnonzero((which >= 0) & M.lowlevel().alive[:N2])
+            _write_cols(
+                M,
+                journal,
+                emb,
+                darts[None, :],
+                _rows(val, which[darts]),
+                sorts[emb],
+                b,
+                per_dart=True,
+            )
+            del col
+        if use_acc:
+            _accumulate(M, b, Dg, extra, journal, ids_of)
+        M.clear_caches()
+        res.applied = kg
+        res.darts = full
+        if progress is not None:
+            progress(k, k)
+
+    if defer:
+        return _Pending(write, Dg, plain_embs | acc_embs, use_acc, emb_dims)
+    write()
     return None
 
 

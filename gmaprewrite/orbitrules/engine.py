@@ -8,11 +8,13 @@ The same pipeline applied to the disjoint union of several hook orbits is the nu
 **batch** path (:func:`apply_batch`, :func:`apply_everywhere`).  Small orbits run on the
 engine of rule schemes instead (:mod:`.plans`: the unfolding of the hook-orbit shape
 compiled once into an engine plan): a single application (:func:`apply`) by
-:class:`gmaprewrite.engine.Engine`, a batch or a whole-map application whose matches
-share one shape by :func:`gmaprewrite.engine.apply_batch` (vectorised when provably
-equal to the per-match result).  Whatever the plans do not decide comes back here:
-orbits above :data:`.plans.LIMIT`, batches of several shapes, gathers, unsafe rules,
-``verify=True``, and every refusal of the engine (overlaps, clashes, conflicts).
+:class:`gmaprewrite.engine.Engine`, a batch or a whole-map application by
+:func:`gmaprewrite.engine.apply_batch` when its matches share one shape (vectorised
+when provably equal to the per-match result), by
+:func:`gmaprewrite.engine.batch.apply_groups` when they have several.  Whatever the
+plans do not decide comes back here: orbits above :data:`.plans.LIMIT`, more than
+:data:`.plans.MAX_SHAPES` shapes, gathers, unsafe rules, ``verify=True``, and every
+refusal of the engine (overlaps, clashes, conflicts).
 
 Semantics (the same as :func:`~gmaprewrite.orbitrules.unfold.apply_unfolded`,
 property-tested against it): the match follows the hooks and the explicit L arcs; the
@@ -392,6 +394,49 @@ def _aligned(
         D[h] = phi
     sizes = np.bincount(I_all, minlength=n).tolist()
     return X, steps, D, sizes
+
+
+@lru_cache(maxsize=64)
+def _weights(k: int) -> np.ndarray:
+    """Fixed pseudo-random int64 weights of a row hash (wrapping arithmetic)."""
+    return np.random.default_rng(k).integers(1, 2**62, k, dtype=np.int64)
+
+
+def _shape_labels(C: Compiled, M: GMap, rows: np.ndarray) -> np.ndarray | None:
+    """A label per match (a row of hook darts) such that two matches have the same
+    label exactly when their first hooks' orbits are isomorphic as rooted orbits: the
+    per-instance step tables of :func:`_aligned`'s traversal (deterministic, so a
+    canonical form), compared with numpy; ``None`` when the matches are not disjoint
+    orbits of live darts (the numpy batch then reports it)."""
+    rule = C.rule
+    sets = {h: rows[:, j] for j, h in enumerate(rule.hooks)}
+    try:
+        _X, steps, _D, sizes_l = _aligned(C, M, sets)
+    except MatchError:
+        return None
+    sizes = np.asarray(sizes_l, dtype=np.int64)
+    n = len(sizes)
+    offs = np.concatenate(([0], np.cumsum(sizes)[:-1]))
+    inst = np.repeat(np.arange(n), sizes)
+    local = np.stack([s - offs[inst] for s in steps]) if steps else np.zeros((0, len(inst)))
+    labels = np.empty(n, dtype=np.int64)
+    base = 0
+    for size in np.unique(sizes).tolist():
+        sel = np.flatnonzero(sizes == size)
+        tab = local[:, sizes[inst] == size].reshape(len(steps), len(sel), size)
+        tab = np.ascontiguousarray(tab.transpose(1, 0, 2).reshape(len(sel), -1))
+        # rows grouped by a hash, then checked equal to their group's first row (exact:
+        # on a collision, numpy's row-wise unique)
+        _u, first, inv = np.unique(
+            tab @ _weights(tab.shape[1]), return_index=True, return_inverse=True
+        )
+        inv = inv.ravel()
+        if not np.array_equal(tab, tab[first[inv]]):
+            _u, inv = np.unique(tab, axis=0, return_inverse=True)
+            inv = inv.ravel()
+        labels[sel] = inv + base
+        base += int(inv.max()) + 1
+    return labels
 
 
 def _match(
@@ -1111,11 +1156,11 @@ def apply_batch(
     """Apply *rule* at several pairwise disjoint matches at once (every match and value
     read on the map before the change).
 
-    Matches that share one hook-orbit shape run that shape's plan on the engine's batch
-    executor (:func:`.plans.apply_batch_planned`; created darts numbered match by
-    match, as the single applications in hook order number them); other batches, and
-    what the engine refuses, run the numpy pass below (``OrbitApplication.path`` says
-    which)."""
+    The engine's batch executor runs it on the plans of the matches' hook-orbit shapes
+    (:func:`.plans.apply_batch_planned`; created darts numbered match by match, as the
+    single applications in hook order number them — group by group for several
+    shapes); what it does not decide, the numpy pass below (``OrbitApplication.path``
+    says which)."""
     C = _prepare(rule, M, unsafe)
     hs = C.rule.hooks
     arr = None
@@ -1142,7 +1187,7 @@ def apply_batch(
         return OrbitApplication(C.rule, {}, np.zeros(0, np.int64), np.zeros(0, np.int64), 0)
     require_preconditions(rule, M, sets)  # before any write (pre-conditions)
     if not verify:
-        done = apply_batch_planned(C, M, sets, params)
+        done = apply_batch_planned(C, M, sets, params, lambda rows: _shape_labels(C, M, rows))
         if done is not None:
             return done
     X, steps, D, sizes = _aligned(C, M, sets)
@@ -1161,15 +1206,15 @@ def apply_everywhere(
     """Apply a single-hook rule at every orbit of its orbit type at once (every face for
     ⟨0 1⟩, every edge for ⟨0 2⟩, the whole map for ⟨0 … n⟩).
 
-    When every orbit has one shape, the engine's batch executor runs it, hooked at the
-    smallest dart of each orbit (:func:`.plans.apply_batch_planned`); otherwise the
-    numpy pass below."""
+    The engine's batch executor runs it on the plans of the orbits' shapes, hooked at
+    the smallest dart of each orbit (:func:`.plans.apply_batch_planned`); what it does
+    not decide, the numpy pass below (``OrbitApplication.path`` says which)."""
     C = _prepare(rule, M, unsafe)
     if len(C.rule.hooks) != 1:
         raise MatchError(f"{rule.name!r} has {len(C.rule.hooks)} hooks; apply_everywhere needs one")
     require_preconditions(rule, M, None)  # before any write (pre-conditions)
     if not verify:
-        done = apply_batch_planned(C, M, None, params)
+        done = apply_batch_planned(C, M, None, params, lambda rows: _shape_labels(C, M, rows))
         if done is not None:
             return done
     X, steps, D, sizes = _whole(C, M, None)

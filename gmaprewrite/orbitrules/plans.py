@@ -19,8 +19,8 @@ store transaction.
 :func:`.engine.apply_everywhere` when every match has one shape (the shape plan run by
 :func:`gmaprewrite.engine.apply_batch`, ``simultaneous``).  Both return
 ``None`` — nothing written — whenever the plan does not decide, and the numpy path of
-:mod:`.engine` (the orbit rule's own vectorised executor, for large orbits and batches
-of several shapes) then applies the rule or raises its precise error:
+:mod:`.engine` (the orbit rule's own vectorised executor, for large orbits) then
+applies the rule or raises its precise error:
 
 - the rule breaks the orbit-variable conditions or embedding consistency (``unsafe``
   applications), or the unfolding is not a rule scheme Theorem 1 accepts;
@@ -72,6 +72,7 @@ import numpy as np
 
 from ..engine import Engine, EngineError, compile_rule
 from ..engine.batch import apply_batch as batch_executor
+from ..engine.batch import apply_groups as groups_executor
 from ..engine.plan import CompiledRule
 from ..errors import InstantiationError, RuleError, UnsafeRuleError
 from ..gmap.store import GMap
@@ -82,6 +83,7 @@ from .unfold import HookOrbit, unfold_shape, unfolded_name
 
 __all__ = [
     "LIMIT",
+    "MAX_SHAPES",
     "PER_MATCH",
     "OrbitApplication",
     "OrbitPlans",
@@ -345,31 +347,45 @@ def apply_planned(C: Any, M: GMap, hs: Mapping[str, int], params: Mapping[str, A
 PER_MATCH = 16
 
 
+#: At most this many hook-orbit shapes in one batch on the engine (each has its plan,
+#: compiled on first use); more go to the numpy path.
+MAX_SHAPES = 16
+
+
 def apply_batch_planned(
     C: Any,
     M: GMap,
     sets: Mapping[str, np.ndarray] | None,
     params: Mapping[str, Any] | None,
+    classify: Callable[[np.ndarray], np.ndarray | None] | None = None,
 ) -> OrbitApplication | None:
     """A batch of the compiled orbit rule *C* — at the hook arrays *sets*, or at every
     orbit of its orbit type (*sets* ``None``, a single-hook rule: hooked at the smallest
-    dart of each orbit) — run by the engine's batch executor
+    dart of each orbit) — run by the engine's batch executor on the plans of its
+    matches' hook-orbit shapes; ``None`` with nothing written when the plan path does
+    not decide (then the numpy batch applies or raises).
+
+    First the plan of the first match's shape runs every match
     (:func:`gmaprewrite.engine.apply_batch`, ``simultaneous``: every match and value
     on the map before the change, vectorised when that provably gives the per-match
-    result) on the plan of the first match's hook-orbit shape; ``None`` with nothing
-    written when the plan path does not decide (then the numpy batch applies or
-    raises).
+    result).  Every match must have that shape: when every hook's L word is the orbit,
+    a successful match of the unfolded L proves it; otherwise each hook orbit is
+    traversed first.  When that fails and *classify* is given (``classify(rows)``: a
+    shape label per match, equal labels ⇔ isomorphic rooted hook orbits, or ``None``),
+    the matches are grouped by shape — at most :data:`MAX_SHAPES` — and every group's
+    plan runs at once on the vectorised path (:func:`gmaprewrite.engine.batch.apply_groups`:
+    all groups evaluated on the map before the change, conflicts checked across
+    groups).
 
-    Every match must have that shape: when every hook's L word is the orbit, a
-    successful match of the unfolded L proves it; otherwise each hook orbit is
-    traversed first.  Any refusal of the engine — a match of another shape or none, two
-    matches sharing a dart or an orbit one of them rewrites, a clash, an evaluation
-    error — rolls the batch back and returns ``None``; so does a batch of more than
-    :data:`PER_MATCH` matches that the vectorised path declines.
+    Any refusal of the engine — a match of another shape or none, two matches sharing
+    a dart or an orbit one of them rewrites, a clash, an evaluation error — rolls the
+    batch back and returns ``None``; so does a batch of more than :data:`PER_MATCH`
+    matches (or of several shapes) that the vectorised path declines.
 
-    The result is the singles' applied in hook order, bit for bit, when the matches
-    do not read what another one writes (created darts numbered match by match, each
-    match's as its single application numbers them); see ``tests/test_all_paths.py``.
+    Created darts are numbered match by match (group by group for several shapes),
+    each match's as its single application numbers them: a batch of one shape is the
+    singles applied in hook order, bit for bit, when no match reads what another one
+    writes; see ``tests/test_all_paths.py``.  Result darts are listed in hook order.
     """
     P = _plans_here(C, M)
     if not P.usable:
@@ -391,28 +407,88 @@ def apply_batch_planned(
     sp = P.plan(steps) if steps is not None else None
     if sp is None:
         return None
-    if not P.replay:
-        for d in rows[1:, 0].tolist():
-            if not M.is_dart(d) or _shape(M, d, orbit, cap) != steps:
-                return None
-    P.last = sp
-    eng = engine_of(M, sp.overlap)
+    one = P.replay or all(
+        M.is_dart(d) and _shape(M, d, orbit, cap) == steps for d in rows[1:, 0].tolist()
+    )
+    if one:
+        P.last = sp
+        try:
+            r = batch_executor(
+                engine_of(M, sp.overlap),
+                sp.plan,
+                rows,
+                params,
+                mode="simultaneous",
+                skip=(),
+                vectorise="auto" if n <= PER_MATCH else True,
+            )
+        except EngineError:
+            r = None
+        if r is not None:
+            F = np.asarray(r.darts, dtype=np.int64).reshape(n, -1)
+            how = "vectorised" if r.vectorised else f"per match: {r.fallback}"
+            return _batch_record(rule, [(sp, np.arange(n), F)], n, f"engine batch, {how}")
+    if classify is None or n < 2:
+        return None
+    return _apply_shapes(P, M, rows, params, classify(rows), cap)
+
+
+def _apply_shapes(
+    P: OrbitPlans,
+    M: GMap,
+    rows: np.ndarray,
+    params: Mapping[str, Any] | None,
+    labels: np.ndarray | None,
+    cap: int,
+) -> OrbitApplication | None:
+    """The matches grouped by their shape *labels*, every group's plan at once
+    (:func:`gmaprewrite.engine.batch.apply_groups`), or ``None`` (nothing written)."""
+    if labels is None:
+        return None
+    _u, first, inv = np.unique(labels, return_index=True, return_inverse=True)
+    if len(first) < 2 or len(first) > MAX_SHAPES:
+        return None
+    orbit = tuple(P.rule.orbit)
+    groups = []
+    for g in np.argsort(first, kind="stable").tolist():  # groups in hook order
+        idx = np.flatnonzero(inv == g)
+        steps = _shape(M, int(rows[idx[0], 0]), orbit, cap)
+        sp = P.plan(steps) if steps is not None else None
+        if sp is None:
+            return None
+        groups.append((sp, idx))
+    if len({sp.overlap for sp, _ in groups}) != 1:
+        return None
+    eng = engine_of(M, groups[0][0].overlap)
     try:
-        r = batch_executor(
-            eng,
-            sp.plan,
-            rows,
-            params,
-            mode="simultaneous",
-            skip=(),
-            vectorise="auto" if n <= PER_MATCH else True,
-        )
+        res = groups_executor(eng, [(sp.plan, rows[idx]) for sp, idx in groups], params, skip=())
     except EngineError:
         return None
-    F = np.asarray(r.darts, dtype=np.int64).reshape(n, -1)
-    nl = sp.plan.n_left
-    darts = {a: F[:, ix].ravel() for a, ix in sp.rows.items()}
-    path = "engine batch, vectorised" if r.vectorised else f"engine batch, per match: {r.fallback}"
-    return OrbitApplication(
-        rule, darts, F[:, nl:].ravel(), F[:, sp.deleted].ravel(), n, 0, path=path
-    )
+    parts = [
+        (sp, idx, np.asarray(r.darts, dtype=np.int64).reshape(len(idx), -1))
+        for (sp, idx), r in zip(groups, res)
+    ]
+    return _batch_record(P.rule, parts, len(rows), f"engine batch, vectorised, {len(parts)} shapes")
+
+
+def _batch_record(
+    rule: Any, parts: list[tuple[ShapePlan, np.ndarray, np.ndarray]], n: int, path: str
+) -> OrbitApplication:
+    """The :class:`OrbitApplication` of a batch from its groups ``(shape plan, match
+    indices, darts per match in plan.names order)``: darts per R node, created and
+    deleted darts, each listed match after match in hook order."""
+
+    def in_hook_order(chunks: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+        if len(chunks) == 1:
+            return chunks[0][1].ravel()
+        keys = np.concatenate([np.repeat(idx, ch.shape[1]) for idx, ch in chunks])
+        vals = np.concatenate([ch.ravel() for _idx, ch in chunks])
+        return vals[np.argsort(keys, kind="stable")]
+
+    darts = {
+        a: in_hook_order([(idx, F[:, sp.rows[a]]) for sp, idx, F in parts])
+        for a in parts[0][0].rows
+    }
+    added = in_hook_order([(idx, F[:, sp.plan.n_left :]) for sp, idx, F in parts])
+    deleted = in_hook_order([(idx, F[:, sp.deleted]) for sp, idx, F in parts])
+    return OrbitApplication(rule, darts, added, deleted, n, 0, path=path)

@@ -229,3 +229,30 @@ def test_strategies_apply_all_and_everywhere():
     assert same_snapshot(*outs)
     eng.undo()
     assert M.cell_counts() == (3, 3, 1)
+
+
+def test_groups_are_simultaneous_and_refuse_conflicts_across_groups():
+    """apply_groups: independent groups = the plans one after the other, bit for bit;
+    a match touching an orbit another group's match rewrites is refused (nothing
+    written), as in a simultaneous batch of one rule."""
+    from gmaprewrite.engine.batch import apply_groups
+
+    from ._kit import same_snapshot, snapshot
+
+    quad, move, v = LIB["triangulate_bary_4"], LIB["translate_vertex"], {"v": Vector(0, 1)}
+    M = grid_quads(4, 1)
+    far = next(x for x in range(24, 32) if min(M.orbit(x, "<1 2>").tolist()) >= 16)
+    G, S = M.copy(), M.copy()
+    r = apply_groups(Engine(G), [(quad, [0, 8]), (move, [far])], v)
+    assert [x.vectorised for x in r] == [True, True] and r[0].darts.shape[0] == 2
+    eng = Engine(S)
+    eng.apply(quad, 0)
+    eng.apply(quad, 8)
+    eng.apply(move, far, v)
+    assert same_snapshot(snapshot(G), snapshot(S))
+    # a dart of face 1 on a vertex of face 0, which the triangulation reads: refused
+    d = next(x for x in range(8, 16) if min(M.orbit(x, "<1 2>").tolist()) < 8)
+    B = M.copy()
+    with pytest.raises(EngineError, match="touch one pos orbit"):
+        apply_groups(Engine(B), [(quad, [0]), (move, [d])], v)
+    assert same_snapshot(snapshot(B), snapshot(M))
