@@ -69,6 +69,7 @@ from pathlib import Path
 from typing import Any
 
 from gmaprewrite.smt.campaign import Checkpoint
+from gmaprewrite.smt.store import read_rows
 
 __all__ = [
     "brute_force_consistent",
@@ -773,9 +774,28 @@ def family_size(k: int, a: int, b: int, dim: int = 2) -> int:
     return sum(r_count(k, b, st, dim) for _L, st in l_orbits(k, a, dim))
 
 
-def store_name(dim: int) -> str:
-    """The committed results store of the census of dimension *dim*."""
-    return f"proofs/results/census-dim{dim}.sqlite.xz"
+#: the families of the census of a dimension run into a store of their own, after the
+#: main store (``census-dimN.sqlite``) was stopped: each committed file stays under 1 MB
+STORE_PARTS: dict[int, tuple[str, ...]] = {3: ("1,2,2;2,1,1;3,0,0",)}
+
+
+def store_name(dim: int, part: int = 1) -> str:
+    """The committed results store of the census of dimension *dim* (its *part*-th file:
+    :data:`STORE_PARTS`)."""
+    return f"proofs/results/census-dim{dim}{'' if part == 1 else f'-part{part}'}.sqlite.xz"
+
+
+def store_names(dim: int) -> list[str]:
+    """Every committed store of the census of dimension *dim*, the main one first.
+
+    Examples
+    --------
+    >>> store_names(2)
+    ['proofs/results/census-dim2.sqlite.xz']
+    >>> store_names(3)[1]
+    'proofs/results/census-dim3-part2.sqlite.xz'
+    """
+    return [store_name(dim, p) for p in range(1, 2 + len(STORE_PARTS.get(dim, ())))]
 
 
 def page(
@@ -795,14 +815,21 @@ def page(
     done = {f for f, acc in per_family.items() if acc["jobs"] == expected_jobs.get(f)}
     partial = sorted(f for f in expected_jobs if f not in done)
     covered = sum(per_family[f]["counts"]["rules"] for f in done)
-    store = store_name(dim)
-    plain = store.removesuffix(".xz")
+    stores = store_names(dim)
+    plain = [st.removesuffix(".xz") for st in stores]
     extra = "" if dim == 2 else f" --dim {dim}"
     diffs = f"census-differences{'' if dim == 2 else f'-dim{dim}'}.txt"
-    run = [
-        f"    xz -dk {store}      # the committed store, compressed (< 1 MB)",
-        f"    python -m proofs.census{extra} --workers 2 --store {plain}",
-        f"    python -m proofs.census{extra} --store {plain} --report-only \\",
+    if len(stores) == 1:
+        run = [f"    xz -dk {stores[0]}      # the committed store, compressed (< 1 MB)"]
+    else:
+        run = [f"    xz -dk {' '.join(stores)}   # the committed stores, < 1 MB each"]
+    parts = ["", *STORE_PARTS.get(dim, ())]
+    for fams, st in zip(parts, plain):
+        only = f" --families '{fams}'" if fams else ""
+        run.append(f"    python -m proofs.census{extra} --workers 2{only} --store {st}")
+    more = "".join(f" --extra-store {st}" for st in plain[1:])
+    run += [
+        f"    python -m proofs.census{extra} --store {plain[0]}{more} --report-only \\",
         f"        --table docs/census.md --plot docs/pictures/{Path(plot_path or 'census.png').name}",
     ]
     if dim == 2:
@@ -1040,24 +1067,10 @@ def _parse_families(text: str) -> list[tuple[int, int, int]]:
 
 
 def stored_rows(path: str, jobs: Sequence[Any]) -> list[Any]:
-    """The rows of *jobs* in the store at *path* (an ``.xz``-compressed store is read
-    from a decompressed temporary copy)."""
-    import lzma
-    import shutil
-    import tempfile
-
-    from gmaprewrite.smt.store import ResultStore
-
+    """The rows of *jobs* in the store at *path* (also ``.xz``-compressed:
+    :func:`gmaprewrite.smt.store.read_rows`)."""
     keys = {j.key for j in jobs}
-    if not path.endswith(".xz"):
-        with ResultStore(path) as st:
-            return [r for r in st.rows() if r.key in keys]
-    with tempfile.TemporaryDirectory() as d:
-        plain = Path(d) / "store.sqlite"
-        with lzma.open(path) as src, plain.open("wb") as dst:
-            shutil.copyfileobj(src, dst)
-        with ResultStore(str(plain)) as st:
-            return [r for r in st.rows() if r.key in keys]
+    return [r for r in read_rows(path) if r.key in keys]
 
 
 def compact_copy(src: str, dest: str) -> None:
@@ -1155,6 +1168,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--plot", default=None, help="write the plot (PNG) here")
     ap.add_argument("--report-only", action="store_true", help="read the store, run nothing")
     ap.add_argument(
+        "--extra-store",
+        action="append",
+        default=[],
+        metavar="STORE",
+        help="with --report-only: read this store too (a census kept in several files)",
+    )
+    ap.add_argument(
         "--rounds",
         type=int,
         default=10,
@@ -1188,10 +1208,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     t0 = time.perf_counter()
     if args.store and args.store.endswith(".xz") and not args.report_only:
         ap.error(f"--store {args.store}: run on the plain store (xz -dk {args.store})")
+    if args.extra_store and not args.report_only:
+        ap.error("--extra-store is read by --report-only (a run writes one --store)")
     if args.report_only:
         if not args.store:
             ap.error("--report-only reads a --store")
+        for path in [args.store, *args.extra_store]:
+            if not Path(path).exists():
+                ap.error(f"{path}: no such store")
         rows = stored_rows(args.store, jobs)
+        keys = {r.key for r in rows}
+        for more in args.extra_store:  # a job in two stores counts once (the first's row)
+            rows += [r for r in stored_rows(more, jobs) if r.key not in keys]
+            keys = {r.key for r in rows}
     else:
         with runner_errors(ap), progress_printer("census") as bar:
             for _round in range(args.rounds if args.store else 1):

@@ -7,6 +7,8 @@ from __future__ import annotations
 import json
 from collections import Counter
 
+import pytest
+
 from gmaprewrite.smt.campaign import Checkpoint, run_campaign
 
 from . import census as c
@@ -210,3 +212,25 @@ def test_a_census_job_resumed_from_any_checkpoint_equals_the_unbroken_job():
                 resumed += 1
                 probes += state["probe"] is not None
     assert resumed > 50 and probes > 5  # the comparison ran, also with the reduction's probe
+
+
+def test_the_report_reads_a_census_kept_in_several_stores(tmp_path, capsys):
+    # a census whose later families went to a store of their own (each file < 1 MB)
+    args = ["--max-nodes", "1", "--max-darts", "4", "--scheduler", "serial"]
+    one, two, both = tmp_path / "a.sqlite", tmp_path / "b.sqlite", tmp_path / "ab.sqlite"
+    assert c.main([*args, "--families", "0,0,0;0,0,1;0,1,0", "--store", str(one)]) == 0
+    assert c.main([*args, "--families", "0,1,1;1,0,0", "--store", str(two)]) == 0
+    assert c.main([*args, "--store", str(both)]) == 0  # the whole census in one store
+    capsys.readouterr()
+    split = [*args, "--store", str(one), "--extra-store", str(two), "--report-only"]
+    assert c.main(split) == 0
+    merged = capsys.readouterr().out
+    assert c.main([*args, "--store", str(both), "--report-only"]) == 0
+    whole = capsys.readouterr().out
+    table = [x for x in merged.splitlines() if x.startswith("|")]
+    assert table == [x for x in whole.splitlines() if x.startswith("|")] and len(table) > 5
+    assert "20/20 jobs done" in merged
+    assert c.main([*args, "--store", str(one), "--report-only"]) == 1  # one part: jobs missing
+    with pytest.raises(SystemExit):
+        c.main([*args, "--store", str(one), "--extra-store", str(two)])  # a run writes one
+    assert c.store_names(3)[0] == c.store_name(3)

@@ -67,7 +67,7 @@ from typing import Any
 
 from ..errors import ClusterError, OptionalDependencyError, UnknownOptionError
 from .report import plot_campaign
-from .store import ResultStore, StoredRow, job_key
+from .store import ResultStore, StoredRow, job_key, read_rows
 
 __all__ = [
     "Checkpoint",
@@ -961,6 +961,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.report_only and not args.store:
         ap.error("--report-only reads a --store")
+    if args.report_only and not Path(args.store).exists():
+        ap.error(f"--store {args.store}: no such file")
+    if args.store and args.store.endswith(".xz") and not args.report_only:
+        ap.error(f"--store {args.store}: run on the plain store (xz -dk {args.store})")
     if args.rules and any(":" in r for r in args.rules):
         refs = [r if ":" in r else f"lib:{r}" for r in args.rules]  # a plain name: the library's
         jobs = [Job(r, c, b, args.timeout) for r in refs for c in args.checks for b in args.bounds]
@@ -972,10 +976,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         for fig in [*NEGATIVE_EXAMPLES, "gap"]:
             check = "overlap" if fig == "40" else "auto"
             jobs += [Job(f"neg:{fig}", check, b, args.timeout) for b in args.bounds]
-    if args.report_only:
+    if args.report_only:  # also of a committed .xz store
         keys = {j.key for j in jobs}
-        with ResultStore(args.store) as st:
-            rows = [_row(s) for s in st.rows() if s.key in keys]
+        rows = [_row(s) for s in read_rows(args.store) if s.key in keys]
     else:
         with runner_errors(ap), progress_printer("campaign") as bar:
             rows = run_campaign(

@@ -48,7 +48,10 @@ from __future__ import annotations
 
 import hashlib
 import json
+import lzma
+import shutil
 import sqlite3
+import tempfile
 import threading
 import time
 from collections.abc import Iterable
@@ -56,7 +59,7 @@ from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
-__all__ = ["ResultStore", "StoredRow", "job_key"]
+__all__ = ["ResultStore", "StoredRow", "job_key", "read_rows"]
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS rows (
@@ -274,3 +277,33 @@ class ResultStore:
 
 def _quote(c: str) -> str:
     return f'"{c}"'
+
+
+def read_rows(path: str | Path) -> list[StoredRow]:
+    """Every row of the store at *path*, also of an ``.xz``-compressed store (a
+    committed one: read from a decompressed temporary copy, the file is not touched);
+    for reports (``--report-only``), not for resuming (a run needs the plain file).
+
+    Examples
+    --------
+    >>> import lzma, os, tempfile
+    >>> d = tempfile.mkdtemp()
+    >>> with ResultStore(os.path.join(d, "s.sqlite")) as st:
+    ...     st.record(StoredRow("k", "lib:red_face", "h", "topology", 8, "proved", 0.1))
+    >>> with open(os.path.join(d, "s.sqlite"), "rb") as f, lzma.open(os.path.join(d, "s.sqlite.xz"), "wb") as z:
+    ...     _ = z.write(f.read())
+    >>> [r.verdict for r in read_rows(os.path.join(d, "s.sqlite.xz"))]
+    ['proved']
+    """
+    path = str(path)
+    if not path.endswith(".xz"):
+        if not Path(path).exists():  # a report of a missing store: not an empty one
+            raise FileNotFoundError(f"no results store at {path}")
+        with ResultStore(path) as st:
+            return st.rows()
+    with tempfile.TemporaryDirectory() as d:
+        plain = Path(d) / "store.sqlite"
+        with lzma.open(path) as src, plain.open("wb") as dst:
+            shutil.copyfileobj(src, dst)
+        with ResultStore(str(plain)) as st:
+            return st.rows()

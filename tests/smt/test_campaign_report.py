@@ -3,6 +3,8 @@ or from a results store (``--report-only --plot``), every text legible."""
 
 from __future__ import annotations
 
+import pytest
+
 from gmaprewrite.draw.legible import text_violations
 from gmaprewrite.smt.campaign import Row, main
 from gmaprewrite.smt.report import VERDICT_LETTERS, grid, plot_campaign
@@ -25,9 +27,7 @@ def test_each_job_is_one_cell_with_its_verdict_and_seconds():
     verdict_ax, time_ax = fig.axes[:2]
     letters = sorted(t.get_text() for t in verdict_ax.texts)
     assert letters == sorted(VERDICT_LETTERS[r.verdict][0] for r in rows)
-    assert sorted(t.get_text() for t in time_ax.texts) == sorted(
-        f"{r.seconds:.2g}" for r in rows
-    )
+    assert sorted(t.get_text() for t in time_ax.texts) == sorted(f"{r.seconds:.2g}" for r in rows)
     assert text_violations(fig) == []
 
 
@@ -44,3 +44,22 @@ def test_the_command_line_plots_a_store_without_running_anything(tmp_path, capsy
     assert out.count("red_face") >= 4 and png.stat().st_size > 2000
     with ResultStore(db) as st:
         assert len(st.runs()) == 1  # the report ran nothing
+
+
+def test_the_report_reads_a_compressed_store_and_refuses_a_missing_one(tmp_path, capsys):
+    import lzma
+
+    db = tmp_path / "c.sqlite"
+    args = ["--rules", "red_face", "--checks", "topology", "--bounds", "4", "6"]
+    assert main([*args, "--scheduler", "serial", "--store", str(db)]) == 0
+    plain = capsys.readouterr().out
+    xz = tmp_path / "c.sqlite.xz"
+    xz.write_bytes(lzma.compress(db.read_bytes()))
+    assert main([*args, "--store", str(xz), "--report-only"]) == 0
+    assert capsys.readouterr().out == plain  # the same rows, the same table
+    for bad in (["--store", str(tmp_path / "none.sqlite"), "--report-only"], ["--store", str(xz)]):
+        with pytest.raises(SystemExit) as info:
+            main([*args, *bad])
+        assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert "no such file" in err and "run on the plain store" in err
