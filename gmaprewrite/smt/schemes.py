@@ -754,7 +754,9 @@ def _set_partitions(items: list[Any]) -> Iterable[list[list[Any]]]:
 PARTITION_CLASSES = 6
 
 
-def _harmful_patterns(scheme: Any, enc: SchemeEncoding) -> tuple[list[z3.BoolRef], list[Violation]]:
+def _harmful_patterns(
+    scheme: Any, enc: SchemeEncoding
+) -> tuple[list[z3.BoolRef], list[Violation]]:
     """The overlap patterns application refuses, listed up front: per embedding with
     at most :data:`PARTITION_CLASSES` orbit classes in L, every partition of the classes
     (which ones a match puts into one orbit of the map) whose Lemma 2 pairs — listed
@@ -774,7 +776,9 @@ def _harmful_patterns(scheme: Any, enc: SchemeEncoding) -> tuple[list[z3.BoolRef
         if not 2 <= len(classes) <= PARTITION_CLASSES:
             continue
         of = {x: i for i, c in enumerate(classes) for x in c}
-        lit = {(a, b): enc.SG[e][a, b] for e, a, b in enc.overlap_pairs() if e == emb.name}
+        lit = {
+            (a, b): enc.SG[e][a, b] for e, a, b in enc.overlap_pairs() if e == emb.name
+        }
         for part in _set_partitions(list(range(len(classes)))):
             if len(part) == len(classes):
                 continue  # no overlap
@@ -794,7 +798,9 @@ def _harmful_patterns(scheme: Any, enc: SchemeEncoding) -> tuple[list[z3.BoolRef
                 x = x if isinstance(x, z3.BoolRef) else z3.BoolVal(bool(x))
                 same.append(x if block[of[a]] == block[of[b]] else z3.Not(x))
             out.append(z3.Not(z3.And(same)))
-            why.append(Violation("Lemma 2 non-overlap", "harmful", pairs[0], clause=emb.name))
+            why.append(
+                Violation("Lemma 2 non-overlap", "harmful", pairs[0], clause=emb.name)
+            )
     return out, why
 
 
