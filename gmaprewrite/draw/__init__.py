@@ -101,7 +101,28 @@ _WHERE = {
 }
 
 
+#: the package's modules: ``draw.display``, ``draw._common`` … are imported on first use too
+_MODULES = frozenset(
+    {
+        "_common",
+        "conflicts",
+        "constructions",
+        "derivation",
+        "display",
+        "geometry",
+        "gmap",
+        "graph",
+        "legible",
+        "maplayout",
+        "quotient",
+        "rule",
+    }
+)
+
+
 def __getattr__(name: str) -> Any:
+    if name in _MODULES:  # importing it binds it here as an attribute
+        return importlib.import_module(f".{name}", __name__)
     module = _WHERE.get(name)
     if module is None:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -238,6 +238,22 @@ def test_draw_both_kinds(tmp_path):
     assert gr.draw.save is not None  # the package stays a package
 
 
+def test_every_draw_module_is_an_attribute_in_a_fresh_interpreter(tmp_path):
+    # the package's names are lazy; its modules must be attributes too, loaded or not
+    # (cli uses draw._common and draw.display: `gmaprewrite draw` failed with exit 3)
+    code = (
+        "import pkgutil, gmaprewrite as gr\n"
+        "from gmaprewrite.cli import main\n"
+        "print(main(['draw', 'example:two_faces', '-o', 'x.svg', '--size', '3']))\n"
+        "for info in pkgutil.iter_modules(gr.draw.__path__):\n"
+        "    assert getattr(gr.draw, info.name).__name__ == 'gmaprewrite.draw.' + info.name"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[-1] == "0", out.stdout + out.stderr
+    assert (tmp_path / "x.svg").read_text().lstrip().startswith("<?xml")
+
+
 def test_read_write_round_trip(tmp_path):
     M = gr.example("two_faces")
     for ext in (".gmap", ".off", ".obj", ".jba"):
