@@ -161,21 +161,23 @@ class _Coordinates:
 
     coords: tuple[Number, ...]
     _kind: ClassVar[str]
+    _what: ClassVar[tuple[str, ...]]  # what _num's messages call each coordinate
+
+    def __init_subclass__(cls, **kw: Any) -> None:
+        super().__init_subclass__(**kw)
+        cls._what = tuple(f"coordinate {k} of a {cls._kind}" for k in range(3))
 
     def __init__(self, *coords: Any) -> None:
         if len(coords) == 1 and isinstance(coords[0], (tuple, list)):
             coords = tuple(coords[0])
-        cls, kind = type(self).__name__, self._kind
         if len(coords) not in (2, 3):
+            cls = type(self).__name__
             raise DataError(
-                f"{cls}{coords!r}: a {kind} has 2 or 3 coordinates, write {cls}(x, y) or "
-                f"{cls}(x, y, z)"
+                f"{cls}{coords!r}: a {self._kind} has 2 or 3 coordinates, write {cls}(x, y) "
+                f"or {cls}(x, y, z)"
             )
-        object.__setattr__(
-            self,
-            "coords",
-            tuple(_num(c, f"coordinate {k} of a {kind}") for k, c in enumerate(coords)),
-        )
+        what = self._what
+        object.__setattr__(self, "coords", tuple(_num(c, what[k]) for k, c in enumerate(coords)))
 
     @property
     def dim(self) -> int:
