@@ -409,6 +409,11 @@ def test_the_batch_paths_are_taken():
     with plan_limit(0):
         orbit_everywhere(ORBIT["insert_vertex"], N)
     assert isomorphic(E, N)
+    # more than plans.MAX_SHAPES shapes: the numpy batch
+    from gmaprewrite.gmap.build import disjoint_union, polygon
+
+    many = disjoint_union(*[polygon(k) for k in range(3, 4 + plans_mod.MAX_SHAPES)])
+    assert orbit_everywhere(ORBIT["triangulate"], many).path == "numpy"
     # a gather: the numpy batch decides
     assert orbit_everywhere(ORBIT["catmull_clark"], G.copy()).path == "numpy"
 

@@ -347,9 +347,11 @@ def apply_planned(C: Any, M: GMap, hs: Mapping[str, int], params: Mapping[str, A
 PER_MATCH = 16
 
 
-#: At most this many hook-orbit shapes in one batch on the engine (each has its plan,
-#: compiled on first use); more go to the numpy path.
-MAX_SHAPES = 16
+#: At most this many hook-orbit shapes in one batch on the engine; more go to the
+#: numpy path.  Each shape's plan is compiled on first use (5–25 ms for a face of 3–12
+#: sides), so this bounds the first call's cost; it does not depend on what is cached
+#: (the path, hence the numbering of created darts, is the same on every call).
+MAX_SHAPES = 4
 
 
 def apply_batch_planned(
