@@ -877,9 +877,16 @@ class _Gen:
         # relinks (preserved darts journalled; created ones are restored with their slots)
         pres = [(i, r, t) for i, r, t in plan.relinks if r < nl]
         if pres:
+            # the old αi(m_r) read by the match walk or a close check (a read in that
+            # direction; none assumes an involution) is m_t: no second read.  (Only
+            # release_slots wrote before, and its own entry restores what it wrote.)
+            known = {(i, s_): f"m{t_}" for s_, i, t_ in [*plan.walk, *plan.closes]}
             E(
                 "E.append(('alpha_many', ("
-                + ", ".join(f"{i}, {self.D(r)}, A{i}[{self.D(r)}]" for i, r, _t in pres)
+                + ", ".join(
+                    f"{i}, {self.D(r)}, {known.get((i, r)) or f'A{i}[{self.D(r)}]'}"
+                    for i, r, _t in pres
+                )
                 + ")))"
             )
         for i, r, t in plan.relinks:
