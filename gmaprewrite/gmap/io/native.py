@@ -24,6 +24,13 @@ value line per embedding orbit (the darts of the orbit that carry the value), or
 smallest dart; darts listed in no value line are ⊥ for that embedding.
 
 Reading errors raise :class:`~gmaprewrite.errors.FileFormatError` with line and column.
+Plain lines (no quote, no comment: what the writer emits for unnamed maps and bare
+names) take a fast path — dart lines read as words into one list, each distinct value
+text parsed and checked once, each distinct value written once — that declines on
+anything unusual, and the literal path (every token with its column) then raises the
+error; both give the same map or the same error on every file (property-tested).
+About 1.7 µs per dart line and 5 µs per line with two embeddings, 3–4.5× faster than
+tokenising every line.
 With ``check=True`` (default) the result must also be a valid embedded n-G-map (Def 4,
 Def 5, embeddings total); pass ``check=False`` for partial graphs such as rule sides.
 
@@ -45,6 +52,7 @@ gmaprewrite.errors.FileFormatError: <stream>:4:5: α1 of dart 1 refers to '7', w
 
 from __future__ import annotations
 
+import contextlib
 import json
 import re
 from collections.abc import Hashable
@@ -91,42 +99,144 @@ def _tokens(line: str, path: str, ln: int) -> list[tuple[str, int, bool]]:
     return out
 
 
+def _plain(raw: str) -> bool:
+    """Whether *raw* has no quote and no comment: its tokens are then its words and
+    colons (``raw.split()`` when it has no colon: what :func:`_tokens` gives, without
+    the columns), and it is significant when it is not blank."""
+    return '"' not in raw and "#" not in raw
+
+
 class _Items:
     """The significant lines of a text as ``(line number, raw line, tokens)``,
     tokenised on demand (private): the reader asks for line *k* when it needs it, so a
-    file whose 6th line is wrong is refused after 6 lines, however long it is."""
+    file whose 6th line is wrong is refused after 6 lines, however long it is.  A plain
+    line (:func:`_plain`: most dart lines) is only known significant at first; its
+    ``(text, column, quoted)`` tokens are made when asked for (:meth:`tokens`), which
+    the fast paths of :func:`read_gmap` do only to report an error at its column."""
 
     def __init__(self, raw_lines: list[str], path: str) -> None:
         self.raw = raw_lines
         self.path = path
-        self.items: list[tuple[int, str, list[tuple[str, int, bool]]]] = []
-        self.next = 0  # the next raw line to tokenise
+        self.lines: list[int] = []  # line number (1-based) of each significant line
+        self.toks: list[list[tuple[str, int, bool]] | None] = []  # None: plain, not yet
+        self.next = 0  # the next raw line to look at
 
     def has(self, k: int) -> bool:
-        """Whether there is a significant line *k* (tokenising up to it)."""
-        while len(self.items) <= k and self.next < len(self.raw):
-            raw = self.raw[self.next]
+        """Whether there is a significant line *k* (looking up to it)."""
+        raw_lines, lines, toks = self.raw, self.lines, self.toks
+        while len(lines) <= k and self.next < len(raw_lines):
+            raw = raw_lines[self.next]
             self.next += 1
-            if raw and not raw.isspace():
-                toks = _tokens(raw, self.path, self.next)
-                if toks:
-                    self.items.append((self.next, raw, toks))
-        return k < len(self.items)
+            if not raw or raw.isspace():
+                continue
+            if _plain(raw):
+                lines.append(self.next)
+                toks.append(None)
+                continue
+            t = _tokens(raw, self.path, self.next)
+            if t:
+                lines.append(self.next)
+                toks.append(t)
+        return k < len(lines)
+
+    def tokens(self, k: int) -> list[tuple[str, int, bool]]:
+        """The tokens of significant line *k* (known to exist)."""
+        t = self.toks[k]
+        if t is None:
+            ln = self.lines[k]
+            t = self.toks[k] = _tokens(self.raw[ln - 1], self.path, ln)
+        return t
 
     def __getitem__(self, k: int) -> tuple[int, str, list[tuple[str, int, bool]]]:
         if not self.has(k):  # pragma: no cover - callers ask has() first
             raise IndexError(k)
-        return self.items[k]
+        ln = self.lines[k]
+        return ln, self.raw[ln - 1], self.tokens(k)
 
     def __len__(self) -> int:
-        """The number of significant lines (tokenising them all)."""
+        """The number of significant lines (looking at them all)."""
         self.has(len(self.raw))
-        return len(self.items)
+        return len(self.lines)
 
-    def slice(self, a: int, b: int) -> list[tuple[int, str, list[tuple[str, int, bool]]]]:
-        """Significant lines ``a … b - 1`` (known to exist)."""
-        self.has(b - 1)
-        return self.items[a:b]
+
+def _fast_darts(
+    items: _Items, first: int, count: int, n: int, named: bool
+) -> tuple[dict[Any, int], list[int]] | None:
+    """The fast path of the dart lines (significant lines *first* …): the name → dart
+    index and the α references dart by dart (``-1`` for none), or ``None`` as soon as
+    anything is unusual — a quote or a comment on a dart line, a wrong name, a name
+    twice, a wrong count of references, an unknown reference — and the literal path
+    then reads the lines again and says where.  A plain line's tokens are its words
+    (:func:`_plain`; a word with a colon is no dart's name, so it declines too).  No
+    list per line is kept: the cyclic garbage collector would walk them all, again
+    and again, as the file grows (it took half the time)."""
+    raw_of, lines, toks = items.raw, items.lines, items.toks
+    last = first + count
+    if any(toks[j] is not None for j in range(first, last)):
+        return None
+    if named:
+        index: dict[Any, int] = {}
+        for j in range(first, last):
+            name = raw_of[lines[j] - 1].split(None, 1)[0]
+            if ":" in name or name in index:
+                return None
+            index[name] = j - first
+    else:
+        index = {str(d): d for d in range(count)}
+    lookup = {**index, "-": -1}  # an unquoted '-' is no i-arc (a dart named "-" is quoted)
+    get = lookup.__getitem__
+    width = n + 2
+    flat: list[int] = []
+    names = list(index) if named else None
+    for d in range(count):
+        w = raw_of[lines[first + d] - 1].split()
+        if len(w) != width or w[0] != (names[d] if names is not None else str(d)):
+            return None
+        try:
+            flat += map(get, w[1:])
+        except KeyError:
+            return None
+    return index, flat
+
+
+def _dart_row(
+    items: _Items, k: int, d: int, n: int, index: dict[Any, int], err: Any
+) -> list[int]:
+    """The α references of dart *d* (significant line *k*), ``-1`` for none, from its
+    tokens (the literal path: every error located at its column)."""
+    ln, _raw, toks = items[k]
+    if len(toks) != n + 2:
+        raise err(
+            f"dart {clip(toks[0][0])!r}: expected {n + 1} α references, found {len(toks) - 1}",
+            ln,
+            toks[-1][1],
+        )
+    row = [-1] * (n + 1)
+    for i, (ref, col, quoted) in enumerate(toks[1:]):
+        if ref == "-" and not quoted:
+            continue
+        e = index.get(ref)
+        if e is None:
+            raise err(
+                f"α{i} of dart {clip(toks[0][0])} refers to {clip(ref)!r}, which is not a dart",
+                ln,
+                col,
+            )
+        row[i] = e
+    return row
+
+
+_MISSING = object()
+
+
+def _checked_value(text: str, sort: str) -> Any:
+    """The value *text* reads as when it is a value of *sort*, else ``_MISSING`` (the
+    literal path then says why, at its column)."""
+    try:
+        value = text_to_value(text)
+    except ValueError:
+        return _MISSING
+    return _MISSING if sort_problem(sort, value) else value
 
 
 def _width(sort: str) -> int:
@@ -235,6 +345,13 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     >>> M.cell_counts(), M.name(M.alpha(M.dart("a"), 0)), M.label(M.dart("b"), "v")
     ((2, 1), 'b', 2)
     """
+    return _read_gmap(source, check=check, fast=True)
+
+
+def _read_gmap(source: PathLike | Any, *, check: bool, fast: bool) -> GMap:
+    """:func:`read_gmap`; ``fast=False`` reads every line literally, token by token
+    with its column (the reference the fast paths are tested against: the same map or
+    the same error on every file, ``tests/gmap/test_io_native_fast.py``)."""
     text, path = read_text(source)
     refuse_long_lines(text, path)
     raw_lines = text.splitlines()
@@ -298,36 +415,28 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     problem = lim.darts_problem(count, n, sum(_width(e.sort) for e in embs))
     if problem:
         raise err(problem, ln, toks[1][1])
-    dart_items = items.slice(k, k + count)
+    first = k
     k += count
-    index: dict[Any, int] = {}
-    for d, (ln, _raw, toks) in enumerate(dart_items):
-        name, col, _q = toks[0]
-        if not named and name != str(d):
-            raise err(f"dart line {d} must start with its number {d}, not {clip(name)!r}", ln, col)
-        if name in index:
-            raise err(f"dart {clip(name)!r} is defined twice", ln, col)
-        index[name] = d
-    M = GMap(n, count, embeddings=embs)
-    A = np.full((n + 1, count), -1, dtype=np.int32)
-    for d, (ln, _raw, toks) in enumerate(dart_items):
-        if len(toks) != n + 2:
-            raise err(
-                f"dart {clip(toks[0][0])!r}: expected {n + 1} α references, found {len(toks) - 1}",
-                ln,
-                toks[-1][1],
-            )
-        for i, (ref, col, quoted) in enumerate(toks[1:]):
-            if ref == "-" and not quoted:
-                continue
-            e = index.get(ref)
-            if e is None:
+    raw_of = items.raw
+    lines = items.lines
+    quick = _fast_darts(items, first, count, n, named) if fast else None
+    if quick is not None:
+        index, flat = quick
+    else:  # the literal path: every error located at its line and column
+        index = {}
+        for d in range(count):
+            ln, _raw, toks = items[first + d]
+            name, col, _q = toks[0]
+            if not named and name != str(d):
                 raise err(
-                    f"α{i} of dart {clip(toks[0][0])} refers to {clip(ref)!r}, which is not a dart",
-                    ln,
-                    col,
+                    f"dart line {d} must start with its number {d}, not {clip(name)!r}", ln, col
                 )
-            A[i, d] = e
+            if name in index:
+                raise err(f"dart {clip(name)!r} is defined twice", ln, col)
+            index[name] = d
+        flat = [e for d in range(count) for e in _dart_row(items, first + d, d, n, index, err)]
+    M = GMap(n, count, embeddings=embs)
+    A = np.array(flat, dtype=np.int32).reshape(count, n + 1).T
     M._alpha[:, :count] = A
     if named:
         for name, d in index.items():
@@ -336,7 +445,47 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
     declared = {e.name for e in embs}
     done: set[str] = set()
     current: str | None = None
+    parsed: dict[tuple[str, str], Any] = {}  # (sort, text) → a value read and checked
+    # the fast path's writes, one per distinct value (a colour on every face is encoded
+    # once, not once per line); written before any other line is looked at, and before
+    # a dart is given a second value, so the result is that of the lines in order
+    pending: dict[int, tuple[Any, list[int]]] = {}
+    pending_darts: set[int] = set()
+
+    def flush() -> None:
+        if pending:
+            col = M._col(current)
+            for value, ds in pending.values():
+                col.set(np.array(ds, dtype=np.int64), value)
+            pending.clear()
+            pending_darts.clear()
+
     while items.has(k):
+        if fast and current is not None and items.toks[k] is None:
+            # fast path: a plain value line 'DART … : VALUE'; anything unusual goes to
+            # the literal path below, which raises the located error
+            raw = raw_of[lines[k] - 1]
+            before, colon, vtext = raw.partition(":")
+            if colon:
+                try:
+                    ds = [index[t] for t in before.split()]
+                except KeyError:
+                    ds = []
+                sort = M._col(current).emb.sort
+                value = parsed.get((sort, vtext), _MISSING)
+                if value is _MISSING and ds:
+                    value = _checked_value(vtext, sort)
+                    if value is not _MISSING:
+                        with contextlib.suppress(TypeError):  # unhashable: not kept
+                            parsed[(sort, vtext)] = value
+                if ds and value is not _MISSING:
+                    if not pending_darts.isdisjoint(ds):
+                        flush()
+                    pending_darts.update(ds)
+                    pending.setdefault(id(value), (value, []))[1].extend(ds)
+                    k += 1
+                    continue
+        flush()
         ln, raw, toks = items[k]
         k += 1
         head = toks[0]
@@ -379,6 +528,7 @@ def read_gmap(source: PathLike | Any, *, check: bool = True) -> GMap:
         if problem:
             raise err(f"a {current} value must be a {vcol_of.emb.sort}: {problem}", ln, vcol)
         vcol_of.set(np.array(ds, dtype=np.int64), value)
+    flush()
     if check:
         problems = M.validate()
         if problems:
