@@ -82,6 +82,7 @@ from ..gmap.orbit_type import Embedding, OrbitType
 from ..gmap.topological import orbit_representatives
 from ..schemes.scheme import RuleScheme, complete_scheme
 from ..schemes.terms import Collect, LabelOf, Neighbour, NodeVar
+from ._cache import cached, scheme_key
 from ._common import as_embedding, fmt, value_of
 from .embedding import embedding_condition_violations
 
@@ -213,9 +214,20 @@ def completed_scheme(
     if embeddings is None:
         return scheme, declared, []
     embs = [as_embedding(e) for e in embeddings]
+    # cached: the overlap decisions ask it once per pattern (smt: every partition of L)
+    full, checked, fails = cached(
+        ("completed-scheme", scheme_key(scheme), tuple(embs)),
+        lambda: _completed_scheme(scheme, declared, embs),
+    )
+    return full, checked, list(fails)
+
+
+def _completed_scheme(
+    scheme: RuleScheme, declared: tuple[Embedding, ...], embs: list[Embedding]
+) -> tuple[RuleScheme, tuple[Embedding, ...], tuple[Violation, ...]]:
     try:
         full = complete_scheme(scheme, embs)
-        return full, tuple(full.embeddings), []
+        return full, tuple(full.embeddings), ()
     except RuleError:
         pass
     known = {e.name for e in declared}
@@ -247,7 +259,7 @@ def completed_scheme(
     except RuleError as exc:  # pragma: no cover - the declared embeddings cannot complete
         fails += list(exc.violations)
         full = scheme
-    return full, tuple(full.embeddings), fails
+    return full, tuple(full.embeddings), tuple(fails)
 
 
 def labelled_embeddings(scheme: RuleScheme) -> tuple[Embedding, ...]:

@@ -748,6 +748,10 @@ def _set_partitions(items: list[Any]) -> Iterable[list[list[Any]]]:
             yield [*part[:i], [first, *part[i]], *part[i + 1 :]]
 
 
+def _pairs_of(block: list[int]) -> Iterable[tuple[int, int]]:
+    return ((block[i], block[j]) for i in range(len(block)) for j in range(i + 1, len(block)))
+
+
 #: Up to this many L-orbit classes per embedding the harmful overlap patterns are
 #: listed before the search (Bell(6) = 203 partitions); beyond, they are excluded as
 #: the search finds them.
@@ -779,9 +783,14 @@ def _harmful_patterns(
         lit = {
             (a, b): enc.SG[e][a, b] for e, a, b in enc.overlap_pairs() if e == emb.name
         }
+        never = {  # classes the encoding knows are never one orbit of G
+            frozenset((of[a], of[b])) for (a, b), x in lit.items() if x is False
+        }
         for part in _set_partitions(list(range(len(classes)))):
             if len(part) == len(classes):
                 continue  # no overlap
+            if any(frozenset(p) in never for bl in part for p in _pairs_of(bl)):
+                continue  # no map has this pattern
             block = {i: k for k, bl in enumerate(part) for i in bl}
             seen: dict[int, Any] = {}
             pairs = []
