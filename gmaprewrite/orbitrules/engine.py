@@ -1,11 +1,17 @@
-"""Direct application of orbit rules on the fast store, without unfolding (SPEC §11).
+"""Orbit rules on the fast store: the plan compilers of the one executor (SPEC §11).
 
-The engine works on the arrays of :class:`~gmaprewrite.gmap.store.GMap` with the
-unfolding's index arithmetic but never builds graphs: the hook orbit is an array X of
-darts with one step array per orbit position; every rule node is an array of darts
-aligned with X; a letter is one vectorised ``link_many``, an explicit arc another.
-The same pipeline applied to the disjoint union of several hook orbits is the numpy
-**batch** path (:func:`apply_batch`, :func:`apply_everywhere`).  Small orbits run on the
+Every orbit-rule application is written by the engine.  This module matches and
+evaluates on the arrays of :class:`~gmaprewrite.gmap.store.GMap` with the unfolding's
+index arithmetic, without building graphs — the hook orbit is an array X of darts with
+one step array per orbit position; every rule node is an array of darts aligned with X;
+the embedding classes of the unfolded R are labelled per embedding and valued before any
+change — and compiles the result into a vectorised write plan
+(:class:`gmaprewrite.engine.arrays.ArrayPlan`: a letter is one ``link_many``, an explicit
+arc another) that the engine's numpy executor (:func:`gmaprewrite.engine.arrays.execute`)
+writes in one transaction.  The same pipeline on the disjoint union of several hook
+orbits is the numpy **batch** path (:func:`apply_batch`, :func:`apply_everywhere`).
+Small orbits are compiled by unfolding instead (:mod:`.plans`: the unfolding of the
+hook-orbit shape compiled once into an engine plan) and run on the
 engine of rule schemes instead (:mod:`.plans`: the unfolding of the hook-orbit shape
 compiled once into an engine plan): a single application (:func:`apply`) by
 :class:`gmaprewrite.engine.Engine`, a batch or a whole-map application by
@@ -46,7 +52,6 @@ Examples
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -55,6 +60,7 @@ from typing import Any
 import numpy as np
 
 from ..data.terms import App, Term
+from ..engine.arrays import ArrayEmbedding, ArrayPlan, execute, first_occurrences
 from ..errors import (
     EmbeddingError,
     EvaluationError,
@@ -68,7 +74,7 @@ from ..gmap import _store_kernels as K
 from ..gmap.codecs import sort_problem
 from ..gmap.orbit_type import Embedding
 from ..gmap.store import GMap
-from ..gmap.transaction import LAYOUT, Journal
+from ..gmap.transaction import LAYOUT
 from ..limits import current as current_limits
 from ..schemes.terms import Collect, Param
 from .algebra import uses_stock
@@ -294,17 +300,6 @@ def _whole(
     return X, steps, {rule.hooks[0]: X}, sizes
 
 
-def _first_occurrences(a: np.ndarray, scratch: np.ndarray) -> np.ndarray:
-    """Indices of the first occurrence of each value of *a* (values index *scratch*),
-    in order, without sorting (O(len(a)))."""
-    n = len(a)
-    if n == 0:
-        return np.zeros(0, dtype=np.int64)
-    idx = np.arange(n, dtype=np.int64)
-    scratch[a[::-1]] = idx[::-1]
-    return idx[scratch[a] == idx]
-
-
 def _aligned(
     C: Compiled, M: GMap, sets: Mapping[str, np.ndarray]
 ) -> tuple[np.ndarray, list[np.ndarray], dict[str, np.ndarray], list[int]]:
@@ -326,7 +321,7 @@ def _aligned(
     reps = sets[first]
     owner = np.full(M.high_water, -1, dtype=np.int64)
     scratch = np.zeros(M.high_water, dtype=np.int64)
-    if len(_first_occurrences(reps, scratch)) != n:
+    if len(first_occurrences(reps, scratch)) != n:
         raise MatchError(f"{rule.name!r}: two instances share their first hook")
     owner[reps] = np.arange(n)
     xs = [reps]
@@ -349,7 +344,7 @@ def _aligned(
             if not fresh.any():
                 continue
             cand = nb[fresh]
-            at = _first_occurrences(cand, scratch)
+            at = first_occurrences(cand, scratch)
             uniq = cand[at]
             src = np.flatnonzero(fresh)[at]
             owner[uniq] = f_inst[src]
@@ -367,7 +362,7 @@ def _aligned(
         front = np.concatenate(new_x)
         f_inst = np.concatenate(new_i)
         # a dart found twice in one round (from two positions) keeps its first finder
-        at = _first_occurrences(front, scratch)
+        at = first_occurrences(front, scratch)
         front = front[at]
         f_inst = f_inst[at]
         xs.append(front)
@@ -493,11 +488,6 @@ def _classes(C: Compiled, N: int, steps: list[np.ndarray], e: frozenset[int]) ->
             row[rb * N : (rb + 1) * N] = np.arange(ra * N, (ra + 1) * N)
             rows.append(row)
     return K.label_orbits(rows, S, involutive=True)
-
-
-def _remember(M: GMap, E: list, name: str, ds: np.ndarray | Iterable[int]) -> None:
-    """Journal the column *name* at *ds* (before a raw write) in the open transaction."""
-    E.append(Journal.cells_entry(M, name, ds if isinstance(ds, np.ndarray) else list(ds)))
 
 
 def _first_slots(
@@ -804,276 +794,35 @@ def _core(
             f"rule {rule.name!r} needs the parameter(s) {', '.join('$' + p for p in missing_params)}"
         )
     vals = _evaluate(C, M, D, N, steps, embs, dict(params or {}), verify, vectorise)
-    kept = [a for a in rule.left if a in rule.right]
-    V = M.lowlevel()
-    # every write inside one store transaction: any exception (BaseException included)
-    # restores the map bit-identically and is re-raised
-    with M.transaction(rule.name) as tx:
-        E = tx.entries
-        DR: dict[str, np.ndarray] = {a: D[a] for a in kept}
-        new_nodes = [a for a in rule.right if a not in DR]
-        added = (
-            M.add_darts(N * len(new_nodes)).astype(np.int64) if new_nodes else np.zeros(0, np.int64)
-        )
-        for j, a in enumerate(new_nodes):
-            DR[a] = added[j * N : (j + 1) * N]
-        deleted = (
-            np.concatenate([D[a] for a in rule.deleted]) if rule.deleted else np.zeros(0, np.int64)
-        )
-        if len(deleted):
-            # isolated until they are deleted at the end
-            A = V.alpha
-            for i in range(M.n + 1):
-                E.append(("alphas", i, deleted, A[i, deleted].copy()))
-                A[i, deleted] = deleted.astype(np.int32)
-        for a, p, x in C.R_letters:
-            M.link_many(x, DR[a], DR[a][steps[p]])
-        for a, b, i in C.R_arcs:
-            M.link_many(i, DR[a], DR[b])
-        touched = 0
-        nodes = C.R_nodes
-        all_slots = np.concatenate([DR[a] for a in nodes]) if nodes else np.zeros(0, np.int64)
-        for emb in embs:
-            cls, roots, values = vals[emb.name]
-            _remember(M, E, emb.name, all_slots)
-            k_of = np.searchsorted(roots, cls)
-            _assign(M, emb.name, all_slots, k_of, values)
-            # only orbits given a new value are spread: an orbit keeping its old value
-            # (no expression, no merge: E4) already holds it outside the rule
-            expressed = np.zeros(len(roots), dtype=bool)
-            for r, a in enumerate(nodes):
-                if rule.expression(a, emb.name) is not None:
-                    expressed[k_of[r * N : (r + 1) * N]] = True
-            if expressed.any():
-                touched += _propagate(C, M, emb, DR, N, cls, roots, values, E, expressed)
-        if len(deleted):
-            M.delete_darts(deleted)
-        V.touch()
-    return OrbitApplication(rule, DR, added, deleted, n_inst, touched)
-
-
-def _assign(M: GMap, name: str, darts: np.ndarray, k_of: np.ndarray, values: Any) -> None:
-    col = M.lowlevel().column(name)
-    if isinstance(values, np.ndarray):
-        col.data[:, darts] = values[k_of].T
-        col.mask[darts] = True
-        return
-    if col.codec is not None:
-        enc = [col.codec.try_encode(v) if v is not None else None for v in values]
-        if all(r is not None for r in enc):
-            arr = np.asarray(enc, dtype=np.float64).reshape(len(values), col.codec.width)
-            col.data[:, darts] = arr[k_of].T
-            col.mask[darts] = True
-            return
-    # generic path: group by class
-    order = np.argsort(k_of, kind="stable")
-    ks = k_of[order]
-    cut = np.flatnonzero(ks[1:] != ks[:-1]) + 1
-    starts = np.concatenate(([0], cut, [len(ks)]))
-    for s, e in itertools.pairwise(starts):
-        ds = darts[order[s:e]]
-        col.set(ds, values[int(ks[s])])
-
-
-def _propagate_all(
-    C: Compiled,
-    M: GMap,
-    emb: Embedding,
-    DR: Mapping[str, np.ndarray],
-    N: int,
-    cls: np.ndarray,
-    roots: np.ndarray,
-    values: Any,
-    E: list,
-    open_nodes: Sequence[str],
-    expressed: np.ndarray | None = None,
-) -> int:
-    """:func:`_propagate` for many open orbits at once: a vectorised breadth-first
-    search of the result along the embedding's dimensions from every open class,
-    carrying the class; a dart reached by two classes with different values is the
-    clash of Lemma 2; the darts outside the rule get their class's value."""
-    rule = C.rule
+    # the writes: a vectorised plan for the engine's numpy executor (engine.arrays)
     nodes = C.R_nodes
-    idx = {a: r for r, a in enumerate(nodes)}
-    raw = isinstance(values, np.ndarray)
-    A = M.lowlevel().alpha
-    dims = sorted(emb.orbit.dims)
-    owner = np.full(M.high_water, -1, dtype=np.int64)
-    for a in nodes:
-        r = idx[a]
-        owner[DR[a]] = np.searchsorted(roots, cls[r * N : (r + 1) * N])
-    is_rule = owner >= 0
-    scratch = np.zeros(M.high_water, dtype=np.int64)
-    front = np.concatenate([DR[a] for a in open_nodes])
-    if expressed is not None:
-        front = front[expressed[owner[front]]]
-
-    def differ(k1: np.ndarray, k2: np.ndarray) -> bool:
-        if raw:
-            return bool(np.any(values[k1] != values[k2]))
-        return any(values[int(x)] != values[int(y)] for x, y in zip(k1.tolist(), k2.tolist()))
-
-    while len(front):
-        nxt = []
-        kf = owner[front]
-        for i in dims:
-            nb = A[i, front].astype(np.int64)
-            ko = owner[nb]
-            seen = ko >= 0
-            other = seen & (ko != kf)
-            if other.any() and differ(kf[other], ko[other]):
-                raise EmbeddingError(
-                    f"{rule.name!r}: after the rewrite one {emb.name}-orbit holds two values — "
-                    "two parts of the rule meet outside it (the overlap of Lemma 2) or the "
-                    "rule merges orbits without an expression",
-                    [
-                        Violation(
-                            "Lemma 2 non-overlap", "clash outside the rule", (), clause=emb.name
-                        )
-                    ],
-                )
-            fresh = ~seen
-            if fresh.any():
-                cand = nb[fresh]
-                kc = kf[fresh]
-                owner[cand] = kc
-                # two classes reaching one dart in the same step
-                if differ(owner[cand], kc):
-                    raise EmbeddingError(
-                        f"{rule.name!r}: after the rewrite one {emb.name}-orbit holds two values "
-                        "(overlap, Lemma 2)",
-                        [
-                            Violation(
-                                "Lemma 2 non-overlap", "clash outside the rule", (), clause=emb.name
-                            )
-                        ],
-                    )
-                nxt.append(cand)
-        if nxt:
-            front = np.concatenate(nxt)
-            front = front[_first_occurrences(front, scratch)]
-        else:
-            front = np.zeros(0, np.int64)
-    outside = np.flatnonzero((owner >= 0) & ~is_rule)
-    if not len(outside):
-        return 0
-    _remember(M, E, emb.name, outside)
-    kk = owner[outside]
-    col = M.lowlevel().column(emb.name)
-    if raw:
-        col.data[:, outside] = values[kk].T
-        col.mask[outside] = True
-    else:
-        _assign(M, emb.name, outside, kk, values)
-    return len(outside)
-
-
-def _propagate(
-    C: Compiled,
-    M: GMap,
-    emb: Embedding,
-    DR: Mapping[str, np.ndarray],
-    N: int,
-    cls: np.ndarray,
-    roots: np.ndarray,
-    values: list[Any],
-    E: list,
-    expressed: np.ndarray | None = None,
-) -> int:
-    """Spread the values of orbits that leave the rule to the whole orbit of the result
-    (only those of the *expressed* classes, when given)."""
-    rule = C.rule
-    e = frozenset(emb.orbit.dims)
-    open_nodes = [a for a in C.R_nodes if a in rule.left and rule.open_dims(a) & e]
-    if not open_nodes:
-        return 0
-    nodes = C.R_nodes
-    n_open = sum(len(DR[a]) for a in open_nodes)
-    if n_open > 32:
-        return _propagate_all(C, M, emb, DR, N, cls, roots, values, E, open_nodes, expressed)
-    raw = isinstance(values, np.ndarray)
-    keyed = [tuple(r) for r in values.tolist()] if raw else values
-
-    def same(a: int, b: int) -> bool:
-        return a == b or keyed[a] == keyed[b]
-
-    def show(k: int) -> Any:
-        if raw:
-            codec = M.lowlevel().column(emb.name).codec
-            assert codec is not None
-            return codec.decode(values[k].tolist())
-        return values[k]
-
-    idx = {a: r for r, a in enumerate(nodes)}
-    rule_value: dict[int, Any] = {}
-    for a in nodes:
-        r = idx[a]
-        ks = np.searchsorted(roots, cls[r * N : (r + 1) * N])
-        for d, k in zip(DR[a].tolist(), ks.tolist()):
-            rule_value[d] = k
-    col = M.lowlevel().column(emb.name)
-    rows = M.lowlevel().rows
-    dims = sorted(e)
-    assigned: dict[int, int] = {}
-    touched = 0
-    for a in open_nodes:
-        r = idx[a]
-        ks = np.searchsorted(roots, cls[r * N : (r + 1) * N]).tolist()
-        for d0, k in zip(DR[a].tolist(), ks):
-            if d0 in assigned or (expressed is not None and not expressed[k]):
-                continue
-            stack = [d0]
-            assigned[d0] = k
-            outside = []
-            while stack:
-                x = stack.pop()
-                for i in dims:
-                    y = rows[i][x]
-                    if y in assigned:
-                        if not same(assigned[y], k):
-                            raise EmbeddingError(
-                                f"{rule.name!r}: after the rewrite one {emb.name}-orbit holds "
-                                f"{show(assigned[y])!r} and {show(k)!r} — two parts of the rule "
-                                "meet outside it (the overlap of Lemma 2) or the rule merges "
-                                "orbits without an expression",
-                                [
-                                    Violation(
-                                        "Lemma 2 non-overlap",
-                                        "clash outside the rule",
-                                        (int(x), int(y)),
-                                        clause=emb.name,
-                                    )
-                                ],
-                            )
-                        continue
-                    ky = rule_value.get(y)
-                    if ky is not None and not same(ky, k):
-                        raise EmbeddingError(
-                            f"{rule.name!r}: after the rewrite one {emb.name}-orbit holds "
-                            f"{show(ky)!r} and {show(k)!r} (overlap, Lemma 2)",
-                            [
-                                Violation(
-                                    "Lemma 2 non-overlap",
-                                    "clash outside the rule",
-                                    (int(x), int(y)),
-                                    clause=emb.name,
-                                )
-                            ],
-                        )
-                    assigned[y] = k if ky is None else ky
-                    if ky is None:
-                        outside.append(y)
-                    stack.append(y)
-            if outside:
-                ods = np.asarray(outside, dtype=np.int64)
-                _remember(M, E, emb.name, ods)
-                if raw:
-                    col.data[:, ods] = values[k][:, None]
-                    col.mask[ods] = True
-                else:
-                    col.set(ods, values[k])
-                touched += len(outside)
-    return touched
+    layers = []
+    for emb in embs:
+        cls, roots, values = vals[emb.name]
+        k_of = np.searchsorted(roots, cls)
+        # only orbits given a new value are spread: an orbit keeping its old value
+        # (no expression, no merge: E4) already holds it outside the rule
+        expressed = np.zeros(len(roots), dtype=bool)
+        for r, a in enumerate(nodes):
+            if rule.expression(a, emb.name) is not None:
+                expressed[k_of[r * N : (r + 1) * N]] = True
+        e = frozenset(emb.orbit.dims)
+        open_nodes = tuple(a for a in nodes if a in rule.left and rule.open_dims(a) & e)
+        layers.append(ArrayEmbedding(emb, cls, roots, values, expressed, open_nodes))
+    plan = ArrayPlan(
+        rule.name,
+        N,
+        tuple(nodes),
+        D,
+        tuple(a for a in rule.left if a in rule.right),
+        tuple(a for a in rule.right if a not in rule.left),
+        tuple(rule.deleted),
+        tuple((a, x, steps[p]) for a, p, x in C.R_letters),
+        tuple(C.R_arcs),
+        tuple(layers),
+    )
+    done = execute(M, plan)
+    return OrbitApplication(rule, done.darts, done.added, done.deleted, n_inst, done.touched)
 
 
 # -- public API ---------------------------------------------------------------------------------

@@ -19,8 +19,9 @@ store transaction.
 :func:`.engine.apply_everywhere` when every match has one shape (the shape plan run by
 :func:`gmaprewrite.engine.apply_batch`, ``simultaneous``).  Both return
 ``None`` — nothing written — whenever the plan does not decide, and the numpy path of
-:mod:`.engine` (the orbit rule's own vectorised executor, for large orbits) then
-applies the rule or raises its precise error:
+:mod:`.engine` (matching and evaluation with numpy, compiled into a write plan of the
+engine's numpy executor :mod:`gmaprewrite.engine.arrays`) then applies the rule or
+raises its precise error:
 
 - the rule breaks the orbit-variable conditions or embedding consistency (``unsafe``
   applications), or the unfolding is not a rule scheme Theorem 1 accepts;
@@ -394,8 +395,13 @@ def apply_batch_planned(
         return None
     rule = P.rule
     orbit = tuple(rule.orbit)
+    cap = LIMIT // P.width
     if sets is None:
-        rows = M.representatives(orbit).astype(np.int64)[:, None]
+        lab = M.orbit_ids(orbit)
+        live = M.darts()
+        if not len(live) or np.bincount(lab[live]).max() > cap:
+            return None  # an orbit too large for a plan: the numpy batch takes them all
+        rows = live[lab[live] == live].astype(np.int64)[:, None]
     else:
         rows = np.stack([np.asarray(sets[h], dtype=np.int64) for h in rule.hooks], axis=1)
     n = len(rows)
@@ -404,7 +410,6 @@ def apply_batch_planned(
     d0 = int(rows[0, 0])
     if not M.is_dart(d0):
         return None
-    cap = LIMIT // P.width
     steps = _shape(M, d0, orbit, cap) if cap > 0 else None
     sp = P.plan(steps) if steps is not None else None
     if sp is None:
