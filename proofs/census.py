@@ -826,7 +826,8 @@ def page(
     parts = ["", *STORE_PARTS.get(dim, ())]
     for fams, st in zip(parts, plain):
         only = f" --families '{fams}'" if fams else ""
-        run.append(f"    python -m proofs.census{extra} --workers 2{only} --store {st}")
+        note = "" if len(stores) == 1 else ("" if fams else "   # stopped; the rest: next line")
+        run.append(f"    python -m proofs.census{extra} --workers 2{only} --store {st}{note}")
     more = "".join(f" --extra-store {st}" for st in plain[1:])
     run += [
         f"    python -m proofs.census{extra} --store {plain[0]}{more} --report-only \\",
@@ -865,8 +866,7 @@ def page(
     )
     if partial:
         lines.append(
-            "**Not finished** (the run on two shared cores stopped before; the store resumes "
-            "them): "
+            "**Not finished** (the run stopped before; the store resumes them): "
             + ", ".join(
                 f"{f} {per_family.get(f, {'jobs': 0})['jobs']}/{expected_jobs[f]} jobs"
                 for f in partial
