@@ -1896,11 +1896,9 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
             "gmaprewrite.checks.critical_pairs.conflict_matrix or critical_pairs"
         )
     names = [pick_rule(rules, n, where).name for n in args.names] if args.names else list(rules)
-    if args.max_darts is not None:  # refused before any work (it used to run forever)
-        a, b = min(
-            ((a, b) for i, a in enumerate(names) for b in names[i:]),
-            key=lambda ab: max_darts_limit(rules[ab[0]], rules[ab[1]]),
-        )
+    pairs = [(a, b) for i, a in enumerate(names) for b in names[i:]]
+    if args.max_darts is not None and pairs:  # refused before any work (it ran forever)
+        a, b = min(pairs, key=lambda ab: max_darts_limit(rules[ab[0]], rules[ab[1]]))
         limit = max_darts_limit(rules[a], rules[b])
         if args.max_darts > limit:
             raise CommandError(

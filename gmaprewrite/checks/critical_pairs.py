@@ -67,6 +67,7 @@ import json
 from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
+from numbers import Integral
 from typing import Any
 
 from ..category.graph import Graph
@@ -148,7 +149,7 @@ def check_max_darts(
     """
     if max_darts is None:
         return
-    if isinstance(max_darts, bool) or not isinstance(max_darts, int) or max_darts < 1:
+    if isinstance(max_darts, bool) or not isinstance(max_darts, Integral) or max_darts < 1:
         raise LimitError(
             f"max_darts {max_darts!r}: the bound on the witness maps must be a positive "
             "integer, e.g. 4"

@@ -262,7 +262,7 @@ def test_absurd_bounds_are_refused_before_any_work(no_enumeration):
         critical_pairs(fe, tv, 11)
     with pytest.raises(LimitError, match=r"margin 100000 is above the limit"):
         critical_pairs(tv, fe, margin=100000)
-    for bad in (0, -3, 2.5, True):
+    for bad in (0, -3, 2.5, True, "3"):
         with pytest.raises(LimitError, match="must be a positive integer"):
             critical_pairs(tv, tv, bad)
     # the matrix checks every pair before the first enumeration
@@ -282,7 +282,10 @@ def test_max_extra_raises_the_limit(monkeypatch):
     calls = []
     monkeypatch.setattr(cp, "completions", lambda L, n, N: calls.append(N) or iter(()))
     assert critical_pairs(lib["red_face"], lib["red_face"], 20, max_extra=19) == []
-    assert calls == [20]
+    import numpy as np
+
+    assert critical_pairs(lib["red_face"], lib["red_face"], np.int64(9)) == []  # any integer
+    assert calls == [20, 9]
 
 
 def test_conflict_matrix_progress_counts_pairs():

@@ -122,3 +122,11 @@ def test_ctrl_c_ends_with_one_line_and_exit_130(monkeypatch, capsys):
         assert captured.err == "gmaprewrite conflicts: error: interrupted\n"
         if extra:
             assert json.loads(captured.out)["exit"] == 130
+
+
+def test_a_file_without_rules_is_no_internal_error(tmp_path, capsys):
+    # the up-front bound check took the min of no pairs (exit 3)
+    empty = tmp_path / "empty.rules"
+    empty.write_text("# no rules\n", encoding="utf-8")
+    assert main(["conflicts", str(empty), "--max-darts", "5"]) == 0
+    assert "internal error" not in capsys.readouterr().err
