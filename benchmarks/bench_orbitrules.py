@@ -333,7 +333,7 @@ def main() -> None:
             )
         if why:
             print(f"  jerboapy: {why}")
-    print(f"  {load()} best of {a.repeat}, {clock}")
+    print(f"  {load()} best of {a.repeat} (ours; jerboapy: one run per level), {clock}")
     k = 50 if a.quick else 1000
     M = cubes_row(k)
     pairs = sewing_pairs(M, k)
