@@ -34,6 +34,14 @@ per rule (start-up, axioms, solving, the Lemma 2 warnings and the files included
 best of ``--repeat`` runs, with the verdict and the load average before and after;
 then one ``verify FILE`` per library file (one process, the axioms shared), with its
 total.  Target: ≤ 2 s per rule on an idle machine, counterexamples ≤ 1 s of checking.
+``verify`` checks the rule as applied (``applied=True``): sew_edges, face_stretch and the
+isotropic shear springs, whose only counterexamples are at harmful Lemma 2 overlaps that
+apply refuses, are proof rows with their Lemma 2 warnings (their search is a proof
+now: the 3D shear spring is the slowest row); remove_edge_inconsistent is the one
+counterexample row.  Measured (load 10.7–10.9, best of 1, CPU = user + system of the
+process and its worker): every proof row ≤ 1.95 s CPU (shear_spring_isotropic_3d 1.95,
+bending_spring_3d 1.03, triangulate_6 0.92), remove_edge_inconsistent 0.97 s CPU with
+pictures, 0.49 s with ``--no-pictures``; wall at that load is 2–5× the CPU.
 
     python benchmarks/bench_smt.py --cli                  # every library rule, best of 3 (and
     #                                                     each counterexample again with --no-pictures)
