@@ -87,6 +87,8 @@ __all__ = [
 START_TOPIC = "gmaprewrite-campaign-start"
 #: the Dask event topic of the checkpoints of running jobs
 CHECKPOINT_TOPIC = "gmaprewrite-campaign-checkpoint"
+#: the Dask event topic of the rows of jobs finished inside a batch (``batch=``)
+ROW_TOPIC = "gmaprewrite-campaign-row"
 #: seconds between two saved checkpoints of a job (the most of its work a kill loses)
 CHECKPOINT_EVERY = 1.0
 
@@ -438,8 +440,20 @@ def _batch_task(
     every: float = CHECKPOINT_EVERY,
 ) -> list[Row]:
     """Several jobs as one Dask task (``batch=``): fewer messages per job when jobs
-    are short and the scheduler is slow to hand tasks out (a loaded machine)."""
-    return [_task(job, r, run, cex_dir, tag, every) for job, r in zip(jobs, resumes)]
+    are short and the scheduler is slow to hand tasks out (a loaded machine).  Each
+    job's row is also sent to the client as an event the moment the job ends, so that
+    the store keeps it even if the task dies before its end (its later jobs)."""
+    from dataclasses import asdict
+
+    from distributed import get_worker
+
+    rows = []
+    for job, r in zip(jobs, resumes):
+        row = _task(job, r, run, cex_dir, tag, every)
+        rows.append(row)
+        if len(rows) < len(jobs):  # the last row comes with the task's result anyway
+            get_worker().log_event(ROW_TOPIC, {"key": job.key, "tag": tag, "row": asdict(row)})
+    return rows
 
 
 def _with(row: Row, **kw: Any) -> Row:
@@ -503,10 +517,10 @@ def run_campaign(
     *checkpoint_every* seconds old, is kept in the store and the rerun continues the
     job from it.
 
-    ``batch=k`` runs k jobs per Dask task (their rows arrive, and are stored, when the
-    task ends: a killed run redoes up to k − 1 finished jobs per worker; a time-out
-    covers the whole task): for many short jobs on a loaded machine, where handing out
-    a task costs more than the job.
+    ``batch=k`` runs k jobs per Dask task (each row is sent to the client as an event
+    when its job ends and stored at once, as without batches; a time-out covers the
+    whole task): for many short jobs on a loaded machine, where handing out a task
+    costs more than the job.
 
     ``processes=1`` is the old spelling of ``scheduler="serial"`` (``processes=k``
     of ``workers=k``).  A job whose workers all died is a ``lost`` row, not stored (the
@@ -707,11 +721,18 @@ def _run_dask(
         if msg.get("tag") == tag and msg["key"] in pending and st is not None:
             st.save_checkpoint(msg["key"], run, msg["state"], msg["seconds"])
 
+    def record_row(msg: dict) -> None:
+        """A job finished inside a batch whose task is still running."""
+        if msg.get("tag") == tag and msg["key"] in pending:
+            got_row(msg["key"], Row(**msg["row"]))
+
     def drain_events() -> None:
         while events:
             topic, msg = events.popleft()
             if topic == CHECKPOINT_TOPIC:
                 record_checkpoint(msg)
+            elif topic == ROW_TOPIC:
+                record_row(msg)
             else:
                 record_start(msg)
 
@@ -723,15 +744,21 @@ def _run_dask(
             keep=False,
         )
 
+    def got_row(key: str, row: Row) -> None:
+        attempt = max(1, len(starts.get(key, ())))
+        if row.counterexample_text and cex_dir is not None:
+            path = _write_text(Path(cex_dir) / f"{key}.txt", row.counterexample_text)
+            row = _with(row, counterexample=path, counterexample_text="")
+        finished_job(key, _with(row, attempt=attempt))
+
     def done_one(fut: Any, key: str, row: Row | None) -> None:
         """The row of one job of a finished (or failed) task."""
+        if key not in pending:
+            return  # its row came as an event, from inside its batch
         job = keyed[key]
         attempt = max(1, len(starts.get(key, ())))
         if row is not None:
-            if row.counterexample_text and cex_dir is not None:
-                path = _write_text(Path(cex_dir) / f"{key}.txt", row.counterexample_text)
-                row = _with(row, counterexample=path, counterexample_text="")
-            finished_job(key, _with(row, attempt=attempt))
+            got_row(key, row)
         elif fut.status in ("cancelled", "finished"):
             lost(key, "not finished: the cluster was lost", attempt)
         else:
@@ -755,6 +782,8 @@ def _run_dask(
                 client.subscribe_topic(
                     CHECKPOINT_TOPIC, lambda ev: events.append((CHECKPOINT_TOPIC, ev[1]))
                 )
+            if batch > 1:
+                client.subscribe_topic(ROW_TOPIC, lambda ev: events.append((ROW_TOPIC, ev[1])))
             subscribed = True
         except Exception:  # an old scheduler: the starts are fetched at the end
             pass
@@ -821,7 +850,7 @@ def _run_dask(
                     futures.pop(fut)
                     fut.cancel()
                     worker = begun[-1][0]
-                    for key in keys:
+                    for key in [k for k in keys if k in pending]:  # not those already in
                         job = keyed[key]
                         finished_job(
                             key,
@@ -844,7 +873,7 @@ def _run_dask(
             pass
     finally:
         if subscribed:
-            for topic in (START_TOPIC, CHECKPOINT_TOPIC):
+            for topic in (START_TOPIC, CHECKPOINT_TOPIC, ROW_TOPIC):
                 with contextlib.suppress(Exception):
                     client.unsubscribe_topic(topic)
         close()

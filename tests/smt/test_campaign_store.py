@@ -62,7 +62,8 @@ _SCRIPT = """
 import sys
 from tests.smt.test_campaign_store import _jobs
 from gmaprewrite.smt.campaign import run_campaign
-run_campaign(_jobs(20, 0.15, sys.argv[2]), scheduler=sys.argv[3], workers=1, store=sys.argv[1])
+run_campaign(_jobs(20, 0.15, sys.argv[2]), scheduler=sys.argv[3], workers=1, store=sys.argv[1],
+             batch=int(sys.argv[4]))
 """
 
 
@@ -74,13 +75,15 @@ def _rows(db: Path) -> int:
         return 0
 
 
-@pytest.mark.parametrize("scheduler", ["serial", "threads"])
-def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(scheduler, tmp_path):
+@pytest.mark.parametrize(("scheduler", "batch"), [("serial", 1), ("threads", 1), ("threads", 20)])
+def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(scheduler, batch, tmp_path):
+    # batch=20: every job in one Dask task, killed half-way; the rows of its finished
+    # jobs were sent at once (events), so they are not redone either
     if scheduler != "serial" and not os.environ.get("CI"):
         pytest.importorskip("distributed", reason="pip install -e '.[test]'")
     db = tmp_path / "c.sqlite"
     log = tmp_path / "log"
-    cmd = [sys.executable, "-c", _SCRIPT, str(db), str(log), scheduler]
+    cmd = [sys.executable, "-c", _SCRIPT, str(db), str(log), scheduler, str(batch)]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     p = subprocess.Popen(cmd, cwd=ROOT, env=env)
     deadline = time.time() + 180
