@@ -74,3 +74,19 @@ def test_orbit_sew_a2_check_and_verify_agree_with_apply() -> None:
     applied = verify_consistency(rule, 2, smt=True, max_darts=6, timeout=120, applied=True)
     assert not any(isinstance(r.verdict, Counterexample) for r in applied.results)
     assert gr.verify(rule, 6, timeout=120, max_orbit=2).kind in ("proved", "unknown")
+
+
+@pytest.mark.parametrize("name", ["sew_edges", "face_stretch", "remove_edge_inconsistent"])
+def test_the_lazy_exclusion_agrees_with_the_listing(name, monkeypatch) -> None:
+    """Beyond PARTITION_CLASSES the refused patterns are excluded only as the replay
+    finds them: the same verdicts as the patterns listed up front."""
+    import gmaprewrite.smt.schemes as smt_schemes
+
+    listed = find_counterexample(LIB[name], 6, timeout=120, applied=True)
+    monkeypatch.setattr(smt_schemes, "PARTITION_CLASSES", 0)
+    lazy = find_counterexample(LIB[name], 6, timeout=120, applied=True)
+    assert lazy.kind == listed.kind
+    if isinstance(lazy, Counterexample):
+        assert lazy.darts == listed.darts and not _refused(LIB[name], lazy)
+    else:
+        assert ("that apply refuses" in lazy.note) == ("that apply refuses" in listed.note)
