@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import GmapRewriteError, UnknownNameError, Violation
+from ..errors import GmapRewriteError, UnknownNameError, Violation, json_value
 from ..gmap.orbit_type import Embedding
 from ..schemes.scheme import RuleScheme
 from ._common import as_embedding
@@ -115,10 +115,11 @@ class Verdict:
 
 
 def _risk_dict(r: OverlapRisk) -> dict[str, Any]:
+    """The risk as JSON values: node and dart ids as they are (``"i"``, not ``"'i'"``)."""
     out: dict[str, Any] = {
         "embedding": r.embedding.name,
-        "nodes": [repr(x) for x in r.nodes],
-        "orbits": [[repr(x) for x in o] for o in r.orbits],
+        "nodes": [json_value(x) for x in r.nodes],
+        "orbits": [[json_value(x) for x in o] for o in r.orbits],
         "status": r.status,
         "harmful": r.harmful,
         "link": r.link,
@@ -127,13 +128,13 @@ def _risk_dict(r: OverlapRisk) -> dict[str, Any]:
     }
     if r.witness is not None:
         g = r.witness.graph
-        alpha: dict[str, list[list[str]]] = {}
+        alpha: dict[str, list[list[Any]]] = {}
         for _e, s, t, lab in g.arc_items():
-            if repr(s) <= repr(t):
-                alpha.setdefault(str(lab), []).append([repr(s), repr(t)])
+            if repr(s) <= repr(t):  # each i-link once
+                alpha.setdefault(str(lab), []).append([json_value(s), json_value(t)])
         out["witness"] = {
             "dimension": r.witness.dimension,
-            "darts": [repr(d) for d in g.nodes],
+            "darts": [json_value(d) for d in g.nodes],
             "alpha": alpha,
         }
     return out

@@ -64,3 +64,33 @@ def test_an_output_in_a_missing_folder_is_refused_before_any_work(run):
     )
     assert code == EXIT_BAD_INPUT and out == ""  # nothing applied, nothing said on stdout
     assert "the folder no/such does not exist" in err
+
+
+def _strings(x):
+    if isinstance(x, str):
+        yield x
+    elif isinstance(x, list):
+        for y in x:
+            yield from _strings(y)
+    elif isinstance(x, dict):
+        for k, y in x.items():
+            yield k
+            yield from _strings(y)
+
+
+def test_check_json_holds_no_python_reprs(run):
+    # the Lemma 2 overlap section wrote node and dart ids as reprs ("'i'") inside strings
+    for rules in ("paper.rules", "modeller2d"):
+        code, out, err = run("check", rules, "--json")
+        assert code in (0, 1), err
+        doc = json.loads(out)
+        risks = [r for rule in doc["rules"] for r in rule.get("overlap", [])]
+        assert risks, rules  # the files have rules that may overlap
+        for r in risks:
+            ids = [*r["nodes"], *(x for o in r["orbits"] for x in o)]
+            if "witness" in r:
+                ids += r["witness"]["darts"]
+                ids += [x for links in r["witness"]["alpha"].values() for ab in links for x in ab]
+            assert ids and all(not str(x).startswith(("'", '"')) for x in ids), (rules, ids[:5])
+        reprs = [s for s in _strings(doc) if len(s) > 1 and s[0] == s[-1] == "'"]
+        assert reprs == [], (rules, reprs[:5])
