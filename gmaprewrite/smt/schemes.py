@@ -753,9 +753,10 @@ def _pairs_of(block: list[int]) -> Iterable[tuple[int, int]]:
 
 
 #: Up to this many L-orbit classes per embedding the harmful overlap patterns are
-#: listed before the search (Bell(6) = 203 partitions); beyond, they are excluded as
-#: the search finds them.
-PARTITION_CLASSES = 6
+#: listed before the search (Bell(5) = 52 partitions); beyond, they are excluded as the
+#: search finds them (listing the 203 partitions of 6 classes cost triangulate_6 0.15 s
+#: CPU for no refused pattern at all).
+PARTITION_CLASSES = 5
 
 
 def _harmful_patterns(
