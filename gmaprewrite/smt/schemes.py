@@ -652,11 +652,20 @@ def scheme_counterexample(
     if applied:
         blocks, refused = _harmful_patterns(scheme, enc)
         goal += blocks
+    # probing small maps first finds counterexamples fast; when the refused overlaps are
+    # excluded the search is mostly a proof, which the probes slow down (measured)
+    probe = not (applied and refused) or PROBE_REFUSED
     attempts = 0
     while attempts <= refinements:
         left = None if timeout is None else max(0.1, timeout - (time.perf_counter() - t0))
         out = solve_bounded(
-            M, goal, fixed=len(shape.order), timeout=left, minimise=minimise, prefer=prefer
+            M,
+            goal,
+            fixed=len(shape.order),
+            timeout=left,
+            minimise=minimise,
+            prefer=prefer,
+            probe=probe,
         )
         if out.status == "unknown":
             return with_note(Unknown(f"solver: {out.reason}", time.perf_counter() - t0), raised)
@@ -757,6 +766,7 @@ def _pairs_of(block: list[int]) -> Iterable[tuple[int, int]]:
 #: search finds them (listing the 203 partitions of 6 classes cost triangulate_6 0.15 s
 #: CPU for no refused pattern at all).
 PARTITION_CLASSES = 5
+PROBE_REFUSED = False
 
 
 def _harmful_patterns(
