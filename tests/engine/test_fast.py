@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from gmaprewrite.data import Point, Vector
 from gmaprewrite.engine import Engine, EngineError
-from gmaprewrite.engine.fast import _meets2
+from gmaprewrite.engine.fast import _Gen, _meets2
 from gmaprewrite.gmap.build import disjoint_union, grid_quads, polygon
 from gmaprewrite.gmap.store import GMap
 from gmaprewrite.orbitrules import load_orbit_library
@@ -244,3 +244,47 @@ def test_result_orbits_of_three_dimensions_are_walked_in_pieces(cubes, k, rnd):
         eb.undo()
     assert same_snapshot(snapshot(A), snapshot(M0))
     assert same_snapshot(snapshot(B), snapshot(M0))
+
+
+def _matching(rnd, n: int) -> list[int]:
+    """A random involution of range(n) (fixed points = free darts)."""
+    a = list(range(n))
+    free = list(range(n))
+    rnd.shuffle(free)
+    while len(free) > 1:
+        x, y = free.pop(), free.pop()
+        if rnd.random() < 0.8:
+            a[x], a[y] = y, x
+    return a
+
+
+@given(st.integers(1, 40), st.randoms(use_true_random=False), st.booleans())
+def test_the_generated_pieces_walk_reaches_the_orbit(n, rnd, overlaid):
+    """``_Gen.orbit_pieces`` (the source it emits, run alone): from a start dart, the
+    darts reachable by α1, α2 (involutions) and α3 read through an overlay dict
+    (−1: no arc) — every one once, the same set as a breadth-first walk, on random
+    maps and overlays (one dart alone may join two pieces)."""
+    A1, A2, A3 = _matching(rnd, n), _matching(rnd, n), _matching(rnd, n)
+    ov3 = {}
+    if overlaid:
+        for x in rnd.sample(range(n), rnd.randint(0, n)):
+            ov3[x] = rnd.choice([-1, *range(n)])
+    g = object.__new__(_Gen)
+    g.lines = []
+    g.orbit_pieces("o", (1, 2, 3), [1, 2], "s", {3} if overlaid else set(), 1)
+    src = "def walk(A1, A2, A3, ov3, s):\n" + "\n".join(g.lines) + "\n    return o, os\n"
+    ns: dict = {}
+    exec(compile(src, "<pieces walk>", "exec"), ns)
+    s = rnd.randrange(n)
+    o, os_ = ns["walk"](A1, A2, A3, ov3, s)
+
+    def a3(x: int) -> int:
+        return ov3[x] if x in ov3 else A3[x]
+
+    seen, todo = {s}, [s]
+    for x in todo:
+        for y in (A1[x], A2[x], a3(x)):
+            if y != -1 and y not in seen:
+                seen.add(y)
+                todo.append(y)
+    assert len(o) == len(set(o)) and set(o) == seen == os_
