@@ -492,6 +492,8 @@ def test_a_fault_at_any_write_of_an_orbit_path_changes_nothing(monkeypatch_modul
     )
     if paths is None:
         return
+    # the whole-map paths do not depend on the place: only those that succeed here
+    paths = {k: run for k, run in paths.items() if outcome(run, M)[0][1] is None}
     name = data.draw(st.sampled_from(sorted(paths)))
     check_every_position(monkeypatch_module, lambda: (M.copy(),), lambda s: paths[name](s[0]))
 
