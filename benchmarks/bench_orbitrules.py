@@ -19,7 +19,9 @@ Workloads (3-G-maps; the same darts, links and positions on both sides):
   orbit runs its shape plan on the engine, :mod:`gmaprewrite.orbitrules.plans`) and one
   batch (:func:`gmaprewrite.orbitrules.apply_batch`).  A second table gives the cost
   of one application (µs) of the one-by-one rows, side by side.  These rows take the
-  best of ``max(R, 3)`` runs on both sides (they last milliseconds: load noise);
+  best of ``max(R, 3)`` rounds on both sides (they last milliseconds: load noise), a
+  round being ours one by one, ours as batches and jerboapy's run, so that a burst of
+  load spoils one round, not all;
 - **single applications** (ours only) — triangulate, cone, insert a vertex on every
   face of a grid one after another; extrude, cone, triangulate, insert a vertex on one
   face of each cube of a row: µs per application, best of ``max(R, 3)`` runs.
@@ -342,9 +344,14 @@ def main() -> None:
     apply(LIB["unsew_a3_3d"], warm, pairs[0][0])
     apply_batch(LIB["sew_a3_3d"], warm, pairs[1:3])
     apply_batch(LIB["unsew_a3_3d"], warm, [x for x, _ in pairs[1:3]])
-    # the sewing rows are short: best of several runs on both sides (load noise)
+    # the sewing rows are short: best of several rounds on both sides (load noise); a
+    # round is ours one by one, ours as batches, then jerboapy's run (a subprocess of
+    # about a second), so that a burst of load on the shared machine (another process on
+    # the same core inflates CPU time too, up to 2x for seconds) spoils one round, not all
     reps = max(a.repeat, 3)
-    t_sew = t_unsew = float("inf")
+    t_sew = t_unsew = b_sew = b_unsew = float("inf")
+    js = ju = None
+    why = ""
     for _ in range(reps):
         seq = M.copy()
         t = CLOCK()
@@ -355,8 +362,6 @@ def main() -> None:
         for x, _y in pairs:
             apply(LIB["unsew_a3_3d"], seq, x)
         t_unsew = min(t_unsew, CLOCK() - t)
-    b_sew = b_unsew = float("inf")
-    for _ in range(reps):
         bat = M.copy()
         t = CLOCK()
         apply_batch(LIB["sew_a3_3d"], bat, pairs)
@@ -364,14 +369,12 @@ def main() -> None:
         t = CLOCK()
         apply_batch(LIB["unsew_a3_3d"], bat, [x for x, _ in pairs])
         b_unsew = min(b_unsew, CLOCK() - t)
-    js = ju = None
-    why = ""
-    for _ in range(reps):
+        if why:
+            continue
         jb, why = peer.run("sew", k=k, pairs=[list(p) for p in pairs])
-        if not jb:
-            break
-        js = jb["sew"] if js is None else min(js, jb["sew"])
-        ju = jb["unsew"] if ju is None else min(ju, jb["unsew"])
+        if jb:
+            js = jb["sew"] if js is None else min(js, jb["sew"])
+            ju = jb["unsew"] if ju is None else min(ju, jb["unsew"])
     print(
         f"{f'SewA3 x{k - 1} (one by one)':32} {len(M):8d} {fmt(js)} {fmt(t_sew)} {ratio(js, t_sew)}"
     )
