@@ -38,10 +38,11 @@ total.  Target: ≤ 2 s per rule on an idle machine, counterexamples ≤ 1 s of 
 isotropic shear springs, whose only counterexamples are at harmful Lemma 2 overlaps that
 apply refuses, are proof rows with their Lemma 2 warnings (their search is a proof
 now: the 3D shear spring is the slowest row); remove_edge_inconsistent is the one
-counterexample row.  Measured (load 10.7–10.9, best of 1, CPU = user + system of the
-process and its worker): every proof row ≤ 1.95 s CPU (shear_spring_isotropic_3d 1.95,
-bending_spring_3d 1.03, triangulate_6 0.92), remove_edge_inconsistent 0.97 s CPU with
-pictures, 0.49 s with ``--no-pictures``; wall at that load is 2–5× the CPU.
+counterexample row.  Measured twice (load 7.9–11.5, best of 1, CPU = user + system of
+the process and its worker; the two runs differ up to 2× on the same row): every proof
+row ≤ 1.95 s CPU (slowest shear_spring_isotropic_3d 1.94–1.95, triangulate_bary_6
+0.94–1.93, bending_spring_3d 1.03–1.69), remove_edge_inconsistent 0.97–1.08 s CPU with
+pictures, 0.49–0.89 s with ``--no-pictures``; wall at that load is 2–5× the CPU.
 
     python benchmarks/bench_smt.py --cli                  # every library rule, best of 3 (and
     #                                                     each counterexample again with --no-pictures)
