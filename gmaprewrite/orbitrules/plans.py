@@ -110,7 +110,7 @@ class OrbitApplication:
     path counts those outside the rule, the plan path every dart the engine
     relabelled), and ``path``: which executor ran it — ``"plan"`` (a single application
     on the engine), ``"engine batch, vectorised"``, ``"engine batch, per match: <why
-    not vectorised>"`` or ``"numpy"``."""
+    not vectorised>"``, ``"engine batch, vectorised, <k> shapes"`` or ``"numpy"``."""
 
     __slots__ = ("_added", "_darts", "_deleted", "instances", "path", "rule", "touched", "values")
 
@@ -389,6 +389,17 @@ def apply_batch_planned(
     each match's as its single application numbers them: a batch of one shape is the
     singles applied in hook order, bit for bit, when no match reads what another one
     writes; see ``tests/test_all_paths.py``.  Result darts are listed in hook order.
+
+    Examples
+    --------
+    >>> from gmaprewrite.gmap.build import grid_quads
+    >>> from gmaprewrite.orbitrules.engine import _prepare
+    >>> from gmaprewrite.orbitrules.library import load_orbit_library
+    >>> tri = load_orbit_library()["triangulate"]
+    >>> M = grid_quads(2, 2)
+    >>> app = apply_batch_planned(_prepare(tri, M, False), M, None, None)
+    >>> app.path, app.instances, M.cell_counts()
+    ('engine batch, vectorised', 4, (13, 28, 16))
     """
     P = _plans_here(C, M)
     if not P.usable:
