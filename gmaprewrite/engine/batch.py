@@ -44,7 +44,8 @@ result of the chosen semantics:
 Otherwise it falls back to the per-match path (``BatchResult.vectorised`` says which
 ran).  :func:`apply_groups` runs several rules — or several plans of one rule, as the
 hook-orbit shapes of an orbit-rule batch — at their hooks simultaneously on the
-vectorised path (conflicts checked across the groups too).  Progress is reported through ``progress(done, total)`` (no printing).
+vectorised path (conflicts checked across the groups too).  Progress is reported
+through ``progress(done, total)`` (no printing).
 
 Examples
 --------
@@ -444,18 +445,22 @@ def _groups_disjoint(M, pend: list[_Pending]) -> None:
     if any(p.use_acc for p in pend):
         raise _Fallback("an accumulation across groups")
     flat = np.concatenate([p.Dg.ravel() for p in pend])
-    if len(flat) and np.bincount(flat, minlength=M.high_water).max() > 1:
+    if not len(flat):
+        return
+    if np.bincount(flat, minlength=M.high_water).max() > 1:
         raise _Fallback("two matches share a dart")
     dims = {}
     for p in pend:
         dims.update(p.dims)
+    # a global number per match (groups one after another)
+    offsets = np.cumsum([0] + [len(p.Dg) for p in pend])
     mid = np.concatenate(
-        [np.repeat(np.arange(len(p.Dg)) + 1_000_000 * g, p.Dg.shape[1]) for g, p in enumerate(pend)]
+        [np.repeat(np.arange(len(p.Dg)) + offsets[g], p.Dg.shape[1]) for g, p in enumerate(pend)]
     )
+    width = int(offsets[-1])
     for emb in sorted(set().union(*(p.rewritten for p in pend))):
         # an orbit a match rewrites must be touched by no other match
         ids = M.orbit_ids(dims[emb])
-        width = int(mid[-1]) + 1
         pairs = np.unique(ids[flat] * width + mid)  # distinct (orbit, match)
         matches = np.bincount(pairs // width, minlength=M.high_water)
         rew = np.concatenate([ids[p.Dg.ravel()] for p in pend if emb in p.rewritten])
