@@ -5,6 +5,7 @@ declines, the generic path reports)."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -288,3 +289,31 @@ def test_the_generated_pieces_walk_reaches_the_orbit(n, rnd, overlaid):
                 seen.add(y)
                 todo.append(y)
     assert len(o) == len(set(o)) and set(o) == seen == os_
+
+
+def test_an_unlabelled_dart_of_the_match_is_declined_like_the_generic_path():
+    """L's labels must be defined at the match (Def 9): SewA3's plan with the position of
+    one matched dart removed (⊥) — darts whose label no term reads included (there only
+    the applier's test of L's labels declines) — fails on both paths alike, and the map
+    is unchanged."""
+    rule = OLIB["sew_a3_3d"]
+    M0 = cubes_row(2)
+    ((x, y),) = sewing_pairs(M0, 2)
+    C = _prepare(rule, M0, False)
+    sp = _plans_here(C, M0).plan(_shape(M0, x, tuple(C.rule.orbit), 512))
+    face = M0.orbit(x, (0, 1)).tolist() + M0.orbit(y, (0, 1)).tolist()
+    assert len(face) == 16
+    for d in face:
+        M = M0.copy()
+        M.set_label(d, "pos", None)
+        before = snapshot(M)
+        outcomes = []
+        for fast in (True, False):
+            A = M.copy()
+            eng = Engine(A, check_overlap=sp.overlap, fast=fast)
+            assert (eng.bind(sp.plan).fast is not None) == fast
+            with pytest.raises(EngineError) as exc:
+                eng.apply(sp.plan, [x, y])
+            outcomes.append((exc.value.reason, str(exc.value)))
+            assert same_snapshot(snapshot(A), before)
+        assert outcomes[0] == outcomes[1], d
