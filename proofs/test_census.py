@@ -84,19 +84,32 @@ def _differing(rows) -> set[str]:
     return out
 
 
-def test_the_reduced_census_lists_the_same_differing_rules_as_the_full_run():
+def test_the_reduced_census_lists_the_same_differing_rules_as_the_full_run(monkeypatch):
+    import gmaprewrite.smt as smt
+
+    calls = Counter()
+    solve = smt.find_counterexample
+
+    def counted(*args, **kwargs):
+        calls[run] += 1
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(smt, "find_counterexample", counted)  # census jobs look it up at run time
     fams = [(1, 2, 0), (0, 2, 1)]
+    run = "full"
     full = run_campaign(
         c.census_jobs(2, 4, fams=fams, mirror=False, reduce=False), scheduler="serial"
     )
+    run = "reduced"
     reduced = run_campaign(c.census_jobs(2, 4, fams=fams, mirror=False), scheduler="serial")
     assert _differing(reduced) == _differing(full) != set()
     counted = Counter()
     for acc in c.census_rows(reduced).values():
         counted.update(acc["counted"])
     assert counted[c.NO_DERIVATION["bounded"]] > 0  # the reduction did count rules
-    # and it ran the solver on fewer rules: the job times say so
-    assert sum(r.seconds for r in reduced) < sum(r.seconds for r in full)
+    # and it ran the solver on fewer rules: counted calls, not job times (a load burst
+    # during one run flipped the wall-clock comparison of these millisecond jobs)
+    assert 0 < calls["reduced"] < calls["full"], calls
 
 
 def test_mirrors_have_the_same_verdicts_and_k_variants_the_same_checker_verdict():

@@ -22,7 +22,9 @@ def die_once(marker: str) -> dict:
     p = Path(marker)
     if not p.exists():
         p.write_text(str(os.getpid()), encoding="utf-8")
-        time.sleep(1.0)  # the start event reaches the scheduler first
+        # the start event reaches the scheduler, and the other jobs' results the client,
+        # first (1 s was short on a loaded machine: an event or a result still in flight)
+        time.sleep(3.0)
         os._exit(1)
     return {"verdict": "proved", "detail": "second start", "payload": {"pid": p.read_text()}}
 
