@@ -692,6 +692,9 @@ def scheme_counterexample(
                 goal += blocks
                 continue
         if verdict is not None:
+            every = isinstance(verdict, Counterexample) and not (applied or overlap)
+            if every and _refused_overlap_patterns(scheme, enc, verdict)[0]:
+                verdict = with_note(verdict, REFUSED_MATCH)
             return with_note(verdict, raised)
         if not refine:
             return with_note(
@@ -767,6 +770,14 @@ def _pairs_of(block: list[int]) -> Iterable[tuple[int, int]]:
 #: CPU for no refused pattern at all).
 PARTITION_CLASSES = 5
 PROBE_REFUSED = False
+
+#: The note of a counterexample of the every-match search at a match application
+#: refuses: it refutes Theorem 4's conclusion outside its hypothesis, not the rule as
+#: applied.
+REFUSED_MATCH = (
+    "apply refuses this match (a harmful Lemma 2 overlap): not a counterexample to the "
+    "rule as applied (applied=True, what gr.verify and gmaprewrite verify check)"
+)
 
 
 def _harmful_patterns(

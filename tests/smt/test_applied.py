@@ -90,3 +90,13 @@ def test_the_lazy_exclusion_agrees_with_the_listing(name, monkeypatch) -> None:
         assert lazy.darts == listed.darts and not _refused(LIB[name], lazy)
     else:
         assert ("that apply refuses" in lazy.note) == ("that apply refuses" in listed.note)
+
+
+def test_an_every_match_counterexample_at_a_refused_match_says_so() -> None:
+    from gmaprewrite.smt.schemes import REFUSED_MATCH
+
+    cex = find_counterexample(LIB["sew_edges"], 6, timeout=120)  # every kernel match
+    assert isinstance(cex, Counterexample) and REFUSED_MATCH in cex.note
+    assert "apply refuses this match" in str(cex)
+    real = find_counterexample(LIB["remove_edge_inconsistent"], 8, timeout=120)
+    assert isinstance(real, Counterexample) and REFUSED_MATCH not in real.note
