@@ -126,6 +126,9 @@ def _gr():
         lambda M: _gr().apply_batch(_TRI, M, [10**6]),
         lambda M: _gr().apply_everywhere(_TV, M),
         lambda M: _gr().apply_everywhere(ORB["extrude_face"], M),
+        lambda M: _gr().apply(_TV, M, 0, _V, literal=True),
+        lambda M: _gr().apply(_TRI, M, 0),
+        lambda M: _gr().apply(_TRI, M, 0, literal=True),
     ],
     ids=[
         "engine batch vectorised",
@@ -147,6 +150,9 @@ def _gr():
         "gr.apply_batch orbit rule missing dart",
         "gr.apply_everywhere missing parameter",
         "gr.apply_everywhere orbit rule missing parameter",
+        "gr.apply literal",
+        "gr.apply orbit rule",
+        "gr.apply orbit rule literal",
     ],
 )
 def test_batch_paths_refuse_a_2d_rule_on_a_3_gmap_first(path) -> None:
