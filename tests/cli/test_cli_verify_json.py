@@ -147,3 +147,22 @@ def test_verify_json_of_an_orbit_rule(run) -> None:
     assert code == rec["exit"] == doc["exit"] == 0
     assert rec["verdict"] == "proved" and rec["undecided"] == 0 and rec["shapes"] > 0
     assert rec["summary"].startswith("triangulate: ") and rec["embedding"] == "proved"
+
+
+def test_verify_json_of_an_orbit_rule_lists_its_refused_overlaps(run, tmp_path) -> None:
+    """sew_a2: proved as applied, its harmful Lemma 2 overlaps listed (with a witness
+    file) — the same facts as ``check`` gives."""
+    code, out, _ = run(
+        "verify", "modeller2d", "sew_a2", "--max-darts", "6", "--max-orbit", "2",
+        "--json", "--out", "w", "--no-pictures",
+    )  # fmt: skip
+    (rec,) = json.loads(out)["rules"]
+    assert code == rec["exit"] == 0 and rec["embedding"] == "proved"
+    (lem,) = [x for x in rec["lemma2"] if x["embedding"] == "pos"]
+    assert lem["harmful"] == 4 and lem["pairs"] == 7 and lem["files"]
+    assert all((tmp_path / f).is_file() for f in lem["files"])
+    _code, text, _ = run("check", "modeller2d", "--rule", "sew_a2", "--json")
+    (crule,) = json.loads(text)["rules"]
+    risks = [r for r in crule["overlap"] if r["embedding"] == "pos"]
+    # sew_a2's hook orbit <0> has shapes of 1 and 2 darts only: check's 4 darts = verify's 2
+    assert len(risks) == lem["pairs"] and sum(r["harmful"] for r in risks) == lem["harmful"]
