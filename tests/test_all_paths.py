@@ -27,14 +27,16 @@ every write position of a store path (:func:`tests._faults.check_every_position`
 from __future__ import annotations
 
 import contextlib
+import random
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gmaprewrite.data import Vector
+from gmaprewrite.data import Point, Vector
 from gmaprewrite.engine import Engine, apply_batch
 from gmaprewrite.errors import GmapRewriteError
+from gmaprewrite.gmap import build
 from gmaprewrite.gmap.store import GMap
 from gmaprewrite.orbitrules import apply as orbit_apply
 from gmaprewrite.orbitrules import apply_batch as orbit_batch
@@ -43,7 +45,7 @@ from gmaprewrite.orbitrules import load_orbit_library
 from gmaprewrite.orbitrules import plans as plans_mod
 from gmaprewrite.schemes.library import load_library
 from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
-from tests.orbitrules._kit import LOCAL_2D
+from tests.orbitrules._kit import LOCAL_2D, WHOLE_2D
 
 from ._faults import check_every_position
 from .engine._kit import isomorphic, literal_result, same_snapshot, snapshot
@@ -338,21 +340,61 @@ def test_a_batch_of_one_is_the_single_application(data):
         assert same_snapshot(bres, ref), (rule.name, hooks, how)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known, not fixed: the numpy path's vectorised bary sums a gathered multiset "
-    "in dart order (np.add.at), the per-class evaluation in the Multiset's canonical "
-    "order: 1 ulp apart on pentagons (found by this test file's Hypothesis run)",
-)
 def test_numpy_vectorised_and_per_class_evaluation_agree_on_pentagons():
-    from gmaprewrite.gmap.build import prism
+    """Catmull–Clark on pentagons: the vectorised barycentres fold each multiset in its
+    canonical order, as the per-class evaluation does (they were 1 ulp apart when the
+    vectorised sums went in dart order); the plan paths give the same map."""
+    A = build.prism(5, dim=2)
+    got = {
+        name: outcome(run, A)[0]
+        for name, run in orbit_paths(ORBIT["catmull_clark"], [0], None).items()
+    }
+    for name, res in got.items():
+        assert res[1] is None and same(res, got["numpy, per class"]), name
 
-    A = prism(5, dim=2)
-    B = A.copy()
-    with plan_limit(0):
-        orbit_apply(ORBIT["catmull_clark"], A, 0)
-        orbit_apply(ORBIT["catmull_clark"], B, 0, vectorise=False)
-    assert same_snapshot(snapshot(A), snapshot(B))
+
+#: The modeller's 2D orbit rules whose expressions fold multisets (bary, gathers).
+FOLDING_2D = [n for n in [*LOCAL_2D, *WHOLE_2D] if "bary(" in str(ORBIT[n])]
+
+
+def scrambled(data, M: GMap) -> GMap:
+    """*M* with every vertex moved to a random float position (the same on its whole
+    ⟨1 2⟩-orbit): sums of such values depend on their order (drawn from a seed: the
+    floats Hypothesis prefers are too round to show it)."""
+    rng = random.Random(data.draw(st.integers(0, 2**32 - 1), label="seed"))
+    dim = len(M.label(int(M.darts()[0]), "pos").coords)
+    for d in M.representatives("<1 2>").tolist():
+        M.set_orbit_label(d, "pos", Point(*(rng.uniform(-4, 4) for _ in range(dim))))
+    return M
+
+
+@pytest.mark.parametrize("name", FOLDING_2D)
+@settings(max_examples=15, deadline=None)
+@given(data=st.data())
+def test_numpy_vectorised_and_per_class_evaluation_agree_bit_for_bit(name, data):
+    """On maps with faces and vertices of up to 9 darts' worth of random float
+    positions, the numpy path's vectorised evaluation and its per-class evaluation
+    (Def 8 on each class, multisets folded in their canonical order) give the same map
+    bit for bit, for every library rule that folds a multiset — failures included."""
+    rule = ORBIT[name]
+    size = st.integers(2, 4)
+    triangles = st.one_of(  # what loop_subdivision accepts
+        st.builds(build.grid_triangles, size, size), st.builds(build.tetrahedron, dim=st.just(2))
+    )
+    pick = triangles if rule.name == "loop_subdivision" else surfaces(max_size=6)
+    M = scrambled(data, data.draw(pick))
+    hooks = [data.draw(st.sampled_from(M.darts().tolist())) for _ in rule.hooks]
+    params = params_for(rule, M.embedding("pos").sort[-2:])
+
+    def run(vectorise):
+        def go(D):
+            with plan_limit(0):
+                orbit_apply(rule, D, hooks, params, vectorise=vectorise)
+
+        return outcome(go, M)[0]
+
+    vectorised, per_class = run("auto"), run(False)
+    assert same(vectorised, per_class), (rule.name, hooks, vectorised[1], per_class[1])
 
 
 @settings(max_examples=60)

@@ -13,8 +13,12 @@ named constants).  Anything else — object columns, Fractions, user functions w
 numpy version, unlabelled darts — raises :class:`Unsupported` and the engine evaluates
 per class with :func:`~gmaprewrite.orbitrules.terms.evaluate_expression` instead.
 
-Results agree with the per-class evaluation up to floating-point rounding (sums are
-taken in another order); ``tests/orbitrules`` compares them.
+Results agree with the per-class evaluation bit for bit: a multiset is folded from 0 in
+its canonical order (:class:`~gmaprewrite.data.multiset.Multiset` iterates sorted; here
+the elements are sorted per multiset before a sequential accumulation), and every
+function does the per-class version's operations in its order — so the result does not
+depend on the dart numbering.  A NaN among collected values has no canonical place:
+:class:`Unsupported`.  ``tests/test_all_paths.py`` compares the two bit for bit.
 """
 
 from __future__ import annotations
@@ -37,13 +41,26 @@ class Unsupported(Exception):
 
 
 class _MS:
-    """A batch of multisets of vectors as (sums (k, w), counts (k,))."""
+    """A batch of multisets of vectors as (sums (k, w), counts (k,)), and the elements:
+    rows (n, w) sorted canonically per multiset, multiset i's at ``rows[starts[i]:][:counts[i]]``
+    (for the functions that fold something else than the elements, as ``loop_vertex``)."""
 
-    __slots__ = ("counts", "sums")
+    __slots__ = ("counts", "rows", "starts", "sums")
 
-    def __init__(self, sums: np.ndarray, counts: np.ndarray):
+    def __init__(self, sums: np.ndarray, counts: np.ndarray, rows: np.ndarray, starts: np.ndarray):
         self.sums = sums
         self.counts = counts
+        self.rows = rows
+        self.starts = starts
+
+    def elements(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(which, rows)``: every element of every multiset, multiset by multiset in
+        canonical order, and the multiset (0..k-1) each belongs to."""
+        n = self.counts.astype(np.int64)
+        which = np.repeat(np.arange(len(n)), n)
+        first = np.cumsum(n) - n
+        at = self.starts[which] + (np.arange(int(n.sum())) - first[which])
+        return which, self.rows[at]
 
 
 def numeric_columns(M: GMap, names: Any = None) -> bool:
@@ -102,8 +119,9 @@ def _chain(ctx: _Ctx, env: Mapping[str, np.ndarray], t: Term) -> np.ndarray:
 
 def _collect_table(
     ctx: _Ctx, emb: str, outer: tuple[int, ...], values: Callable[[np.ndarray], np.ndarray]
-) -> tuple[np.ndarray, np.ndarray]:
-    """(sums per outer orbit id, counts per outer orbit id) over the ⟨outer ∩ e⟩-classes."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(sums, counts, sorted rows, starts) per outer orbit id over the ⟨outer ∩ e⟩-classes
+    (:func:`_canonical_sums`)."""
     key = ("collect", emb, outer)
     hit = ctx.cache.get(key)
     if hit is not None:
@@ -115,14 +133,48 @@ def _collect_table(
     idi = ctx.ids(inner)
     live = M.darts().astype(np.int64)
     reps = live[idi[live] == live]
-    vals = values(reps)
-    owner = ido[reps]
-    size = M.high_water
-    sums = np.zeros((size, vals.shape[1]), dtype=np.float64)
-    np.add.at(sums, owner, vals)
-    counts = np.bincount(owner, minlength=size).astype(np.float64)
-    ctx.cache[key] = (sums, counts)
-    return sums, counts
+    hit = _canonical_sums(ido[reps], values(reps), M.high_water)
+    ctx.cache[key] = hit
+    return hit
+
+
+def _canonical_sums(
+    owner: np.ndarray, vals: np.ndarray, size: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per owner id, the sum of its rows of *vals* taken from 0 in the multiset's
+    canonical order and their count; the rows sorted by (owner, canonical order) and
+    where each owner's start in them.
+
+    A :class:`~gmaprewrite.data.multiset.Multiset` of points, vectors, colours or
+    numbers iterates its elements sorted (lexicographically on the coordinates, ties
+    together), and the per-class evaluation folds it from 0 in that order; so the rows
+    are sorted by (owner, coordinate 0, coordinate 1, …) and accumulated sequentially
+    (``np.add.at`` adds in index order): the same additions in the same order, bit for
+    bit, whatever the dart numbering.  Equal elements (0.0 and -0.0 among them) are
+    adjacent in both orders, and a sum from +0 never is -0, so which of two equal zeros
+    a multiset keeps does not matter.  NaN has no place in that order (Python's sort
+    leaves it where the traversal put it): :class:`Unsupported`, and the engine
+    evaluates per class.
+
+    Examples
+    --------
+    >>> owner = np.array([1, 0, 1, 1])
+    >>> vals = np.array([[0.3, 0.0], [5.0, 1.0], [0.1, 2.0], [0.2, 1.0]])
+    >>> sums, counts, rows, starts = _canonical_sums(owner, vals, 2)
+    >>> sums[1].tolist() == [0.1 + 0.2 + 0.3, 3.0], counts.tolist()
+    (True, [1.0, 3.0])
+    >>> rows[:, 0].tolist(), starts.tolist()
+    ([5.0, 0.1, 0.2, 0.3], [0, 1])
+    """
+    if np.isnan(vals).any():
+        raise Unsupported("a collected value is NaN: the multiset has no canonical order")
+    w = vals.shape[1]
+    order = np.lexsort((*(vals[:, j] for j in reversed(range(w))), owner))
+    rows = vals[order]
+    sums = np.zeros((size, w), dtype=np.float64)
+    np.add.at(sums, owner[order], rows)
+    n = np.bincount(owner, minlength=size)
+    return sums, n.astype(np.float64), rows, np.cumsum(n) - n
 
 
 def compile_expression(
@@ -176,9 +228,9 @@ class _Vectorise(TermVisitor):
         if not mask[: ctx.M.high_water][ctx.M.darts()].all():
             raise Unsupported("a partial column is collected")
         outer = tuple(sorted(t.orbit.dims))
-        sums, counts = _collect_table(ctx, t.embedding, outer, _LabelReader(data))
-        ido = ctx.ids(outer)
-        return _MS(sums[ido[d]], counts[ido[d]])
+        sums, counts, rows, starts = _collect_table(ctx, t.embedding, outer, _LabelReader(data))
+        g = ctx.ids(outer)[d]
+        return _MS(sums[g], counts[g], rows, starts[g])
 
     def visit_gather(self, t: Gather, env: Mapping[str, np.ndarray], k: int) -> Any:
         ctx = self.ctx
@@ -200,12 +252,9 @@ class _Vectorise(TermVisitor):
             raise Unsupported("a gather of multisets")
         if not isinstance(vals, np.ndarray):
             vals = np.full((len(reps), 1), float(vals))
-        owner = ido[reps]
-        size = M.high_water
-        sums = np.zeros((size, vals.shape[1]), dtype=np.float64)
-        np.add.at(sums, owner, vals)
-        counts = np.bincount(owner, minlength=size).astype(np.float64)
-        return _MS(sums[ido[d]], counts[ido[d]])
+        sums, counts, rows, starts = _canonical_sums(ido[reps], vals, M.high_water)
+        g = ido[d]
+        return _MS(sums[g], counts[g], rows, starts[g])
 
     def visit_const(self, t: Const, env: Mapping[str, np.ndarray], k: int) -> Any:
         try:
@@ -297,8 +346,14 @@ def _apply(name: str, args: list[Any]) -> Any:
         R = E.sums / kk
         return S + ((Q - S) + (R - S) * 2) / kk
     if name == "loop_vertex" and _is_arr(args[0]) and isinstance(args[1], _MS):
+        # Σ (q − S) over the neighbours q in canonical order, then S + Σ·β (the
+        # per-class loop_vertex's very operations)
         S, N = args
         kk = N.counts
         beta = np.where(kk == 3, 3 / 16, 3 / (8 * np.maximum(kk, 1)))[:, None]
-        return S + (N.sums - kk[:, None] * S) * beta
+        S = np.broadcast_to(S, (len(kk), S.shape[1]))
+        which, q = N.elements()
+        total = np.zeros(S.shape, dtype=np.float64)
+        np.add.at(total, which, q - S[which])
+        return S + total * beta
     raise Unsupported(f"no vectorised {name}")
