@@ -169,11 +169,14 @@ def _canonical_sums(
     if np.isnan(vals).any():
         raise Unsupported("a collected value is NaN: the multiset has no canonical order")
     w = vals.shape[1]
-    order = np.lexsort((*(vals[:, j] for j in reversed(range(w))), owner))
+    n = np.bincount(owner, minlength=size)
+    if len(n) and n.max() > 2:
+        order = np.lexsort((*(vals[:, j] for j in reversed(range(w))), owner))
+    else:  # (0 + a) + b = (0 + b) + a exactly: grouping by owner is enough
+        order = np.argsort(owner, kind="stable")
     rows = vals[order]
     sums = np.zeros((size, w), dtype=np.float64)
     np.add.at(sums, owner[order], rows)
-    n = np.bincount(owner, minlength=size)
     return sums, n.astype(np.float64), rows, np.cumsum(n) - n
 
 
