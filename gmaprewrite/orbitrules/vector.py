@@ -165,6 +165,10 @@ def _canonical_sums(
     (True, [1.0, 3.0])
     >>> rows[:, 0].tolist(), starts.tolist()
     ([5.0, 0.1, 0.2, 0.3], [0, 1])
+    >>> _canonical_sums(owner, np.where(vals == 5.0, np.nan, vals), 2)
+    Traceback (most recent call last):
+    ...
+    gmaprewrite.orbitrules.vector.Unsupported: a collected value is NaN: the multiset has no canonical order
     """
     if np.isnan(vals).any():
         raise Unsupported("a collected value is NaN: the multiset has no canonical order")
