@@ -325,6 +325,16 @@ class CriticalPair:
     _full: list[Graph] = field(default_factory=list, repr=False)
     _extension_cache: list[tuple] = field(default_factory=list, repr=False)
 
+    def __repr__(self) -> str:
+        """A summary, not an expression: a critical pair holds two applications on a
+        witness map (their graphs, matches and reads), which its ``to_dict()`` and the
+        pictures of ``draw`` show in full; the dataclass repr was a dump of tens of kB."""
+        darts = len(self.witness.graph.nodes)
+        return (
+            f"<CriticalPair {self.first.scheme.name} × {self.second.scheme.name}: "
+            f"{self.kind} on a map of {darts} darts ({', '.join(self.clauses) or 'no clause'})>"
+        )
+
     @property
     def witness(self) -> GMapGraph:
         """The G-map on which the two applications conflict."""
@@ -750,6 +760,20 @@ class ConflictMatrix:
     margin: int = 2
     essential: bool = False
     """Whether the pairs are the essential ones only (:func:`essential_pairs`)."""
+
+    def __repr__(self) -> str:
+        """A summary (the pairs are shown by ``text()``, ``to_json()`` and the picture)."""
+        conflicting = sum(1 for cps in self.pairs.values() if cps)
+        bound = (
+            f"at most {self.max_darts} darts"
+            if self.max_darts
+            else f"at most max(|L1|, |L2|) + {self.margin} darts"
+        )
+        return (
+            f"<ConflictMatrix of {len(self.names)} scheme(s) {', '.join(self.names)}: "
+            f"{conflicting} of {len(self.pairs)} pair(s) with "
+            f"{'essential ' if self.essential else ''}critical pairs on maps of {bound}>"
+        )
 
     def entry(self, a: str, b: str) -> tuple[CriticalPair, ...]:
         """The critical pairs of (a, b) (computed once per unordered pair)."""

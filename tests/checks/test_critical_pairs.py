@@ -299,3 +299,23 @@ def test_conflict_matrix_progress_counts_pairs():
         "[2/3] red_face × red_face",
         "[3/3] red_face × red_face",
     ]
+
+
+def test_reprs_are_short_summaries_naming_the_schemes_and_the_bound():
+    """A pair holds two applications on a witness map: its dataclass repr dumped them
+    (22 kB for one pair of paper.rules); the summary names what a reader needs."""
+    lib = load_library()
+    cps = critical_pairs(lib["remove_edge"], lib["remove_edge"], max_darts=6)
+    assert cps
+    for cp in cps:
+        text = repr(cp)
+        assert len(text) < 300, text
+        assert text.startswith("<CriticalPair remove_edge × remove_edge: ")
+        assert cp.kind in text and all(c in text for c in cp.clauses)
+        assert f"map of {len(cp.witness.graph.nodes)} darts" in text
+    m = conflict_matrix({k: lib[k] for k in ("translate_vertex", "red_face")}, max_darts=4)
+    conflicting = sum(1 for c in m.pairs.values() if c)
+    assert repr(m) == (
+        "<ConflictMatrix of 2 scheme(s) translate_vertex, red_face: "
+        f"{conflicting} of {len(m.pairs)} pair(s) with critical pairs on maps of at most 4 darts>"
+    )
