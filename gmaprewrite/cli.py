@@ -668,8 +668,10 @@ def _cmd_verify(args: argparse.Namespace) -> int:
         raise CommandError(  # before the search, as check --out (it used to fail after it)
             f"--out {args.out}: give a folder for the counterexamples (not an existing file)"
         )
-    if args.scheduler is not None and args.scheduler not in ("threads", "processes") and (
-        "://" not in args.scheduler
+    if (
+        args.scheduler is not None
+        and args.scheduler not in ("threads", "processes")
+        and ("://" not in args.scheduler)
     ):
         raise CommandError(
             f"--scheduler {args.scheduler}: accepted: 'threads', 'processes' (a local Dask "
@@ -1057,9 +1059,7 @@ def _overlap_warnings(
     from .checks.overlap import overlap_risks
     from .orbitrules.bounded import orbit_overlap_risks
 
-    risks = (
-        overlap_risks(scheme) if max_orbit is None else orbit_overlap_risks(scheme, max_orbit)
-    )
+    risks = overlap_risks(scheme) if max_orbit is None else orbit_overlap_risks(scheme, max_orbit)
     records = lemma2_witnesses(scheme.name, risks, out, pictures=pictures)
     for rec in records:
         name, pairs, bad = rec["embedding"], rec["pairs"], rec["harmful"]
@@ -1552,7 +1552,8 @@ _NAMES_TEXT = (
 
 
 _RULES_HELP = (
-    "a .rules/.orules file, or a library name (" + ", ".join(LIBRARY_NAMES + ORBIT_LIBRARY_NAMES)
+    "a .rules/.orules file, or a library name ("
+    + ", ".join(LIBRARY_NAMES + ORBIT_LIBRARY_NAMES)
     + "; library, orbit-library)"
 )
 _OBJECT_HELP = ".off .obj .gmap .jba (or a meshio format), or example:NAME (example:two_faces …)"
@@ -1896,6 +1897,12 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
             "gmaprewrite.checks.critical_pairs.conflict_matrix or critical_pairs"
         )
     names = [pick_rule(rules, n, where).name for n in args.names] if args.names else list(rules)
+    out = _output_path(args.out)  # bad names and missing folders before any work
+    if out is not None and output_kind(out) != "picture":
+        raise CommandError(
+            f"-o {args.out}: conflicts draws the matrix as a picture; give a "
+            f"{' '.join(sorted(PICTURE_OUTPUTS))} file name"
+        )
     pairs = [(a, b) for i, a in enumerate(names) for b in names[i:]]
     if args.max_darts is not None and pairs:  # refused before any work (it ran forever)
         a, b = min(pairs, key=lambda ab: max_darts_limit(rules[ab[0]], rules[ab[1]]))
@@ -1922,10 +1929,9 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
             for cps in cm.pairs.values():
                 for k, cp in enumerate(cps, 1):
                     print(f"\n#{k} {cp.describe()}")
-    if args.out:
+    if out is not None:
         from .draw.conflicts import draw_conflict_matrix, draw_critical_pair, save_picture
 
-        out = Path(args.out)
         save_picture(draw_conflict_matrix(cm), out)
         written = [out]
         if len(names) <= 2:

@@ -130,3 +130,20 @@ def test_a_file_without_rules_is_no_internal_error(tmp_path, capsys):
     empty.write_text("# no rules\n", encoding="utf-8")
     assert main(["conflicts", str(empty), "--max-darts", "5"]) == 0
     assert "internal error" not in capsys.readouterr().err
+
+
+def test_a_bad_output_name_is_refused_before_the_matrix_is_computed(tmp_path, capsys, monkeypatch):
+    """``-o`` was checked only when the picture was written, after the whole matrix."""
+    import gmaprewrite.checks.critical_pairs as cp
+
+    def never(*args, **kwargs):
+        raise AssertionError("the matrix was computed before -o was checked")
+
+    monkeypatch.setattr(cp, "conflict_matrix", never)
+    for bad, says in (
+        ("m.xyz", "unknown output format '.xyz'"),
+        ("m.gmap", "conflicts draws the matrix as a picture; give a .pdf .png .svg file name"),
+        (str(tmp_path / "missing" / "m.svg"), "does not exist"),
+    ):
+        code = main(["conflicts", "paper.rules", "translate_vertex", "-o", bad])
+        assert code == 2 and says in capsys.readouterr().err, bad
