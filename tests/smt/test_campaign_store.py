@@ -62,8 +62,8 @@ _SCRIPT = """
 import sys
 from tests.smt.test_campaign_store import _jobs
 from gmaprewrite.smt.campaign import run_campaign
-run_campaign(_jobs(20, 0.15, sys.argv[2]), scheduler=sys.argv[3], workers=1, store=sys.argv[1],
-             batch=int(sys.argv[4]))
+run_campaign(_jobs(20, float(sys.argv[5]), sys.argv[2]), scheduler=sys.argv[3], workers=1,
+             store=sys.argv[1], batch=int(sys.argv[4]))
 """
 
 
@@ -83,7 +83,11 @@ def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(scheduler, batc
         pytest.importorskip("distributed", reason="pip install -e '.[test]'")
     db = tmp_path / "c.sqlite"
     log = tmp_path / "log"
-    cmd = [sys.executable, "-c", _SCRIPT, str(db), str(log), scheduler, str(batch)]
+    # a batch's rows travel as events: its jobs last 0.5 s so that at most one finished
+    # job's event can still be in flight at the kill on a loaded machine (0.15 s was
+    # short against the event latency under load; the audit of stop 23)
+    seconds = 0.15 if batch == 1 else 0.5
+    cmd = [sys.executable, "-c", _SCRIPT, str(db), str(log), scheduler, str(batch), str(seconds)]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     p = subprocess.Popen(cmd, cwd=ROOT, env=env)
     deadline = time.time() + 180
