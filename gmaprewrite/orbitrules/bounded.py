@@ -43,6 +43,7 @@ from pathlib import Path
 from typing import Any
 
 from ..category.rule import Rule
+from ..checks.overlap import overlap_risks
 from ..errors import GmapRewriteError, Violation
 from ..gmap.constraints import GMapGraph, gmap_violations
 from .rule import OrbitRule
@@ -329,8 +330,6 @@ def orbit_overlap_risks(rule: OrbitRule, max_orbit: int = 4) -> list[Any]:
     >>> orbit_overlap_risks(lib["unsew_a2"], 4)
     []
     """
-    from ..checks.overlap import overlap_risks
-
     out: list[Any] = []
     for X in hook_orbit_shapes(rule.orbit, max_orbit):
         try:

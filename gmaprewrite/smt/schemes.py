@@ -48,13 +48,14 @@ import z3
 from ..category.graph import Graph
 from ..category.labels import Labels
 from ..category.morphism import Morphism
+from ..checks.overlap import harmful_overlap_violations, overlap_is_harmful
 from ..data.multiset import Multiset
 from ..errors import GmapRewriteError, InstantiationError, SolverError, Violation
 from ..gmap.constraints import GMapGraph
 from ..gmap.embedding import embedded_gmap_violations
 from ..gmap.orbit_type import Embedding
 from ..gmap.quotient import collect as literal_collect
-from ..gmap.topological import orbit_classes
+from ..gmap.topological import orbit_classes, orbit_representatives
 from .encoding import (
     BoundedGMap,
     Values,
@@ -726,9 +727,6 @@ def _refused_overlap_patterns(
     itself.  The decision depends on that partition only (the pairs it is asked about
     are listed from it in L's order), so every map with the same pattern is refused
     too.  Empty when the match is accepted."""
-    from ..checks.overlap import harmful_overlap_violations
-    from ..gmap.topological import orbit_representatives
-
     embs = tuple(cex.embeddings)
     bad = harmful_overlap_violations(scheme, GMapGraph(cex.G, cex.dimension, embs), cex.match)
     names = {str(v.clause) for v in bad}
@@ -780,9 +778,7 @@ REFUSED_MATCH = (
 )
 
 
-def _harmful_patterns(
-    scheme: Any, enc: SchemeEncoding
-) -> tuple[list[z3.BoolRef], list[Violation]]:
+def _harmful_patterns(scheme: Any, enc: SchemeEncoding) -> tuple[list[z3.BoolRef], list[Violation]]:
     """The overlap patterns application refuses, listed up front: per embedding with
     at most :data:`PARTITION_CLASSES` orbit classes in L, every partition of the classes
     (which ones a match puts into one orbit of the map) whose Lemma 2 pairs — listed
@@ -791,8 +787,6 @@ def _harmful_patterns(
     finds harmful; one constraint "not this partition" each, and one violation per
     refused pattern (for the verdict's note).  The search's replay excludes any pattern
     left (:func:`_refused_overlap_patterns`): this only spares solver calls."""
-    from ..checks.overlap import overlap_is_harmful
-
     embs = tuple(enc.scheme.embeddings)
     out: list[z3.BoolRef] = []
     why: list[Violation] = []
@@ -802,9 +796,7 @@ def _harmful_patterns(
         if not 2 <= len(classes) <= PARTITION_CLASSES:
             continue
         of = {x: i for i, c in enumerate(classes) for x in c}
-        lit = {
-            (a, b): enc.SG[e][a, b] for e, a, b in enc.overlap_pairs() if e == emb.name
-        }
+        lit = {(a, b): enc.SG[e][a, b] for e, a, b in enc.overlap_pairs() if e == emb.name}
         never = {  # classes the encoding knows are never one orbit of G
             frozenset((of[a], of[b])) for (a, b), x in lit.items() if x is False
         }
@@ -829,9 +821,7 @@ def _harmful_patterns(
                 x = x if isinstance(x, z3.BoolRef) else z3.BoolVal(bool(x))
                 same.append(x if block[of[a]] == block[of[b]] else z3.Not(x))
             out.append(z3.Not(z3.And(same)))
-            why.append(
-                Violation("Lemma 2 non-overlap", "harmful", pairs[0], clause=emb.name)
-            )
+            why.append(Violation("Lemma 2 non-overlap", "harmful", pairs[0], clause=emb.name))
     return out, why
 
 
