@@ -76,7 +76,7 @@ from typing import Any
 
 from . import limits as _limits
 from ._files import check_output_path
-from .errors import DataError, GmapRewriteError, json_value
+from .errors import DataError, GmapRewriteError, LimitError, json_value
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -1884,7 +1884,7 @@ def _add_conflicts(add: Callable[..., argparse.ArgumentParser]) -> None:
 
 
 def _cmd_conflicts(args: argparse.Namespace) -> int:
-    from .checks.critical_pairs import MAX_EXTRA_DARTS, conflict_matrix, max_darts_limit
+    from .checks.critical_pairs import conflict_matrix
     from .smt.progress import progress_printer
 
     rules, where, orbit = load_any_rules_arg(args.rules)
@@ -1903,24 +1903,19 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
             f"-o {args.out}: conflicts draws the matrix as a picture; give a "
             f"{' '.join(sorted(PICTURE_OUTPUTS))} file name"
         )
-    pairs = [(a, b) for i, a in enumerate(names) for b in names[i:]]
-    if args.max_darts is not None and pairs:  # refused before any work (it ran forever)
-        a, b = min(pairs, key=lambda ab: max_darts_limit(rules[ab[0]], rules[ab[1]]))
-        limit = max_darts_limit(rules[a], rules[b])
-        if args.max_darts > limit:
-            raise CommandError(
-                f"--max-darts {args.max_darts}: above the limit of {limit} darts for {a} × {b} "
-                f"(its larger pattern + {MAX_EXTRA_DARTS}): every map of at most N darts "
-                "around each pair is enumerated and their number grows about 3–5 times per "
-                "dart (about 45 s of CPU at 9 darts around one dart), so a larger bound would "
-                f"run for hours; give --max-darts {limit} or less, or omit it (default: the "
-                "larger pattern + 2)"
-            )
     # progress only on a terminal (a bar), nothing in a log or a pipe
-    with progress_printer("conflicts") as bar:
-        cm = conflict_matrix(
-            rules, args.max_darts, names=names, progress=bar, essential=args.essential
-        )
+    try:
+        with progress_printer("conflicts") as bar:
+            cm = conflict_matrix(
+                rules, args.max_darts, names=names, progress=bar, essential=args.essential
+            )
+    except LimitError as exc:
+        # the library decides the limit (before any work); worded here with the option
+        raise CommandError(
+            f"--max-darts {exc.bound}: above the limit of {exc.limit} darts for "
+            f"{exc.subject}: {exc.reason}; give --max-darts {exc.limit} or less, or omit "
+            "it (default: the larger pattern + 2)"
+        ) from exc
     if args.json:
         print(cm.to_json())
     else:

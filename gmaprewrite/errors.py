@@ -472,7 +472,36 @@ class LimitError(GmapRewriteError, ValueError):
     """A bound asked of an exhaustive computation is above its documented limit (the
     work would not end in reasonable time or memory); refused before any work, the
     message names the bound, the limit, why, and how to lower the bound or raise the
-    limit."""
+    limit.
+
+    The parts of the message are attributes too, so that a front end (the command line)
+    words the refusal with its own option names without deciding the limit again:
+    ``bound`` (the value asked), ``limit`` (the largest accepted), ``subject`` (what it
+    bounds, e.g. ``"red_face × red_face"``) and ``reason`` (why the limit exists);
+    each is ``None`` when it does not apply.
+
+    Examples
+    --------
+    >>> err = LimitError("max_darts 12 is above 9", bound=12, limit=9, subject="r × r")
+    >>> err.bound, err.limit, err.subject, err.reason, isinstance(err, ValueError)
+    (12, 9, 'r × r', None, True)
+    """
+
+    def __init__(
+        self,
+        message: str,
+        violations: Iterable[Violation] = (),
+        *,
+        bound: Any = None,
+        limit: Any = None,
+        subject: str | None = None,
+        reason: str | None = None,
+    ) -> None:
+        super().__init__(message, violations)
+        self.bound = bound
+        self.limit = limit
+        self.subject = subject
+        self.reason = reason
 
 
 class SolverError(GmapRewriteError):

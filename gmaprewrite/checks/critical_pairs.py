@@ -145,7 +145,17 @@ def check_max_darts(
     >>> check_max_darts(lib["red_face"], lib["red_face"], 100000)
     Traceback (most recent call last):
     ...
-    gmaprewrite.errors.LimitError: max_darts 100000 is above the limit of 9 darts for red_face × red_face: the larger pattern has 1 dart and a witness map may have at most 8 more (gmaprewrite.checks.critical_pairs.MAX_EXTRA_DARTS); the maps around a pattern grow about 3–5 times per dart, so a larger bound would run for hours; give max_darts ≤ 9 (default: the larger pattern + 2), or raise the limit with max_extra=
+    gmaprewrite.errors.LimitError: max_darts 100000 is above the limit of 9 darts for red_face × red_face: the larger pattern has 1 dart and a witness map may have at most 8 more; every map of at most N darts around the pair is enumerated and their number grows about 3–5 times per dart (about 45 s of CPU at 9 darts around one dart), so a larger bound would run for hours (gmaprewrite.checks.critical_pairs.MAX_EXTRA_DARTS); give max_darts ≤ 9 (default: the larger pattern + 2), or raise the limit with max_extra=
+
+    The error carries its parts, for a front end to word with its own option names
+    (the command line's ``--max-darts``):
+
+    >>> from gmaprewrite.errors import LimitError
+    >>> try:
+    ...     check_max_darts(lib["red_face"], lib["fold_edge"], 11)
+    ... except LimitError as err:
+    ...     print(err.bound, err.limit, err.subject)
+    11 10 red_face × fold_edge
     """
     if max_darts is None:
         return
@@ -157,14 +167,21 @@ def check_max_darts(
     limit = max_darts_limit(s1, s2, max_extra)
     if max_darts > limit:
         big = max(len(s1.L.nodes), len(s2.L.nodes))
+        reason = (
+            f"the larger pattern has {big} dart{'s' if big != 1 else ''} and a witness map "
+            f"may have at most {max_extra} more; every map of at most N darts around the "
+            "pair is enumerated and their number grows about 3–5 times per dart (about "
+            "45 s of CPU at 9 darts around one dart), so a larger bound would run for hours"
+        )
         raise LimitError(
             f"max_darts {max_darts} is above the limit of {limit} darts for {s1.name} × "
-            f"{s2.name}: the larger pattern has {big} dart{'s' if big != 1 else ''} and a "
-            f"witness map may have at most {max_extra} more "
-            "(gmaprewrite.checks.critical_pairs.MAX_EXTRA_DARTS); the maps around a pattern "
-            "grow about 3–5 times per dart, so a larger bound would run for hours; give "
-            f"max_darts ≤ {limit} (default: the larger pattern + 2), or raise the limit "
-            "with max_extra="
+            f"{s2.name}: {reason} (gmaprewrite.checks.critical_pairs.MAX_EXTRA_DARTS); "
+            f"give max_darts ≤ {limit} (default: the larger pattern + 2), or raise the "
+            "limit with max_extra=",
+            bound=max_darts,
+            limit=limit,
+            subject=f"{s1.name} × {s2.name}",
+            reason=reason,
         )
 
 
@@ -847,7 +864,8 @@ def conflict_matrix(
     *essential*, the essential ones only (:func:`essential_pairs`).
 
     Every pair's bound is checked before any enumeration (:func:`check_max_darts`:
-    :class:`~gmaprewrite.errors.LimitError` names the first pair above the limit).
+    :class:`~gmaprewrite.errors.LimitError` names the pair of the lowest limit, whose
+    limit is the largest *max_darts* the whole matrix accepts).
     *progress* is told ``[k/n] a × b`` as the pair a × b starts (k pairs done out of
     n) and ``[k/n] a × b: m maps`` every 100 maps of it (what
     :func:`gmaprewrite.smt.progress.progress_printer` shows as a bar with ETA).
@@ -874,7 +892,11 @@ def conflict_matrix(
         )
     modes = tuple(labellings)
     todo = [(a, b) for i, a in enumerate(chosen) for b in chosen[i:]]
-    for a, b in todo:  # every bound before any work
+    # every bound before any work, the tightest pair first: its limit is the one bound
+    # that the whole matrix accepts, so the refusal names it
+    for a, b in sorted(
+        todo, key=lambda ab: max_darts_limit(schemes[ab[0]], schemes[ab[1]], max_extra)
+    ):
         check_max_darts(schemes[a], schemes[b], max_darts, max_extra)
     pairs: dict[tuple[str, str], tuple[CriticalPair, ...]] = {}
     for k, (a, b) in enumerate(todo):

@@ -267,7 +267,13 @@ def test_absurd_bounds_are_refused_before_any_work(no_enumeration):
             critical_pairs(tv, tv, bad)
     # the matrix checks every pair before the first enumeration
     with pytest.raises(LimitError, match="limit of 10 darts for fold_edge × fold_edge"):
+        conflict_matrix(lib, 11, names=["fold_edge"])
+    # … and names the pair of the lowest limit (not the first), with its parts
+    with pytest.raises(LimitError, match="limit of 9 darts for translate_vertex × tr") as e:
         conflict_matrix(lib, 11, names=["fold_edge", "translate_vertex"])
+    assert (e.value.bound, e.value.limit) == (11, 9)
+    assert e.value.subject == "translate_vertex × translate_vertex"
+    assert "grows about 3–5 times per dart" in e.value.reason
     # an independence certificate asks the same
     from gmaprewrite.checks.critical_pairs import independence_certificate
 

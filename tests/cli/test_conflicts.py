@@ -108,6 +108,45 @@ def test_the_limit_is_the_larger_pattern_plus_the_margin(monkeypatch, capsys):
     )
 
 
+def test_the_command_words_the_librarys_refusal_and_decides_no_limit_of_its_own(
+    monkeypatch, capsys
+):
+    """One place decides the limit: the command line computed its own refusal beside
+    ``check_max_darts``; now it translates the library's LimitError (bound, limit, pair,
+    reason) into the option's words."""
+    import gmaprewrite.checks.critical_pairs as cp
+    from gmaprewrite.errors import LimitError
+
+    def stricter(s1, s2, max_darts, max_extra=cp.MAX_EXTRA_DARTS):
+        if max_darts is not None and max_darts > 3:
+            raise LimitError(
+                "library words", bound=max_darts, limit=3, subject="p × q", reason="a reason"
+            )
+
+    _no_enumeration(monkeypatch)
+    monkeypatch.setattr(cp, "check_max_darts", stricter)
+    code = main(["conflicts", "paper.rules", "translate_vertex", "--max-darts", "5"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.strip() == (
+        "gmaprewrite conflicts: error: --max-darts 5: above the limit of 3 darts for p × q: "
+        "a reason; give --max-darts 3 or less, or omit it (default: the larger pattern + 2)"
+    )
+
+
+def test_the_library_names_the_pair_of_the_lowest_limit(monkeypatch, capsys):
+    # fold_edge × fold_edge is first (limit 10), translate_vertex × translate_vertex the
+    # tightest (9): the fix the refusal gives must be one the whole matrix accepts
+    _no_enumeration(monkeypatch)
+    assert (
+        main(["conflicts", "paper.rules", "fold_edge", "translate_vertex", "--max-darts", "11"])
+        == 2
+    )
+    err = capsys.readouterr().err
+    assert "limit of 9 darts for translate_vertex × translate_vertex" in err
+    assert "give --max-darts 9 or less" in err
+
+
 def test_ctrl_c_ends_with_one_line_and_exit_130(monkeypatch, capsys):
     import gmaprewrite.checks.critical_pairs as cp
 
