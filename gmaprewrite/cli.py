@@ -76,7 +76,7 @@ from typing import Any
 
 from . import limits as _limits
 from ._files import check_output_path
-from .errors import DataError, GmapRewriteError, LimitError, json_value
+from .errors import DataError, GmapRewriteError, LimitError, MixedDimensionsError, json_value
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -1871,6 +1871,13 @@ def _add_conflicts(add: Callable[..., argparse.ArgumentParser]) -> None:
         default=None,
         help="bound on the witness maps (default: largest pattern + 2)",
     )
+    p.add_argument(
+        "--dim",
+        type=_positive_int,
+        default=None,
+        help="only the rules of this dimension (a file mixing dimensions needs it: rules "
+        "of different dimensions never run on one map)",
+    )
     p.add_argument("--json", action="store_true", help="print the matrix and pairs as JSON")
     p.add_argument(
         "--essential",
@@ -1897,6 +1904,7 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
             "gmaprewrite.checks.critical_pairs.conflict_matrix or critical_pairs"
         )
     names = [pick_rule(rules, n, where).name for n in args.names] if args.names else list(rules)
+    names = _conflicts_dimension(rules, names, args, where)
     out = _output_path(args.out)  # bad names and missing folders before any work
     if out is not None and output_kind(out) != "picture":
         raise CommandError(
@@ -1909,6 +1917,8 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
             cm = conflict_matrix(
                 rules, args.max_darts, names=names, progress=bar, essential=args.essential
             )
+    except MixedDimensionsError as exc:  # names given across groups (before any work)
+        raise CommandError(_mixed_dimensions_message(where, exc.groups, chosen=True)) from exc
     except LimitError as exc:
         # the library decides the limit (before any work); worded here with the option
         raise CommandError(
@@ -1937,6 +1947,68 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
                     written.append(q)
         print(f"wrote {', '.join(map(str, written))}", file=sys.stderr)
     return EXIT_OK
+
+
+def _count(k: int, word: str) -> str:
+    return f"{k} {word}{'s' if k != 1 else ''}"
+
+
+def _mixed_dimensions_message(
+    where: str, groups: Mapping[int, Sequence[str]], *, chosen: bool
+) -> str:
+    """The refusal of a conflict matrix across dimensions: the groups and how to pick one."""
+
+    def some(g: Sequence[str]) -> str:
+        return ", ".join(g[:3]) + (", …" if len(g) > 3 else "")
+
+    what = "the rules named" if chosen else where
+    listing = "; ".join(
+        f"{_count(len(g), 'rule')} of dimension {n} ({some(g)})" for n, g in groups.items()
+    )
+    if chosen:
+        fix = "name rules of one dimension, or give --dim N for all the file's rules of N"
+    else:
+        fix = "choose a group: " + " or ".join(
+            f"--dim {n} ({_count(len(g), 'rule')}, {_count(len(g) * (len(g) + 1) // 2, 'pair')})"
+            for n, g in groups.items()
+        )
+        fix += ", or name rules of one dimension"
+    return (
+        f"{what} {'mix' if chosen else 'mixes'} dimensions: {listing}; a rule of dimension n applies to n-G-maps only, "
+        f"so rules of different dimensions never run on one map and have no conflict; {fix}"
+    )
+
+
+def _conflicts_dimension(
+    rules: Mapping[str, Any], names: list[str], args: argparse.Namespace, where: str
+) -> list[str]:
+    """The rules ``conflicts`` compares: all of *names* of ``--dim`` when it is given
+    (a named rule of another dimension is bad input), else *names* when they share one
+    dimension; a whole file mixing dimensions is refused with its groups."""
+    from .checks.critical_pairs import dimension_groups
+
+    groups = dimension_groups(rules, names)
+    if args.dim is None:
+        if len(groups) > 1 and not args.names:
+            raise CommandError(_mixed_dimensions_message(where, groups, chosen=False))
+        return names  # names across groups: the library refuses them (one place)
+    if args.names:
+        wrong = [x for n, g in groups.items() if n != args.dim for x in g]
+        if wrong:
+            raise CommandError(
+                f"--dim {args.dim}: {', '.join(wrong)} "
+                f"{'is a rule' if len(wrong) == 1 else 'are rules'} of another dimension "
+                f"({', '.join(f'{rules[x].dimension}' for x in wrong)}); name rules of "
+                f"dimension {args.dim}, or omit the names for all of them"
+            )
+        return names
+    if groups and args.dim not in groups:  # (a file without rules: nothing to compare)
+        have = ", ".join(f"{n} ({_count(len(g), 'rule')})" for n, g in groups.items())
+        raise CommandError(
+            f"--dim {args.dim}: {where} has no rule of dimension {args.dim} (its "
+            f"dimensions: {have}); give one of them"
+        )
+    return list(groups.get(args.dim, ()))
 
 
 def _quiet_stdout() -> None:

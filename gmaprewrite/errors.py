@@ -36,6 +36,7 @@ __all__ = [
     "InvalidGraphError",
     "LimitError",
     "MatchError",
+    "MixedDimensionsError",
     "NoMediatingMorphismError",
     "NoPushoutError",
     "NotAGMapError",
@@ -502,6 +503,31 @@ class LimitError(GmapRewriteError, ValueError):
         self.limit = limit
         self.subject = subject
         self.reason = reason
+
+
+class MixedDimensionsError(GmapRewriteError, ValueError):
+    """Rules of several dimensions were given to a computation over pairs of rules on
+    one map (a conflict matrix): a rule of dimension n applies to n-G-maps only, so
+    rules of different dimensions never meet; refused before any work.  ``groups``
+    maps each dimension to its rules' names, in the order given, for the caller to
+    choose one group.
+
+    Examples
+    --------
+    >>> err = MixedDimensionsError("mixed", groups={2: ("a", "b"), 3: ("c",)})
+    >>> err.groups[3], isinstance(err, ValueError)
+    (('c',), True)
+    """
+
+    def __init__(
+        self,
+        message: str,
+        violations: Iterable[Violation] = (),
+        *,
+        groups: dict[int, tuple[str, ...]] | None = None,
+    ) -> None:
+        super().__init__(message, violations)
+        self.groups: dict[int, tuple[str, ...]] = dict(groups or {})
 
 
 class SolverError(GmapRewriteError):

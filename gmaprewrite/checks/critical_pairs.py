@@ -75,7 +75,7 @@ from ..category.isomorphism import is_isomorphic
 from ..category.labels import Labels
 from ..category.notation import fmt_element as _fmt
 from ..data.paper import Color, Point, Vector
-from ..errors import GmapRewriteError, LimitError, Violation
+from ..errors import GmapRewriteError, LimitError, MixedDimensionsError, Violation
 from ..gmap.constraints import GMapGraph
 from ..gmap.enumeration import completions
 from ..gmap.orbit_type import Embedding
@@ -98,6 +98,7 @@ __all__ = [
     "check_max_darts",
     "conflict_matrix",
     "critical_pairs",
+    "dimension_groups",
     "essential_pairs",
     "generic_value",
     "independence_certificate",
@@ -183,6 +184,34 @@ def check_max_darts(
             subject=f"{s1.name} × {s2.name}",
             reason=reason,
         )
+
+
+def dimension_groups(
+    schemes: Mapping[str, RuleScheme], names: Sequence[str] | None = None
+) -> dict[int, tuple[str, ...]]:
+    """The names of *schemes* (or of *names*) by dimension, in increasing dimension and
+    in the order given within each: the groups a conflict matrix can be computed on
+    (rules of different dimensions never run on one map).
+
+    Examples
+    --------
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> groups = dimension_groups(load_library())
+    >>> {n: len(g) for n, g in groups.items()}, groups[3][0]
+    ({2: 28, 3: 4}, 'stretch_spring_3d')
+    """
+    out: dict[int, list[str]] = {}
+    for name in names if names is not None else list(schemes):
+        out.setdefault(schemes[name].dimension, []).append(name)
+    return {n: tuple(out[n]) for n in sorted(out)}
+
+
+def _groups_text(groups: Mapping[int, Sequence[str]], shown: int = 3) -> str:
+    parts = []
+    for n, g in groups.items():
+        some = ", ".join(g[:shown]) + (f", … ({len(g)} rules)" if len(g) > shown else "")
+        parts.append(f"dimension {n}: {some}")
+    return "; ".join(parts)
 
 
 def generic_value(sort: str, k: int) -> Any:
@@ -863,7 +892,10 @@ def conflict_matrix(
     """The critical pairs of every unordered pair of *schemes* (or of *names*); with
     *essential*, the essential ones only (:func:`essential_pairs`).
 
-    Every pair's bound is checked before any enumeration (:func:`check_max_darts`:
+    Schemes of several dimensions are refused before any work
+    (:class:`~gmaprewrite.errors.MixedDimensionsError`, with the groups of
+    :func:`dimension_groups`: pass one group as *names*).  Every pair's bound is checked
+    before any enumeration (:func:`check_max_darts`:
     :class:`~gmaprewrite.errors.LimitError` names the pair of the lowest limit, whose
     limit is the largest *max_darts* the whole matrix accepts).
     *progress* is told ``[k/n] a × b`` as the pair a × b starts (k pairs done out of
@@ -889,6 +921,15 @@ def conflict_matrix(
     if missing:
         raise GmapRewriteError(
             f"no rule {', '.join(map(repr, missing))}; the rules are {', '.join(schemes)}"
+        )
+    groups = dimension_groups(schemes, chosen)
+    if len(groups) > 1:  # before any work (it failed at the first pair across groups)
+        raise MixedDimensionsError(
+            f"the schemes mix dimensions ({_groups_text(groups)}): a rule of dimension n "
+            "applies to n-G-maps only, so rules of different dimensions never run on one "
+            "map; compute the matrix of one group: names=dimension_groups(schemes)[n] "
+            "(gmaprewrite.checks.critical_pairs.dimension_groups)",
+            groups=groups,
         )
     modes = tuple(labellings)
     todo = [(a, b) for i, a in enumerate(chosen) for b in chosen[i:]]

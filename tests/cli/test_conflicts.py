@@ -186,3 +186,99 @@ def test_a_bad_output_name_is_refused_before_the_matrix_is_computed(tmp_path, ca
     ):
         code = main(["conflicts", "paper.rules", "translate_vertex", "-o", bad])
         assert code == 2 and says in capsys.readouterr().err, bad
+
+
+MIXED = """\
+rule red2
+  dimension 2
+  embedding col: <0 1> -> color
+  L:
+    a [col = a.col]
+  R:
+    a [col = red]
+end
+
+rule blue2
+  dimension 2
+  embedding col: <0 1> -> color
+  L:
+    a [col = a.col]
+  R:
+    a [col = blue]
+end
+
+rule red3
+  dimension 3
+  embedding col: <0 1> -> color
+  L:
+    a [col = a.col]
+  R:
+    a [col = red]
+end
+"""
+
+
+def test_a_file_mixing_dimensions_is_refused_at_once_with_its_groups(monkeypatch, capsys):
+    """`conflicts library` enumerated the 2D pairs for minutes, then failed at the first
+    pair across dimensions; now it is refused before any work, naming the groups and
+    the option that selects one."""
+    _no_enumeration(monkeypatch)
+    for extra in ([], ["--json"]):
+        code = main(["conflicts", "library", *extra])
+        captured = capsys.readouterr()
+        assert code == 2, captured.err
+        err = captured.err.strip()
+        assert "internal error" not in err
+        assert "library mixes dimensions: 28 rules of dimension 2 (translate_vertex," in err
+        assert "4 rules of dimension 3 (stretch_spring_3d," in err
+        assert "never run on one map" in err  # why
+        assert "--dim 2 (28 rules, 406 pairs) or --dim 3 (4 rules, 10 pairs)" in err  # fix
+        if extra:
+            assert json.loads(captured.out)["error"]["type"] == "CommandError"
+
+
+def test_dim_selects_one_group(tmp_path, capsys):
+    f = tmp_path / "mixed.rules"
+    f.write_text(MIXED, encoding="utf-8")
+    assert main(["conflicts", str(f), "--max-darts", "2"]) == 2
+    assert "--dim 2 (2 rules, 3 pairs) or --dim 3 (1 rule, 1 pair)" in capsys.readouterr().err
+    assert main(["conflicts", str(f), "--dim", "2", "--max-darts", "2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["names"] == ["red2", "blue2"] and len(doc["pairs"]) == 3
+    assert main(["conflicts", str(f), "--dim", "3", "--max-darts", "2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["names"] == ["red3"]
+    assert [p["critical_pairs"] != [] for p in doc["pairs"]] == [True]  # red3 × red3
+
+
+def test_dim_and_names_across_groups_are_bad_input(tmp_path, monkeypatch, capsys):
+    _no_enumeration(monkeypatch)
+    f = tmp_path / "mixed.rules"
+    f.write_text(MIXED, encoding="utf-8")
+    for argv, says in (
+        (["red2", "red3"], "the rules named mix dimensions: 1 rule of dimension 2 (red2); "),
+        (["red2", "--dim", "3"], "--dim 3: red2 is a rule of another dimension (2)"),
+        (
+            ["--dim", "4"],
+            "--dim 4: " + str(f) + " has no rule of dimension 4 (its dimensions: "
+            "2 (2 rules), 3 (1 rule))",
+        ),
+    ):
+        code = main(["conflicts", str(f), *argv])
+        err = capsys.readouterr().err
+        assert code == 2 and says in err, err
+
+
+def test_the_library_refuses_a_matrix_across_dimensions_before_any_work(monkeypatch):
+    import pytest
+
+    import gmaprewrite.checks.critical_pairs as cp
+    from gmaprewrite.errors import MixedDimensionsError
+    from gmaprewrite.schemes.library import load_library
+
+    _no_enumeration(monkeypatch)
+    lib = load_library()
+    with pytest.raises(MixedDimensionsError, match="dimension 3: stretch_spring_3d") as e:
+        cp.conflict_matrix(lib, 2)
+    assert e.value.groups == cp.dimension_groups(lib)
+    assert set(e.value.groups) == {2, 3}
