@@ -13,7 +13,13 @@ the mass–spring embeddings of paper §9.2.
   processes; the peers are timed the same way): vertex translation, edge removal
   (between two squares, each square used once), edge folding (a bottom-border edge,
   folded again and again), face triangulation (a square into 4 triangles, barycentre
-  and mixed colours);
+  and mixed colours).  The maps are numbered vertex by vertex
+  (:data:`LOCAL_ORDER`: ``M.compacted(order="<1 2>")``, the public call a user makes
+  to lay out a large map for rewriting at scattered hooks; the hooks are the same
+  darts, renumbered); one more row times vertex translation on the builder's
+  face-by-face numbering (information: there a vertex's 8 darts lie in 4 faces, i.e.
+  4 cache lines per value row, and the cost grows with the map as the lines stop
+  fitting in the caches);
 - **whole map**: one batch over every vertex / face / edge, darts of the map per second:
   translate every vertex, recolour every face, one mass–spring force pass (stretch
   springs at every edge: an accumulation), triangulate every face, remove every marked
@@ -163,29 +169,67 @@ LOCAL_OPS = {
     "triangulate_4": "face triangulation",
 }
 
+LOCAL_ORDER = "<1 2>"
+"""The dart numbering of the local table's maps: ``GMap.compacted(order=LOCAL_ORDER)``
+after the builder (each vertex's darts on consecutive slots); ``None`` keeps the
+builder's face-by-face numbering."""
+
+BUILDER_ROWS = ("translate_vertex",)
+"""Rules also timed on the builder's numbering (rows ``op + BUILDER``, information)."""
+
+BUILDER = "@builder"
+
+
+def local_map(
+    op: str, n: int, k: int, rng: np.random.Generator, order: str | None = LOCAL_ORDER
+) -> tuple[GMap, list, dict]:
+    """The map of about *n* darts, the hooks (renumbered with the map) and parameters of
+    *k* applications of *op*."""
+    M, w = paper_grid(n)
+    kk = min(k, w * w // 4) if op in ("remove_edge", "triangulate_4") else k
+    hooks, P = local_hooks(op, M, w, kk, rng)
+    if order is not None:
+        M, new = M.compacted(order=order)
+        hooks = new[np.asarray(hooks)].tolist()
+    return M, hooks, P
+
 
 def local_costs(
-    sizes: list[int], k: int = 2000, repeat: int = 3, history: int = 0
+    sizes: list[int],
+    k: int = 2000,
+    repeat: int = 3,
+    history: int = 0,
+    order: str | None = LOCAL_ORDER,
+    builder_rows: tuple[str, ...] = BUILDER_ROWS,
 ) -> dict[str, dict[int, float]]:
-    """µs per application, ``{op: {darts: µs}}``.  The R rounds are the outer loop (every
-    size and rule once per round, best kept), so that a burst of load on a shared
-    machine spoils one round of a measurement, not all of its R."""
-    out: dict[str, dict[int, float]] = {op: {} for op in LOCAL_OPS}
+    """µs per application, ``{op: {darts: µs}}`` (maps numbered by *order*; the rules
+    of *builder_rows* also on the builder's numbering, keys ``op + BUILDER``).  The R
+    rounds are the outer loop (every size and rule once per round, best kept), so that
+    a burst of load on a shared machine spoils one round of a measurement, not all of
+    its R."""
+    rows = [(op, op, order) for op in LOCAL_OPS]
+    if order is not None:
+        rows += [(op + BUILDER, op, None) for op in builder_rows]
+    out: dict[str, dict[int, float]] = {key: {} for key, _op, _o in rows}
     for rep in range(repeat):
         for n in sizes:
-            for op in LOCAL_OPS:
+            for key, op, o in rows:
                 rule = LIB[op]
-                M, w = paper_grid(n)
+                M, hooks, P = local_map(op, n, k, np.random.default_rng(rep), o)
                 N0 = len(M)
                 M.reserve(len(M) + 16 * k)
                 eng = Engine(M, history=history)
-                rng = np.random.default_rng(rep)
-                kk = min(k, w * w // 4) if op in ("remove_edge", "triangulate_4") else k
-                hooks, P = local_hooks(op, M, w, kk, rng)
                 eng.apply(rule, hooks[0], P)  # compile and bind outside the timing
                 t = chunked(partial(eng.apply, rule, params=P), hooks[1:]) * 1e6
-                out[op][N0] = min(out[op].get(N0, math.inf), t)
+                out[key][N0] = min(out[key].get(N0, math.inf), t)
     return out
+
+
+def local_label(key: str) -> str:
+    """The row label of a key of :func:`local_costs`."""
+    if key.endswith(BUILDER):
+        return f"{LOCAL_OPS[key[: -len(BUILDER)]]} (builder's numbering)"
+    return LOCAL_OPS[key]
 
 
 # -- whole-map operations ------------------------------------------------------------------------------
@@ -375,13 +419,18 @@ def render_local(loc: dict[str, dict[int, float]]) -> str:
     rows = []
     for op, d in loc.items():
         ratio = d[sizes[-1]] / d[sizes[0]] if len(sizes) > 1 else 1.0
-        rows.append([LOCAL_OPS[op]] + [f"{d[n]:.1f}" for n in sizes] + [f"{ratio:.2f}"])
+        rows.append([local_label(op)] + [f"{d[n]:.1f}" for n in sizes] + [f"{ratio:.2f}"])
     header = (
         ["µs per application"]
         + [f"{n:,} darts" for n in sizes]
         + [f"t({sizes[-1]:,})/t({sizes[0]:,})"]
     )
-    return _fmt_table("Local application cost (engine, per match, checks on)", header, rows)
+    return _fmt_table(
+        "Local application cost (engine, per match, checks on; maps numbered vertex by vertex, "
+        'M.compacted(order="<1 2>"), unless said)',
+        header,
+        rows,
+    )
 
 
 def render_whole(whole: dict[str, dict[int, tuple[float, bool]]]) -> str:

@@ -1657,20 +1657,78 @@ class GMap:
         M._cv = None
         return M
 
-    def compacted(self) -> tuple[GMap, np.ndarray]:
-        """A copy whose live darts are renumbered 0 … k−1 in index order, and the map
-        ``old index → new index`` (−1 for dead slots).
+    def compacted(
+        self, order: OrbitType | str | Sequence[int] | np.ndarray | None = None
+    ) -> tuple[GMap, np.ndarray]:
+        """A copy whose live darts are renumbered 0 … k−1, and the map ``old index →
+        new index`` (−1 for dead slots).  The copy is isomorphic to the map (the same
+        map up to the numbering: :func:`is_isomorphic`), names and values travel with
+        their darts.
+
+        Parameters
+        ----------
+        order
+            The new order of the live darts: ``None`` (default) keeps index order; an
+            orbit type (text such as ``"<1 2>"`` or an
+            :class:`~gmaprewrite.gmap.orbit_type.OrbitType`) numbers the darts orbit by
+            orbit — orbits by their smallest dart, the darts of one orbit in index order
+            (each orbit then occupies consecutive slots); a sequence of darts lists every
+            live dart once, in its new order.
+
+        Notes
+        -----
+        The numbering is where the darts' α entries and values lie in memory.  A rule
+        application reads and writes a few orbits around its match; on a map larger than
+        the processor caches every distinct 64-byte line it touches is a cache miss, so
+        applications at scattered hooks cost more on a large map than on a small one.
+        The builders (:mod:`gmaprewrite.gmap.build`) number darts face by face (a quad's
+        8 darts are consecutive), so that a face rule touches one line per array, but a
+        vertex of a quad grid then has its 8 darts in 4 faces, i.e. 4 lines per value
+        row.  ``compacted(order="<1 2>")`` puts each vertex's darts side by side (one or
+        two lines per row): measured on a quad grid of 10⁶ darts (``benchmarks/run.py``,
+        hooks spread over the map) a vertex translation costs about 3.5 µs instead of
+        4.3 (2.8 µs on a map of 10³ darts), and the face rules of the library (edge
+        removal, folding, face triangulation) cost the same in either numbering.
+
+        Raises
+        ------
+        InvalidGraphError
+            When a sequence *order* does not list every live dart exactly once.
 
         Examples
         --------
-        >>> from gmaprewrite.gmap.build import polygon
+        >>> from gmaprewrite.gmap.build import grid_quads, polygon
         >>> P = polygon(3)
         >>> P.delete_darts([0, 1])
         >>> C, new = P.compacted()
         >>> len(C), C.high_water, new.tolist()
         (4, 4, [-1, -1, 0, 1, 2, 3])
+        >>> T = polygon(3)
+        >>> C, new = T.compacted(order=[5, 4, 3, 2, 1, 0])
+        >>> new.tolist(), C.alpha(int(new[2]), 1) == int(new[T.alpha(2, 1)])
+        ([5, 4, 3, 2, 1, 0], True)
+
+        Vertex by vertex: each ⟨1 2⟩-orbit on consecutive darts.
+
+        >>> G = grid_quads(2, 2)
+        >>> V, new = G.compacted(order="<1 2>")
+        >>> [sorted(V.orbit(d, "<1 2>").tolist()) for d in (0, 2, 6)]   # corner, side, centre
+        [[0, 1], [2, 3, 4, 5], [6, 7, 8, 9, 10, 11, 12, 13]]
+        >>> is_isomorphic(V, G), V == G
+        (True, False)
         """
-        live = self.darts()
+        if order is None:
+            live = self.darts()
+        elif isinstance(order, (str, OrbitType)):
+            live = self.orbit_groups(order)[0]
+        else:
+            live = np.asarray(order, dtype=np.int64).reshape(-1)
+            mine = self.darts()
+            if len(live) != len(mine) or not np.array_equal(np.sort(live), mine):
+                raise InvalidGraphError(
+                    f"the new order lists {len(live)} darts; it must list each of the "
+                    f"{len(mine)} live darts once (a permutation of M.darts())"
+                )
         N = self._size
         new = np.full(max(N, 1), -1, dtype=np.int32)
         new[live] = np.arange(len(live), dtype=np.int32)

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gmaprewrite.data.paper import BLUE, PAPER_ALGEBRA, RED, YELLOW, Color, Point, mix
-from gmaprewrite.errors import EmbeddingError, NotAGMapError, SewingError
+from gmaprewrite.errors import EmbeddingError, InvalidGraphError, NotAGMapError, SewingError
 from gmaprewrite.gmap.build import disjoint_union, from_faces, grid_quads, polygon, torus
 from gmaprewrite.gmap.codecs import choose_codec
 from gmaprewrite.gmap.orbit_type import Embedding, OrbitType
@@ -306,6 +306,67 @@ def _permuted(M: GMap, perm: list[int]) -> GMap:
     H = Graph(order, {e: G.ends(e) for e in G.arcs}, G.node_labels, G.arc_labels)
     P = GMap.from_graph(H, M.n, M.embeddings)
     return P.compacted()[0]
+
+
+def _same_map_renumbered(M: GMap, C: GMap, new: np.ndarray) -> None:
+    """C is M with live dart d renumbered new[d]: α, values and names travel with it."""
+    live = M.darts()
+    assert C.darts().tolist() == list(range(len(live))) and C.capacity >= len(live)
+    assert sorted(new[live].tolist()) == list(range(len(live)))
+    assert all(new[d] == -1 for d in range(M.high_water) if not M.is_dart(d))
+    for d in live.tolist():
+        for i in range(M.n + 1):
+            a = M.alpha_or_none(d, i)  # a link to a deleted dart is dropped (None)
+            want = None if a is None or not M.is_dart(a) else int(new[a])
+            assert C.alpha_or_none(int(new[d]), i) == want
+        assert C.labels(int(new[d])) == M.labels(d)
+        if M.named:  # an unnamed dart's name is its index
+            assert C.name(int(new[d])) == M.name(d)
+    assert C.named == M.named
+    assert C.embeddings == M.embeddings and C.storage() == M.storage()
+    if M.validate() == []:  # no dangling link (a deleted dart's neighbour keeps one)
+        assert C.validate() == [] and is_isomorphic(C, M)
+
+
+@settings(max_examples=40)
+@given(embedded_gmaps(maps=gmaps(max_darts=10)), st.data())
+def test_compacted_in_a_given_order_renumbers_darts_with_everything_they_carry(M, data):
+    gone = data.draw(st.lists(st.sampled_from(M.darts().tolist()), max_size=3, unique=True))
+    if gone:
+        M.delete_darts(gone)
+    perm = data.draw(st.permutations(M.darts().tolist()))
+    C, new = M.compacted(order=perm)
+    _same_map_renumbered(M, C, new)
+    assert [int(new[d]) for d in perm] == list(range(len(perm)))  # the given order
+    D, _ = C.compacted(order=new[M.darts()])
+    assert M.compacted()[0] == D  # renumbering back gives the index-order compaction
+
+
+@settings(max_examples=40)
+@given(
+    embedded_gmaps(maps=gmaps(max_darts=10)), st.sampled_from(["<1 2>", "<0 1>", "<0 2>", "<0>"])
+)
+def test_compacted_by_orbit_puts_each_orbit_on_consecutive_darts(M, o):
+    o = o if all(int(c) <= M.n for c in o[1:-1].split()) else "<0>"
+    C, new = M.compacted(order=o)
+    _same_map_renumbered(M, C, new)
+    darts, starts = C.orbit_groups(o)
+    for k in range(len(starts) - 1):
+        orbit = darts[starts[k] : starts[k + 1]].tolist()
+        assert sorted(orbit) == list(range(starts[k], starts[k + 1]))  # consecutive
+    # orbits by their smallest dart, darts of one orbit in index order
+    old = [sorted(x.tolist()) for x in M.orbits(o)]
+    assert [int(new[d]) for x in old for d in x] == list(range(len(M)))
+    assert M.compacted(order=OrbitType.parse(o))[0] == C
+
+
+def test_compacted_refuses_an_order_that_is_not_a_permutation_of_the_live_darts():
+    M = polygon(3)
+    M.delete_darts([5])
+    for bad in ([0, 1, 2, 3], [0, 1, 2, 3, 3], [0, 1, 2, 3, 5], [0, 1, 2, 3, 4, 5]):
+        with pytest.raises(InvalidGraphError, match="each of the 5 live darts once"):
+            M.compacted(order=bad)
+    assert M.compacted(order=[4, 3, 2, 1, 0])[0].is_valid(total=False) == M.is_valid(total=False)
 
 
 @settings(max_examples=40)
