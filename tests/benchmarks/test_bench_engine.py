@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import importlib.util
 import sys
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +44,4 @@ def test_local_maps_in_vertex_order_get_the_same_applications(op):
     assert be.LOCAL_ORDER == "<1 2>"
     # each vertex of the renumbered grid sits on consecutive darts
     darts, starts = be.paper_grid(200)[0].compacted(order="<1 2>")[0].orbit_groups("<1 2>")
-    assert all(
-        sorted(darts[a:b].tolist()) == list(range(a, b)) for a, b in zip(starts, starts[1:])
-    )
+    assert all(sorted(darts[a:b].tolist()) == list(range(a, b)) for a, b in pairwise(starts))
