@@ -1878,6 +1878,22 @@ def _add_conflicts(add: Callable[..., argparse.ArgumentParser]) -> None:
         help="only the rules of this dimension (a file mixing dimensions needs it: rules "
         "of different dimensions never run on one map)",
     )
+    p.add_argument(
+        "--timeout",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="seconds for each pair (positive; default: none): a pair stopped then is "
+        "undecided ('?', never independent) and the command exits 1",
+    )
+    p.add_argument(
+        "--budget",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="seconds for the whole matrix (positive; default: none): the pairs not "
+        "finished by then are undecided ('?') and the command exits 1",
+    )
     p.add_argument("--json", action="store_true", help="print the matrix and pairs as JSON")
     p.add_argument(
         "--essential",
@@ -1915,12 +1931,24 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
     try:
         with progress_printer("conflicts") as bar:
             cm = conflict_matrix(
-                rules, args.max_darts, names=names, progress=bar, essential=args.essential
+                rules,
+                args.max_darts,
+                names=names,
+                progress=bar,
+                essential=args.essential,
+                timeout=args.timeout,
+                budget=args.budget,
             )
     except MixedDimensionsError as exc:  # names given across groups (before any work)
         raise CommandError(_mixed_dimensions_message(where, exc.groups, chosen=True)) from exc
     except LimitError as exc:
-        # the library decides the limit (before any work); worded here with the option
+        # the library decides the limits (before any work); worded here with the option
+        if exc.subject in ("timeout", "budget"):
+            raise CommandError(
+                f"--{exc.subject} {exc.bound:g}: give a positive finite number of seconds "
+                f"({'per pair' if exc.subject == 'timeout' else 'for the whole matrix'}), or "
+                "omit it for no time limit"
+            ) from exc
         raise CommandError(
             f"--max-darts {exc.bound}: above the limit of {exc.limit} darts for "
             f"{exc.subject}: {exc.reason}; give --max-darts {exc.limit} or less, or omit "
@@ -1946,7 +1974,23 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
                     save_picture(draw_critical_pair(cp), q)
                     written.append(q)
         print(f"wrote {', '.join(map(str, written))}", file=sys.stderr)
+    if cm.undecided:  # stopped at --timeout / --budget: not a verdict on those pairs
+        print(
+            f"{len(cm.undecided)} of {len(cm.pairs)} pair(s) undecided (stopped at "
+            f"{'--timeout' if args.timeout is not None else ''}"
+            f"{' or ' if args.timeout is not None and args.budget is not None else ''}"
+            f"{'--budget' if args.budget is not None else ''}): "
+            + _first([f"{a} × {b}" for a, b in cm.pairs if not cm.decided(a, b)])
+            + " ('?' in the matrix: not independent, not decided)",
+            file=sys.stderr,
+        )
+        return EXIT_VIOLATION
     return EXIT_OK
+
+
+def _first(items: Sequence[str], shown: int = 5) -> str:
+    more = f" and {len(items) - shown} more" if len(items) > shown else ""
+    return ", ".join(items[:shown]) + more
 
 
 def _count(k: int, word: str) -> str:

@@ -64,6 +64,8 @@ translate_vertex × fold_edge: kernel overlap, 2-dart witness, diverge
 from __future__ import annotations
 
 import json
+import math
+import time
 from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -570,6 +572,44 @@ def critical_pairs(
     >>> [cp.outcome for cp in critical_pairs(lib["red_face"], lib["red_face"], 2)]
     ['commute', 'commute']
     """
+    out, _ = _pairs_within(
+        s1,
+        s2,
+        max_darts,
+        params=params,
+        labellings=labellings,
+        embeddings=embeddings,
+        margin=margin,
+        progress=progress,
+        essential=essential,
+        method=method,
+        max_extra=max_extra,
+        deadline=None,
+    )
+    return out
+
+
+_clock = time.monotonic
+"""The clock of the time-outs (:func:`conflict_matrix`); tests replace it."""
+
+
+def _pairs_within(
+    s1: RuleScheme,
+    s2: RuleScheme,
+    max_darts: int | None,
+    *,
+    params: Mapping[str, Any] | None,
+    labellings: Iterable[str],
+    embeddings: Sequence[Embedding] | None,
+    margin: int,
+    progress: Callable[[int], None] | None,
+    essential: bool,
+    method: str,
+    max_extra: int,
+    deadline: float | None,
+) -> tuple[list[CriticalPair], bool]:
+    """:func:`critical_pairs`, stopped between two maps once :data:`_clock` reaches
+    *deadline*: ``(pairs, complete)``, the pairs found until then when not complete."""
     if method not in ("fast", "literal"):
         raise GmapRewriteError(f"method {method!r}: choose 'fast' or 'literal'")
     if s1.dimension != s2.dimension:
@@ -588,7 +628,7 @@ def critical_pairs(
     modes = tuple(labellings)
     if len(s2.L.nodes) > len(s1.L.nodes):
         # enumerate around the larger pattern (fewer maps); report in the caller's order
-        out = _critical_pairs(s2, s1, N, params, modes, embs, progress, method)
+        out, complete = _critical_pairs(s2, s1, N, params, modes, embs, progress, method, deadline)
         out = [
             CriticalPair(
                 cp.second,
@@ -600,9 +640,9 @@ def critical_pairs(
             for cp in out
         ]
     else:
-        out = _critical_pairs(s1, s2, N, params, modes, embs, progress, method)
+        out, complete = _critical_pairs(s1, s2, N, params, modes, embs, progress, method, deadline)
     out.sort(key=lambda cp: (cp.kind != "kernel overlap", len(cp.witness.graph.nodes), cp.clauses))
-    return essential_pairs(out) if essential else out
+    return (essential_pairs(out) if essential else out), complete
 
 
 def restriction(q: CriticalPair, p: CriticalPair) -> dict[Dart, Dart] | None:
@@ -725,7 +765,8 @@ def _critical_pairs(
     embs: tuple[Embedding, ...],
     progress: Callable[[int], None] | None,
     method: str = "fast",
-) -> list[CriticalPair]:
+    deadline: float | None = None,
+) -> tuple[list[CriticalPair], bool]:
     fast = method == "fast"
     rd = "static" if fast else "recorded"
     n = s1.dimension
@@ -734,6 +775,8 @@ def _critical_pairs(
     keyed: dict[tuple, tuple[tuple, int]] = {}  # fast path: overlap key → (bucket, index)
     ident = {x: x for x in s1.L.nodes}
     for count, G0 in enumerate(completions(s1.L.unlabelled(), n, N), 1):
+        if deadline is not None and _clock() >= deadline:
+            return [cp for b in found.values() for cp in b], False
         if progress is not None and count % 100 == 0:
             progress(count)
         for k, mode in enumerate(modes):
@@ -793,7 +836,7 @@ def _critical_pairs(
                     bucket.append(CriticalPair(x, y, tuple(viol), ov, mode))
             if not refused and k == 0:
                 break  # every application exists with generic values: other labellings only add equations
-    return [cp for b in found.values() for cp in b]
+    return [cp for b in found.values() for cp in b], True
 
 
 @dataclass(frozen=True, eq=False)
@@ -806,6 +849,12 @@ class ConflictMatrix:
     margin: int = 2
     essential: bool = False
     """Whether the pairs are the essential ones only (:func:`essential_pairs`)."""
+    undecided: frozenset[tuple[str, str]] = frozenset()
+    """The pairs stopped at their time-out (*timeout*, *budget* of :func:`conflict_matrix`)
+    before every map was enumerated: their critical pairs are those found until then, and
+    such a pair is never reported independent."""
+    timeout: float | None = None
+    budget: float | None = None
 
     def __repr__(self) -> str:
         """A summary (the pairs are shown by ``text()``, ``to_json()`` and the picture)."""
@@ -815,11 +864,16 @@ class ConflictMatrix:
             if self.max_darts
             else f"at most max(|L1|, |L2|) + {self.margin} darts"
         )
+        left = f", {len(self.undecided)} undecided (time-out)" if self.undecided else ""
         return (
             f"<ConflictMatrix of {len(self.names)} scheme(s) {', '.join(self.names)}: "
             f"{conflicting} of {len(self.pairs)} pair(s) with "
-            f"{'essential ' if self.essential else ''}critical pairs on maps of {bound}>"
+            f"{'essential ' if self.essential else ''}critical pairs on maps of {bound}{left}>"
         )
+
+    def decided(self, a: str, b: str) -> bool:
+        """Whether every map of the pair (a, b) was enumerated (not stopped at a time-out)."""
+        return (a, b) not in self.undecided and (b, a) not in self.undecided
 
     def entry(self, a: str, b: str) -> tuple[CriticalPair, ...]:
         """The critical pairs of (a, b) (computed once per unordered pair)."""
@@ -827,14 +881,16 @@ class ConflictMatrix:
 
     def cell(self, a: str, b: str) -> str:
         """``·`` when independent at the bound, else the count by outcome: ``D`` disable,
-        ``V`` diverge, ``C`` commute (e.g. ``2D1C``)."""
+        ``V`` diverge, ``C`` commute (e.g. ``2D1C``); a pair stopped at its time-out ends
+        in ``?`` (``?`` alone: none found before it stopped — undecided, not independent)."""
         cps = self.entry(a, b)
+        more = "" if self.decided(a, b) else "?"
         if not cps:
-            return "·"
+            return more or "·"
         counts = {"disable": 0, "diverge": 0, "commute": 0}
         for cp in cps:
             counts[cp.outcome] += 1
-        return "".join(f"{c}{k}" for c, k in zip(counts.values(), "DVC") if c)
+        return "".join(f"{c}{k}" for c, k in zip(counts.values(), "DVC") if c) + more
 
     def text(self) -> str:
         """The matrix as an aligned table, with its legend."""
@@ -855,7 +911,22 @@ class ConflictMatrix:
             f"· independent on {bound}; otherwise {'essential ' if self.essential else ''}"
             "critical pairs by outcome: kD = k disable, kV = k diverge, kC = k commute"
         )
+        if self.undecided:
+            lines.append(
+                f"? undecided: {len(self.undecided)} of {len(self.pairs)} pair(s) stopped at "
+                f"{self._limits()} before every map was enumerated (the critical pairs "
+                "found until then are counted before the ?; not independent): raise the "
+                "time-out or name fewer rules"
+            )
         return "\n".join(lines)
+
+    def _limits(self) -> str:
+        parts = []
+        if self.timeout is not None:
+            parts.append(f"the time-out of {self.timeout:g} s per pair")
+        if self.budget is not None:
+            parts.append(f"the budget of {self.budget:g} s for the matrix")
+        return " or ".join(parts) or "a time-out"
 
     def to_json(self) -> str:
         """The matrix and every critical pair as JSON."""
@@ -864,8 +935,16 @@ class ConflictMatrix:
                 "names": list(self.names),
                 "max_darts": self.max_darts,
                 "essential": self.essential,
+                "timeout": self.timeout,
+                "budget": self.budget,
+                "undecided": [[a, b] for a, b in self.pairs if not self.decided(a, b)],
                 "pairs": [
-                    {"first": a, "second": b, "critical_pairs": [cp.to_dict() for cp in cps]}
+                    {
+                        "first": a,
+                        "second": b,
+                        "decided": self.decided(a, b),
+                        "critical_pairs": [cp.to_dict() for cp in cps],
+                    }
                     for (a, b), cps in self.pairs.items()
                 ],
             },
@@ -873,8 +952,9 @@ class ConflictMatrix:
         )
 
     def independent_pairs(self) -> list[tuple[str, str]]:
-        """The unordered pairs with no critical pair at the bound."""
-        return [k for k, v in self.pairs.items() if not v]
+        """The unordered pairs with no critical pair at the bound (every map enumerated:
+        an undecided pair is never among them)."""
+        return [k for k, v in self.pairs.items() if not v and self.decided(*k)]
 
 
 def conflict_matrix(
@@ -888,9 +968,18 @@ def conflict_matrix(
     progress: Callable[[str], None] | None = None,
     essential: bool = False,
     max_extra: int = MAX_EXTRA_DARTS,
+    timeout: float | None = None,
+    budget: float | None = None,
 ) -> ConflictMatrix:
     """The critical pairs of every unordered pair of *schemes* (or of *names*); with
     *essential*, the essential ones only (:func:`essential_pairs`).
+
+    The work grows with the square of the number of schemes; *timeout* (seconds per
+    pair) and *budget* (seconds for the whole matrix, wall clock) bound it: a pair is
+    stopped between two maps when either is reached, and it is **undecided**
+    (:attr:`ConflictMatrix.undecided`; ``?`` in its cell, never independent), with the
+    critical pairs found until then (each a real one; the smallest witnesses may be
+    missing).  The pairs after the budget is spent are undecided without work.
 
     Schemes of several dimensions are refused before any work
     (:class:`~gmaprewrite.errors.MixedDimensionsError`, with the groups of
@@ -931,6 +1020,18 @@ def conflict_matrix(
             "(gmaprewrite.checks.critical_pairs.dimension_groups)",
             groups=groups,
         )
+    for what, value in (("timeout", timeout), ("budget", budget)):
+        if value is not None and (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not 0 < value < math.inf
+        ):
+            raise LimitError(
+                f"{what} {value!r}: give a positive finite number of seconds, or None for "
+                "no time limit",
+                bound=value,
+                subject=what,
+            )
     modes = tuple(labellings)
     todo = [(a, b) for i, a in enumerate(chosen) for b in chosen[i:]]
     # every bound before any work, the tightest pair first: its limit is the one bound
@@ -940,6 +1041,8 @@ def conflict_matrix(
     ):
         check_max_darts(schemes[a], schemes[b], max_darts, max_extra)
     pairs: dict[tuple[str, str], tuple[CriticalPair, ...]] = {}
+    undecided: set[tuple[str, str]] = set()
+    start = _clock()
     for k, (a, b) in enumerate(todo):
         step = f"[{k}/{len(todo)}] {a} × {b}"
         tick = None
@@ -949,22 +1052,38 @@ def conflict_matrix(
             def tick(m: int, step: str = step, bar: Callable[[str], None] = progress) -> None:
                 bar(f"{step}: {m} maps")
 
-        pairs[(a, b)] = tuple(
-            critical_pairs(
-                schemes[a],
-                schemes[b],
-                max_darts,
-                params=params,
-                labellings=modes,
-                margin=margin,
-                essential=essential,
-                progress=tick,
-                max_extra=max_extra,
-            )
+        ends = [start + budget] if budget is not None else []
+        if timeout is not None:
+            ends.append(_clock() + timeout)
+        found, complete = _pairs_within(
+            schemes[a],
+            schemes[b],
+            max_darts,
+            params=params,
+            labellings=modes,
+            embeddings=None,
+            margin=margin,
+            progress=tick,
+            essential=essential,
+            method="fast",
+            max_extra=max_extra,
+            deadline=min(ends) if ends else None,
         )
+        pairs[(a, b)] = tuple(found)
+        if not complete:
+            undecided.add((a, b))
     if progress is not None and todo:
         progress(f"[{len(todo)}/{len(todo)}] {todo[-1][0]} × {todo[-1][1]}")
-    return ConflictMatrix(tuple(chosen), max_darts, pairs, margin, essential)
+    return ConflictMatrix(
+        tuple(chosen),
+        max_darts,
+        pairs,
+        margin,
+        essential,
+        frozenset(undecided),
+        timeout,
+        budget,
+    )
 
 
 # -- certificates for the batch engine ---------------------------------------------------------------

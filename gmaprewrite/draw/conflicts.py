@@ -28,6 +28,7 @@ _COLOURS = {
     "independent": (0.80, 0.93, 0.80),
     "commute": (1.00, 0.93, 0.70),
     "conflict": (0.98, 0.75, 0.72),
+    "undecided": (0.85, 0.85, 0.85),
 }
 
 
@@ -144,7 +145,8 @@ def _wrap(text: str, width: int) -> str:
 def draw_conflict_matrix(cm: Any) -> Any:
     """The conflict matrix as a coloured grid: green independent at the bound, yellow
     only strictly confluent critical pairs (``commute``), red a real conflict
-    (``disable`` or ``diverge``); each cell shows :meth:`ConflictMatrix.cell`.
+    (``disable`` or ``diverge``), grey a pair stopped at its time-out with no real
+    conflict found (undecided); each cell shows :meth:`ConflictMatrix.cell`.
 
     Examples
     --------
@@ -163,7 +165,13 @@ def draw_conflict_matrix(cm: Any) -> Any:
             cps = cm.entry(a, b)
             outcomes = {cp.outcome for cp in cps}
             kind = (
-                "independent" if not cps else "commute" if outcomes == {"commute"} else "conflict"
+                "conflict"
+                if outcomes - {"commute"}
+                else "undecided"  # stopped at a time-out: never shown independent
+                if not cm.decided(a, b)
+                else "commute"
+                if cps
+                else "independent"
             )
             ax.add_patch(_rect((j, k - 1 - i), _COLOURS[kind]))
             ax.text(j + 0.5, k - 0.5 - i, cm.cell(a, b), ha="center", va="center", fontsize=9)

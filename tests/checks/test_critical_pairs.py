@@ -2,6 +2,7 @@
 and on maps of at most N darts no conflict lies outside the pairs found."""
 
 import contextlib
+import json
 from functools import cache
 
 import pytest
@@ -325,3 +326,98 @@ def test_reprs_are_short_summaries_naming_the_schemes_and_the_bound():
         "<ConflictMatrix of 2 scheme(s) translate_vertex, red_face: "
         f"{conflicting} of {len(m.pairs)} pair(s) with critical pairs on maps of at most 4 darts>"
     )
+
+
+# -- time-outs of the matrix (the whole-file work is quadratic in the rules) -----------------
+SMALL = ["translate_vertex", "red_face", "fold_edge"]
+
+
+def _outcomes(cps):
+    return sorted((cp.kind, cp.clauses, cp.outcome) for cp in cps)
+
+
+def _map_clock(monkeypatch):
+    """A clock that moves one second per map enumerated (deterministic: no real time)."""
+    import gmaprewrite.checks.critical_pairs as cp
+
+    now = [0.0]
+    real = cp.completions
+
+    def ticking(*args, **kwargs):
+        for G in real(*args, **kwargs):
+            now[0] += 1.0
+            yield G
+
+    monkeypatch.setattr(cp, "completions", ticking)
+    monkeypatch.setattr(cp, "_clock", lambda: now[0])
+    return now
+
+
+def test_a_pair_stopped_at_its_timeout_is_undecided_never_independent(monkeypatch):
+    lib = load_library()
+    full = conflict_matrix(lib, 2, names=SMALL)
+    assert ("translate_vertex", "red_face") in full.independent_pairs()
+    _map_clock(monkeypatch)
+    # every pair stops at its first map: one second has passed, the time-out is half of it
+    cut = conflict_matrix(lib, 2, names=SMALL, timeout=0.5)
+    assert cut.undecided == frozenset(full.pairs)
+    assert cut.independent_pairs() == []
+    assert cut.cell("translate_vertex", "red_face") == "?"  # "·" would be a false verdict
+    assert "? undecided: 6 of 6 pair(s) stopped at the time-out of 0.5 s per pair" in cut.text()
+    doc = json.loads(cut.to_json())
+    assert doc["timeout"] == 0.5 and len(doc["undecided"]) == 6
+    assert {p["decided"] for p in doc["pairs"]} == {False}
+    assert "6 undecided (time-out)" in repr(cut)
+
+
+def test_a_budget_decides_a_prefix_of_the_pairs_and_leaves_the_rest_undecided(monkeypatch):
+    """For every budget: a decided pair is exactly the unbounded one, an undecided pair
+    holds only real critical pairs of it and is never independent; some budget splits."""
+    lib = load_library()
+    full = conflict_matrix(lib, 2, names=SMALL)
+    now = _map_clock(monkeypatch)
+    conflict_matrix(lib, 2, names=SMALL)
+    total = int(now[0])  # maps enumerated by the whole matrix
+    split = False
+    for budget in range(1, total + 2):
+        now[0] = 0.0
+        cut = conflict_matrix(lib, 2, names=SMALL, budget=budget - 0.5)
+        for ab, cps in cut.pairs.items():
+            got, want = _outcomes(cps), _outcomes(full.pairs[ab])
+            if cut.decided(*ab):
+                assert got == want, (budget, ab)
+            else:
+                assert all(x in want for x in got), (budget, ab)
+                assert ab not in cut.independent_pairs()
+        split |= 0 < len(cut.undecided) < len(cut.pairs)
+        if budget == total + 1:
+            assert cut.undecided == frozenset()
+            assert cut.text() == full.text()
+    assert split
+
+
+def test_bad_time_limits_are_refused_before_any_work(no_enumeration):
+    from gmaprewrite.errors import LimitError
+
+    lib = load_library()
+    for what in ("timeout", "budget"):
+        for bad in (0, -1, float("nan"), float("inf"), True, "5"):
+            with pytest.raises(LimitError, match=f"{what} .*positive finite number of seconds"):
+                conflict_matrix(lib, 2, names=SMALL, **{what: bad})
+
+
+def test_the_picture_greys_an_undecided_pair_instead_of_colouring_it_independent(monkeypatch):
+    from gmaprewrite.draw.conflicts import _COLOURS, draw_conflict_matrix
+
+    lib = load_library()
+    names = ["translate_vertex", "red_face"]
+    full = conflict_matrix(lib, 2, names=names)
+    _map_clock(monkeypatch)
+    cut = conflict_matrix(lib, 2, names=names, timeout=0.5)
+
+    def colours(cm):
+        ax = draw_conflict_matrix(cm).axes[0]
+        return {tuple(round(c, 2) for c in p.get_facecolor()[:3]) for p in ax.patches}
+
+    assert _COLOURS["independent"] in colours(full)  # translate_vertex × red_face
+    assert colours(cut) == {_COLOURS["undecided"]}

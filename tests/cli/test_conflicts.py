@@ -282,3 +282,49 @@ def test_the_library_refuses_a_matrix_across_dimensions_before_any_work(monkeypa
         cp.conflict_matrix(lib, 2)
     assert e.value.groups == cp.dimension_groups(lib)
     assert set(e.value.groups) == {2, 3}
+
+
+def _stopped_clock(monkeypatch):
+    """Every reading of the conflicts clock is one second after the previous one: each
+    pair is past a time-out of 0.5 s at its first map (no real time involved)."""
+    import itertools
+
+    import gmaprewrite.checks.critical_pairs as cp
+
+    ticks = itertools.count()
+    monkeypatch.setattr(cp, "_clock", lambda: float(next(ticks)))
+
+
+def test_timeout_leaves_pairs_undecided_and_exits_1(monkeypatch, capsys):
+    _stopped_clock(monkeypatch)
+    argv = ["conflicts", "paper.rules", "translate_vertex", "red_face", "--max-darts", "2"]
+    code = main([*argv, "--timeout", "0.5"])
+    captured = capsys.readouterr()
+    assert code == 1, captured.err
+    row1 = next(line for line in captured.out.splitlines() if line.startswith("1 "))
+    assert row1.split()[1:] == ["?", "?"]  # never "·": that would say independent
+    assert "? undecided: 3 of 3 pair(s) stopped at the time-out of 0.5 s per pair" in (captured.out)
+    assert captured.err.startswith("3 of 3 pair(s) undecided (stopped at --timeout): ")
+    code = main([*argv, "--budget", "0.5", "--json"])
+    captured = capsys.readouterr()
+    doc = json.loads(captured.out)
+    assert code == 1 and doc["budget"] == 0.5 and len(doc["undecided"]) == 3
+    assert "stopped at --budget" in captured.err
+
+
+def test_a_generous_timeout_changes_nothing(capsys):
+    argv = ["conflicts", "paper.rules", "translate_vertex", "red_face", "--max-darts", "2"]
+    assert main(argv) == 0
+    plain = capsys.readouterr().out
+    assert main([*argv, "--timeout", "600", "--budget", "3600"]) == 0
+    assert capsys.readouterr().out == plain
+
+
+def test_bad_time_limits_are_bad_input(monkeypatch, capsys):
+    _no_enumeration(monkeypatch)
+    for option in ("--timeout", "--budget"):
+        for bad in ("0", "-2", "nan", "inf"):
+            code = main(["conflicts", "paper.rules", "translate_vertex", option, bad])
+            err = capsys.readouterr().err
+            assert code == 2, err
+            assert f"error: {option} {float(bad):g}: give a positive finite number" in err
