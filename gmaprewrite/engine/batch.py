@@ -72,6 +72,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -516,17 +517,21 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
     hc = np.where(out, 0, rows)
     bad_hook = out.any(axis=1) | ~alive[hc].all(axis=1)
     nl = plan.n_left
-    # column-major: one contiguous column per pattern node (faster gathers)
+    lay = _layout(plan)
+    # column-major: one contiguous column per pattern node (faster gathers); DT is the
+    # node-major view, one row per node
     D = np.empty((k, nl), dtype=np.int64, order="F")
-    D[:, : hc.shape[1]] = hc
+    DT = D.T
+    DT[: hc.shape[1]] = hc.T
     A = M.lowlevel().alpha
-    for s, i, t in plan.walk:
-        D[:, t] = A[i][D[:, s]]
+    for src, dim, tgt in lay.levels:  # the walk's steps, one gather per breadth-first level
+        DT[tgt] = A[dim, DT[src]]
     ok = ~bad_hook
     reason = np.full(k, "", dtype=object)
     reason[bad_hook] = "no-match"
-    for s, i, t in plan.closes:
-        bad = A[i][D[:, s]] != D[:, t]
+    if lay.closes is not None:  # every closing arc at once
+        src, dim, tgt = lay.closes
+        bad = np.any(A[dim, DT[src]] != DT[tgt], axis=0)
         reason[ok & bad] = "no-match"
         ok &= ~bad
     if nl > 1:
@@ -561,7 +566,8 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
     if len(good) == 0:
         _finish_skips(reason, ok, skip, res, plan)
         return _Pending.nothing(nl) if defer else None
-    Dg = np.asfortranarray(D[good])
+    Dg = D if len(good) == k else np.asfortranarray(D[good])
+    DT = Dg.T
     # disjointness of the successful matches
     flat = Dg.ravel()
     mark = np.zeros(N, dtype=bool)
@@ -582,15 +588,20 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         if c.mode != "none":
             needed.update(j for _r, j in c.labelled)
     vals: list[Any] = [None] * len(b.cterms)
+    # terms read only to be evaluable (Def 9): their darts must be labelled (one check
+    # per embedding)
+    only_read: dict[str, list[int]] = {}
+    for j, ct in enumerate(b.cterms):
+        t = ct.term
+        if j not in needed and isinstance(t, LabelOf) and isinstance(t.node, NodeVar):
+            only_read.setdefault(t.embedding, []).append(plan.index[t.node.name])
+    for emb, nodes in only_read.items():
+        if not M.lowlevel().columns[emb].mask[DT[nodes]].all():
+            raise _Fallback("a term reads an unlabelled dart; locating it per match")
     try:
         for j, ct in enumerate(b.cterms):
             t = ct.term
             if j not in needed and isinstance(t, LabelOf) and isinstance(t.node, NodeVar):
-                # read only to be evaluable (Def 9): the darts must be labelled
-                if not np.all(
-                    M.lowlevel().columns[t.embedding].mask[Dg[:, plan.index[t.node.name]]]
-                ):
-                    raise _Fallback("a term reads an unlabelled dart; locating it per match")
                 continue
             if ct.vector is None:
                 raise _Fallback(f"the term {t} has no numpy form")
@@ -616,6 +627,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         keep = ~mfail
         good = good[keep]
         Dg = np.asfortranarray(Dg[keep])
+        DT = Dg.T
         vals = [_rows(v, keep) for v in vals]
         extra = [None if v is None else _rows(v, keep) for v in extra]
         flat = Dg.ravel()
@@ -633,10 +645,11 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         raise _Fallback("an embedding is both accumulated and rewritten")
     emb_dims = {e.name: e.orbit.dims for e in plan.embeddings}
     use_acc = False
-    for emb in plain_embs | acc_embs:
-        ids = ids_of(emb_dims[emb])
-        touched = ids[flat].reshape(kg, nl)
-        if not _rows_disjoint(touched):
+    for emb in sorted(plain_embs | acc_embs):
+        if unchecked and emb in lay.grows:
+            continue  # decided by the walk of the result orbits (see _Layout.grows)
+        # the map orbits each match touches, walked from its darts (O(those orbits))
+        if _orbit_owners(M, emb_dims[emb], DT.ravel(), np.tile(np.arange(kg), nl)) is None:
             if emb in acc_embs and mode == "sequential" and not plan.topological:
                 use_acc = True
                 continue
@@ -699,20 +712,48 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         if new is not None:
             FT[nl:] = new.T
         full = FT.T
-        for i, r, t in plan.relinks:
-            arr = FT[r]
+        for i, rr, tt, old_rr in lay.relinks:  # one scatter per dimension
+            arr = FT[rr].ravel()
             Ai = A[i]
-            if r < nl:  # created darts are restored with their slots
-                journal.entries.append(("alphas", i, arr, Ai[arr]))
-            Ai[arr] = FT[t] if t >= 0 else -1
+            if old_rr is not None:  # created darts are restored with their slots
+                jr = arr if old_rr is True else FT[old_rr].ravel()
+                journal.entries.append(("alphas", i, jr, Ai[jr]))
+            Ai[arr] = FT[tt].ravel() if tt is not None else -1
         if plan.topological:
             M.clear_caches()
         sorts = b.sorts
         after_ids: dict[tuple[int, ...], np.ndarray] = {}
-        if unchecked:
-            _distinct_result_orbits(M, plan, full, after_ids)
-        for c in plan.classes:
-            if c.mode == "none":
+        done: set[int] = set()  # classes written by their walk
+        mi = np.arange(kg)
+        # the result orbits of the classes, walked from their darts at once (an
+        # accumulation writes class by class below: then only checked here)
+        for wk in lay.unchecked if unchecked else () if use_acc else lay.checked:
+            got = _orbit_owners(
+                M, wk.dims, FT[wk.seeds].ravel(), (wk.seed_rows[:, None] * kg + mi).ravel()
+            )
+            if got is None:
+                if unchecked:
+                    # where the per-match path compares the classes' values
+                    raise _Fallback(f"two walked classes meet in one {wk.emb} orbit of the result")
+                continue  # two classes of one match end in one orbit: class by class
+            if not use_acc:
+                darts, owner = got
+                if _hits(M, darts, FT[wk.others]):
+                    continue  # a closed or new class in a walked orbit: class by class
+                V = _class_values(
+                    M.lowlevel().columns[wk.emb].codec.width,
+                    [
+                        xrows.get(plan.classes[ci].term, vals[plan.classes[ci].term])
+                        for ci in wk.classes
+                    ],
+                    kg,
+                )
+                _write_cols(
+                    M, journal, wk.emb, darts[None, :], V[:, owner], sorts[wk.emb], b, per_dart=True
+                )
+                done.update(wk.classes)
+        for ci, c in enumerate(plan.classes):
+            if c.mode == "none" or ci in done:
                 continue
             emb = c.emb
             col = M.lowlevel().columns[emb]
@@ -767,22 +808,211 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
     return None
 
 
-def _distinct_result_orbits(M, plan, full: np.ndarray, after_ids: dict) -> None:
-    """For an unchecked plan (every class walked with clash detection): no two classes
-    of one embedding — of one match or of two — may end in one result orbit, where the
-    per-match path compares their values; raise :class:`_Fallback` (the relinks are
-    then undone) so that it decides."""
-    by_emb: dict[str, list[np.ndarray]] = {}
-    for c in plan.classes:
-        dims = c.dims
-        if dims not in after_ids:
-            M.clear_caches()
-            after_ids[dims] = M.orbit_ids(dims)
-        by_emb.setdefault(c.emb, []).append(after_ids[dims][full[:, c.nodes[0]]])
-    for emb, ids in by_emb.items():
-        allv = np.concatenate(ids)
-        if len(np.unique(allv)) != len(allv):
-            raise _Fallback(f"two walked classes meet in one {emb} orbit of the result")
+@dataclass(frozen=True)
+class _Walk:
+    """The classes of one embedding whose result orbits a vectorised batch walks:
+    ``classes`` (indices in ``plan.classes``), their R nodes ``seeds`` (rows of the
+    batch's node × match array), ``seed_rows`` (the position in ``classes`` of each
+    seed's class) and ``others`` (the R nodes written by the embedding's closed and
+    new classes, which must lie outside the walked orbits)."""
+
+    emb: str
+    dims: tuple[int, ...]
+    classes: tuple[int, ...]
+    seeds: list[int]
+    seed_rows: np.ndarray
+    others: list[int]
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """What a vectorised batch of one plan does, grouped for numpy (:func:`_layout`).
+
+    ``levels``: the pattern walk's steps, one ``(sources, dims, targets)`` gather per
+    breadth-first level; ``closes``: every closing arc as one such triple (or
+    ``None``); ``relinks``: per dimension (and whether the new αi exists) the relinked R
+    nodes, their new neighbours (``None``: unlinked) and the preserved ones among them
+    (journalled: ``True`` all, ``None`` none, else a list); ``checked`` / ``unchecked``:
+    the :class:`_Walk` of each embedding for a plan with / without Lemma 2's check;
+    ``grows``: the embeddings whose orbits a match can only join, never split — no
+    dart is deleted, every relinked dimension of the orbit type replaces a loop of L,
+    and every L node lies in a class of the embedding.  A match's map orbits then lie
+    in its classes' result orbits, so "two matches touch one orbit" implies "two
+    classes end in one result orbit": on a plan without Lemma 2's check, where the
+    latter is checked after the relinks anyway, the former needs no walk of its own."""
+
+    levels: list[tuple[np.ndarray, np.ndarray, np.ndarray]]
+    closes: tuple[np.ndarray, np.ndarray, np.ndarray] | None
+    relinks: list[tuple[int, list[int], list[int] | None, Any]]
+    checked: list[_Walk]
+    unchecked: list[_Walk]
+    grows: frozenset[str]
+
+
+def _triple(steps) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    src, dim, tgt = zip(*steps)
+    return (
+        np.asarray(src, dtype=np.intp),
+        np.asarray(dim, dtype=np.intp)[:, None],
+        np.asarray(tgt, dtype=np.intp),
+    )
+
+
+@lru_cache(maxsize=256)
+def _layout(plan) -> _Layout:
+    """The :class:`_Layout` of *plan* (computed once per plan)."""
+    nl = plan.n_left
+    level = dict.fromkeys(range(len(plan.hooks)), 0)
+    by_level: dict[int, list] = {}
+    for s, i, t in plan.walk:
+        level[t] = level[s] + 1
+        by_level.setdefault(level[t], []).append((s, i, t))
+    levels = [_triple(by_level[h]) for h in sorted(by_level)]
+    closes = _triple(plan.closes) if plan.closes else None
+    groups: dict[tuple[int, bool], list[tuple[int, int]]] = {}
+    for i, r, t in plan.relinks:
+        groups.setdefault((i, t >= 0), []).append((r, t))
+    relinks = []
+    for (i, linked), rt in groups.items():
+        rr = [r for r, _t in rt]
+        kept = [r for r in rr if r < nl]
+        old: Any = True if len(kept) == len(rr) else (kept or None)
+        relinks.append((i, rr, [t for _r, t in rt] if linked else None, old))
+    loops = {(s, i) for s, i, t in plan.closes if s == t}
+    embs = list(dict.fromkeys(c.emb for c in plan.classes))
+
+    def walk(emb: str, idx: list[int], others: list[int]) -> _Walk:
+        seeds = [r for ci in idx for r in plan.classes[ci].nodes]
+        rows = [q for q, ci in enumerate(idx) for _r in plan.classes[ci].nodes]
+        dims = plan.classes[idx[0]].dims
+        return _Walk(emb, dims, tuple(idx), seeds, np.asarray(rows, dtype=np.int64), others)
+
+    checked, unchecked, grows = [], [], set()
+    for emb in embs:
+        mine = [ci for ci, c in enumerate(plan.classes) if c.emb == emb]
+        unchecked.append(walk(emb, mine, []))
+        walked = [
+            ci for ci in mine if plan.classes[ci].mode == "traverse" and not plan.classes[ci].closed
+        ]
+        others = []
+        for ci in mine:
+            c = plan.classes[ci]
+            if c.mode == "new":
+                others.extend(c.added)
+            elif c.mode == "traverse" and c.closed:
+                others.extend(c.nodes)
+        if walked:
+            checked.append(walk(emb, walked, others))
+        dims = plan.classes[mine[0]].dims
+        covered = {r for ci in mine for r in plan.classes[ci].nodes}
+        if (
+            not plan.deleted
+            and covered >= set(range(nl))
+            and all(r >= nl or (r, i) in loops for i, r, _t in plan.relinks if i in dims)
+        ):
+            grows.add(emb)
+    return _Layout(levels, closes, relinks, checked, unchecked, frozenset(grows))
+
+
+#: A vectorised walk of orbits (:func:`_orbit_owners`) takes at most this many rounds
+#: plus one per 512 darts of the map; a longer one (an orbit of long cycles, such as a
+#: face of many sides) labels the whole map instead: a round costs about as much as
+#: labelling 512 darts by pointer doubling (~15 µs), so a walk never costs more than
+#: about twice the labelling.
+WALK_ROUNDS = 8
+
+
+def _orbit_owners(
+    M, dims: tuple[int, ...], seeds: np.ndarray, rows: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """The ⟨dims⟩-orbits of groups of darts, walked at once from their darts: *seeds*
+    (darts) and *rows* (the group of each, ≥ 0) → ``(darts, owner)``, every dart of
+    those orbits once with its group, or ``None`` when two groups' orbits meet.
+
+    Costs O(the orbits walked) — one round per step of their breadth-first traversal,
+    each a few numpy operations on the current front; past ``WALK_ROUNDS`` + N/512
+    rounds the whole map is labelled (``GMap.orbit_ids``, whose cache must be current)
+    and the same answer read from it.  The walk follows α forward (links to nowhere
+    are ends), as the per-match paths walk orbits; on a map whose α rows are
+    involutions this is Def 3's ≡⟨o⟩ (``GMap.orbit_ids``' symmetric closure).
+
+    Examples
+    --------
+    >>> from gmaprewrite.gmap.build import grid_quads
+    >>> M = grid_quads(2, 1)                               # faces: darts 0-7 and 8-15
+    >>> darts, owner = _orbit_owners(M, (0, 1), np.array([0, 9]), np.array([0, 1]))
+    >>> sorted(darts[owner == 1].tolist()) == list(range(8, 16))
+    True
+    >>> _orbit_owners(M, (0, 1, 2), np.array([0, 9]), np.array([0, 1])) is None   # one component
+    True
+    """
+    A = M.lowlevel().alpha
+    N = M.high_water
+    seeds = np.asarray(seeds, dtype=np.int64)
+    lab = np.asarray(rows, dtype=np.int64) + 1
+    own = np.zeros(N + 1, dtype=np.int64)  # group + 1; 0: not reached; own[-1]: nowhere
+    own[N] = -1
+    own[seeds] = lab
+    if not np.array_equal(own[seeds], lab):
+        return None  # a dart in two groups
+    pos = np.empty(N, dtype=np.int64)  # (only read where just written: deduplication)
+    dd = np.asarray(dims, dtype=np.intp)[:, None]
+    front, flab = seeds, lab
+    parts = [seeds]
+    for _ in range(WALK_ROUNDS + N // 512):
+        y = A[dd, front].ravel()
+        new = own[y] == 0
+        if not new.any():
+            break
+        y = y[new]
+        own[y] = np.tile(flab, len(dims))[new]
+        n = np.arange(len(y))
+        pos[y] = n
+        y = y[pos[y] == n]  # each dart once
+        front, flab = y, own[y]
+        parts.append(y)
+    else:
+        return _owners_from_labels(M, dims, seeds, lab - 1)
+    darts = np.concatenate(parts)
+    owner = own[darts]
+    # the groups' orbits are apart exactly when every arc leaving a dart reached stays
+    # in its group (a dart reached from two groups keeps one: an arc betrays it)
+    o = own[A[dd, darts]]
+    if not np.all((o == owner) | (o == -1)):
+        return None
+    return darts, owner - 1
+
+
+def _owners_from_labels(M, dims, seeds, rows):
+    """:func:`_orbit_owners` read from the whole map's orbit labelling."""
+    ids = M.orbit_ids(dims)
+    N = len(ids)
+    oid = ids[seeds]
+    slot = np.full(N, -1, dtype=np.int64)
+    slot[oid] = rows
+    if not np.array_equal(slot[oid], rows):
+        return None
+    which = slot[np.where(ids >= 0, ids, 0)]
+    darts = np.flatnonzero((which >= 0) & (ids >= 0))
+    return darts, which[darts]
+
+
+def _hits(M, darts: np.ndarray, targets: np.ndarray) -> bool:
+    """Whether any of *targets* is among *darts*."""
+    if not targets.size:
+        return False
+    mark = np.zeros(M.high_water, dtype=bool)
+    mark[darts] = True
+    return bool(mark[targets].any())
+
+
+def _class_values(w: int, vals: list[Any], kg: int) -> np.ndarray:
+    """The values of several classes at *kg* matches as one (w, classes × kg) array
+    (class-major: column q·kg + m is class q at match m)."""
+    return np.concatenate(
+        [np.broadcast_to(np.asarray(v, dtype=np.float64).reshape(w, -1), (w, kg)) for v in vals],
+        axis=1,
+    )
 
 
 def _rows_disjoint(T: np.ndarray) -> bool:

@@ -205,7 +205,9 @@ def embedded_gmaps(
         if e.name in {x.name for x in M.embeddings}:
             M.remove_embedding(e.name)
         M.add_embedding(e)
-        strat = (values or {}).get(e.sort) or values_for(e.sort)
+        strat = (values or {}).get(e.sort)
+        if strat is None:  # (a strategy's truth value is a Hypothesis warning)
+            strat = values_for(e.sort)
         for r in M.representatives(e.orbit).tolist():
             if not total and draw(st.booleans()):
                 continue
