@@ -519,19 +519,21 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
     nl = plan.n_left
     lay = _layout(plan)
     # column-major: one contiguous column per pattern node (faster gathers); DT is the
-    # node-major view, one row per node
+    # node-major view, one row per node (1-D gathers along rows: measured faster than
+    # one 2-D gather per breadth-first level, at 49 matches as at 10 000)
     D = np.empty((k, nl), dtype=np.int64, order="F")
     DT = D.T
     DT[: hc.shape[1]] = hc.T
     A = M.lowlevel().alpha
-    for src, dim, tgt in lay.levels:  # the walk's steps, one gather per breadth-first level
-        DT[tgt] = A[dim, DT[src]]
+    for s, i, t in plan.walk:
+        DT[t] = A[i][DT[s]]
     ok = ~bad_hook
     reason = np.full(k, "", dtype=object)
     reason[bad_hook] = "no-match"
-    if lay.closes is not None:  # every closing arc at once
-        src, dim, tgt = lay.closes
-        bad = np.any(A[dim, DT[src]] != DT[tgt], axis=0)
+    if plan.closes:
+        bad = np.zeros(k, dtype=bool)
+        for s, i, t in plan.closes:
+            bad |= A[i][DT[s]] != DT[t]
         reason[ok & bad] = "no-match"
         ok &= ~bad
     if nl > 1:
@@ -596,7 +598,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         if j not in needed and isinstance(t, LabelOf) and isinstance(t.node, NodeVar):
             only_read.setdefault(t.embedding, []).append(plan.index[t.node.name])
     for emb, nodes in only_read.items():
-        if not M.lowlevel().columns[emb].mask[DT[nodes]].all():
+        if not np.take(M.lowlevel().columns[emb].mask, DT[nodes]).all():
             raise _Fallback("a term reads an unlabelled dart; locating it per match")
     try:
         for j, ct in enumerate(b.cterms):
@@ -616,7 +618,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         if col.codec is None or emb not in b.raw_cols:
             raise _Fallback(f"m* on the non-float column {emb}")
         d = Dg[:, kk]
-        lab = col.data[:, d]
+        lab = np.take(col.data, d, axis=1)
         v = np.broadcast_to(
             np.asarray(vals[j], dtype=np.float64).reshape(col.codec.width, -1), lab.shape
         )
@@ -649,7 +651,8 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         if unchecked and emb in lay.grows:
             continue  # decided by the walk of the result orbits (see _Layout.grows)
         # the map orbits each match touches, walked from its darts (O(those orbits))
-        if _orbit_owners(M, emb_dims[emb], DT.ravel(), np.tile(np.arange(kg), nl)) is None:
+        match = np.tile(np.arange(kg), nl)
+        if _orbit_owners(M, emb_dims[emb], DT.ravel(), match, darts=False) is None:
             if emb in acc_embs and mode == "sequential" and not plan.topological:
                 use_acc = True
                 continue
@@ -712,13 +715,21 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         if new is not None:
             FT[nl:] = new.T
         full = FT.T
-        for i, rr, tt, old_rr in lay.relinks:  # one scatter per dimension
-            arr = FT[rr].ravel()
-            Ai = A[i]
-            if old_rr is not None:  # created darts are restored with their slots
-                jr = arr if old_rr is True else FT[old_rr].ravel()
-                journal.entries.append(("alphas", i, jr, Ai[jr]))
-            Ai[arr] = FT[tt].ravel() if tt is not None else -1
+        if kg * len(plan.relinks) <= GROUP_RELINKS:
+            for i, rr, tt, old_rr in lay.relinks:  # one scatter per dimension
+                arr = FT[rr].ravel()
+                Ai = A[i]
+                if old_rr is not None:  # created darts are restored with their slots
+                    jr = arr if old_rr is True else FT[old_rr].ravel()
+                    journal.entries.append(("alphas", i, jr, Ai[jr]))
+                Ai[arr] = FT[tt].ravel() if tt is not None else -1
+        else:
+            for i, r, t in plan.relinks:  # one scatter per relinked node
+                arr = FT[r]
+                Ai = A[i]
+                if r < nl:  # created darts are restored with their slots
+                    journal.entries.append(("alphas", i, arr, Ai[arr]))
+                Ai[arr] = FT[t] if t >= 0 else -1
         if plan.topological:
             M.clear_caches()
         sorts = b.sorts
@@ -749,7 +760,14 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
                     kg,
                 )
                 _write_cols(
-                    M, journal, wk.emb, darts[None, :], V[:, owner], sorts[wk.emb], b, per_dart=True
+                    M,
+                    journal,
+                    wk.emb,
+                    darts[None, :],
+                    np.take(V, owner, axis=1),
+                    sorts[wk.emb],
+                    b,
+                    per_dart=True,
                 )
                 done.update(wk.classes)
         for ci, c in enumerate(plan.classes):
@@ -828,9 +846,7 @@ class _Walk:
 class _Layout:
     """What a vectorised batch of one plan does, grouped for numpy (:func:`_layout`).
 
-    ``levels``: the pattern walk's steps, one ``(sources, dims, targets)`` gather per
-    breadth-first level; ``closes``: every closing arc as one such triple (or
-    ``None``); ``relinks``: per dimension (and whether the new αi exists) the relinked R
+    ``relinks``: per dimension (and whether the new αi exists) the relinked R
     nodes, their new neighbours (``None``: unlinked) and the preserved ones among them
     (journalled: ``True`` all, ``None`` none, else a list); ``checked`` / ``unchecked``:
     the :class:`_Walk` of each embedding for a plan with / without Lemma 2's check;
@@ -841,34 +857,16 @@ class _Layout:
     classes end in one result orbit": on a plan without Lemma 2's check, where the
     latter is checked after the relinks anyway, the former needs no walk of its own."""
 
-    levels: list[tuple[np.ndarray, np.ndarray, np.ndarray]]
-    closes: tuple[np.ndarray, np.ndarray, np.ndarray] | None
     relinks: list[tuple[int, list[int], list[int] | None, Any]]
     checked: list[_Walk]
     unchecked: list[_Walk]
     grows: frozenset[str]
 
 
-def _triple(steps) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    src, dim, tgt = zip(*steps)
-    return (
-        np.asarray(src, dtype=np.intp),
-        np.asarray(dim, dtype=np.intp)[:, None],
-        np.asarray(tgt, dtype=np.intp),
-    )
-
-
 @lru_cache(maxsize=256)
 def _layout(plan) -> _Layout:
     """The :class:`_Layout` of *plan* (computed once per plan)."""
     nl = plan.n_left
-    level = dict.fromkeys(range(len(plan.hooks)), 0)
-    by_level: dict[int, list] = {}
-    for s, i, t in plan.walk:
-        level[t] = level[s] + 1
-        by_level.setdefault(level[t], []).append((s, i, t))
-    levels = [_triple(by_level[h]) for h in sorted(by_level)]
-    closes = _triple(plan.closes) if plan.closes else None
     groups: dict[tuple[int, bool], list[tuple[int, int]]] = {}
     for i, r, t in plan.relinks:
         groups.setdefault((i, t >= 0), []).append((r, t))
@@ -911,8 +909,23 @@ def _layout(plan) -> _Layout:
             and all(r >= nl or (r, i) in loops for i, r, _t in plan.relinks if i in dims)
         ):
             grows.add(emb)
-    return _Layout(levels, closes, relinks, checked, unchecked, frozenset(grows))
+    return _Layout(relinks, checked, unchecked, frozenset(grows))
 
+
+#: The relinks of a vectorised batch are grouped into one scatter per dimension when
+#: matches × relinks is at most this (16 relinks at 49 matches: 6 µs instead of 20; the
+#: grouped copies cost more than they save from about 2 000 matches of 16 relinks on).
+GROUP_RELINKS = 16384
+
+#: Orbits of at most two dimensions are labelled on the whole map by pointer doubling
+#: (``GMap.orbit_ids``: 7–26 ns per dart here), cheaper per dart than the walk's rounds
+#: (25–190 ns per dart walked): a walk of such orbits from at least 1/WALK_SHARE of the
+#: map's slots, or that has reached half of them, labels the whole map instead (CPU,
+#: a 100×100 grid, every face / vertex: labelling 2.1 / 0.7 ms, walking 3.2 / 3.8 ms).
+#: Orbits of three dimensions or more are labelled by hook-and-compress, about as
+#: costly per dart as the walk (the component of that grid: 4.0 ms vs 4.1 ms; the
+#: vertices of 50 sewn cubes, 2 400 darts: 107 µs vs 48 µs): they are always walked.
+WALK_SHARE = 8
 
 #: A vectorised walk of orbits (:func:`_orbit_owners`) takes at most this many rounds
 #: plus one per 512 darts of the map; a longer one (an orbit of long cycles, such as a
@@ -923,23 +936,26 @@ WALK_ROUNDS = 8
 
 
 def _orbit_owners(
-    M, dims: tuple[int, ...], seeds: np.ndarray, rows: np.ndarray
+    M, dims: tuple[int, ...], seeds: np.ndarray, rows: np.ndarray, darts: bool = True
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """The ⟨dims⟩-orbits of groups of darts, walked at once from their darts: *seeds*
     (darts) and *rows* (the group of each, ≥ 0) → ``(darts, owner)``, every dart of
-    those orbits once with its group, or ``None`` when two groups' orbits meet.
+    those orbits once with its group, or ``None`` when two groups' orbits meet (with
+    ``darts=False`` only whether they meet matters: ``()`` when they do not).
 
     Costs O(the orbits walked) — one round per step of their breadth-first traversal,
-    each a few numpy operations on the current front; past ``WALK_ROUNDS`` + N/512
-    rounds the whole map is labelled (``GMap.orbit_ids``, whose cache must be current)
-    and the same answer read from it.  The walk follows α forward (links to nowhere
-    are ends), as the per-match paths walk orbits; on a map whose α rows are
-    involutions this is Def 3's ≡⟨o⟩ (``GMap.orbit_ids``' symmetric closure).
+    each a few numpy operations on the current front.  Past ``WALK_ROUNDS`` + N/512
+    rounds — and for orbits of at most two dimensions from N/``WALK_SHARE`` seeds on
+    or past N/2 darts walked — the whole map is labelled instead (``GMap.orbit_ids``,
+    whose cache must be current) and the same answer read from it.  The walk follows α
+    forward (links to nowhere are ends), as the per-match paths walk orbits; on a map
+    whose α rows are involutions this is Def 3's ≡⟨o⟩ (``GMap.orbit_ids``' symmetric
+    closure).
 
     Examples
     --------
     >>> from gmaprewrite.gmap.build import grid_quads
-    >>> M = grid_quads(2, 1)                               # faces: darts 0-7 and 8-15
+    >>> M = grid_quads(8, 8)                          # faces: darts 0-7, 8-15 …
     >>> darts, owner = _orbit_owners(M, (0, 1), np.array([0, 9]), np.array([0, 1]))
     >>> sorted(darts[owner == 1].tolist()) == list(range(8, 16))
     True
@@ -949,6 +965,9 @@ def _orbit_owners(
     A = M.lowlevel().alpha
     N = M.high_water
     seeds = np.asarray(seeds, dtype=np.int64)
+    doubling = len(dims) <= 2  # labelled by pointer doubling: cheap per dart
+    if doubling and len(seeds) * WALK_SHARE >= N:
+        return _owners_from_labels(M, dims, seeds, rows, darts)
     lab = np.asarray(rows, dtype=np.int64) + 1
     own = np.zeros(N + 1, dtype=np.int64)  # group + 1; 0: not reached; own[-1]: nowhere
     own[N] = -1
@@ -956,11 +975,15 @@ def _orbit_owners(
     if not np.array_equal(own[seeds], lab):
         return None  # a dart in two groups
     pos = np.empty(N, dtype=np.int64)  # (only read where just written: deduplication)
-    dd = np.asarray(dims, dtype=np.intp)[:, None]
+    # α_i(x) for every i of dims at once: one take from the flat α (faster than a 2-D
+    # gather), offsets i × capacity
+    flat = A.reshape(-1)
+    dd = np.asarray(dims, dtype=np.intp)[:, None] * A.shape[1]
     front, flab = seeds, lab
     parts = [seeds]
+    walked = len(seeds)
     for _ in range(WALK_ROUNDS + N // 512):
-        y = A[dd, front].ravel()
+        y = np.take(flat, dd + front).ravel()
         new = own[y] == 0
         if not new.any():
             break
@@ -971,19 +994,22 @@ def _orbit_owners(
         y = y[pos[y] == n]  # each dart once
         front, flab = y, own[y]
         parts.append(y)
+        walked += len(y)
+        if doubling and walked * 2 > N:  # most of the map: its labelling is cheaper
+            return _owners_from_labels(M, dims, seeds, lab - 1, darts)
     else:
-        return _owners_from_labels(M, dims, seeds, lab - 1)
-    darts = np.concatenate(parts)
-    owner = own[darts]
+        return _owners_from_labels(M, dims, seeds, lab - 1, darts)
+    reached = np.concatenate(parts)
+    owner = own[reached]
     # the groups' orbits are apart exactly when every arc leaving a dart reached stays
     # in its group (a dart reached from two groups keeps one: an arc betrays it)
-    o = own[A[dd, darts]]
+    o = own[np.take(flat, dd + reached)]
     if not np.all((o == owner) | (o == -1)):
         return None
-    return darts, owner - 1
+    return (reached, owner - 1) if darts else ()
 
 
-def _owners_from_labels(M, dims, seeds, rows):
+def _owners_from_labels(M, dims, seeds, rows, darts=True):
     """:func:`_orbit_owners` read from the whole map's orbit labelling."""
     ids = M.orbit_ids(dims)
     N = len(ids)
@@ -992,6 +1018,8 @@ def _owners_from_labels(M, dims, seeds, rows):
     slot[oid] = rows
     if not np.array_equal(slot[oid], rows):
         return None
+    if not darts:
+        return ()
     which = slot[np.where(ids >= 0, ids, 0)]
     darts = np.flatnonzero((which >= 0) & (ids >= 0))
     return darts, which[darts]
@@ -1085,7 +1113,15 @@ def _write_cols(M, journal, emb, targets, val, sort, b, per_dart=False, old=None
     if jt.size:
         # (gathers copy: the saved masks and values are the old ones)
         journal.entries.append(
-            ("cells", emb, jt.copy(), col.mask[jt], col.data[..., jt], col.codec, col.data)
+            (
+                "cells",
+                emb,
+                jt.copy(),
+                np.take(col.mask, jt),
+                np.take(col.data, jt, axis=-1),  # (4x faster than a [..., jt] gather)
+                col.codec,
+                col.data,
+            )
         )
     if col.codec is not None:
         w = col.codec.width

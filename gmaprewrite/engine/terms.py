@@ -857,7 +857,7 @@ class _VectorCompiler(_Compile):
             col = M.lowlevel().columns[emb]
             if not np.all(np.take(col.mask, d)):
                 raise EvaluationError(f"in {term}: {t} reads an unlabelled dart (⊥)")
-            vals = col.data[:, d]
+            vals = np.take(col.data, d, axis=1)  # (faster than a [:, d] gather)
             return vals[0] if scalar else vals
 
         return "F", vlabel
@@ -893,7 +893,7 @@ class _VectorCompiler(_Compile):
                     d = D[:, cls[0]]
                     if not np.all(np.take(col.mask, d)):
                         raise EvaluationError(f"in {term}: {c} reads an unlabelled dart")
-                    vals.append(col.data[:, d])
+                    vals.append(np.take(col.data, d, axis=1))
                 return _v_bary_fixed(vals)
 
             return "F", vbary

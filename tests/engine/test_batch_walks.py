@@ -13,6 +13,8 @@ bit.
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 import pytest
 from hypothesis import event, given, settings
@@ -65,6 +67,20 @@ def as_groups(got):
     return out
 
 
+@contextlib.contextmanager
+def walking(rounds: bool = True):
+    """The walk forced on maps of every size (no share of the map labels it whole);
+    without *rounds*, no round either: the whole map labelled."""
+    share, budget = batch_mod.WALK_SHARE, batch_mod.WALK_ROUNDS
+    batch_mod.WALK_SHARE = 0
+    if not rounds:
+        batch_mod.WALK_ROUNDS = -(10**9)
+    try:
+        yield
+    finally:
+        batch_mod.WALK_SHARE, batch_mod.WALK_ROUNDS = share, budget
+
+
 some_maps = st.one_of(
     gmaps(dim=st.integers(1, 3), max_darts=14),
     surfaces(max_size=3),
@@ -90,13 +106,8 @@ def test_the_walk_is_the_whole_map_labelling(data, budget):
             rows.append(r)
     seeds_a, rows_a = np.array(seeds, dtype=np.int64), np.array(rows, dtype=np.int64)
     expect = reference_owners(M, dims, seeds_a, rows_a)
-    rounds = batch_mod.WALK_ROUNDS
-    if not budget:
-        batch_mod.WALK_ROUNDS = -(10**9)  # no round: the whole map labelled
-    try:
+    with walking(rounds=budget):
         got = as_groups(_orbit_owners(M, dims, seeds_a, rows_a))
-    finally:
-        batch_mod.WALK_ROUNDS = rounds
     event("apart" if expect is not None else "meet")
     assert got == expect
 
@@ -159,16 +170,18 @@ ORBIT_REASONS = ("two walked classes meet", "two matches touch")
 
 
 def walked_decision(M, plan, rows) -> str | None:
-    """``None`` when the engine's batch runs vectorised, else why it declines."""
+    """``None`` when the engine's batch runs vectorised (walking its orbits), else why
+    it declines."""
     try:
-        apply_batch(
-            Engine(M.copy(), history=0, check_overlap=False),
-            plan,
-            np.asarray(rows, dtype=np.int64),
-            mode="simultaneous",
-            skip=(),
-            vectorise=True,
-        )
+        with walking():
+            apply_batch(
+                Engine(M.copy(), history=0, check_overlap=False),
+                plan,
+                np.asarray(rows, dtype=np.int64),
+                mode="simultaneous",
+                skip=(),
+                vectorise=True,
+            )
     except EngineError as exc:
         return str(exc).split("does not apply: ", 1)[-1]
     return None
@@ -193,18 +206,21 @@ def floats(k: int):
 
 
 SEWS = {2: ["sew_a1", "sew_a2"], 3: ["sew_a3_3d"]}  # plans without Lemma 2's check
-float_maps = st.one_of(
+float_maps_2d = st.one_of(
     embedded_gmaps(
         ["pos: <1 2> -> point2D"],
         maps=gmaps(dim=2, max_darts=12),
         values={"point2D": floats(2)},
     ),
+    surfaces(max_size=3),
+)
+float_maps = st.one_of(
+    float_maps_2d,
     embedded_gmaps(
         ["pos: <1 2 3> -> point3D"],
         maps=gmaps(dim=3, max_darts=16),
         values={"point3D": floats(3)},
     ),
-    surfaces(max_size=3),
 )
 
 
@@ -325,19 +341,75 @@ def _orbit_batch(rule, D, hooks, params):
 @pytest.mark.parametrize("force", ["whole-map labelling", "class by class"])
 @pytest.mark.parametrize("name,M,run", batches(), ids=[b[0] for b in batches()])
 def test_the_fallbacks_of_the_walk_write_the_same_map(monkeypatch, force, name, M, run):
-    """The same vectorised batch with the walk forced to label the whole map (no
-    round budget), or — on a checked plan — to write class by class (as when two
-    classes of one match, or a walked and a created part, end in one orbit): the
-    same map bit for bit."""
+    """The same vectorised batch walking its orbits, labelling the whole map instead,
+    or writing class by class (as when two classes of one match, or a walked and a
+    created part, end in one orbit): the same map bit for bit."""
     ref = M.copy()
-    run(ref)
+    with walking():
+        run(ref)
+    D = M.copy()
     if force == "whole-map labelling":
-        monkeypatch.setattr(batch_mod, "WALK_ROUNDS", -(10**9))
+        with walking(rounds=False):
+            run(D)
     else:
         monkeypatch.setattr(batch_mod, "_hits", lambda *a: True)
-    D = M.copy()
-    run(D)
+        with walking():
+            run(D)
     assert same_snapshot(snapshot(D), snapshot(ref)), (name, force)
+
+
+ORBIT_NAMES = [
+    "triangulate",
+    "cone_face",
+    "extrude_face",
+    "insert_vertex",
+    "sew_a1",
+    "sew_a2",
+    "collapse_edge",
+    "triangulate_color",
+    "unsew_a2",
+]
+
+
+@settings(max_examples=120)
+@given(st.data())
+def test_walking_or_labelling_the_whole_map_gives_the_same_batch(data):
+    """Random orbit-rule batches (1–4 places, or every orbit) on random maps: walking the
+    orbits and labelling the whole map give the same outcome and the same map bit for
+    bit."""
+    from gmaprewrite.errors import GmapRewriteError
+    from gmaprewrite.orbitrules import apply_batch as orbit_batch
+    from gmaprewrite.orbitrules import apply_everywhere
+
+    from ..orbitrules._kit import params_for
+
+    M = data.draw(float_maps_2d)
+    rule = ORBIT[data.draw(st.sampled_from(ORBIT_NAMES))]
+    params = params_for(rule, M.embedding("pos").sort[-2:])
+    ds = M.darts().tolist()
+    if len(rule.hooks) == 1 and data.draw(st.booleans()):
+
+        def run(D):
+            return apply_everywhere(rule, D, params)
+    else:
+        k = data.draw(st.integers(1, 4))
+        places = [[data.draw(st.sampled_from(ds)) for _ in rule.hooks] for _ in range(k)]
+
+        def run(D):
+            return orbit_batch(rule, D, places, params)
+
+    got = []
+    for rounds in (True, False):
+        D = M.copy()
+        with walking(rounds=rounds):
+            try:
+                path = run(D).path
+            except GmapRewriteError as exc:
+                path = type(exc)
+        got.append((path, snapshot(D)))
+    event(str(got[0][0]))
+    assert got[0][0] == got[1][0]
+    assert same_snapshot(got[0][1], got[1][1])
 
 
 def test_a_fault_at_any_write_of_a_walked_batch_changes_nothing(monkeypatch):
@@ -345,6 +417,7 @@ def test_a_fault_at_any_write_of_a_walked_batch_changes_nothing(monkeypatch):
     orbits, one write of the positions): a fault at any write leaves the map as it was."""
     C = cubes_row(4)
     pairs = sewing_pairs(C, 4)
+    monkeypatch.setattr(batch_mod, "WALK_SHARE", 0)
     check_every_position(
         monkeypatch,
         lambda: (C.copy(),),
