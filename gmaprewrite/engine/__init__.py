@@ -13,6 +13,11 @@
   checks, evaluation and journalled writes unrolled (the paper's small rules on float
   columns: a few µs per application); it declines before writing anything whenever the
   case is not plain, and the generic path above — the reference — decides;
+- :mod:`.jit` — the compiled tier of those appliers: the same generator emits a numba
+  kernel on the store's raw arrays (same checks and declines, bit-identical values, one
+  undo-buffer journal entry), built for a rule after :data:`~.core.JIT_AFTER`
+  applications (``Engine(M, jit=0)``: at once; :func:`jit_after` for a block;
+  :meth:`Engine.tier` says which tier runs); without numba the Python tier runs;
 - :func:`apply_batch` — a rule at many hooks, ``sequential`` (given order, re-walked on
   the current map, vanished matches skipped) or ``simultaneous`` (matches and values from
   the initial map, refused on overlap), with a numpy path used when it provably gives
@@ -53,7 +58,7 @@ Examples
 """
 
 from .batch import DEFAULT_SKIP, BatchResult, apply_batch
-from .core import Application, Engine, apply_rule
+from .core import JIT_AFTER, Application, Engine, apply_rule, jit_after
 from .errors import (
     ConflictError,
     DanglingError,
@@ -71,6 +76,7 @@ from .strategies import AllResult, apply_all, apply_once_everywhere, candidate_h
 
 __all__ = [
     "DEFAULT_SKIP",
+    "JIT_AFTER",
     "AllResult",
     "Application",
     "BatchResult",
@@ -92,4 +98,5 @@ __all__ = [
     "apply_rule",
     "candidate_hooks",
     "compile_rule",
+    "jit_after",
 ]

@@ -27,6 +27,10 @@ arrays grow geometrically, as :meth:`GMap.add_darts` does).
 applier (:mod:`.fast`: both phases unrolled, same checks, the same undo); it
 returns ``None`` before any write when the case is not plain, and the two phases
 below then decide — they are the reference the generated code is tested against.
+After :data:`JIT_AFTER` applications of a rule (or at once: ``Engine(M, jit=0)``) its
+applier gets its compiled tier (:mod:`.jit`: the same generator's numba kernel, the
+same results and undo), when numba is installed and the plan is one it handles
+(:meth:`Engine.tier`).
 
 Examples
 --------
@@ -50,8 +54,11 @@ Examples
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
 from collections import deque
-from collections.abc import Hashable, Mapping
+from collections.abc import Hashable, Iterator, Mapping
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -59,6 +66,7 @@ import numpy as np
 from ..category.notation import fmt_element as _fmt
 from ..checks.enforce import engine_overlap_is_harmful
 from ..errors import (
+    ArgumentTypeError,
     EmbeddingError,
     EvaluationError,
     GmapRewriteError,
@@ -204,12 +212,14 @@ class BoundRule:
     __slots__ = (
         "active",
         "all_classes",
+        "countdown",
         "cterms",
         "evals",
         "evals_safe",
         "extra",
         "fast",
         "fast_factory",
+        "jit",
         "overlap",
         "params",
         "plan",
@@ -218,6 +228,7 @@ class BoundRule:
         "rule",
         "signature",
         "sorts",
+        "tier",
         "walks",
     )
 
@@ -279,6 +290,14 @@ class BoundRule:
         """``factory(reader, M) → applier`` generated for this rule (:mod:`.fast`), or None."""
         self.fast = None
         """The generated applier bound to :attr:`reader` (None: the generic path only)."""
+        self.jit: Any = None
+        """The compiled tier (:class:`.jit.Kernel`) once promoted, else None."""
+        self.tier = "python" if self.fast_factory is not None else "generic"
+        """Which tier runs single applications: ``"compiled"``, ``"python"`` (the
+        generated Python applier; ``"python (why)"`` when the compiled tier declined the
+        plan or numba is missing) or ``"generic"`` (prepare/commit only)."""
+        self.countdown = 0
+        """Applications left before the compiled tier is built (0: not counting)."""
         self.rebind(reader)
 
     def rebind(self, reader: Reader) -> None:
@@ -286,6 +305,33 @@ class BoundRule:
         self.reader = reader
         f = self.fast_factory
         self.fast = f(reader, reader.M) if f is not None else None
+        if self.jit is not None:
+            self.fast = self.jit.factory(reader, reader.M, self.fast)
+
+    def promote(self) -> None:
+        """Build (or reuse) the compiled tier of this rule's generated applier
+        (:mod:`.jit`); a plan it does not handle, or no numba, keeps the Python tier and
+        :attr:`tier` says why.  The kernel is kept with the generated factory, so every
+        copy bound to another map shares it."""
+        self.countdown = 0
+        f = self.fast_factory
+        if f is None or self.jit is not None:
+            return
+        k = getattr(f, "kernel", None)
+        if k is None:
+            if importlib.util.find_spec("numba") is None:
+                k = "numba is not installed"
+            else:
+                # the compiled tier imports numba (~0.3 s): only here, on first use
+                jit = importlib.import_module(".jit", __package__)
+                k = jit.build_kernel(self, self.reader.M, _FAST_HELPERS)
+            f.kernel = k  # type: ignore[attr-defined]
+        if isinstance(k, str):
+            self.tier = f"python ({k})"
+            return
+        self.jit = k
+        self.tier = "compiled"
+        self.rebind(self.reader)
 
     def for_reader(self, reader: Reader) -> BoundRule:
         """A copy bound to *reader* — another map with the same storage signature (its
@@ -296,6 +342,38 @@ class BoundRule:
             setattr(new, k, getattr(self, k))
         new.rebind(reader)
         return new
+
+
+JIT_AFTER = 200
+"""Applications of a bound rule through its generated applier after which its compiled
+tier (:mod:`.jit`, numba) is built — compiling costs ~0.5–2 s, repaid only by a plan
+that is used; :func:`jit_after` changes it for a block, ``Engine(M, jit=N)`` per
+engine."""
+
+_JIT: list[int | None] = [JIT_AFTER]
+
+
+@contextmanager
+def jit_after(n: int | None) -> Iterator[None]:
+    """Within the block, rules bound by engines with ``jit="auto"`` (the default, the
+    orbit rules' engines included) get their compiled tier after *n* applications
+    (``0``: at once, ``None``: never).
+
+    Examples
+    --------
+    >>> from gmaprewrite.gmap.build import polygon
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> with jit_after(None):
+    ...     eng = Engine(polygon(4))
+    ...     eng.tier(load_library()["translate_vertex"])
+    'python'
+    """
+    old = _JIT[0]
+    _JIT[0] = n
+    try:
+        yield
+    finally:
+        _JIT[0] = old
 
 
 #: Bound compiled plans shared by every engine (``(id(plan), storage signature)`` →
@@ -408,6 +486,11 @@ class Engine:
         Run single applications through the applier generated for the rule
         (:mod:`.fast`) when it has one (default); the generic path runs whenever the
         generated one declines, and always with ``False``.  Results are identical.
+    jit
+        When the generated applier gets its compiled tier (:mod:`.jit`, numba): after
+        that many applications of the rule (``0``: at once), never (``None``), or
+        ``"auto"`` (default): after :data:`JIT_AFTER`, or what :func:`jit_after` says
+        when the rule is bound.  Results are identical to the Python tier's.
 
     Examples
     --------
@@ -431,9 +514,15 @@ class Engine:
         check_overlap: bool = True,
         validate: bool = False,
         fast: bool = True,
+        jit: int | str | None = "auto",
     ) -> None:
         self.M = M
         self._fast = fast
+        if jit != "auto" and jit is not None and (type(jit) is not int or jit < 0):
+            raise ArgumentTypeError(
+                f"Engine(jit={jit!r}): give a number of applications >= 0, None or 'auto'"
+            )
+        self._jit = jit
         self.checks = checks
         self.check_overlap = check_overlap
         self._reader = Reader(M)
@@ -518,15 +607,46 @@ class Engine:
             t = _SHARED.get(key)
             if t is not None and t.plan is plan and (t.fast_factory is not None) == fast:
                 b = self._bound[id(rule)] = t.for_reader(R)
+                self._tiering(b)
                 return b
         b = self._bound[id(rule)] = BoundRule(
             rule, plan, self.M, R, fast=fast, overlap=self.check_overlap
         )
+        self._tiering(b)
         if isinstance(rule, CompiledRule):
             if len(_SHARED) >= _SHARED_MAX:
                 _SHARED.clear()
             _SHARED[key] = b
         return b
+
+    def _tiering(self, b: BoundRule) -> None:
+        """Start counting *b*'s applications towards its compiled tier (or build it)."""
+        after = _JIT[0] if self._jit == "auto" else self._jit
+        if after is None and b.jit is not None:  # a copy of a compiled rule: not here
+            b.jit = None
+            b.tier = "python"
+            b.rebind(b.reader)
+        if b.jit is not None or b.fast_factory is None or after is None:
+            b.countdown = 0
+        elif after == 0:
+            b.promote()
+        else:
+            b.countdown = after
+
+    def tier(self, rule: RuleScheme | CompiledRule) -> str:
+        """Which tier runs single applications of *rule* here (:attr:`BoundRule.tier`:
+        ``"compiled"``, ``"python"``, ``"python (why not compiled)"``, ``"generic"``).
+
+        Examples
+        --------
+        >>> from gmaprewrite.gmap.build import polygon
+        >>> from gmaprewrite.schemes.library import load_library
+        >>> Engine(polygon(4), jit=None).tier(load_library()["fold_edge"])
+        'python'
+        >>> Engine(polygon(4), fast=False).tier(load_library()["fold_edge"])
+        'generic'
+        """
+        return self.bind(rule).tier
 
     # -- public API ---------------------------------------------------------------------------------
     def apply(
@@ -576,6 +696,11 @@ class Engine:
         tx.commit()
         if self._keep:
             self._history.append(tx)
+        n = b.countdown
+        if n:
+            b.countdown = n - 1
+            if n == 1:
+                b.promote()
         return app
 
     def _rollback(self, tx: Transaction) -> None:

@@ -286,22 +286,7 @@ class _Inline(TermVisitor):
         return out
 
     def visit_param(self, t: Param, w: int, n: int, ind: int) -> list[str]:
-        g = self.g
-        r = g.tmp("p")
-        g.emit(f"{r} = P[{t.name!r}]", ind)
-        g.emit(
-            f"{r} = {r}.coords if type({r}) is _Vector or type({r}) is _Point else _raw_of({r})",
-            ind,
-        )
-        if w == 0:
-            g.emit(f"if {r} is None or type({r}) is tuple:", ind)
-            g.emit("return None", ind + 1)
-            return [r]
-        g.emit(f"if type({r}) is not tuple or len({r}) != {w}:", ind)
-        g.emit("return None", ind + 1)
-        out = [g.tmp("x") for _ in range(n)]
-        g.emit(f"{', '.join(out)}, = {r}", ind)
-        return out
+        return self.g.param(t, w, n, ind)
 
     def visit_const(self, t: Const, w: int, n: int, ind: int) -> list[str]:
         r = raw_of(t.value)
@@ -380,6 +365,25 @@ class _Gen:
         return self.comp.sort(t)
 
     # -- terms ------------------------------------------------------------------------------------
+    def param(self, t: Param, w: int, n: int, ind: int) -> list[str]:
+        """Inline read of parameter *t* (a tuple of *w* components, or a scalar)."""
+        g = self
+        r = g.tmp("p")
+        g.emit(f"{r} = P[{t.name!r}]", ind)
+        g.emit(
+            f"{r} = {r}.coords if type({r}) is _Vector or type({r}) is _Point else _raw_of({r})",
+            ind,
+        )
+        if w == 0:
+            g.emit(f"if {r} is None or type({r}) is tuple:", ind)
+            g.emit("return None", ind + 1)
+            return [r]
+        g.emit(f"if type({r}) is not tuple or len({r}) != {w}:", ind)
+        g.emit("return None", ind + 1)
+        out = [g.tmp("x") for _ in range(n)]
+        g.emit(f"{', '.join(out)}, = {r}", ind)
+        return out
+
     def node(self, t: Term) -> str:
         return _InlineDart(self).visit(t)
 

@@ -267,6 +267,24 @@ class Journal:
             if M._names is not None or nm is not None:
                 cls._restore_names(M, [s], [nm])
 
+    @staticmethod
+    def _restore_buffer(M: GMap, targets: tuple, buf: np.ndarray) -> None:
+        n = int(buf[0])
+        if n <= 0:
+            return
+        rec = buf[1 : 1 + 3 * n].reshape(n, 3)
+        codes = rec[:, 0].astype(np.int64)
+        for code in np.unique(codes).tolist():
+            sel = rec[codes == code]
+            slots = sel[:, 1].astype(np.int64)
+            t = targets[code]
+            if t[0] == "alpha":
+                M._alpha[t[1], slots] = sel[:, 2].astype(np.int64)
+            elif t[0] == "mask":
+                M._cols[t[1]].mask[slots] = sel[:, 2] != 0
+            else:
+                M._cols[t[1]].data[t[2], slots] = sel[:, 2]
+
     def undo(self, M: GMap) -> None:
         """Restore *M* to its state before the journalled writes.
 
@@ -278,6 +296,12 @@ class Journal:
           ``("rawf", name, darts, masks, flat)``: the same, the components of every dart
           one after the other in one flat tuple; ``("rawc", name, darts, masks, (row₀,
           row₁, …))``: the same, one tuple of values per component;
+        - ``("rawbuf", targets, buf)``: a compiled writer's undo buffer
+          (:mod:`gmaprewrite.engine.jit`), appended before the writer runs: ``buf[0]``
+          records ``(target, slot, old value)`` follow as float64 triples, *targets*
+          names the arrays by code (``("alpha", i)``, ``("mask", name)``, ``("data",
+          name, component)``; resolved at undo time, so a store grown since is fine);
+          every old value is read before any write, so the records' order is free;
         - ``("cells", name, darts, masks, data, codec, storage)``: :meth:`cells_entry`;
         - ``("objs", name, [(d, mask, value), …])``: an object column dart by dart;
         - ``("slots", state)`` / ``("sslots", state)`` / ``("dslots", state)``:
@@ -317,6 +341,8 @@ class Journal:
                 for k, d in enumerate(darts):
                     c.mask[d] = masks[k]
                     c.data[:, d] = flat[k * w : (k + 1) * w]
+            elif op == "rawbuf":
+                self._restore_buffer(M, e[1], e[2])
             elif op == "cells":
                 _, name, arr, masks, data, codec, ref = e
                 c = self._restore_storage(M, name, codec, ref)

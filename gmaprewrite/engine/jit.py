@@ -1,0 +1,553 @@
+"""The compiled tier of the generated straight-line appliers (numba).
+
+:mod:`.fast` generates, per bound rule, Python source doing one application unrolled.
+This module is its second back end: the same generator (:class:`~.fast._Gen`: the same
+match walk, checks, inlined terms and result orbits of the same plan) emits a *kernel*
+compiled by numba to machine code, and a small Python wrapper that drives it:
+
+- the kernel reads and writes the store's raw numpy arrays, handed out by the store's
+  one low-level view (:meth:`GMap.lowlevel <gmaprewrite.gmap.store.GMap.lowlevel>`);
+- it declines *before any write* exactly where the Python tier declines (status 0:
+  the engine's generic path then decides and reports the precise error), and returns
+  status 2 ("not for the kernel": its scratch space is too small) when the Python tier
+  should run instead;
+- before writing, it records the old value of everything it is about to write in an
+  undo buffer whose journal entry (``("rawbuf", targets, buffer)``, see
+  :meth:`Journal.undo <gmaprewrite.gmap.transaction.Journal.undo>`) the wrapper has
+  appended to the open transaction *before* the call: a rollback on any exception, a
+  fault at any position, and :meth:`Engine.undo <.core.Engine.undo>` restore the map
+  bit for bit, and the store stays the only owner of its state;
+- values are the same floating-point operations in the same order as the Python tier
+  (no fast-math, no contraction): the results are bit-identical (tested).
+
+The result orbits are walked breadth first with a per-binding mark array (an epoch
+per orbit: no set), so a walk costs a few ns per dart.
+
+**Tiering.**  A kernel costs ~0.5–2 s to compile, so it is built only for a plan that
+is used: after :data:`~.core.JIT_AFTER` applications of a bound rule through its
+generated applier in the process (or at once, ``Engine(M, jit=0)``, or within
+``with jit_after(0):``).  Kernels are cached per generated source for the process, so
+another engine or map with the same plan reuses it.  When numba is not importable the
+Python tier runs and :meth:`Engine.tier <.core.Engine.tier>` says so.
+
+**What the kernel does not handle** (the plan keeps the Python tier, and the reason is
+given by :meth:`Engine.tier <.core.Engine.tier>`): created or deleted darts (the store
+must hand out and take back slots first: not done), Lemma 2's non-overlap walks (the
+engines with the check on, except for rules without overlap classes), ``bary`` of a
+collect, terms without an inline float form (a compiled closure), values that are not
+floats by construction.  SewA3 and UnSewA3 (``orbitrules`` modeller library) are
+compiled; the scheme library's translation is too (its parameter read in the wrapper).
+
+Examples
+--------
+>>> from gmaprewrite.data import Vector
+>>> from gmaprewrite.gmap.build import grid_quads
+>>> from gmaprewrite.schemes.library import load_library
+>>> from gmaprewrite.engine import Engine
+>>> M = grid_quads(2, 2)
+>>> eng = Engine(M, jit=0)                     # compile at once
+>>> move = load_library()["translate_vertex"]
+>>> a = eng.apply(move, 0, {"v": Vector(0.5, 0.0)})
+>>> eng.tier(move), M.label(0, "pos"), a.relabelled
+('compiled', Point(0.5, 0.0), 2)
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numba
+import numpy as np
+
+from ..data.paper import Point, Vector
+from .fast import _Gen, _NoInline, _width
+from .terms import TermCompiler, raw_of
+
+__all__ = ["Kernel", "build_kernel", "compile_seconds"]
+
+#: Compiled kernels by generated source (and constants), for the process.
+_CACHE: dict[tuple, Any] = {}
+
+#: Seconds spent compiling kernels in this process, per plan name (the benchmark prints
+#: them).
+_SECONDS: dict[str, float] = {}
+
+#: The undo buffer's initial size in records (it grows on demand).
+_BUF_RECORDS = 256
+
+
+def compile_seconds() -> dict[str, float]:
+    """Seconds spent compiling kernels in this process, per plan name."""
+    return dict(_SECONDS)
+
+
+class Kernel:
+    """A plan's compiled kernel and the factory of its wrappers.
+
+    ``factory(reader, M, python_applier) → applier`` binds the kernel to one map's
+    arrays; the applier has the Python tier's signature ``fast(hooks, params, entries)``
+    and result (the :class:`~.core.Application` or ``None`` before any write).
+    """
+
+    __slots__ = ("dispatcher", "factory", "kernel_source", "seconds", "source")
+
+    def __init__(self, dispatcher: Any, factory: Any, source: str, kernel_source: str) -> None:
+        self.dispatcher = dispatcher
+        self.factory = factory
+        self.source = source
+        self.kernel_source = kernel_source
+        self.seconds = 0.0
+
+
+class _KernelGen(_Gen):
+    """:class:`~.fast._Gen` with a numba back end (see the module docstring)."""
+
+    def __init__(self, b: Any, M: Any) -> None:
+        super().__init__(b, M)
+        self.pre: list[str] = []
+        """Lines of the Python wrapper run before the kernel (parameter reads)."""
+        self.pargs: list[str] = []
+        """Kernel arguments computed by the wrapper (parameter components)."""
+        self._to_pre = False
+
+    def emit(self, line: str, ind: int = 2) -> None:
+        if self._to_pre:
+            self.pre.append("    " * ind + line)
+            return
+        if line == "return None":
+            line = "return 0"
+        self.lines.append("    " * ind + line)
+
+    # what the kernel does not inline ---------------------------------------------------------
+    def bary(self, t: Any, w: int, ind: int) -> list[str]:
+        raise _NoInline("bary of a collect (sorted sums) is not compiled")
+
+    def closure_term(self, j: int, ind: int) -> tuple[int, list[str]]:
+        raise _NoInline(f"term {self.plan.terms[j]} has no inline float form")
+
+    def param(self, t: Any, w: int, n: int, ind: int) -> list[str]:
+        """The Python tier's parameter read, in the wrapper; its float components are
+        kernel arguments (a component that is not a float: the Python tier runs)."""
+        self._to_pre = True
+        try:
+            out = super().param(t, w, n, 2)
+            self.emit(f"if {' or '.join(f'type({x}) is not float' for x in out)}:", 2)
+            self.emit("return PY(hl, P, E)", 3)
+        finally:
+            self._to_pre = False
+        self.pargs.extend(out)
+        self.floats.update(out)
+        return out
+
+    # the kernel ------------------------------------------------------------------------------
+    def build(self) -> str:
+        b, plan = self.b, self.plan
+        self.comp = TermCompiler(plan.scheme, self.M, plan.index)
+        nl, n = plan.n_left, plan.n
+        if plan.n_added or plan.deleted:
+            raise _NoInline("created or deleted darts (slots) are not compiled")
+        if b.overlap and plan.overlap:
+            raise _NoInline("Lemma 2's non-overlap walks are not compiled")
+        E = self.emit
+        cols = [name for name, _raw in b.signature]
+        col_ix = {name: k for k, name in enumerate(cols)}
+        nh = len(plan.hooks)
+
+        for k in range(nh):
+            E(f"if not alive[m{k}]:")
+            E("return None", 3)
+        for s, i, t in plan.walk:
+            E(f"m{t} = A{i}[m{s}]")
+        for s, i, t in plan.closes:
+            E(f"if A{i}[m{s}] != m{t}:")
+            E("return None", 3)
+        if nl == 2:
+            E("if m0 == m1:")
+            E("return None", 3)
+        elif nl > 2:
+            for k in range(nl):
+                E(f"sc[{k}] = m{k}")
+            E(f"for i in range(1, {nl}):")
+            E("for j in range(i):", 3)
+            E("if sc[i] == sc[j]:", 4)
+            E("return None", 5)
+
+        # evaluation (Def 9): every term, in the generic order
+        used = {j for _k, _e, j in plan.mstar}
+        for c in plan.classes:
+            if c.mode != "none":
+                used.update(j for _r, j in c.labelled)
+        needed: set[int] = set()
+        for j, (raw, _obj) in enumerate(b.evals):
+            t = plan.terms[j]
+            if raw is None:
+                if j in used:
+                    raise _NoInline("an object-valued term")
+                E(f"if not nm{col_ix[t.embedding]}[m{plan.index[t.node.name]}]:")
+                E("return None", 3)
+                continue
+            needed.add(j)
+            self.term(t, 2)
+        vals = {j: self.cache[plan.terms[j]] for j in needed}
+        written = {j for c in plan.classes for _r, j in c.labelled}
+        comps = [x for j in sorted(written & needed) for x in vals[j][1]]
+        if any(x not in self.floats for x in comps):
+            raise _NoInline("a written value is not a float by construction")
+        if len(comps) > 2:
+            E(f"fin = {' + '.join(comps)}")
+            E("if fin - fin != 0:")
+            E("return None", 3)
+        elif comps:
+            E(f"if {' or '.join(f'{x} - {x} != 0' for x in comps)}:")
+            E("return None", 3)
+
+        # m* (Def 12)
+        for k, emb, j in plan.mstar:
+            if j not in vals:
+                raise _NoInline("an m* term without a value")
+            e = self.emb(emb)
+            w, cs = vals[j]
+            if w != _width(b.sorts[emb]):
+                raise _NoInline("an m* term of another width")
+            conds = [f"mk{e}[m{k}]"] + [f"rw{e}_{c}[m{k}] == {x}" for c, x in enumerate(cs)]
+            E(f"if not ({' and '.join(conds)}):")
+            E("return None", 3)
+
+        def differ(j1: int, j2: int) -> str:
+            return " or ".join(f"{p} != {q}" for p, q in zip(vals[j1][1], vals[j2][1]))
+
+        # the virtual result: per relinked dimension, keys then values in sc
+        ov: dict[int, tuple[int, int]] = {}  # dim -> (offset, count)
+        top = nl
+        if plan.relinks and b.walks:
+            per: dict[int, list[tuple[int, int]]] = {}
+            for i, r, t in plan.relinks:
+                per.setdefault(i, []).append((r, t))
+            for i, pairs in per.items():
+                ov[i] = (top, len(pairs))
+                for q, (r, t) in enumerate(pairs):
+                    E(f"sc[{top + q}] = m{r}")
+                    E(f"sc[{top + len(pairs) + q}] = {f'm{t}' if t >= 0 else -1}")
+                top += 2 * len(pairs)
+        self.n_scratch = top
+
+        # the result orbits (breadth first, marked with one epoch per orbit)
+        writes: list[tuple] = []  # (emb index, kind, darts, term id, orbit local)
+        n_orbits = 0
+        walked_embs: set[int] = set()
+        E("ep = epa[0]")
+        E("if ep > 4000000000000000000:")
+        E("mark[:] = 0", 3)
+        E("ep = 0", 3)
+        E("top = 0")
+        for emb, classes in b.active:
+            e = self.emb(emb)
+            ew = _width(b.sorts[emb])
+            first_walk: list[tuple[str, int]] = []
+            for c in classes:
+                j = c.term
+                if j not in vals or vals[j][0] != ew:
+                    raise _NoInline("a class value of another width")
+                if not c.uniform:
+                    for _r, j2 in c.labelled:
+                        if j2 != j:
+                            if j2 not in vals:
+                                raise _NoInline("a class term without a value")
+                            E(f"if {differ(j, j2)}:")
+                            E("return None", 3)
+                if c.mode == "new":  # pragma: no cover (no created darts, above)
+                    raise _NoInline("a created class")
+                if c.closed:
+                    writes.append((e, "static", [f"m{r}" for r in c.nodes], j, None))
+                    continue
+                walked_embs.add(e)
+                n_orbits += 1
+                o = f"o{n_orbits}"
+                E(f"{o}lo = top")
+                E(f"{o}hi = top")
+                start = f"m{c.nodes[0]}"
+                ind = 2
+                if first_walk:
+                    for q, (ol, j0) in enumerate(first_walk):
+                        E(f"{'el' if q else ''}if mark[{start}] == ep + {ol[1:]}:")
+                        if j0 != j:
+                            E(f"if {differ(j0, j)}:", 3)
+                            E("return None", 4)
+                        else:
+                            E("pass", 3)
+                    E("else:")
+                    ind = 3
+                ep_o = f"ep + {n_orbits}"
+                E(f"mark[{start}] = {ep_o}", ind)
+                E(f"wk[top] = {start}", ind)
+                E("top += 1", ind)
+                E(f"q = {o}lo", ind)
+                E("while q < top:", ind)
+                E("x = wk[q]", ind + 1)
+                E("q += 1", ind + 1)
+                for i in c.dims:
+                    E(f"y = A{i}[x]", ind + 1)
+                    if i in ov:
+                        off, cnt = ov[i]
+                        E(f"for t in range({off}, {off + cnt}):", ind + 1)
+                        E("if sc[t] == x:", ind + 2)
+                        E(f"y = sc[t + {cnt}]", ind + 3)
+                        E("break", ind + 3)
+                        E(f"if y != -1 and mark[y] != {ep_o}:", ind + 1)
+                    else:
+                        E(f"if mark[y] != {ep_o}:", ind + 1)
+                    E(f"mark[y] = {ep_o}", ind + 2)
+                    E("wk[top] = y", ind + 2)
+                    E("top += 1", ind + 2)
+                E(f"{o}hi = top", ind)
+                first_walk.append((o, j))
+                writes.append((e, "walk", None, j, o))
+        E(f"epa[0] = ep + {n_orbits}")
+        self.n_walk = max(1, len(walked_embs))
+
+        # -- commit: old values first (the undo buffer), then the writes ---------------------
+        targets: list[tuple] = [("alpha", i) for i in range(n + 1)]
+        code: dict[tuple, int] = {}
+        for name, e in self.emb_ix.items():
+            code[("mask", e)] = len(targets)
+            targets.append(("mask", name))
+            for c in range(max(_width(b.sorts[name]), 1)):
+                code[("data", e, c)] = len(targets)
+                targets.append(("data", name, c))
+        self.targets = tuple(targets)
+        pres = [(i, r, t) for i, r, t in plan.relinks if r < nl]
+        n_static = 0
+        for _e, kind, darts, j, _o in writes:
+            if kind == "static":
+                n_static += len(darts) * (1 + len(vals[j][1]))
+        walks = [(e, j, o) for e, kind, _d, j, o in writes if kind == "walk"]
+        count = " + ".join(
+            [str(len(pres) + n_static)]
+            + [f"({o}hi - {o}lo) * {1 + len(vals[j][1])}" for _e, j, o in walks]
+        )
+        E(f"nrec = {count}")
+        E("if 1 + 3 * nrec > len(buf):")
+        E("out[0] = nrec", 3)
+        E("return 3", 3)
+        E("k = 1")
+
+        def record(tcode: int, d: str, old: str, ind: int) -> None:
+            E(f"buf[k] = {tcode}", ind)
+            E(f"buf[k + 1] = {d}", ind)
+            E(f"buf[k + 2] = {old}", ind)
+            E("k += 3", ind)
+
+        for i, r, _t in pres:
+            record(i, f"m{r}", f"A{i}[m{r}]", 2)
+        for e, kind, darts, j, o in writes:
+            w = len(vals[j][1])
+            if kind == "static":
+                for x in darts:
+                    record(code[("mask", e)], x, f"mk{e}[{x}]", 2)
+                    for c in range(w):
+                        record(code[("data", e, c)], x, f"rw{e}_{c}[{x}]", 2)
+                continue
+            E(f"for q in range({o}lo, {o}hi):")
+            E("x = wk[q]", 3)
+            record(code[("mask", e)], "x", f"mk{e}[x]", 3)
+            for c in range(w):
+                record(code[("data", e, c)], "x", f"rw{e}_{c}[x]", 3)
+        E("buf[0] = nrec")
+        for i, r, t in plan.relinks:
+            E(f"A{i}[m{r}] = {f'm{t}' if t >= 0 else -1}")
+        rel = [str(0)]
+        for e, kind, darts, j, o in writes:
+            cs = vals[j][1]
+            if kind == "static":
+                for x in darts:
+                    for c, v in enumerate(cs):
+                        E(f"rw{e}_{c}[{x}] = {v}")
+                    E(f"mk{e}[{x}] = True")
+                rel.append(str(len(darts)))
+                continue
+            E(f"for q in range({o}lo, {o}hi):")
+            E("x = wk[q]", 3)
+            for c, v in enumerate(cs):
+                E(f"rw{e}_{c}[x] = {v}", 3)
+            E(f"mk{e}[x] = True", 3)
+            rel.append(f"({o}hi - {o}lo)")
+        for k in range(nl):
+            E(f"out[{k}] = m{k}")
+        E(f"out[{nl}] = {' + '.join(rel)}")
+        E("return 1")
+
+        # -- the kernel's signature and the wrapper ------------------------------------------
+        # few arguments (each costs ~50 ns to pass): α as one 2-D array, every column's
+        # mask, each float column's data as one 2-D array, one int64 scratch array S
+        # (the epoch, the outputs, small scratch, the marks, the walk list)
+        A_all = [f"A{i}" for i in range(n + 1)]
+        masks = [f"nm{c}" for c in range(len(cols))]
+        datas = [f"D{e}" for e in self.emb_ix.values()]
+        hooks = [f"m{k}" for k in range(nh)]
+        args = [*hooks, "AL", "alive", *masks, *datas, *self.pargs, "S", "buf"]
+        # S = [epoch | marks (CAP) | outputs | scratch | walk list]: the epoch and the
+        # marks may be shared by the kernels bound to one map
+        n_small = nl + 1 + self.n_scratch + 1
+        head = [f"    {', '.join(A_all)}, = {', '.join(f'AL[{i}]' for i in range(n + 1))},"]
+        for name, e in self.emb_ix.items():
+            w = max(_width(b.sorts[name]), 1)
+            head.append(f"    mk{e} = nm{col_ix[name]}")
+            head.append(
+                f"    {', '.join(f'rw{e}_{c}' for c in range(w))}, = "
+                f"{', '.join(f'D{e}[{c}]' for c in range(w))},"
+            )
+        head.append("    CAP = len(alive)")
+        head.append("    epa = S[0:1]")
+        head.append("    mark = S[1 : 1 + CAP]")
+        head.append(f"    out = S[1 + CAP : 2 + CAP + {nl}]")
+        head.append(f"    sc = S[2 + CAP + {nl} : 1 + CAP + {n_small}]")
+        head.append(f"    wk = S[1 + CAP + {n_small} :]")
+        self.kernel_src = "\n".join(
+            ["def make():", f"    def kernel({', '.join(args)}):"]
+            + ["    " + h for h in head]
+            + self.lines
+            + ["    return kernel"]
+        )
+        W: list[str] = ["def factory(R, M, PY):"]
+        W.append("    V = M.lowlevel()")
+        W.append("    AL = V.alpha")
+        W.append("    alive = V.alive")
+        W.append("    cols = V.columns")
+        if cols:
+            W.append(f"    {', '.join(masks)}, = [c.mask for c in cols.values()]")
+        for name, e in self.emb_ix.items():
+            W.append(f"    D{e} = cols[{name!r}].data")
+        W.append("    CAP = len(alive)")
+        W.append(f"    S = SCRATCH(V, CAP, 1 + CAP + {n_small} + CAP * {self.n_walk})")
+        W.append("    OUT = 1 + CAP")
+        W.append("    NEED = [BUF0]")
+        sample = ["0"] * nh + ["AL", "alive", *masks, *datas] + ["0.0"] * len(self.pargs)
+        W.append(f"    K = ENTRY(({', '.join(sample)}, S, _empty(1)))")
+        call = f"K({', '.join(args)})"
+        W.append("    def fast(hl, P, E):")
+        W.append("        size = V.size")
+        for k in range(nh):
+            W.append(f"        m{k} = hl[{k}]")
+            W.append(f"        if not 0 <= m{k} < size:")
+            W.append("            return None")
+        for p in b.params:
+            W.append(f"        if {p!r} not in P:")
+            W.append("            return None")
+        W.extend(self.pre)
+        W.append("        buf = _empty(NEED[0])")
+        W.append("        buf[0] = 0.0")
+        W.append("        E.append(('rawbuf', TARGETS, buf))")
+        W.append(f"        st = {call}")
+        W.append("        if st == 3:")
+        W.append("            E.pop()")
+        W.append("            NEED[0] = max(NEED[0], 1 + 3 * int(S[OUT]))")
+        W.append("            buf = _empty(NEED[0])")
+        W.append("            buf[0] = 0.0")
+        W.append("            E.append(('rawbuf', TARGETS, buf))")
+        W.append(f"            st = {call}")
+        W.append("        if st == 1:")
+        W.append("            V.touch()")
+        W.append(f"            o = S[OUT : OUT + {nl + 1}].tolist()")
+        W.append(f"            return _App(NAME, PLAN, o[:{nl}], [], [], o[{nl}])")
+        W.append("        E.pop()")
+        W.append("        if st == 0:")
+        W.append("            return None")
+        W.append("        return PY(hl, P, E)")
+        W.append("    return fast")
+        return "\n".join(W)
+
+
+def _type_key(a: Any) -> tuple:
+    """What decides an argument's numba type (cheaper than ``numba.typeof``)."""
+    if type(a) is np.ndarray:
+        f = a.flags
+        return (a.dtype.num, a.ndim, f.c_contiguous, f.f_contiguous, f.writeable, f.aligned)
+    return (type(a),)
+
+
+def _scratch(V: Any, cap: int, need: int) -> np.ndarray:
+    """An int64 scratch array of at least *need* cells for kernels on the map of view
+    *V* with capacity *cap*: cell 0 an epoch, cells 1 … cap the marks of walked darts
+    (shared by the kernels bound to the map: one epoch counter keeps their marks
+    apart), the rest per call."""
+    key = "compiled tier scratch"
+    S = V.state.get(key)
+    if S is None or S[1] != cap or len(S[0]) < need:
+        S = V.state[key] = (np.zeros(max(need, 2 * cap + 64), dtype=np.int64), cap)
+    return S[0]
+
+
+def _cache_key(src: str, ns: dict[str, Any]) -> tuple:
+    return (src, tuple(sorted((k, repr(v), type(v).__name__) for k, v in ns.items())))
+
+
+def build_kernel(b: Any, M: Any, helpers: dict[str, Any]) -> Kernel | str:
+    """The compiled tier of bound rule *b*: a :class:`Kernel`, or the reason (a string)
+    why the plan keeps the Python tier.  The kernel is compiled for the arrays' types at
+    its first binding (and cached for the process by its source)."""
+    plan = b.plan
+    if plan.safe or plan.dangling:
+        return "a safe or always-dangling plan (the generic path runs)"
+    g = _KernelGen(b, M)
+    try:
+        src = g.build()
+    except _NoInline as exc:
+        return str(exc) or "a construct the kernel does not handle"
+    key = _cache_key(g.kernel_src, g.ns)
+    hit = _CACHE.get(key)
+    if hit is None:
+        kns: dict[str, Any] = dict(g.ns)
+        exec(compile(g.kernel_src, f"<engine kernel of {plan.name!r}>", "exec"), kns)
+        hit = numba.njit(error_model="numpy", boundscheck=False, fastmath=False)(kns["make"]())
+        if len(_CACHE) >= 128:
+            _CACHE.clear()
+        _CACHE[key] = hit
+    disp = hit
+    kern = Kernel(disp, None, src, g.kernel_src)
+
+    entries: dict[tuple, Any] = {}
+
+    def entry(args: tuple) -> Any:
+        # the compiled overload for these arrays' types, called directly (no dispatch
+        # on every call: a binding's arrays keep their types, the scalars are checked)
+        key = tuple(_type_key(a) for a in args)
+        hit = entries.get(key)
+        if hit is not None:
+            return hit
+        sig = tuple(numba.typeof(a) for a in args)
+        cres = disp.overloads.get(sig)
+        if cres is None:
+            t = time.perf_counter()
+            disp.compile(sig)
+            kern.seconds = time.perf_counter() - t
+            _SECONDS[plan.name] = _SECONDS.get(plan.name, 0.0) + kern.seconds
+            cres = disp.overloads[sig]
+        hit = entries[key] = cres.entry_point
+        return hit
+
+    ns: dict[str, Any] = dict(helpers)
+    ns.update(
+        K=disp,
+        ENTRY=entry,
+        SCRATCH=_scratch,
+        TARGETS=g.targets,
+        BUF0=1 + 3 * _BUF_RECORDS,
+        NAME=plan.name,
+        PLAN=plan,
+        _zeros=np.zeros,
+        _empty=np.empty,
+        _i8=np.int64,
+        _raw_of=raw_of,
+        _Vector=Vector,
+        _Point=Point,
+    )
+    ns.update(g.ns)
+    exec(compile(src, f"<engine compiled tier of {plan.name!r}>", "exec"), ns)
+    kern.factory = ns["factory"]
+    try:
+        kern.factory(b.reader, b.reader.M, None)  # binds once: compiles for these arrays
+    except numba.core.errors.NumbaError as exc:
+        _CACHE.pop(key, None)
+        return f"the kernel did not compile ({type(exc).__name__})"
+    return kern

@@ -1,0 +1,297 @@
+"""The compiled tier (engine.jit, numba) against the Python tier and the generic path:
+bit-identical maps, the same results, undo to the same bytes, a fault at every write
+position and an exception right after the kernel's writes leave the map bit-identical,
+declines write nothing.  Few plans (each kernel compiles in ~1 s): SewA3 and UnSewA3
+(one hook-orbit shape each) and translate_vertex."""
+
+from __future__ import annotations
+
+import importlib.util
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from gmaprewrite.data import Point, Vector
+from gmaprewrite.engine import Engine, EngineError, jit
+from gmaprewrite.engine import core as core_mod
+from gmaprewrite.engine.core import jit_after
+from gmaprewrite.gmap.build import grid_quads
+from gmaprewrite.gmap.transaction import StoreView
+from gmaprewrite.orbitrules import apply as orbit_apply
+from gmaprewrite.orbitrules import load_orbit_library
+from gmaprewrite.orbitrules.engine import _prepare
+from gmaprewrite.orbitrules.plans import _plans_here, _shape
+from gmaprewrite.schemes.library import load_library
+
+from .._faults import check_every_position
+from ..orbitrules._kit import cubes_row, sewing_pairs, unfolded_result
+from ._kit import isomorphic, same_snapshot, snapshot
+from .test_fast import _two_grids
+
+LIB = load_library()
+OLIB = load_orbit_library()
+SEW, UNSEW = OLIB["sew_a3_3d"], OLIB["unsew_a3_3d"]
+
+
+def _sew_plan(M, x):
+    C = _prepare(SEW, M, False)
+    return _plans_here(C, M).plan(_shape(M, x, tuple(C.rule.orbit), 512))
+
+
+def _unsew_plan(M, x):
+    C = _prepare(UNSEW, M, False)
+    return _plans_here(C, M).plan(_shape(M, x, tuple(C.rule.orbit), 512))
+
+
+def _engines(M, overlap, history, tiers=("compiled", "python", "generic")):
+    out = {}
+    for t in tiers:
+        out[t] = Engine(
+            M[t],
+            check_overlap=overlap,
+            history=history,
+            fast=t != "generic",
+            jit=0 if t == "compiled" else None,
+        )
+    return out
+
+
+def test_numba_is_installed_for_the_tests():
+    """The compiled tier is tested, not skipped: numba is a test dependency."""
+    assert importlib.util.find_spec("numba") is not None
+
+
+@settings(max_examples=12)
+@given(st.booleans(), st.integers(2, 4), st.randoms(use_true_random=False))
+def test_sewing_and_unsewing_compiled_are_the_python_tier_bit_for_bit(cubes, k, rnd):
+    """SewA3 then UnSewA3, pair after pair in a random order, on a row of cubes (⟨1 2⟩
+    cycles) and on two open grids (paths): the compiled tier, the Python tier and the
+    generic path give the same maps and results bit for bit, and undo to the map."""
+    if cubes:
+        M0 = cubes_row(k)
+        pairs = sewing_pairs(M0, k)
+    else:
+        M0, pairs = _two_grids(k, 2)
+    rnd.shuffle(pairs)
+    pairs = pairs[: rnd.randint(1, len(pairs))]
+    maps = {t: M0.copy() for t in ("compiled", "python", "generic")}
+    sp = _sew_plan(maps["compiled"], pairs[0][0])
+    eng = _engines(maps, sp.overlap, 2 * len(pairs))
+    assert eng["compiled"].tier(sp.plan) == "compiled"
+    assert eng["python"].tier(sp.plan) == "python"
+    for x, y in pairs:
+        res = {t: e.apply(sp.plan, [x, y]) for t, e in eng.items()}
+        a = res["compiled"]
+        for t, b in res.items():
+            assert (a.darts, a.created, a.deleted, a.relabelled) == (
+                b.darts,
+                b.created,
+                b.deleted,
+                b.relabelled,
+            ), t
+            assert same_snapshot(snapshot(maps["compiled"]), snapshot(maps[t])), t
+    up = _unsew_plan(maps["compiled"], pairs[0][0])
+    assert eng["compiled"].tier(up.plan) == "compiled"
+    for x, _y in reversed(pairs):
+        res = {t: e.apply(up.plan, [x]) for t, e in eng.items()}
+        for t in res:
+            assert res[t].darts == res["compiled"].darts, t
+            assert same_snapshot(snapshot(maps["compiled"]), snapshot(maps[t])), t
+    for _ in range(2 * len(pairs)):
+        for e in eng.values():
+            e.undo()
+    for t, M in maps.items():
+        assert same_snapshot(snapshot(M), snapshot(M0)), t
+
+
+def test_the_compiled_front_door_is_the_literal_unfolding():
+    """Through the orbit rules' front door with the compiled tier on: SewA3 of two cubes
+    is the literal unfolding (unfold + DPO) up to isomorphism, exactly, and the Python
+    tier's map bit for bit."""
+    M0 = cubes_row(2)
+    ((x, y),) = sewing_pairs(M0, 2)
+    lit = unfolded_result(SEW, M0, [x, y])
+    with jit_after(0):
+        A = M0.copy()
+        orbit_apply(SEW, A, [x, y])
+    with jit_after(None):
+        B = M0.copy()
+        orbit_apply(SEW, B, [x, y])
+    assert isomorphic(lit, A)
+    assert same_snapshot(snapshot(A), snapshot(B))
+
+
+def test_a_fault_at_any_write_position_of_the_compiled_tier_changes_nothing(monkeypatch):
+    """(Its one journal entry is the only write position: the kernel's writes are
+    covered by the next test.)"""
+    M0 = cubes_row(3)
+    pairs = sewing_pairs(M0, 3)
+    sp = _sew_plan(M0.copy(), pairs[0][0])
+
+    def make():
+        M = M0.copy()
+        Engine(M, check_overlap=sp.overlap, jit=None).apply(sp.plan, list(pairs[0]))
+        return (M,)
+
+    def run(state):
+        eng = Engine(state[0], check_overlap=sp.overlap, jit=0)
+        assert eng.tier(sp.plan) == "compiled"
+        eng.apply(sp.plan, list(pairs[1]))
+
+    assert check_every_position(monkeypatch, make, run) >= 1
+
+
+@pytest.mark.parametrize("when", ["after the kernel", "at the result"])
+def test_an_exception_after_the_kernel_wrote_rolls_back_from_its_buffer(monkeypatch, when):
+    """The kernel wrote (α relinks, 48 positions): a KeyboardInterrupt raised right
+    after it (the wrapper telling the store, or building the result) rolls the
+    transaction back through the kernel's undo buffer, bit for bit."""
+    M0 = cubes_row(3)
+    pairs = sewing_pairs(M0, 3)
+    M = M0.copy()
+    sp = _sew_plan(M, pairs[0][0])
+    eng = Engine(M, check_overlap=sp.overlap, jit=0)
+    eng.apply(sp.plan, list(pairs[0]))
+    before = snapshot(M)
+
+    def boom(*a, **k):
+        raise KeyboardInterrupt
+
+    if when == "after the kernel":
+        monkeypatch.setattr(StoreView, "touch", boom)
+    else:
+        monkeypatch.setitem(core_mod._FAST_HELPERS, "_App", boom)
+        eng = Engine(M, check_overlap=sp.overlap, jit=None)
+        b = eng.bind(sp.plan)
+        b.jit = jit.build_kernel(b, M, core_mod._FAST_HELPERS)  # a wrapper built on boom
+        b.rebind(b.reader)
+    with pytest.raises(KeyboardInterrupt):
+        eng.apply(sp.plan, list(pairs[1]))
+    assert same_snapshot(before, snapshot(M))
+
+
+def test_declines_write_nothing_and_the_generic_path_reports():
+    """At hooks the rule does not match (an already sewn face, two darts of one face)
+    the kernel declines before any write: the generated applier returns None with no
+    journal entry left, and the engine raises the generic path's error."""
+    M0 = cubes_row(2)
+    ((x, y),) = sewing_pairs(M0, 2)
+    M = M0.copy()
+    sp = _sew_plan(M, x)
+    eng = Engine(M, check_overlap=sp.overlap, jit=0)
+    b = eng.bind(sp.plan)
+    assert b.tier == "compiled"
+    eng.apply(sp.plan, [x, y])
+    before = snapshot(M)
+    for hooks in ([x, y], [x, M.alpha(x, 0)], [y, x]):
+        E: list = []
+        assert b.fast(hooks, {}, E) is None
+        assert E == []
+        with pytest.raises(EngineError):
+            eng.apply(sp.plan, hooks)
+        assert same_snapshot(before, snapshot(M))
+
+
+@settings(max_examples=20)
+@given(
+    st.integers(1, 4),
+    st.integers(1, 3),
+    st.lists(st.integers(0, 10**6), min_size=1, max_size=6),
+    st.sampled_from(
+        [
+            Vector(0.5, -0.25),
+            Vector(1e300, 3.0),
+            Vector(float("inf"), 0.0),
+            Vector(1, 2),
+            Vector(0.1, 0.7),
+        ]
+    ),
+    st.booleans(),
+)
+def test_translation_compiled_is_the_python_tier_bit_for_bit(w, h, places, v, small):
+    """translate_vertex (a parameter read by the wrapper; integer components hand over
+    to the Python tier; an overflow to infinity declines and the generic path
+    reports): compiled, Python tier and generic path alike, and undo; *small* starts
+    the undo buffer at 1 record, so the kernel asks for a bigger one."""
+    rule = LIB["translate_vertex"]
+    M0 = grid_quads(w, h)
+    maps = {t: M0.copy() for t in ("compiled", "python", "generic")}
+    old = jit._BUF_RECORDS
+    jit._BUF_RECORDS = 1 if small else old
+    try:
+        eng = _engines(maps, True, len(places))
+        assert eng["compiled"].tier(rule) == "compiled"
+    finally:
+        jit._BUF_RECORDS = old
+    n = 0
+    for p in places:
+        d = p % len(M0)
+        out = {}
+        for t, e in eng.items():
+            try:
+                a = e.apply(rule, d, {"v": v})
+                out[t] = (a.darts, a.relabelled)
+            except EngineError as exc:
+                out[t] = (type(exc), str(exc))
+        assert out["compiled"] == out["python"] == out["generic"]
+        n += not isinstance(out["compiled"][0], type)
+        for t in maps:
+            assert same_snapshot(snapshot(maps["compiled"]), snapshot(maps[t])), t
+    for _ in range(n):
+        for e in eng.values():
+            e.undo()
+    for t, M in maps.items():
+        assert same_snapshot(snapshot(M), snapshot(M0)), t
+
+
+def test_the_tier_is_built_after_the_threshold_and_said():
+    rule = LIB["translate_vertex"]
+    M = grid_quads(2, 2)
+    eng = Engine(M, jit=3)
+    for k in range(3):
+        assert eng.tier(rule) == "python", k
+        eng.apply(rule, 0, {"v": Vector(0.5, 0.0)})
+    assert eng.tier(rule) == "compiled"
+    assert M.label(0, "pos") == Point(1.5, 0.0)
+    assert "translate_vertex" in jit.compile_seconds()
+    # a plan the kernel does not handle keeps the Python tier, and says why
+    tri = Engine(grid_quads(2, 2), jit=0).tier(LIB["enlarge_triangle"])
+    assert tri.startswith("python (") and tri.endswith(")")
+    with pytest.raises(TypeError):
+        Engine(M, jit=-1)
+
+
+def test_without_numba_the_python_tier_runs_and_says_so(monkeypatch):
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        core_mod.importlib.util,
+        "find_spec",
+        lambda name, *a: None if name == "numba" else real(name, *a),
+    )
+    M = grid_quads(2, 2)
+    eng = Engine(M, jit=0)  # a new engine: a new bound rule and factory
+    rule = LIB["translate_vertex"]
+    assert eng.tier(rule) == "python (numba is not installed)"
+    eng.apply(rule, 0, {"v": Vector(0.5, 0.0)})
+    assert M.label(0, "pos") == Point(0.5, 0.0)
+
+
+def test_the_undo_buffer_entry_restores_its_records():
+    """The journal entry ``rawbuf`` alone: records of α, a mask and a data row are put
+    back (a record written twice holds the same old value)."""
+    M = grid_quads(1, 1)
+    before = snapshot(M)
+    V = M.lowlevel()
+    targets = (("alpha", 0), ("alpha", 1), ("alpha", 2), ("mask", "pos"), ("data", "pos", 1))
+    recs = [(0, 3, V.alpha[0, 3]), (3, 5, 1.0), (4, 5, V.columns["pos"].data[1, 5])]
+    recs.append(recs[0])
+    buf = np.array([len(recs)] + [float(x) for r in recs for x in r])
+    with M.transaction() as tx:
+        tx.entries.append(("rawbuf", targets, buf))
+        V.alpha[0, 3] = 3
+        V.columns["pos"].mask[5] = False
+        V.columns["pos"].data[1, 5] = 9.0
+    tx.undo()
+    assert same_snapshot(before, snapshot(M))
