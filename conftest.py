@@ -6,9 +6,15 @@ Hypothesis profiles:
   test command runs on 2 cores within its time budget;
 - ``dev``: more examples, random seeds, for local bug hunting
   (``HYPOTHESIS_PROFILE=dev python -m pytest``).
+
+The engine's compiled tier (numba) is not built by counting applications here
+(``GMAPREWRITE_JIT_AFTER=never``): a test's path and cost must not depend on what the
+tests before it applied; ``tests/engine/test_jit.py`` asks for it explicitly.
 """
 
 import os
+
+os.environ.setdefault("GMAPREWRITE_JIT_AFTER", "never")
 
 from hypothesis import HealthCheck, settings
 

@@ -56,6 +56,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import os
 from collections import deque
 from collections.abc import Hashable, Iterator, Mapping
 from contextlib import contextmanager
@@ -347,10 +348,21 @@ class BoundRule:
 JIT_AFTER = 200
 """Applications of a bound rule through its generated applier after which its compiled
 tier (:mod:`.jit`, numba) is built — compiling costs ~0.5–2 s, repaid only by a plan
-that is used; :func:`jit_after` changes it for a block, ``Engine(M, jit=N)`` per
-engine."""
+that is used; the environment variable ``GMAPREWRITE_JIT_AFTER`` (a number, or
+``never``) replaces it for the process, :func:`jit_after` for a block,
+``Engine(M, jit=N)`` per engine.  (The test suite runs with ``never``, so that no
+test's path or cost depends on how many applications earlier tests made; the compiled
+tier's own tests ask for it.)"""
 
-_JIT: list[int | None] = [JIT_AFTER]
+
+def _jit_default() -> int | None:
+    v = os.environ.get("GMAPREWRITE_JIT_AFTER", "").strip().lower()
+    if v in ("never", "off", "none"):
+        return None
+    return int(v) if v.isdigit() else JIT_AFTER
+
+
+_JIT: list[int | None] = [_jit_default()]
 
 
 @contextmanager
