@@ -17,8 +17,10 @@ Workloads (3-G-maps; the same darts, links and positions on both sides):
 - **sewing** — K unit cubes in a row: SewA3 of the K − 1 shared faces (hooks given),
   then UnSewA3 of them; ours one application per pair (a single application on a small
   orbit runs its shape plan on the engine, :mod:`gmaprewrite.orbitrules.plans`) and one
-  batch (:func:`gmaprewrite.orbitrules.apply_batch`).  A second table gives the cost
-  of one application (µs) of the one-by-one rows, side by side.  These rows take the
+  batch (:func:`gmaprewrite.orbitrules.apply_batch`); one by one with the engine's
+  compiled tier (:mod:`gmaprewrite.engine.jit`, numba: compiled in the warm-up, its
+  compile time per plan printed) and with its Python tier.  A second table gives the
+  cost of one application (µs) of the one-by-one rows, side by side.  These rows take the
   best of ``max(R, 3)`` rounds on both sides (they last milliseconds: load noise), a
   round being ours one by one, ours as batches and jerboapy's run, so that a burst of
   load spoils one round, not all;
@@ -59,6 +61,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from gmaprewrite.engine import jit_after  # noqa: E402
 from gmaprewrite.gmap.build import cube  # noqa: E402
 from gmaprewrite.orbitrules import apply, apply_batch, load_orbit_library  # noqa: E402
 from tests.orbitrules._kit import cubes_row, sewing_pairs  # noqa: E402
@@ -340,28 +343,64 @@ def main() -> None:
     M = cubes_row(k)
     pairs = sewing_pairs(M, k)
     warm = M.copy()  # first calls import and compile; time the steady state
-    apply(LIB["sew_a3_3d"], warm, list(pairs[0]))
-    apply(LIB["unsew_a3_3d"], warm, pairs[0][0])
-    apply_batch(LIB["sew_a3_3d"], warm, pairs[1:3])
-    apply_batch(LIB["unsew_a3_3d"], warm, [x for x, _ in pairs[1:3]])
+    with jit_after(None):
+        apply(LIB["sew_a3_3d"], warm, list(pairs[0]))
+        apply(LIB["unsew_a3_3d"], warm, pairs[0][0])
+        apply_batch(LIB["sew_a3_3d"], warm, pairs[1:3])
+        apply_batch(LIB["unsew_a3_3d"], warm, [x for x, _ in pairs[1:3]])
+    with jit_after(0):  # the compiled tier's kernels (the Python tier without numba)
+        warm = M.copy()
+        apply(LIB["sew_a3_3d"], warm, list(pairs[0]))
+        apply(LIB["unsew_a3_3d"], warm, pairs[0][0])
+    tiers = {
+        key: [(b.plan.name, b.tier) for b in e._bound.values()]
+        for key, e in warm.lowlevel().state.items()
+        if isinstance(key, str) and key.startswith("engine")
+    }
+    compiled = [t for ts in tiers.values() for t in ts if t[1] == "compiled"]
+    seconds = {}
+    if compiled:
+        from gmaprewrite.engine.jit import compile_seconds  # (imports numba)
+
+        seconds = compile_seconds()
     # the sewing rows are short: best of several rounds on both sides (load noise); a
     # round is ours one by one, ours as batches, then jerboapy's run (a subprocess of
     # about a second), so that a burst of load on the shared machine (another process on
     # the same core inflates CPU time too, up to 2x for seconds) spoils one round, not all
     reps = max(a.repeat, 3)
-    t_sew = t_unsew = b_sew = b_unsew = float("inf")
+    t_sew = t_unsew = b_sew = b_unsew = p_sew = p_unsew = float("inf")
     js = ju = None
     why = ""
     for _ in range(reps):
-        seq = M.copy()
-        t = CLOCK()
-        for x, y in pairs:
-            apply(LIB["sew_a3_3d"], seq, [x, y])
-        t_sew = min(t_sew, CLOCK() - t)
-        t = CLOCK()
-        for x, _y in pairs:
-            apply(LIB["unsew_a3_3d"], seq, x)
-        t_unsew = min(t_unsew, CLOCK() - t)
+        # caches warm again after the previous round's jerboapy subprocess (which builds
+        # its map right before timing): a few untimed applications on a throwaway copy
+        for mode in (0, None):
+            with jit_after(mode):
+                w = M.copy()
+                for x, y in pairs[:8]:
+                    apply(LIB["sew_a3_3d"], w, [x, y])
+                for x, _y in pairs[:8]:
+                    apply(LIB["unsew_a3_3d"], w, x)
+        with jit_after(0):
+            seq = M.copy()
+            t = CLOCK()
+            for x, y in pairs:
+                apply(LIB["sew_a3_3d"], seq, [x, y])
+            t_sew = min(t_sew, CLOCK() - t)
+            t = CLOCK()
+            for x, _y in pairs:
+                apply(LIB["unsew_a3_3d"], seq, x)
+            t_unsew = min(t_unsew, CLOCK() - t)
+        with jit_after(None):
+            seq = M.copy()
+            t = CLOCK()
+            for x, y in pairs:
+                apply(LIB["sew_a3_3d"], seq, [x, y])
+            p_sew = min(p_sew, CLOCK() - t)
+            t = CLOCK()
+            for x, _y in pairs:
+                apply(LIB["unsew_a3_3d"], seq, x)
+            p_unsew = min(p_unsew, CLOCK() - t)
         bat = M.copy()
         t = CLOCK()
         apply_batch(LIB["sew_a3_3d"], bat, pairs)
@@ -379,10 +418,16 @@ def main() -> None:
         f"{f'SewA3 x{k - 1} (one by one)':32} {len(M):8d} {fmt(js)} {fmt(t_sew)} {ratio(js, t_sew)}"
     )
     print(
+        f"{f'SewA3 x{k - 1} (1 by 1, Python)':32} {len(M):8d} {fmt(js)} {fmt(p_sew)} {ratio(js, p_sew)}"
+    )
+    print(
         f"{f'SewA3 x{k - 1} (ours: one batch)':32} {len(M):8d} {fmt(js)} {fmt(b_sew)} {ratio(js, b_sew)}"
     )
     print(
         f"{f'UnSewA3 x{k - 1} (one by one)':32} {len(M):8d} {fmt(ju)} {fmt(t_unsew)} {ratio(ju, t_unsew)}"
+    )
+    print(
+        f"{f'UnSewA3 x{k - 1} (1 by 1, Python)':32} {len(M):8d} {fmt(ju)} {fmt(p_unsew)} {ratio(ju, p_unsew)}"
     )
     print(
         f"{f'UnSewA3 x{k - 1} (ours: one batch)':32} {len(M):8d} {fmt(ju)} {fmt(b_unsew)} {ratio(ju, b_unsew)}"
@@ -390,15 +435,27 @@ def main() -> None:
     if why:
         print(f"  jerboapy: {why}")
     print(f"  {load()} best of {reps}, {clock}")
+    for key, ts in sorted(tiers.items()):
+        print(f"  tiers ({key}): " + ", ".join(f"{name}: {tier}" for name, tier in ts))
+    if compiled:
+        print(
+            "  compiled tier: kernel compile time per plan (once per process): "
+            + ", ".join(f"{name} {sec:.2f} s" for name, sec in sorted(seconds.items()))
+        )
     print()
     n = k - 1
     head2 = f"{'one application (µs)':32} {'darts':>8} {'jerboapy':>10} {'ours':>9} {'ratio':>9}"
     print(head2)
     print("-" * len(head2))
-    for label, j, o in (("SewA3", js, t_sew), ("UnSewA3", ju, t_unsew)):
+    for label, j, o in (
+        ("SewA3", js, t_sew),
+        ("SewA3 Python", js, p_sew),
+        ("UnSewA3", ju, t_unsew),
+        ("UnSewA3 Python", ju, p_unsew),
+    ):
         jus = None if j is None else j / n * 1e6
         print(
-            f"{label + f' (one of {n}, one by one)':32} {len(M):8d} "
+            f"{label + f' (1 of {n}, 1 by 1)':32} {len(M):8d} "
             f"{'—' if jus is None else f'{jus:10.1f}'} {o / n * 1e6:9.1f} {ratio(jus, o / n * 1e6)}"
         )
     print(f"  {load()} best of {reps}, {clock}")
