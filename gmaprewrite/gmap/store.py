@@ -350,6 +350,19 @@ class GMap:
             raise NotAGMapError(f"{what} {d!r} is not a live dart of this G-map")
         return int(d)
 
+    def _check_darts(self, ds: np.ndarray) -> None:
+        """Refuse an index array naming a slot that is not a live dart (a deleted slot or
+        one above the high-water mark, which must stay unlabelled: a created dart takes
+        it as it is)."""
+        if ds.size == 0:
+            return
+        bad = (ds < 0) | (ds >= self._size)
+        if not bad.any():
+            bad = ~self._alive[ds]
+        if bad.any():
+            d = int(ds.reshape(-1)[np.flatnonzero(bad.reshape(-1))[0]])
+            raise NotAGMapError(f"dart {d} is not a live dart of this G-map")
+
     def reserve(self, capacity: int) -> None:
         """Grow the arrays to hold at least *capacity* darts.
 
@@ -782,7 +795,8 @@ class GMap:
 
     def set_labels(self, darts: Sequence[int] | np.ndarray, name: str, value: Any) -> None:
         """Give every dart of *darts* the value *value* for *name* (``None`` = ⊥); no
-        orbit update (vectorised).
+        orbit update (vectorised).  A slot that is not a live dart is refused
+        (:class:`~gmaprewrite.errors.NotAGMapError`), as :meth:`set_label` does.
 
         Examples
         --------
@@ -796,13 +810,15 @@ class GMap:
         """
         col = self._col(name)
         ds = np.asarray(darts, dtype=np.int64)
+        self._check_darts(ds)
         if self._tx is not None:
             self._tx.entries.append(Journal.cells_entry(self, name, ds))
         col.set(ds, value)
 
     def set_values(self, darts: Sequence[int] | np.ndarray, name: str, values: Any) -> None:
         """Per-dart assignment: ``values[k]`` for ``darts[k]`` — a sequence of values or,
-        for a numeric column, a float array of shape ``(len(darts), width)``.
+        for a numeric column, a float array of shape ``(len(darts), width)``.  A slot that
+        is not a live dart is refused (:class:`~gmaprewrite.errors.NotAGMapError`).
 
         Examples
         --------
@@ -815,6 +831,7 @@ class GMap:
         """
         col = self._col(name)
         ds = np.asarray(darts, dtype=np.int64)
+        self._check_darts(ds)
         if isinstance(values, np.ndarray) and values.ndim == 2 and col.codec is not None:
             if values.shape != (len(ds), col.codec.width):
                 raise EmbeddingError(

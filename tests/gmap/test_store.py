@@ -57,6 +57,25 @@ def test_names_round_trip_and_are_unique():
     assert M.name(1) == 1 and M.dart(1) == 1
 
 
+def test_labels_are_refused_on_slots_that_are_not_live_darts():
+    """set_labels / set_values refuse a deleted slot and one above the high-water mark,
+    as set_label does: such a slot must stay unlabelled (a dart created there used to
+    come with the value written to it)."""
+    M = polygon(3)  # 6 darts, capacity 8
+    M.delete_darts([0])
+    before = M.copy()
+    for d in (0, 6, 7, 8, -1):
+        with pytest.raises(NotAGMapError, match=f"dart {d} is not a live dart"):
+            M.set_labels([1, d], "pos", Point(0.5, 0.5))
+        with pytest.raises(NotAGMapError, match=f"dart {d} is not a live dart"):
+            M.set_values([1, d], "pos", np.array([[0.5, 0.5], [1.0, 2.0]]))
+        with pytest.raises(NotAGMapError, match=f"dart {d} is not a live dart"):
+            M.set_values([1, d], "pos", [Point(0.5, 0.5), Point(1, 2)])
+    assert before == M  # nothing written
+    assert M.add_darts(3).tolist() == [0, 6, 7]
+    assert all(M.label(d, "pos") is None for d in (0, 6, 7))  # created darts are unlabelled
+
+
 def test_alpha_errors_are_typed():
     M = GMap(1, 2)
     with pytest.raises(NotAGMapError, match=r"dimensions of this G-map are 0\.\.1"):
