@@ -519,21 +519,21 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
     nl = plan.n_left
     lay = _layout(plan)
     # column-major: one contiguous column per pattern node (faster gathers); DT is the
-    # node-major view, one row per node (1-D gathers along rows: measured faster than
-    # one 2-D gather per breadth-first level, at 49 matches as at 10 000)
+    # node-major view, one row per node (gathers along one αi row: a 2-D gather
+    # A[dims, rows] measured 3x slower, at 49 matches as at 10 000)
     D = np.empty((k, nl), dtype=np.int64, order="F")
     DT = D.T
     DT[: hc.shape[1]] = hc.T
     A = M.lowlevel().alpha
-    for s, i, t in plan.walk:
-        DT[t] = A[i][DT[s]]
+    for i, src, tgt in lay.walk:  # the walk's steps, per breadth-first level and dimension
+        DT[tgt] = A[i][DT[src]]
     ok = ~bad_hook
     reason = np.full(k, "", dtype=object)
     reason[bad_hook] = "no-match"
-    if plan.closes:
+    if lay.closes:
         bad = np.zeros(k, dtype=bool)
-        for s, i, t in plan.closes:
-            bad |= A[i][DT[s]] != DT[t]
+        for i, src, tgt in lay.closes:  # the closing arcs, per dimension
+            bad |= (A[i][DT[src]] != DT[tgt]).any(axis=0)
         reason[ok & bad] = "no-match"
         ok &= ~bad
     if nl > 1:
@@ -846,7 +846,9 @@ class _Walk:
 class _Layout:
     """What a vectorised batch of one plan does, grouped for numpy (:func:`_layout`).
 
-    ``relinks``: per dimension (and whether the new αi exists) the relinked R
+    ``walk``: the pattern walk's steps ``(i, sources, targets)``, one 1-D gather along
+    αi per breadth-first level and dimension; ``closes``: the closing arcs, one
+    ``(i, sources, targets)`` per dimension; ``relinks``: per dimension (and whether the new αi exists) the relinked R
     nodes, their new neighbours (``None``: unlinked) and the preserved ones among them
     (journalled: ``True`` all, ``None`` none, else a list); ``checked`` / ``unchecked``:
     the :class:`_Walk` of each embedding for a plan with / without Lemma 2's check;
@@ -857,16 +859,36 @@ class _Layout:
     classes end in one result orbit": on a plan without Lemma 2's check, where the
     latter is checked after the relinks anyway, the former needs no walk of its own."""
 
+    walk: list[tuple[int, np.ndarray, np.ndarray]]
+    closes: list[tuple[int, np.ndarray, np.ndarray]]
     relinks: list[tuple[int, list[int], list[int] | None, Any]]
     checked: list[_Walk]
     unchecked: list[_Walk]
     grows: frozenset[str]
 
 
+def _pairs(i: int, st: list[tuple[int, int]]) -> tuple[int, np.ndarray, np.ndarray]:
+    return (
+        i,
+        np.asarray([s for s, _t in st], dtype=np.intp),
+        np.asarray([t for _s, t in st], dtype=np.intp),
+    )
+
+
 @lru_cache(maxsize=256)
 def _layout(plan) -> _Layout:
     """The :class:`_Layout` of *plan* (computed once per plan)."""
     nl = plan.n_left
+    level = dict.fromkeys(range(len(plan.hooks)), 0)
+    steps: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    for s, i, t in plan.walk:
+        level[t] = level[s] + 1
+        steps.setdefault((level[t], i), []).append((s, t))
+    steps_l = [_pairs(i, st) for (_h, i), st in sorted(steps.items())]
+    by_dim: dict[int, list[tuple[int, int]]] = {}
+    for s, i, t in plan.closes:
+        by_dim.setdefault(i, []).append((s, t))
+    closes = [_pairs(i, st) for i, st in sorted(by_dim.items())]
     groups: dict[tuple[int, bool], list[tuple[int, int]]] = {}
     for i, r, t in plan.relinks:
         groups.setdefault((i, t >= 0), []).append((r, t))
@@ -909,7 +931,7 @@ def _layout(plan) -> _Layout:
             and all(r >= nl or (r, i) in loops for i, r, _t in plan.relinks if i in dims)
         ):
             grows.add(emb)
-    return _Layout(relinks, checked, unchecked, frozenset(grows))
+    return _Layout(steps_l, closes, relinks, checked, unchecked, frozenset(grows))
 
 
 #: The relinks of a vectorised batch are grouped into one scatter per dimension when
@@ -968,8 +990,8 @@ def _orbit_owners(
     doubling = len(dims) <= 2  # labelled by pointer doubling: cheap per dart
     if doubling and len(seeds) * WALK_SHARE >= N:
         return _owners_from_labels(M, dims, seeds, rows, darts)
-    lab = np.asarray(rows, dtype=np.int64) + 1
-    own = np.zeros(N + 1, dtype=np.int64)  # group + 1; 0: not reached; own[-1]: nowhere
+    lab = np.asarray(rows, dtype=np.int32) + 1
+    own = np.zeros(N + 1, dtype=np.int32)  # group + 1; 0: not reached; own[-1]: nowhere
     own[N] = -1
     own[seeds] = lab
     if not np.array_equal(own[seeds], lab):
@@ -984,14 +1006,14 @@ def _orbit_owners(
     walked = len(seeds)
     for _ in range(WALK_ROUNDS + N // 512):
         y = np.take(flat, dd + front).ravel()
-        new = own[y] == 0
-        if not new.any():
+        idx = np.flatnonzero(np.take(own, y) == 0)
+        if not len(idx):
             break
-        y = y[new]
-        own[y] = np.tile(flab, len(dims))[new]
+        y = y[idx]
+        own[y] = flab[idx % len(front)]
         n = np.arange(len(y))
         pos[y] = n
-        y = y[pos[y] == n]  # each dart once
+        y = y[pos[y] == n]  # a dart reached twice in this round: once
         front, flab = y, own[y]
         parts.append(y)
         walked += len(y)
@@ -1003,10 +1025,10 @@ def _orbit_owners(
     owner = own[reached]
     # the groups' orbits are apart exactly when every arc leaving a dart reached stays
     # in its group (a dart reached from two groups keeps one: an arc betrays it)
-    o = own[np.take(flat, dd + reached)]
+    o = np.take(own, np.take(flat, dd + reached))
     if not np.all((o == owner) | (o == -1)):
         return None
-    return (reached, owner - 1) if darts else ()
+    return (reached, owner.astype(np.int64) - 1) if darts else ()
 
 
 def _owners_from_labels(M, dims, seeds, rows, darts=True):
