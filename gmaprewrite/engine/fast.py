@@ -46,6 +46,7 @@ True
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from operator import itemgetter
 from typing import Any
@@ -58,6 +59,9 @@ from .terms import POINT_SORTS, VECTOR_SORTS, raw_of
 __all__ = ["build_fast"]
 
 _NO = -1
+
+_ALIAS = re.compile(r"(d\d+) = (m\d+)$")
+_MASK_TEST = re.compile(r"if not (?:nm|mk)\d+\[(\w+)\]:$")
 
 
 def _width(sort: str) -> int:
@@ -666,6 +670,30 @@ class _Gen:
             E(f"{o}.append(y)", ind + 2)
             E("x = y", ind + 2)
 
+    def _implied_liveness(self, hook_lines: dict[int, int]) -> None:
+        """Drop the liveness test of a hook whose label the evaluation tests: a slot that
+        is not a live dart carries no label (the store keeps it so: deleting clears the
+        labels, ``set_labels``/``set_values`` refuse such slots, fresh slots are
+        pristine), so that test fails for it, before any write — one array fewer read
+        per application.  Only tests at the evaluation's top level count (run
+        unconditionally unless an earlier one declines)."""
+        top = " " * 12  # inside ``try:`` of ``fast``
+        alias: dict[str, str] = {}
+        tested: set[str] = set()
+        for line in self.lines[min(hook_lines.values(), default=0) :]:
+            if not line.startswith(top) or line[12] == " ":
+                continue
+            m = _ALIAS.match(line[12:])
+            if m:
+                alias[m.group(1)] = m.group(2)
+                continue
+            m = _MASK_TEST.match(line[12:])
+            if m:
+                tested.add(alias.get(m.group(1), m.group(1)))
+        for k, at in hook_lines.items():
+            if f"m{k}" in tested:
+                self.lines[at] = self.lines[at].replace(f" and alive[m{k}])", ")")
+
     # -- the applier ----------------------------------------------------------------------------------
     def build(self) -> str:
         from .terms import TermCompiler
@@ -679,8 +707,10 @@ class _Gen:
 
         E("def fast(hl, P, E):", 1)
         E("size = V.size")
+        hook_lines = {}
         for k in range(len(plan.hooks)):
             E(f"m{k} = hl[{k}]")
+            hook_lines[k] = len(self.lines)
             E(f"if not (0 <= m{k} < size and alive[m{k}]):")
             E("return None", 3)
         for s, i, t in plan.walk:
@@ -727,6 +757,7 @@ class _Gen:
                 self.closure_term(j, 3)
         E("except Exception:")
         E("return None", 3)
+        self._implied_liveness(hook_lines)
         vals = {j: self.cache[plan.terms[j]] for j in needed}
         # a value to write must be finite (x - x != 0 exactly for NaN and ±inf): else
         # decline, and the generic path raises the precise error (issue 20 item 4)

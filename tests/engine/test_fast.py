@@ -112,6 +112,29 @@ def test_declined_cases_fall_back_to_the_generic_path():
     assert entries == [] and same_snapshot(before, snapshot(M))
 
 
+def test_a_deleted_slot_as_hook_is_refused_alike():
+    """The generated appliers skip the liveness test of a hook whose label they test
+    (a deleted slot has none: deleting clears the labels, set_labels refuses such
+    slots): a deleted slot as hook still declines before any write, and the generic
+    path reports it, for every rule — hooks on the deleted component, beside live ones."""
+    base = colour_faces(disjoint_union(grid_quads(2, 2), polygon(4)), PALETTE_FLOAT)
+    gone = list(range(32, 40))  # the square's own component: no dangling link
+    base.delete_darts(gone)
+    assert all(not base.is_labelled(d, "col") for d in gone)
+    skipped = 0
+    for name in usable("paper"):
+        rule = LIB[name]
+        P = {p: PARAMS[p] for p in rule.params}
+        src = Engine(base.copy(), checks=False).bind(rule).fast_factory
+        skipped += src is not None and "alive[m0]" not in src.source
+        for d in (32, 35, 39):
+            hooks = [d] if len(rule.hooks) == 1 else [0, d]
+            assert same_both_ways(base, rule, hooks, P) == "fail", (name, hooks)
+            if len(rule.hooks) > 1:
+                assert same_both_ways(base, rule, [d, 1], P) == "fail", (name, d)
+    assert skipped >= len(FAST_RULES)  # the small rules test their hooks' labels
+
+
 def test_growth_and_recycled_slots():
     """Applications that grow the arrays (generic path) and reuse free slots (fast)."""
     fold, rm = LIB["fold_edge"], LIB["remove_edge"]

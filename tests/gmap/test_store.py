@@ -76,6 +76,38 @@ def test_labels_are_refused_on_slots_that_are_not_live_darts():
     assert all(M.label(d, "pos") is None for d in (0, 6, 7))  # created darts are unlabelled
 
 
+@settings(max_examples=40)
+@given(embedded_gmaps(maps=gmaps(max_darts=10)), st.data())
+def test_slots_that_are_not_live_darts_carry_no_label(M, data):
+    """The invariant the generated appliers rely on to skip a hook's liveness test when
+    they test its label: after deletions, creations, labelling and undo, no deleted slot
+    is labelled."""
+
+    def check():
+        live = np.zeros(M.high_water, dtype=bool)
+        live[M.darts()] = True
+        for e in M.embeddings:
+            _values, defined = M.values(e.name)
+            assert not (defined & ~live).any(), e.name
+
+    with M.transaction() as tx:
+        for _ in range(data.draw(st.integers(1, 4))):
+            darts = M.darts().tolist()
+            acts = ["delete", "add", "label"] if darts and M.embeddings else ["delete", "add"]
+            act = data.draw(st.sampled_from(acts if darts else ["add"]))
+            if act == "delete":
+                M.delete_darts(data.draw(st.lists(st.sampled_from(darts), max_size=3, unique=True)))
+            elif act == "add":
+                M.add_darts(data.draw(st.integers(1, 20)))
+            else:
+                e = data.draw(st.sampled_from(M.embeddings))
+                d = data.draw(st.sampled_from(darts))
+                M.set_orbit_label(d, e.name, M.label(d, e.name))
+            check()
+    tx.undo()
+    check()
+
+
 def test_alpha_errors_are_typed():
     M = GMap(1, 2)
     with pytest.raises(NotAGMapError, match=r"dimensions of this G-map are 0\.\.1"):
