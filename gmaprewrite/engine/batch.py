@@ -560,7 +560,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         for x in range(len(reps)):
             for y in range(x + 1, len(reps)):
                 ov |= reps[x] == reps[y]
-        if np.any(ok & ov):
+        if (ok & ov).any():
             # an overlap is refused only when harmful (Engine.prepare decides it as the
             # literal apply_checked does): per match
             raise _Fallback("an overlapping match: harmful or not is decided per match")
@@ -598,7 +598,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         if j not in needed and isinstance(t, LabelOf) and isinstance(t.node, NodeVar):
             only_read.setdefault(t.embedding, []).append(plan.index[t.node.name])
     for emb, nodes in only_read.items():
-        if not np.take(M.lowlevel().columns[emb].mask, DT[nodes]).all():
+        if not M.lowlevel().columns[emb].mask.take(DT[nodes]).all():
             raise _Fallback("a term reads an unlabelled dart; locating it per match")
     try:
         for j, ct in enumerate(b.cterms):
@@ -618,7 +618,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         if col.codec is None or emb not in b.raw_cols:
             raise _Fallback(f"m* on the non-float column {emb}")
         d = Dg[:, kk]
-        lab = np.take(col.data, d, axis=1)
+        lab = col.data.take(d, axis=1)
         v = np.broadcast_to(
             np.asarray(vals[j], dtype=np.float64).reshape(col.codec.width, -1), lab.shape
         )
@@ -690,7 +690,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
             xrows[c.term] = np.asarray(row, dtype=np.float64)[:, None]
         elif c.emb not in b.raw_cols:
             raise _Fallback(f"writing computed values to the non-float column {c.emb}")
-        elif not np.all(np.isfinite(np.asarray(vals[c.term], dtype=np.float64))):
+        elif not np.isfinite(np.asarray(vals[c.term], dtype=np.float64)).all():
             raise _Fallback("a computed value is not finite")
     _finish_skips(reason, ok, skip, res, plan)
     if progress is not None:
@@ -764,7 +764,7 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
                     journal,
                     wk.emb,
                     darts[None, :],
-                    np.take(V, owner, axis=1),
+                    V.take(owner, axis=1),
                     sorts[wk.emb],
                     b,
                     per_dart=True,
@@ -1005,8 +1005,8 @@ def _orbit_owners(
     parts = [seeds]
     walked = len(seeds)
     for _ in range(WALK_ROUNDS + N // 512):
-        y = np.take(flat, dd + front).ravel()
-        idx = np.flatnonzero(np.take(own, y) == 0)
+        y = flat.take(dd + front).ravel()
+        idx = (own.take(y) == 0).nonzero()[0]
         if not len(idx):
             break
         y = y[idx]
@@ -1025,8 +1025,8 @@ def _orbit_owners(
     owner = own[reached]
     # the groups' orbits are apart exactly when every arc leaving a dart reached stays
     # in its group (a dart reached from two groups keeps one: an arc betrays it)
-    o = np.take(own, np.take(flat, dd + reached))
-    if not np.all((o == owner) | (o == -1)):
+    o = own.take(flat.take(dd + reached))
+    if not ((o == owner) | (o == -1)).all():
         return None
     return (reached, owner.astype(np.int64) - 1) if darts else ()
 
@@ -1059,10 +1059,10 @@ def _hits(M, darts: np.ndarray, targets: np.ndarray) -> bool:
 def _class_values(w: int, vals: list[Any], kg: int) -> np.ndarray:
     """The values of several classes at *kg* matches as one (w, classes × kg) array
     (class-major: column q·kg + m is class q at match m)."""
-    return np.concatenate(
-        [np.broadcast_to(np.asarray(v, dtype=np.float64).reshape(w, -1), (w, kg)) for v in vals],
-        axis=1,
-    )
+    out = np.empty((w, len(vals) * kg), dtype=np.float64)
+    for q, v in enumerate(vals):
+        out[:, q * kg : (q + 1) * kg] = np.asarray(v, dtype=np.float64).reshape(w, -1)
+    return out
 
 
 def _rows_disjoint(T: np.ndarray) -> bool:
@@ -1139,8 +1139,8 @@ def _write_cols(M, journal, emb, targets, val, sort, b, per_dart=False, old=None
                 "cells",
                 emb,
                 jt.copy(),
-                np.take(col.mask, jt),
-                np.take(col.data, jt, axis=-1),  # (4x faster than a [..., jt] gather)
+                col.mask.take(jt),
+                col.data.take(jt, axis=-1),  # (4x faster than a [..., jt] gather)
                 col.codec,
                 col.data,
             )
@@ -1153,7 +1153,7 @@ def _write_cols(M, journal, emb, targets, val, sort, b, per_dart=False, old=None
         v = v.reshape(w, -1)
         if v.shape[1] == 1 and k != 1:
             v = np.repeat(v, k, axis=1)
-        if not np.all(np.isfinite(v)):
+        if not np.isfinite(v).all():
             raise _Fallback("a value is not finite")
         data = col.data
         for r in range(w):  # row by row: a 1-D scatter is faster than a 2-D one

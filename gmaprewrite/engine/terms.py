@@ -855,9 +855,9 @@ class _VectorCompiler(_Compile):
         def vlabel(M, D, P):
             d = nf(M, D)
             col = M.lowlevel().columns[emb]
-            if not np.all(np.take(col.mask, d)):
+            if not col.mask.take(d).all():
                 raise EvaluationError(f"in {term}: {t} reads an unlabelled dart (⊥)")
-            vals = np.take(col.data, d, axis=1)  # (faster than a [:, d] gather)
+            vals = col.data.take(d, axis=1)  # (faster than a [:, d] gather)
             return vals[0] if scalar else vals
 
         return "F", vlabel

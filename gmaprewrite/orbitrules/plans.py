@@ -418,18 +418,8 @@ def apply_batch_planned(
     n = len(rows)
     if n == 0:
         return None
-    d0 = int(rows[0, 0])
-    if not M.is_dart(d0):
-        return None
-    steps = _shape(M, d0, orbit, cap) if cap > 0 else None
-    sp = P.plan(steps) if steps is not None else None
-    if sp is None:
-        return None
-    one = P.replay or all(
-        M.is_dart(d) and _shape(M, d, orbit, cap) == steps for d in rows[1:, 0].tolist()
-    )
-    if one:
-        P.last = sp
+
+    def run(sp: ShapePlan) -> OrbitApplication | None:
         try:
             r = batch_executor(
                 engine_of(M, sp.overlap),
@@ -441,11 +431,33 @@ def apply_batch_planned(
                 vectorise="auto" if n <= PER_MATCH else True,
             )
         except EngineError:
-            r = None
-        if r is not None:
-            F = np.asarray(r.darts, dtype=np.int64).reshape(n, -1)
-            how = "vectorised" if r.vectorised else f"per match: {r.fallback}"
-            return _batch_record(rule, [(sp, np.arange(n), F)], n, f"engine batch, {how}")
+            return None
+        F = np.asarray(r.darts, dtype=np.int64).reshape(n, -1)
+        how = "vectorised" if r.vectorised else f"per match: {r.fallback}"
+        return _batch_record(rule, [(sp, np.arange(n), F)], n, f"engine batch, {how}")
+
+    # the last shape first, without traversing a hook orbit, when a successful match of
+    # the unfolded L proves the shape (every hook's L word is the orbit)
+    tried = P.last if P.replay and P.last is not None and cap >= P.last.N else None
+    if tried is not None:
+        done = run(tried)
+        if done is not None:
+            return done
+    d0 = int(rows[0, 0])
+    if not M.is_dart(d0):
+        return None
+    steps = _shape(M, d0, orbit, cap) if cap > 0 else None
+    sp = P.plan(steps) if steps is not None else None
+    if sp is None:
+        return None
+    one = P.replay or all(
+        M.is_dart(d) and _shape(M, d, orbit, cap) == steps for d in rows[1:, 0].tolist()
+    )
+    if one and sp is not tried:
+        P.last = sp
+        done = run(sp)
+        if done is not None:
+            return done
     if classify is None or n < 2:
         return None
     return _apply_shapes(P, M, rows, params, classify(rows), cap)
@@ -503,10 +515,12 @@ def _batch_record(
         vals = np.concatenate([ch.ravel() for _idx, ch in chunks])
         return vals[np.argsort(keys, kind="stable")]
 
-    darts = {
-        a: in_hook_order([(idx, F[:, sp.rows[a]]) for sp, idx, F in parts])
-        for a in parts[0][0].rows
-    }
+    def darts() -> dict[str, np.ndarray]:  # (built on first access)
+        return {
+            a: in_hook_order([(idx, F[:, sp.rows[a]]) for sp, idx, F in parts])
+            for a in parts[0][0].rows
+        }
+
     added = in_hook_order([(idx, F[:, sp.plan.n_left :]) for sp, idx, F in parts])
     deleted = in_hook_order([(idx, F[:, sp.deleted]) for sp, idx, F in parts])
     return OrbitApplication(rule, darts, added, deleted, n, 0, path=path)
