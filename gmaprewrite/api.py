@@ -968,7 +968,9 @@ def _orbit_rule_report(rule: Any) -> Any:
     orbit-variable conditions implying Theorem 1 (symbolic walks), the
     expression-consistency conditions E1–E4 per embedding, Lemma 2's overlap risks per
     embedding on the unfoldings of every hook orbit of at most
-    :data:`ORBIT_OVERLAP_SHAPES` darts (:func:`~gmaprewrite.orbitrules.bounded.orbit_overlap_risks`:
+    :data:`ORBIT_OVERLAP_SHAPES` darts — the note says whether that is every hook orbit
+    the rule can match (:func:`~gmaprewrite.orbitrules.bounded.largest_hook_orbit`) or
+    that larger ones are not listed — (:func:`~gmaprewrite.orbitrules.bounded.orbit_overlap_risks`:
     an application refuses a harmful overlap, so the rule is "safe, may overlap" as a
     scheme is; ``--out`` writes their witness maps), and a warning for explicit L arcs
     that only special orbits match.
@@ -980,10 +982,13 @@ def _orbit_rule_report(rule: Any) -> Any:
     >>> print(str(rep).splitlines()[0])
     sew_a2: safe, may overlap (each match is checked) (dimension 2; pos, col)
     >>> rep.verdict("Lemma 2", "pos").note
-    'hook orbits of at most 4 darts: 7 pairs of orbits can overlap (4 with conflicting terms)'
+    'every hook orbit (at most 2 darts): 7 pairs of orbits can overlap (4 with conflicting terms)'
+    >>> rep = _orbit_rule_report(gr.load_rules("modeller2d")["triangulate"])   # faces
+    >>> print(rep.verdict("Lemma 2", "col").note)
+    hook orbits of at most 4 darts (larger hook orbits not listed; each match is still checked when applied): no two orbits of L can overlap
     """
     from .checks.report import RuleReport, Verdict, lemma2_verdict
-    from .orbitrules.bounded import orbit_overlap_risks
+    from .orbitrules.bounded import largest_hook_orbit, orbit_overlap_risks
     from .orbitrules.conditions import matching_violations, topological_violations
     from .orbitrules.consistency import embedding_violations
 
@@ -1000,7 +1005,14 @@ def _orbit_rule_report(rule: Any) -> Any:
     if not names:
         verdicts.append(Verdict("E1-E4", None, "skip", note="no embedding"))
     risks = orbit_overlap_risks(rule, ORBIT_OVERLAP_SHAPES)
-    scope = f"hook orbits of at most {ORBIT_OVERLAP_SHAPES} darts"
+    largest = largest_hook_orbit(rule.orbit)
+    if largest is not None and largest <= ORBIT_OVERLAP_SHAPES:
+        scope = f"every hook orbit (at most {largest} dart{'s' if largest != 1 else ''})"
+    else:  # never silently partial: the note says what is not listed
+        scope = (
+            f"hook orbits of at most {ORBIT_OVERLAP_SHAPES} darts (larger hook orbits not "
+            "listed; each match is still checked when applied)"
+        )
     for e in names:
         verdicts.append(lemma2_verdict(risks, e, scope))
     for p in getattr(rule, "requires", ()):

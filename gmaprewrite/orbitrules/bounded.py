@@ -36,6 +36,7 @@ True
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -59,6 +60,7 @@ __all__ = [
     "exhaustive_counterexample",
     "find_orbit_counterexample",
     "hook_orbit_shapes",
+    "largest_hook_orbit",
     "marked",
     "orbit_overlap_risks",
     "rooted_gmaps",
@@ -129,6 +131,26 @@ def hook_orbit_shapes(orbit: Sequence[int], max_darts: int) -> list[HookOrbit]:
         assert len(X) == count
         out.append(X)
     return out
+
+
+def largest_hook_orbit(orbit: Sequence[int]) -> int | None:
+    """The most darts an ⟨orbit⟩-orbit has on any G-map, or ``None`` when it has no
+    bound: two adjacent dimensions i, i+1 close cycles of any length; pairwise
+    non-adjacent ones give at most 2^k darts (αi αj is an involution when |i − j| ≥ 2,
+    so the orbit is an image of (ℤ/2)^k).  So :func:`hook_orbit_shapes` up to this
+    many darts lists every shape.
+
+    Examples
+    --------
+    >>> largest_hook_orbit((0, 2)), largest_hook_orbit((0, 1)), largest_hook_orbit(())
+    (4, None, 1)
+    >>> max(len(X) for X in hook_orbit_shapes((0, 2), 16))
+    4
+    """
+    dims = sorted(set(orbit))
+    if any(b - a == 1 for a, b in itertools.pairwise(dims)):
+        return None
+    return 2 ** len(dims)
 
 
 def rooted_gmaps(n: int, max_darts: int) -> list[GMapGraph]:

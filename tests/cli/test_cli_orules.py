@@ -71,6 +71,24 @@ def test_check_library_orules_by_name_text_and_json(run):
     assert code == EXIT_OK and "33 rules: 33 safe" in out
 
 
+def test_check_says_which_hook_orbits_its_lemma2_listing_covers(run):
+    """The Lemma 2 risks of an orbit rule are listed from hook orbits of at most 4
+    darts; a rule whose hook orbits can be larger (faces, vertices) was reported "no two
+    orbits of L can overlap" as if that covered every match — now the line says larger
+    hook orbits are not listed, and a rule whose orbits are all that small says so."""
+    code, out, _ = run("check", "modeller2d.orules")
+    assert code == EXIT_OK
+    lines = [line for line in out.splitlines() if line.lstrip().startswith("Lemma 2")]
+    assert lines
+    partial = "hook orbits of at most 4 darts (larger hook orbits not listed; each match "
+    for line in lines:
+        assert ("every hook orbit (at most " in line) != (partial in line), line
+    block = out.split("\ntriangulate: ", 1)[1].split("\n\n", 1)[0]  # a ⟨0 1⟩ face hook
+    assert "Lemma 2 col           pass  " + partial + "is still checked when applied)" in block
+    block = out.split("\ninsert_vertex: ", 1)[1].split("\n\n", 1)[0]  # a ⟨0 2⟩ edge hook
+    assert "Lemma 2 pos           warn  every hook orbit (at most 4 darts): " in block
+
+
 def test_check_reports_every_violation(run, broken):
     code, out, _ = run("check", broken)
     assert code == EXIT_VIOLATION

@@ -103,3 +103,20 @@ def test_exhaustive_search_finds_the_same_kind_of_failure():
     assert cex is not None and cex.source == "exhaustive"
     assert {v.clause for v in cex.violations} == {"0202"}
     assert exhaustive_counterexample(LIB["sew_a2"], 4) is None
+
+
+def test_largest_hook_orbit_is_the_largest_shape_there_is():
+    """`check` says "every hook orbit" exactly when the shapes it examines are all of
+    them: the bound agrees with the enumeration of shapes on every orbit of ≤ 3 dims."""
+    import itertools
+
+    from gmaprewrite.orbitrules.bounded import hook_orbit_shapes, largest_hook_orbit
+
+    for k in range(4):
+        for orbit in itertools.combinations(range(4), k):
+            largest = largest_hook_orbit(orbit)
+            sizes = {len(X) for X in hook_orbit_shapes(orbit, 9)}
+            if largest is None:
+                assert max(sizes) == 9, orbit  # cycles of every length
+            else:
+                assert max(sizes) == largest, orbit
