@@ -201,12 +201,15 @@ def local_costs(
     history: int = 0,
     order: str | None = LOCAL_ORDER,
     builder_rows: tuple[str, ...] = BUILDER_ROWS,
+    tiers: dict[str, str] | None = None,
 ) -> dict[str, dict[int, float]]:
     """µs per application, ``{op: {darts: µs}}`` (maps numbered by *order*; the rules
     of *builder_rows* also on the builder's numbering, keys ``op + BUILDER``).  The R
     rounds are the outer loop (every size and rule once per round, best kept), so that
     a burst of load on a shared machine spoils one round of a measurement, not all of
-    its R."""
+    its R.  *tiers* receives, per row, the tier that ran the applications at the end
+    (``Engine.tier``: the compiled tier takes over after ``JIT_AFTER`` applications
+    when numba is installed and the rule compiles)."""
     rows = [(op, op, order) for op in LOCAL_OPS]
     if order is not None:
         rows += [(op + BUILDER, op, None) for op in builder_rows]
@@ -222,6 +225,8 @@ def local_costs(
                 eng.apply(rule, hooks[0], P)  # compile and bind outside the timing
                 t = chunked(partial(eng.apply, rule, params=P), hooks[1:]) * 1e6
                 out[key][N0] = min(out[key].get(N0, math.inf), t)
+                if tiers is not None:
+                    tiers[key] = eng.tier(rule)
     return out
 
 

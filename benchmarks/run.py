@@ -14,7 +14,10 @@ Tables printed:
    does to lay out a large map for rewriting at scattered hooks: the darts an
    application touches then share cache lines; ``GMap.compacted`` says what it
    changes), and vertex translation is timed on the builder's face-by-face numbering
-   too (information, no target);
+   too (information, no target).  The line under the table names the tier that ran each
+   rule (with numba installed the compiled tier takes over a rule it compiles after
+   ``engine.core.JIT_AFTER`` applications; ``GMAPREWRITE_JIT_AFTER=never`` keeps the
+   generated Python appliers);
 2. whole-map operations on quad grids of 10⁴ … 10⁶ darts (darts per second);
 3. jerboapy side by side (same run, same machine): repeated edge cutting at known hooks
    on a 10⁴-sided face, and translating a whole grid (jerboapy: one application of a
@@ -196,10 +199,12 @@ def main(argv: list[str] | None = None) -> int:
     )
 
     at: dict[str, str] = {}  # the load when each table was measured, for the verdicts
-    loc = be.local_costs(sizes, k=k_local, repeat=args.repeat)
+    tiers: dict[str, str] = {}
+    loc = be.local_costs(sizes, k=k_local, repeat=args.repeat, tiers=tiers)
     at["local"] = load()
     _print(be.render_local(loc))
     _print(f"  {at['local']} best of {args.repeat}, {clock_label}")
+    _print("  tiers: " + "; ".join(f"{be.local_label(k)}: {t}" for k, t in tiers.items()))
     _print()
     whole = be.whole_map(whole_sizes, repeat=args.repeat)
     at["whole"] = load()

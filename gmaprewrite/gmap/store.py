@@ -1702,10 +1702,13 @@ class GMap:
         8 darts are consecutive), so that a face rule touches one line per array, but a
         vertex of a quad grid then has its 8 darts in 4 faces, i.e. 4 lines per value
         row.  ``compacted(order="<1 2>")`` puts each vertex's darts side by side (one or
-        two lines per row): measured on a quad grid of 10⁶ darts (``benchmarks/run.py``,
-        hooks spread over the map) a vertex translation costs about 3.5 µs instead of
-        4.3 (2.8 µs on a map of 10³ darts), and the face rules of the library (edge
-        removal, folding, face triangulation) cost the same in either numbering.
+        two lines per row).  Measured on a quad grid of 10⁶ darts (``benchmarks/run.py``,
+        hooks spread over the map, the generated Python applier): a vertex translation
+        touches 7 lines instead of 22 and costs about 3.5 µs instead of 4.5 (2.8 µs on a
+        map of 10³ darts); the face rules of the library (edge removal, folding, face
+        triangulation) cost the same in either numbering.  The compiled tier
+        (:mod:`gmaprewrite.engine.jit`) overlaps its misses: there the numbering matters
+        less (2.5 µs instead of 2.8 at 10⁶ darts, 2.3 at 10³).
 
         Raises
         ------
