@@ -13,13 +13,15 @@ the mass–spring embeddings of paper §9.2.
   processes; the peers are timed the same way): vertex translation, edge removal
   (between two squares, each square used once), edge folding (a bottom-border edge,
   folded again and again), face triangulation (a square into 4 triangles, barycentre
-  and mixed colours).  The maps are numbered vertex by vertex
-  (:data:`LOCAL_ORDER`: ``M.compacted(order="<1 2>")``, the public call a user makes
-  to lay out a large map for rewriting at scattered hooks; the hooks are the same
-  darts, renumbered); one more row times vertex translation on the builder's
-  face-by-face numbering (information: there a vertex's 8 darts lie in 4 faces, i.e.
-  4 cache lines per value row, and the cost grows with the map as the lines stop
-  fitting in the caches);
+  and mixed colours).  Each rule is timed on the numbering the library offers for it
+  (:data:`LOCAL_ORDERS`): the face rules on the builder's face-by-face numbering (a
+  face's darts consecutive), vertex translation on a map numbered vertex by vertex
+  with the public ``M.compacted(order="<1 2>")`` (the call a user makes to lay out a
+  large map for vertex rewriting at scattered hooks; the hooks are the same darts,
+  renumbered).  Information rows (:data:`OTHER_ROWS`) time translation on the
+  builder's numbering (a vertex's 8 darts then lie in 4 faces, 4 cache lines per
+  value row: the cost grows with the map as the lines stop fitting in the caches) and
+  edge removal on the vertex numbering (its two faces then spread over 6 vertices);
 - **whole map**: one batch over every vertex / face / edge, darts of the map per second:
   translate every vertex, recolour every face, one mass–spring force pass (stretch
   springs at every edge: an accumulation), triangulate every face, remove every marked
@@ -169,19 +171,24 @@ LOCAL_OPS = {
     "triangulate_4": "face triangulation",
 }
 
-LOCAL_ORDER = "<1 2>"
-"""The dart numbering of the local table's maps: ``GMap.compacted(order=LOCAL_ORDER)``
-after the builder (each vertex's darts on consecutive slots); ``None`` keeps the
-builder's face-by-face numbering."""
+LOCAL_ORDERS: dict[str, str | None] = {"translate_vertex": "<1 2>"}
+"""The numbering each rule of the local table is timed on: an orbit type for
+``GMap.compacted(order=...)`` after the builder, ``None`` (or absent) for the builder's
+face-by-face numbering."""
 
-BUILDER_ROWS = ("translate_vertex",)
-"""Rules also timed on the builder's numbering (rows ``op + BUILDER``, information)."""
+OTHER_ROWS: tuple[tuple[str, str | None], ...] = (
+    ("translate_vertex", None),
+    ("remove_edge", "<1 2>"),
+)
+"""(rule, numbering) also timed, as information rows (keys ``rule@numbering``)."""
 
-BUILDER = "@builder"
+
+def _order_name(order: str | None) -> str:
+    return "builder's numbering" if order is None else f"numbered by {order}"
 
 
 def local_map(
-    op: str, n: int, k: int, rng: np.random.Generator, order: str | None = LOCAL_ORDER
+    op: str, n: int, k: int, rng: np.random.Generator, order: str | None = None
 ) -> tuple[GMap, list, dict]:
     """The map of about *n* darts, the hooks (renumbered with the map) and parameters of
     *k* applications of *op*."""
@@ -199,20 +206,21 @@ def local_costs(
     k: int = 2000,
     repeat: int = 3,
     history: int = 0,
-    order: str | None = LOCAL_ORDER,
-    builder_rows: tuple[str, ...] = BUILDER_ROWS,
+    orders: dict[str, str | None] | None = None,
+    other_rows: tuple[tuple[str, str | None], ...] = OTHER_ROWS,
     tiers: dict[str, str] | None = None,
 ) -> dict[str, dict[int, float]]:
-    """µs per application, ``{op: {darts: µs}}`` (maps numbered by *order*; the rules
-    of *builder_rows* also on the builder's numbering, keys ``op + BUILDER``).  The R
+    """µs per application, ``{op: {darts: µs}}`` (each rule on the numbering *orders*
+    gives it, default :data:`LOCAL_ORDERS`; the rows *other_rows* too, keys
+    ``op@numbering``).  The R
     rounds are the outer loop (every size and rule once per round, best kept), so that
     a burst of load on a shared machine spoils one round of a measurement, not all of
     its R.  *tiers* receives, per row, the tier that ran the applications at the end
     (``Engine.tier``: the compiled tier takes over after ``JIT_AFTER`` applications
     when numba is installed and the rule compiles)."""
-    rows = [(op, op, order) for op in LOCAL_OPS]
-    if order is not None:
-        rows += [(op + BUILDER, op, None) for op in builder_rows]
+    orders = LOCAL_ORDERS if orders is None else orders
+    rows = [(op, op, orders.get(op)) for op in LOCAL_OPS]
+    rows += [(f"{op}@{o}", op, o) for op, o in other_rows]
     out: dict[str, dict[int, float]] = {key: {} for key, _op, _o in rows}
     for rep in range(repeat):
         for n in sizes:
@@ -232,9 +240,9 @@ def local_costs(
 
 def local_label(key: str) -> str:
     """The row label of a key of :func:`local_costs`."""
-    if key.endswith(BUILDER):
-        return f"{LOCAL_OPS[key[: -len(BUILDER)]]} (builder's numbering)"
-    return LOCAL_OPS[key]
+    op, at, o = key.partition("@")
+    order = (None if o == "None" else o) if at else LOCAL_ORDERS.get(op)
+    return f"{LOCAL_OPS[op]} ({_order_name(order)})"
 
 
 # -- whole-map operations ------------------------------------------------------------------------------
@@ -431,8 +439,8 @@ def render_local(loc: dict[str, dict[int, float]]) -> str:
         + [f"t({sizes[-1]:,})/t({sizes[0]:,})"]
     )
     return _fmt_table(
-        "Local application cost (engine, per match, checks on; maps numbered vertex by vertex, "
-        'M.compacted(order="<1 2>"), unless said)',
+        "Local application cost (engine, per match, checks on; 'numbered by <1 2>': the grid "
+        'after M.compacted(order="<1 2>"))',
         header,
         rows,
     )

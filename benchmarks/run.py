@@ -9,12 +9,14 @@ Tables printed:
 
 1. local application cost (µs per application, checks on) of vertex translation, edge
    removal, edge folding and face triangulation on quad grids of 10³ … 10⁶ darts, and
-   t(10⁶)/t(10³) — flat means the cost does not grow with the map.  The grids are
-   numbered vertex by vertex with the public ``M.compacted(order="<1 2>")`` (what a user
-   does to lay out a large map for rewriting at scattered hooks: the darts an
-   application touches then share cache lines; ``GMap.compacted`` says what it
-   changes), and vertex translation is timed on the builder's face-by-face numbering
-   too (information, no target).  The line under the table names the tier that ran each
+   t(10⁶)/t(10³) — flat means the cost does not grow with the map.  Each rule runs on
+   the numbering the library offers for it (``bench_engine.LOCAL_ORDERS``): the face
+   rules on the builders' face-by-face numbering, vertex translation on the grid
+   renumbered vertex by vertex with the public ``M.compacted(order="<1 2>")`` (what a
+   user does to lay out a large map for vertex rewriting at scattered hooks: the darts
+   an application touches then share cache lines; ``GMap.compacted`` says what it
+   changes); information rows (no target) time translation on the builders' numbering
+   and edge removal on the vertex numbering.  The line under the table names the tier that ran each
    rule (with numba installed the compiled tier takes over a rule it compiles after
    ``engine.core.JIT_AFTER`` applications; ``GMAPREWRITE_JIT_AFTER=never`` keeps the
    generated Python appliers);
@@ -154,7 +156,7 @@ def profile_local(op: str, n: int, k: int = 600) -> str:
 
     from gmaprewrite.engine import Engine
 
-    M, hooks, P = be.local_map(op, n, k, np.random.default_rng(0))
+    M, hooks, P = be.local_map(op, n, k, np.random.default_rng(0), be.LOCAL_ORDERS.get(op))
     M.reserve(len(M) + 16 * k)
     eng = Engine(M, history=0)
     rule = be.LIB[op]

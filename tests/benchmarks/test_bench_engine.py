@@ -33,7 +33,7 @@ def _bench():
 def test_local_maps_in_vertex_order_get_the_same_applications(op):
     be = _bench()
     runs = []
-    for order in (be.LOCAL_ORDER, None):
+    for order in ("<1 2>", None):
         M, hooks, P = be.local_map(op, 200, 12, np.random.default_rng(1), order)
         eng = Engine(M, history=0)
         for h in hooks:
@@ -41,7 +41,7 @@ def test_local_maps_in_vertex_order_get_the_same_applications(op):
         runs.append(M)
     V, B = runs
     assert V != B and is_isomorphic(V, B)
-    assert be.LOCAL_ORDER == "<1 2>"
+    assert be.LOCAL_ORDERS == {"translate_vertex": "<1 2>"}
     # each vertex of the renumbered grid sits on consecutive darts
     darts, starts = be.paper_grid(200)[0].compacted(order="<1 2>")[0].orbit_groups("<1 2>")
     assert all(sorted(darts[a:b].tolist()) == list(range(a, b)) for a, b in pairwise(starts))
