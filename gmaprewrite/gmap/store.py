@@ -1705,10 +1705,12 @@ class GMap:
         two lines per row).  Measured on a quad grid of 10⁶ darts (``benchmarks/run.py``,
         hooks spread over the map, the generated Python applier): a vertex translation
         touches 7 lines instead of 22 and costs about 3.5 µs instead of 4.5 (2.8 µs on a
-        map of 10³ darts); the face rules of the library (edge removal, folding, face
-        triangulation) cost the same in either numbering.  The compiled tier
-        (:mod:`gmaprewrite.engine.jit`) overlaps its misses: there the numbering matters
-        less (2.5 µs instead of 2.8 at 10⁶ darts, 2.3 at 10³).
+        map of 10³ darts); edge folding and face triangulation cost the same in either
+        numbering, but an edge removal (its two faces then spread over 6 vertices: 33
+        lines instead of 17) costs 5–12 % more: choose the numbering of the rules that
+        run most.  The compiled tier (:mod:`gmaprewrite.engine.jit`) overlaps its misses:
+        there the numbering matters less (2.5 µs instead of 2.8 at 10⁶ darts, 2.3 at
+        10³).
 
         Raises
         ------
