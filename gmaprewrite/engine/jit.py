@@ -8,9 +8,13 @@ compiled by numba to machine code, and a small Python wrapper that drives it:
 - the kernel reads and writes the store's raw numpy arrays, handed out by the store's
   one low-level view (:meth:`GMap.lowlevel <gmaprewrite.gmap.store.GMap.lowlevel>`);
 - it declines *before any write* exactly where the Python tier declines (status 0:
-  the engine's generic path then decides and reports the precise error), and returns
-  status 2 ("not for the kernel": its scratch space is too small) when the Python tier
-  should run instead;
+  the engine's generic path then decides and reports the precise error); a parameter
+  component that is not a float hands the application to the Python tier;
+- a plan that deletes or creates darts runs as two kernels: the first checks,
+  evaluates and walks (nothing written), the store then releases and hands out the
+  slots (:meth:`StoreView.release_slots <gmaprewrite.gmap.transaction.StoreView.release_slots>`,
+  :meth:`~gmaprewrite.gmap.transaction.StoreView.take_slots`, journalled by the store as
+  for the Python tier), and the second writes;
 - before writing, it records the old value of everything it is about to write in an
   undo buffer whose journal entry (``("rawbuf", targets, buffer)``, see
   :meth:`Journal.undo <gmaprewrite.gmap.transaction.Journal.undo>`) the wrapper has
@@ -30,13 +34,17 @@ generated applier in the process (or at once, ``Engine(M, jit=0)``, or within
 another engine or map with the same plan reuses it.  When numba is not importable the
 Python tier runs and :meth:`Engine.tier <.core.Engine.tier>` says so.
 
+Lemma 2's non-overlap walks of ⟨i j⟩-orbits are compiled too (:func:`_same_orbit2`,
+:func:`_meets2_nb`: the decisions of :func:`~.fast._meets2_pair` / :func:`~.fast._meets2`).
+
 **What the kernel does not handle** (the plan keeps the Python tier, and the reason is
-given by :meth:`Engine.tier <.core.Engine.tier>`): created or deleted darts (the store
-must hand out and take back slots first: not done), Lemma 2's non-overlap walks (the
-engines with the check on, except for rules without overlap classes), ``bary`` of a
-collect, terms without an inline float form (a compiled closure), values that are not
-floats by construction.  SewA3 and UnSewA3 (``orbitrules`` modeller library) are
-compiled; the scheme library's translation is too (its parameter read in the wrapper).
+given by :meth:`Engine.tier <.core.Engine.tier>`): ``bary`` of a collect (sorted sums:
+the triangulations, cone, insert_vertex, collapse_edge), result orbits walked through
+created darts (no library rule has one), Lemma 2 walks of orbits of three or more
+dimensions, terms without an inline float form (a compiled closure), values that are
+not floats by construction.  Compiled: SewA3, UnSewA3, sew/unsew α0–α2, extrude_face
+(orbit rules' shape plans), translate_vertex, remove_edge, fold_edge, face_stretch,
+sew_edges, propagate_color (rule schemes).
 
 Examples
 --------
@@ -141,18 +149,23 @@ class _KernelGen(_Gen):
         return out
 
     # the kernel ------------------------------------------------------------------------------
+    def scratch(self, n: int) -> int:
+        """Offset of *n* fresh cells of the kernel's small int scratch ``sc``."""
+        off = self.n_scratch
+        self.n_scratch += n
+        return off
+
     def build(self) -> str:
         b, plan = self.b, self.plan
         self.comp = TermCompiler(plan.scheme, self.M, plan.index)
         nl, n = plan.n_left, plan.n
-        if plan.n_added or plan.deleted:
-            raise _NoInline("created or deleted darts (slots) are not compiled")
-        if b.overlap and plan.overlap:
-            raise _NoInline("Lemma 2's non-overlap walks are not compiled")
+        k_add, n_del = plan.n_added, len(plan.deleted)
+        two = bool(k_add or n_del)  # the store hands out / takes back slots between phases
         E = self.emit
         cols = [name for name, _raw in b.signature]
         col_ix = {name: k for k, name in enumerate(cols)}
         nh = len(plan.hooks)
+        self.n_scratch = 0
 
         for k in range(nh):
             E(f"if not alive[m{k}]:")
@@ -166,10 +179,11 @@ class _KernelGen(_Gen):
             E("if m0 == m1:")
             E("return None", 3)
         elif nl > 2:
+            off = self.scratch(nl)
             for k in range(nl):
-                E(f"sc[{k}] = m{k}")
-            E(f"for i in range(1, {nl}):")
-            E("for j in range(i):", 3)
+                E(f"sc[{off + k}] = m{k}")
+            E(f"for i in range({off + 1}, {off + nl}):")
+            E(f"for j in range({off}, i):", 3)
             E("if sc[i] == sc[j]:", 4)
             E("return None", 5)
 
@@ -214,26 +228,50 @@ class _KernelGen(_Gen):
             E(f"if not ({' and '.join(conds)}):")
             E("return None", 3)
 
+        # non-overlap (Lemma 2) on ⟨i j⟩-orbits: the same decisions as the Python tier's
+        # _meets2 / _meets2_pair (orbits are equal or disjoint)
+        for dims, classes, _embs in plan.overlap if b.overlap else ():
+            if len(dims) != 2:
+                raise _NoInline("Lemma 2 walks of orbits of three or more dimensions")
+            i, j = dims
+            if len(classes) == 2:
+                c1, c2 = classes
+                E(f"if _same_orbit2(A{i}, A{j}, m{c1[0]}, m{c2[0]}):")
+                E("return None", 3)
+                continue
+            for ci, cl in enumerate(classes[:-1]):
+                other = [k for cj, c2 in enumerate(classes) if cj > ci for k in c2]
+                off = self.scratch(len(other))
+                for q, k in enumerate(other):
+                    E(f"sc[{off + q}] = m{k}")
+                E(f"if _meets2_nb(A{i}, A{j}, m{cl[0]}, sc, {off}, {off + len(other)}):")
+                E("return None", 3)
+
         def differ(j1: int, j2: int) -> str:
             return " or ".join(f"{p} != {q}" for p, q in zip(vals[j1][1], vals[j2][1]))
 
+        def V(r: int) -> str:  # D[r] on the virtual result (placeholders −2, −3, … )
+            return f"m{r}" if r < nl else str(-2 - (r - nl))
+
         # the virtual result: per relinked dimension, keys then values in sc
         ov: dict[int, tuple[int, int]] = {}  # dim -> (offset, count)
-        top = nl
         if plan.relinks and b.walks:
             per: dict[int, list[tuple[int, int]]] = {}
             for i, r, t in plan.relinks:
                 per.setdefault(i, []).append((r, t))
             for i, pairs in per.items():
-                ov[i] = (top, len(pairs))
+                off = self.scratch(2 * len(pairs))
+                ov[i] = (off, len(pairs))
                 for q, (r, t) in enumerate(pairs):
-                    E(f"sc[{top + q}] = m{r}")
-                    E(f"sc[{top + len(pairs) + q}] = {f'm{t}' if t >= 0 else -1}")
-                top += 2 * len(pairs)
-        self.n_scratch = top
+                    E(f"sc[{off + q}] = {V(r)}")
+                    E(f"sc[{off + len(pairs) + q}] = {V(t) if t >= 0 else -1}")
+        if k_add and b.walks:
+            # a walk would meet placeholders of created darts: no library rule does
+            # (their created darts are closed classes), so that code is not written
+            raise _NoInline("result orbits walked through created darts are not compiled")
 
         # the result orbits (breadth first, marked with one epoch per orbit)
-        writes: list[tuple] = []  # (emb index, kind, darts, term id, orbit local)
+        writes: list[tuple] = []  # (emb index, kind, darts (R indices), term id, orbit)
         n_orbits = 0
         walked_embs: set[int] = set()
         E("ep = epa[0]")
@@ -244,7 +282,7 @@ class _KernelGen(_Gen):
         for emb, classes in b.active:
             e = self.emb(emb)
             ew = _width(b.sorts[emb])
-            first_walk: list[tuple[str, int]] = []
+            first_walk: list[tuple[int, int]] = []  # (orbit number, term id)
             for c in classes:
                 j = c.term
                 if j not in vals or vals[j][0] != ew:
@@ -256,21 +294,22 @@ class _KernelGen(_Gen):
                                 raise _NoInline("a class term without a value")
                             E(f"if {differ(j, j2)}:")
                             E("return None", 3)
-                if c.mode == "new":  # pragma: no cover (no created darts, above)
-                    raise _NoInline("a created class")
+                if c.mode == "new":
+                    writes.append((e, "static", list(c.added), j, None))
+                    continue
                 if c.closed:
-                    writes.append((e, "static", [f"m{r}" for r in c.nodes], j, None))
+                    writes.append((e, "static", list(c.nodes), j, None))
                     continue
                 walked_embs.add(e)
                 n_orbits += 1
                 o = f"o{n_orbits}"
                 E(f"{o}lo = top")
                 E(f"{o}hi = top")
-                start = f"m{c.nodes[0]}"
+                start = V(c.nodes[0])
                 ind = 2
                 if first_walk:
-                    for q, (ol, j0) in enumerate(first_walk):
-                        E(f"{'el' if q else ''}if mark[{start}] == ep + {ol[1:]}:")
+                    for q, (on, j0) in enumerate(first_walk):
+                        E(f"{'el' if q else ''}if mark[{start}] == ep + {on}:")
                         if j0 != j:
                             E(f"if {differ(j0, j)}:", 3)
                             E("return None", 4)
@@ -294,19 +333,57 @@ class _KernelGen(_Gen):
                         E("if sc[t] == x:", ind + 2)
                         E(f"y = sc[t + {cnt}]", ind + 3)
                         E("break", ind + 3)
-                        E(f"if y != -1 and mark[y] != {ep_o}:", ind + 1)
-                    else:
-                        E(f"if mark[y] != {ep_o}:", ind + 1)
+                        E("if y == -1:", ind + 1)
+                        E("continue", ind + 2)
+                    E(f"if mark[y] != {ep_o}:", ind + 1)
                     E(f"mark[y] = {ep_o}", ind + 2)
                     E("wk[top] = y", ind + 2)
                     E("top += 1", ind + 2)
                 E(f"{o}hi = top", ind)
-                first_walk.append((o, j))
+                first_walk.append((n_orbits, j))
                 writes.append((e, "walk", None, j, o))
         E(f"epa[0] = ep + {n_orbits}")
         self.n_walk = max(1, len(walked_embs))
+        for k in range(nl):
+            E(f"out[{k}] = m{k}")
 
         # -- commit: old values first (the undo buffer), then the writes ---------------------
+        stash: list[str] = []  # what the second kernel reads back
+        if two:
+            # the first kernel ends here; the wrapper releases and takes the slots, then
+            # the second kernel writes: it reads the matched darts, the values and the
+            # walks' ranges back from the scratch arrays
+            values = [x for _e, _k, _d, j, _o in writes for x in vals[j][1]]
+            values = list(dict.fromkeys(values))
+            for q, x in enumerate(values):
+                E(f"FV[{q}] = {x}")
+            ranges = [o for *_x, o in writes if o]
+            roff = self.scratch(2 * len(ranges))
+            for q, o in enumerate(ranges):
+                E(f"sc[{roff + 2 * q}] = {o}lo")
+                E(f"sc[{roff + 2 * q + 1}] = {o}hi")
+            E("return 1")
+            self.first = self.lines
+            self.lines = []
+            for k in range(nl):
+                stash.append(f"m{k} = out[{k}]")
+            for q, x in enumerate(values):
+                stash.append(f"{x} = FV[{q}]")
+            for q, o in enumerate(ranges):
+                stash.append(f"{o}lo = sc[{roff + 2 * q}]")
+                stash.append(f"{o}hi = sc[{roff + 2 * q + 1}]")
+            cr = self.scratch(k_add) if k_add else 0
+            for t in range(k_add):
+                stash.append(f"c{t} = sc[{cr + t}]")
+            self.n_values = len(values)
+            self.cr = cr
+        else:
+            self.n_values = 0
+            self.cr = 0
+
+        def D(r: int) -> str:
+            return f"m{r}" if r < nl else f"c{r - nl}"
+
         targets: list[tuple] = [("alpha", i) for i in range(n + 1)]
         code: dict[tuple, int] = {}
         for name, e in self.emb_ix.items():
@@ -320,7 +397,7 @@ class _KernelGen(_Gen):
         n_static = 0
         for _e, kind, darts, j, _o in writes:
             if kind == "static":
-                n_static += len(darts) * (1 + len(vals[j][1]))
+                n_static += sum(r < nl for r in darts) * (1 + len(vals[j][1]))
         walks = [(e, j, o) for e, kind, _d, j, o in writes if kind == "walk"]
         count = " + ".join(
             [str(len(pres) + n_static)]
@@ -328,7 +405,7 @@ class _KernelGen(_Gen):
         )
         E(f"nrec = {count}")
         E("if 1 + 3 * nrec > len(buf):")
-        E("out[0] = nrec", 3)
+        E(f"out[{nl}] = nrec", 3)
         E("return 3", 3)
         E("k = 1")
 
@@ -343,27 +420,28 @@ class _KernelGen(_Gen):
         for e, kind, darts, j, o in writes:
             w = len(vals[j][1])
             if kind == "static":
-                for x in darts:
-                    record(code[("mask", e)], x, f"mk{e}[{x}]", 2)
-                    for c in range(w):
-                        record(code[("data", e, c)], x, f"rw{e}_{c}[{x}]", 2)
+                for r in darts:
+                    if r < nl:
+                        record(code[("mask", e)], f"m{r}", f"mk{e}[m{r}]", 2)
+                        for c in range(w):
+                            record(code[("data", e, c)], f"m{r}", f"rw{e}_{c}[m{r}]", 2)
                 continue
             E(f"for q in range({o}lo, {o}hi):")
             E("x = wk[q]", 3)
             record(code[("mask", e)], "x", f"mk{e}[x]", 3)
             for c in range(w):
                 record(code[("data", e, c)], "x", f"rw{e}_{c}[x]", 3)
-        E("buf[0] = nrec")
+        E("buf[0] = (k - 1) // 3")
         for i, r, t in plan.relinks:
-            E(f"A{i}[m{r}] = {f'm{t}' if t >= 0 else -1}")
+            E(f"A{i}[{D(r)}] = {D(t) if t >= 0 else -1}")
         rel = [str(0)]
         for e, kind, darts, j, o in writes:
             cs = vals[j][1]
             if kind == "static":
-                for x in darts:
+                for r in darts:
                     for c, v in enumerate(cs):
-                        E(f"rw{e}_{c}[{x}] = {v}")
-                    E(f"mk{e}[{x}] = True")
+                        E(f"rw{e}_{c}[{D(r)}] = {v}")
+                    E(f"mk{e}[{D(r)}] = True")
                 rel.append(str(len(darts)))
                 continue
             E(f"for q in range({o}lo, {o}hi):")
@@ -372,20 +450,22 @@ class _KernelGen(_Gen):
                 E(f"rw{e}_{c}[x] = {v}", 3)
             E(f"mk{e}[x] = True", 3)
             rel.append(f"({o}hi - {o}lo)")
-        for k in range(nl):
-            E(f"out[{k}] = m{k}")
         E(f"out[{nl}] = {' + '.join(rel)}")
         E("return 1")
 
-        # -- the kernel's signature and the wrapper ------------------------------------------
+        # -- the kernels' signatures and the wrapper -----------------------------------------
         # few arguments (each costs ~50 ns to pass): α as one 2-D array, every column's
         # mask, each float column's data as one 2-D array, one int64 scratch array S
-        # (the epoch, the outputs, small scratch, the marks, the walk list)
+        # (the epoch, the marks, the outputs, small scratch, the walk list)
         A_all = [f"A{i}" for i in range(n + 1)]
         masks = [f"nm{c}" for c in range(len(cols))]
         datas = [f"D{e}" for e in self.emb_ix.values()]
         hooks = [f"m{k}" for k in range(nh)]
-        args = [*hooks, "AL", "alive", *masks, *datas, *self.pargs, "S", "buf"]
+        fv = ["FV"] if two else []
+        args1 = [*hooks, "AL", "alive", *masks, *datas, *self.pargs, "S", *fv]
+        if not two:
+            args1.append("buf")
+        args2 = ["AL", "alive", *masks, *datas, "S", "FV", "buf"]
         # S = [epoch | marks (CAP) | outputs | scratch | walk list]: the epoch and the
         # marks may be shared by the kernels bound to one map
         n_small = nl + 1 + self.n_scratch + 1
@@ -403,12 +483,17 @@ class _KernelGen(_Gen):
         head.append(f"    out = S[1 + CAP : 2 + CAP + {nl}]")
         head.append(f"    sc = S[2 + CAP + {nl} : 1 + CAP + {n_small}]")
         head.append(f"    wk = S[1 + CAP + {n_small} :]")
-        self.kernel_src = "\n".join(
-            ["def make():", f"    def kernel({', '.join(args)}):"]
-            + ["    " + h for h in head]
-            + self.lines
-            + ["    return kernel"]
-        )
+        if two:
+            src = ["def make():", f"    def kernel({', '.join(args1)}):"]
+            src += ["    " + h for h in head] + self.first
+            src += [f"    def kernel2({', '.join(args2)}):"] + ["    " + h for h in head]
+            src += ["        " + s for s in stash] + self.lines
+            src.append("    return kernel, kernel2")
+        else:
+            src = ["def make():", f"    def kernel({', '.join(args1)}):"]
+            src += ["    " + h for h in head] + self.lines
+            src.append("    return kernel, None")
+        self.kernel_src = "\n".join(src)
         W: list[str] = ["def factory(R, M, PY):"]
         W.append("    V = M.lowlevel()")
         W.append("    AL = V.alpha")
@@ -419,13 +504,20 @@ class _KernelGen(_Gen):
         for name, e in self.emb_ix.items():
             W.append(f"    D{e} = cols[{name!r}].data")
         W.append("    CAP = len(alive)")
-        W.append(f"    S = SCRATCH(V, CAP, 1 + CAP + {n_small} + CAP * {self.n_walk})")
+        W.append(f"    S = SCRATCH(V, CAP, 1 + CAP + {n_small} + CAP * {self.n_walk} + 64)")
         W.append("    OUT = 1 + CAP")
         W.append(f"    OV = S[OUT : OUT + {nl + 1}]")
+        if two:
+            W.append(f"    FV = _empty({max(self.n_values, 1)})")
+            W.append(f"    CR = S[OUT + {nl + 1 + self.cr} : OUT + {nl + 1 + self.cr + k_add}]")
         W.append("    NEED = [BUF0]")
         sample = ["0"] * nh + ["AL", "alive", *masks, *datas] + ["0.0"] * len(self.pargs)
-        W.append(f"    K = ENTRY(({', '.join(sample)}, S, _empty(1)))")
-        call = f"K({', '.join(args)})"
+        sample += ["S", *fv] if two else ["S", "_empty(1)"]
+        W.append(f"    K = ENTRY(({', '.join(sample)}), 0)")
+        if two:
+            W.append(
+                f"    K2 = ENTRY(({', '.join(['AL', 'alive', *masks, *datas])}, S, FV, _empty(1)), 1)"
+            )
         W.append("    def fast(hl, P, E):")
         W.append("        size = V.size")
         for k in range(nh):
@@ -436,27 +528,105 @@ class _KernelGen(_Gen):
             W.append(f"        if {p!r} not in P:")
             W.append("            return None")
         W.extend(self.pre)
-        W.append("        buf = _empty(NEED[0])")
-        W.append("        buf[0] = 0.0")
-        W.append("        E.append(('rawbuf', TARGETS, buf))")
-        W.append(f"        st = {call}")
-        W.append("        if st == 3:")
-        W.append("            E.pop()")
-        W.append("            NEED[0] = max(NEED[0], 1 + 3 * int(S[OUT]))")
-        W.append("            buf = _empty(NEED[0])")
-        W.append("            buf[0] = 0.0")
-        W.append("            E.append(('rawbuf', TARGETS, buf))")
-        W.append(f"            st = {call}")
-        W.append("        if st == 1:")
-        W.append("            V.touch()")
-        W.append("            o = OV.tolist()")
-        W.append(f"            return _App(NAME, PLAN, o[:{nl}], [], [], o[{nl}])")
-        W.append("        E.pop()")
-        W.append("        if st == 0:")
-        W.append("            return None")
-        W.append("        return PY(hl, P, E)")
+        if k_add:  # capacity: the generic path grows the arrays
+            W.append(f"        fresh = {k_add} - len(V.free) - {n_del}")
+            W.append("        if fresh > 0 and size + fresh > CAP:")
+            W.append("            return None")
+
+        def run(kern: str, args: list[str], ind: str) -> None:
+            call = f"{kern}({', '.join(args)})"
+            W.append(f"{ind}buf = _empty(NEED[0])")
+            W.append(f"{ind}buf[0] = 0.0")
+            W.append(f"{ind}E.append(('rawbuf', TARGETS, buf))")
+            W.append(f"{ind}st = {call}")
+            W.append(f"{ind}if st == 3:")
+            W.append(f"{ind}    E.pop()")
+            W.append(f"{ind}    NEED[0] = max(NEED[0], 1 + 3 * int(S[OUT + {nl}]))")
+            W.append(f"{ind}    buf = _empty(NEED[0])")
+            W.append(f"{ind}    buf[0] = 0.0")
+            W.append(f"{ind}    E.append(('rawbuf', TARGETS, buf))")
+            W.append(f"{ind}    st = {call}")
+
+        if not two:
+            run("K", args1, "        ")
+            W.append("        if st == 1:")
+            W.append("            V.touch()")
+            W.append("            o = OV.tolist()")
+            W.append(f"            return _App(NAME, PLAN, o[:{nl}], [], [], o[{nl}])")
+            W.append("        E.pop()")
+            W.append("        if st == 0:")
+            W.append("            return None")
+            W.append("        return PY(hl, P, E)")
+        else:
+            W.append(f"        if K({', '.join(args1)}) != 1:")
+            W.append("            return None")
+            W.append(f"        m = OV[:{nl}].tolist()")
+            if n_del:
+                W.append(f"        dl = sorted([{', '.join(f'm[{k}]' for k in plan.deleted)}])")
+                W.append("        V.release_slots(dl, E)")
+            else:
+                W.append("        dl = []")
+            if k_add:
+                W.append(f"        created = V.take_slots({k_add}, E)")
+                W.append("        CR[:] = created")
+            else:
+                W.append("        created = []")
+            run("K2", args2, "        ")
+            W.append("        V.touch()")
+            W.append(f"        return _App(NAME, PLAN, m + created, created, dl, int(OV[{nl}]))")
         W.append("    return fast")
         return "\n".join(W)
+
+
+@numba.njit(error_model="numpy", boundscheck=False)
+def _step2(Ai: Any, Aj: Any, s: int, x: int, k: int, phase: int) -> tuple:
+    """One step of the walk of the ⟨i j⟩-orbit of *s* (a path or a cycle of two
+    involutions) from the state ``(x, k, phase)`` — the dart reached, whether the next
+    arc is αj (k = 1), forward (0) or backward (1) from s — as ``_walk2`` goes: the next
+    dart (−1: the walk is over) and the new state."""
+    while phase < 2:
+        y = Aj[x] if k else Ai[x]
+        if y == x:
+            if phase == 0:  # the end of a path: back to s, the other way
+                x, k, phase = s, 1, 1
+                continue
+            return -1, x, k, 2
+        if phase == 0 and y == s:  # a cycle: every dart seen
+            return -1, x, k, 2
+        return y, y, 1 - k, phase
+    return -1, x, k, 2
+
+
+@numba.njit(error_model="numpy", boundscheck=False)
+def _same_orbit2(Ai: Any, Aj: Any, d: int, e: int) -> bool:
+    """Whether d and e lie in one ⟨i j⟩-orbit: both orbits walked in lockstep (the first
+    to end without meeting the other's start proves them apart), as ``_meets2_pair``."""
+    xa, ka, pa = d, 0, 0
+    xb, kb, pb = e, 0, 0
+    while True:
+        y, xa, ka, pa = _step2(Ai, Aj, d, xa, ka, pa)
+        if y == -1:
+            return False
+        if y == e:
+            return True
+        z, xb, kb, pb = _step2(Ai, Aj, e, xb, kb, pb)
+        if z == -1:
+            return False
+        if z == d:
+            return True
+
+
+@numba.njit(error_model="numpy", boundscheck=False)
+def _meets2_nb(Ai: Any, Aj: Any, d: int, sc: Any, lo: int, hi: int) -> bool:
+    """Whether the ⟨i j⟩-orbit of d holds one of the darts ``sc[lo:hi]`` (``_meets2``)."""
+    x, k, p = d, 0, 0
+    while True:
+        y, x, k, p = _step2(Ai, Aj, d, x, k, p)
+        if y == -1:
+            return False
+        for t in range(lo, hi):
+            if sc[t] == y:
+                return True
 
 
 def _type_key(a: Any) -> tuple:
@@ -499,23 +669,25 @@ def build_kernel(b: Any, M: Any, helpers: dict[str, Any]) -> Kernel | str:
     hit = _CACHE.get(key)
     if hit is None:
         kns: dict[str, Any] = dict(g.ns)
+        kns.update(_same_orbit2=_same_orbit2, _meets2_nb=_meets2_nb)
         exec(compile(g.kernel_src, f"<engine kernel of {plan.name!r}>", "exec"), kns)
-        hit = numba.njit(error_model="numpy", boundscheck=False, fastmath=False)(kns["make"]())
+        jit = numba.njit(error_model="numpy", boundscheck=False, fastmath=False)
+        hit = tuple(jit(f) if f is not None else None for f in kns["make"]())
         if len(_CACHE) >= 128:
             _CACHE.clear()
         _CACHE[key] = hit
-    disp = hit
-    kern = Kernel(disp, None, src, g.kernel_src)
+    kern = Kernel(hit, None, src, g.kernel_src)
 
     entries: dict[tuple, Any] = {}
 
-    def entry(args: tuple) -> Any:
+    def entry(args: tuple, which: int) -> Any:
         # the compiled overload for these arrays' types, called directly (no dispatch
         # on every call: a binding's arrays keep their types, the scalars are checked)
-        key = tuple(_type_key(a) for a in args)
+        key = (which, *(_type_key(a) for a in args))
         hit = entries.get(key)
         if hit is not None:
             return hit
+        disp = kern.dispatcher[which]
         sig = tuple(numba.typeof(a) for a in args)
         cres = disp.overloads.get(sig)
         if cres is None:
@@ -529,7 +701,6 @@ def build_kernel(b: Any, M: Any, helpers: dict[str, Any]) -> Kernel | str:
 
     ns: dict[str, Any] = dict(helpers)
     ns.update(
-        K=disp,
         ENTRY=entry,
         SCRATCH=_scratch,
         TARGETS=g.targets,

@@ -2,11 +2,13 @@
 bit-identical maps, the same results, undo to the same bytes, a fault at every write
 position and an exception right after the kernel's writes leave the map bit-identical,
 declines write nothing.  Few plans (each kernel compiles in ~1 s): SewA3 and UnSewA3
-(one hook-orbit shape each) and translate_vertex."""
+(one hook-orbit shape each), translate_vertex, remove_edge (deleted darts, Lemma 2
+walks) and fold_edge (created darts)."""
 
 from __future__ import annotations
 
 import importlib.util
+import itertools
 
 import numpy as np
 import pytest
@@ -17,17 +19,18 @@ from gmaprewrite.data import Point, Vector
 from gmaprewrite.engine import Engine, EngineError, jit
 from gmaprewrite.engine import core as core_mod
 from gmaprewrite.engine.core import jit_after
-from gmaprewrite.gmap.build import grid_quads
+from gmaprewrite.gmap.build import from_faces, grid_quads, mobius, polygon, torus
 from gmaprewrite.gmap.transaction import StoreView
 from gmaprewrite.orbitrules import apply as orbit_apply
 from gmaprewrite.orbitrules import load_orbit_library
 from gmaprewrite.orbitrules.engine import _prepare
 from gmaprewrite.orbitrules.plans import _plans_here, _shape
 from gmaprewrite.schemes.library import load_library
+from gmaprewrite.strategies import surfaces
 
 from .._faults import check_every_position
 from ..orbitrules._kit import cubes_row, sewing_pairs, unfolded_result
-from ._kit import isomorphic, same_snapshot, snapshot
+from ._kit import PALETTE_FLOAT, colour_faces, isomorphic, same_snapshot, snapshot
 from .test_fast import _two_grids
 
 LIB = load_library()
@@ -295,3 +298,107 @@ def test_the_undo_buffer_entry_restores_its_records():
         V.columns["pos"].data[1, 5] = 9.0
     tx.undo()
     assert same_snapshot(before, snapshot(M))
+
+
+#: rule schemes that delete (remove_edge) or create (fold_edge) darts: two kernels, the
+#: store releasing and handing out the slots between them; all three check Lemma 2 (two
+#: classes: the lockstep walk; face_stretch's four: the walk against the later ones)
+SLOT_RULES = {
+    "remove_edge": {},
+    "fold_edge": {"w": Vector(0.0, -0.5)},
+    "face_stretch": {"v": Vector(0.25, 0.5)},
+}
+
+
+def _apply_all(eng, rule, hooks, P):
+    out = []
+    for d in hooks:
+        try:
+            a = eng.apply(rule, d, P)
+            out.append((a.darts, a.created, a.deleted, a.relabelled))
+        except EngineError as exc:
+            out.append((type(exc), exc.reason))
+    return out
+
+
+@pytest.mark.parametrize("name", sorted(SLOT_RULES))
+@settings(max_examples=16)
+@given(
+    M0=st.one_of(
+        st.builds(grid_quads, st.integers(1, 4), st.integers(1, 3)),
+        surfaces(max_size=2).filter(lambda M: M.embedding("pos").sort == "point2D"),
+    ),
+    places=st.lists(st.integers(0, 10**6), min_size=1, max_size=8),
+)
+def test_rules_with_slots_compiled_are_the_python_tier_bit_for_bit(name, M0, places):
+    """remove_edge, fold_edge and face_stretch at random darts one after another, on grids and on
+    closed and open surfaces (pillows, tori, Möbius bands: matches whose two vertices
+    or faces are one, refused or run in safe mode after Lemma 2's walks; freed slots
+    reused, faces merged and grown): compiled, Python tier and generic path give the
+    same results and maps bit for bit, and undo to the map."""
+    rule, P = LIB[name], SLOT_RULES[name]
+    M0 = colour_faces(M0, PALETTE_FLOAT)
+    maps = {t: M0.copy() for t in ("compiled", "python", "generic")}
+    eng = _engines(maps, True, len(places))
+    assert eng["compiled"].tier(rule) == "compiled"
+    k = len(rule.hooks)  # face_stretch: two hooks (o, q: opposite corners of a face)
+    hooks = [[(p // len(M0) ** q) % len(M0) for q in range(k)] for p in places]
+    res = {t: _apply_all(e, rule, hooks, P) for t, e in eng.items()}
+    assert res["compiled"] == res["python"] == res["generic"]
+    for t in maps:
+        assert same_snapshot(snapshot(maps["compiled"]), snapshot(maps[t])), t
+    n = sum(not isinstance(r[0], type) for r in res["compiled"])
+    for _ in range(n):
+        for e in eng.values():
+            e.undo()
+    for t, M in maps.items():
+        assert same_snapshot(snapshot(M), snapshot(M0)), t
+
+
+@pytest.mark.parametrize("name", ["fold_edge", "remove_edge"])
+def test_a_fault_at_any_write_of_a_rule_with_slots_changes_nothing(monkeypatch, name):
+    """Positions: the store's slot entries and writes between the two kernels, the undo
+    buffer's entry; a fault at each leaves the map bit-identical."""
+    rule, P = LIB[name], SLOT_RULES[name]
+    M0 = colour_faces(grid_quads(3, 2), PALETTE_FLOAT)
+    Engine(M0, jit=None).apply(rule, 1, P)  # a free slot (remove_edge) or two more darts
+
+    def run(state):
+        eng = Engine(state[0], jit=0)
+        assert eng.tier(rule) == "compiled"
+        eng.apply(rule, 9, P)
+
+    assert check_every_position(monkeypatch, lambda: (M0.copy(),), run) >= 2
+
+
+def _small_surfaces():
+    """Surfaces whose matches overlap (Lemma 2): a torus of one quad (its four corners
+    one vertex, its edges each a loop of the face), of two, a pillow of two triangles,
+    a Möbius band, a 1-gon and a 2-gon."""
+    pillow = from_faces([[0, 1, 2], [0, 2, 1]], [(0.0, 0.0), (2.0, 0.0), (1.0, 2.0)], dim=2)
+    return [torus(1, 1), torus(2, 1), pillow, mobius(3), polygon(1), polygon(2)]
+
+
+@pytest.mark.parametrize("name", sorted(SLOT_RULES))
+def test_the_kernel_declines_exactly_where_the_python_tier_does(name):
+    """At every dart of small surfaces with overlapping matches, the compiled applier
+    returns None (declines before any write) exactly when the Python tier's does, and
+    otherwise the same result and map."""
+    rule, P = LIB[name], SLOT_RULES[name]
+    seen = set()
+    for M0 in _small_surfaces():
+        M0 = colour_faces(M0, PALETTE_FLOAT)
+        n, k = len(M0), len(rule.hooks)
+        for hl in itertools.product(range(n), repeat=k):
+            out = []
+            for jit_mode in (None, 0):
+                M = M0.copy()
+                b = Engine(M, jit=jit_mode).bind(rule)
+                assert b.tier == ("compiled" if jit_mode == 0 else "python")
+                a = b.fast(list(hl), P, [])
+                out.append(None if a is None else (a.darts, a.created, a.deleted, a.relabelled))
+                out.append(snapshot(M))
+            assert out[0] == out[2], (name, hl)
+            assert same_snapshot(out[1], out[3]), (name, hl)
+            seen.add(out[0] is None)
+    assert seen == {True, False}  # both cases met
