@@ -434,7 +434,7 @@ def test_the_batch_paths_are_taken():
         assert orbit_everywhere(rule, E, p).path == "engine batch, vectorised"
         assert same_snapshot(snapshot(E), snapshot(S)), name
     # several shapes: every shape's plan at once (engine.apply_groups), the same map as
-    # the numpy batch up to the numbering of created darts (group by group)
+    # the numpy batch bit for bit (one numbering of created darts: engine.arrays.created_slots)
     S = G.copy()
     orbit_apply(ORBIT["triangulate"], S, faces[0])  # face 0: now a triangle
     for name in ("triangulate", "cone_face"):
@@ -444,13 +444,13 @@ def test_the_batch_paths_are_taken():
         assert app.path == "engine batch, vectorised, 2 shapes"
         with plan_limit(0):
             assert orbit_batch(ORBIT[name], N, [faces[0], *faces[2:]], p).path == "numpy"
-        assert isomorphic(B, N) and B.is_valid(), name
+        assert same_snapshot(snapshot(B), snapshot(N)) and B.is_valid(), name
         assert sorted(app.added.tolist()) == list(range(len(S), len(B)))
     E, N = G.copy(), G.copy()  # border and inner edges
     assert orbit_everywhere(ORBIT["insert_vertex"], E).path == "engine batch, vectorised, 2 shapes"
     with plan_limit(0):
         orbit_everywhere(ORBIT["insert_vertex"], N)
-    assert isomorphic(E, N)
+    assert same_snapshot(snapshot(E), snapshot(N))
     # more than plans.MAX_SHAPES shapes: the numpy batch
     from gmaprewrite.gmap.build import disjoint_union, polygon
 

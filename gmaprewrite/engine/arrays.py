@@ -71,7 +71,8 @@ class ArrayPlan:
     *created* the R nodes to create (N darts each, in this order), *deleted* the L nodes
     to delete; *letters*
     ``(a, i, perm)`` link ``αi(darts of a) = (darts of a)[perm]``, *arcs* ``(a, b, i)``
-    link ``αi(darts of a) = darts of b``."""
+    link ``αi(darts of a) = darts of b``; *sizes* the number of slots of each match
+    (slots match after match, each match's in its hook orbit's breadth-first order)."""
 
     name: str
     N: int
@@ -83,6 +84,9 @@ class ArrayPlan:
     letters: tuple[tuple[str, int, np.ndarray], ...]
     arcs: tuple[tuple[str, str, int], ...]
     embeddings: tuple[ArrayEmbedding, ...]
+    sizes: tuple[int, ...] | None = None
+    """The matches' slots, match after match (``None``: one match of N slots); created
+    darts are numbered by :func:`created_slots`."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,6 +100,65 @@ class ArrayResult:
     touched: int
 
 
+def created_slots(M: GMap, E: list, C: Any, sizes: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The slots of the darts a batch creates: the engine's one numbering rule, used by
+    every executor that writes a batch (:func:`execute`, the vectorised
+    :func:`~gmaprewrite.engine.batch.apply_batch` and
+    :func:`~gmaprewrite.engine.batch.apply_groups`), so that they give one map bit for
+    bit.
+
+    The batch's matches come in hook order, match i with ``sizes[i]`` slots (a rule
+    scheme's match: one slot; an orbit rule's: the darts of its hook orbit, in the
+    breadth-first order of :func:`gmaprewrite.orbitrules.plans._shape`); each slot of
+    match i has C (or ``C[i]``) created darts, one per created node.  All of them are
+    taken as **one block** from the store (journalled in *E*, by
+    :meth:`~gmaprewrite.gmap.transaction.StoreView.take_slots`: the free list's last
+    slots first, in list order, then fresh ones from the high-water mark — after the
+    batch's deleted darts were released, in increasing order), and the block is cut
+    **match after match**; inside a match, created node j's darts (one per slot, in
+    slot order) come before node j + 1's.  A match's created darts are thus numbered as
+    its single application numbers them on a map without free slots.
+
+    Returns ``(darts, block)``: ``darts[j, m]`` the dart of created node j at slot m
+    (slots match after match; −1 past a match's own created nodes), and the block in
+    the store's order.
+
+    Examples
+    --------
+    >>> from gmaprewrite.gmap.build import polygon
+    >>> M = polygon(2)                                  # darts 0-3
+    >>> darts, block = created_slots(M, [], 2, [1, 1, 1])   # 3 matches, 2 created darts each
+    >>> darts.tolist()                                  # node 0 row, node 1 row
+    [[4, 6, 8], [5, 7, 9]]
+    >>> darts, _ = created_slots(M, [], 2, [2, 1])      # 2 matches of 2 and 1 slots
+    >>> darts.tolist()
+    [[10, 11, 14], [12, 13, 15]]
+    >>> darts, _ = created_slots(M, [], [1, 3], [1, 1])    # 1 and 3 created darts
+    >>> darts.tolist()
+    [[16, 17], [-1, 18], [-1, 19]]
+    """
+    sizes = np.asarray(sizes, dtype=np.int64)
+    k = len(sizes)
+    per = np.broadcast_to(np.asarray(C, dtype=np.int64), (k,))
+    N = int(sizes.sum())
+    block = M.lowlevel().take_slots(int((per * sizes).sum()), E, array=True)
+    width = int(per.max()) if k else 0
+    if width == 0 or N == 0:
+        return np.zeros((width, N), dtype=np.int64), block
+    if bool((sizes == sizes[0]).all() and (per == width).all()):  # one reshape
+        s = int(sizes[0])
+        return block.reshape(k, width, s).transpose(1, 0, 2).reshape(width, N), block
+    start = np.concatenate(([0], np.cumsum(per * sizes)[:-1]))  # each match's part
+    off = np.concatenate(([0], np.cumsum(sizes)[:-1]))
+    inst = np.repeat(np.arange(k), sizes)
+    p = np.arange(N) - off[inst]
+    j = np.arange(width)[:, None]
+    pos = start[inst][None, :] + j * sizes[inst][None, :] + p[None, :]
+    out = block[np.where(j < per[inst][None, :], pos, 0)]
+    out[j.repeat(N, axis=1) >= per[inst][None, :]] = -1
+    return out, block
+
+
 def execute(M: GMap, plan: ArrayPlan) -> ArrayResult:
     """Write *plan* on *M* in one store transaction (see the module docstring)."""
     N = plan.N
@@ -105,23 +168,30 @@ def execute(M: GMap, plan: ArrayPlan) -> ArrayResult:
     with M.transaction(plan.name) as tx:
         E = tx.entries
         DR: dict[str, np.ndarray] = {a: plan.matched[a] for a in plan.kept}
-        new_nodes = plan.created
-        added = (
-            M.add_darts(N * len(new_nodes)).astype(np.int64) if new_nodes else np.zeros(0, np.int64)
-        )
-        for j, a in enumerate(new_nodes):
-            DR[a] = added[j * N : (j + 1) * N]
         deleted = (
             np.concatenate([plan.matched[a] for a in plan.deleted])
             if plan.deleted
             else np.zeros(0, np.int64)
         )
         if len(deleted):
-            # isolated until they are deleted at the end
+            # released first (as every engine path does: the created darts may take
+            # their slots); what still links to them is made free first (the rule's
+            # arcs link it again, Theorem 1), so no link reaches a reused slot
             A = V.alpha
+            gone = np.zeros(M.high_water, dtype=bool)
+            gone[deleted] = True
             for i in range(M.n + 1):
-                E.append(("alphas", i, deleted, A[i, deleted].copy()))
-                A[i, deleted] = deleted.astype(np.int32)
+                p = A[i, deleted].astype(np.int64)
+                p = p[(p >= 0) & ~gone[np.where(p >= 0, p, 0)]]
+                if len(p):
+                    E.append(("alphas", i, p, A[i, p].copy()))
+                    A[i, p] = p.astype(np.int32)
+            M.delete_darts(deleted)
+        new_nodes = plan.created
+        sizes = plan.sizes if plan.sizes is not None else (N,)
+        made, added = created_slots(M, E, len(new_nodes), sizes)
+        for j, a in enumerate(new_nodes):
+            DR[a] = made[j]
         for a, x, perm in plan.letters:
             M.link_many(x, DR[a], DR[a][perm])
         for a, b, i in plan.arcs:
@@ -140,8 +210,6 @@ def execute(M: GMap, plan: ArrayPlan) -> ArrayResult:
                 touched += _propagate(
                     plan, M, emb, DR, N, e.cls, e.roots, e.values, E, e.open_nodes, e.expressed
                 )
-        if len(deleted):
-            M.delete_darts(deleted)
         V.touch()
     return ArrayResult(DR, added, deleted, touched)
 

@@ -80,6 +80,7 @@ import numpy as np
 from ..checks.critical_pairs import IndependenceCertificate
 from ..errors import GmapRewriteError, Violation
 from ..schemes.terms import LabelOf, NodeVar
+from .arrays import created_slots
 from .core import Application, BoundRule, Engine, Journal, Prepared
 from .errors import ConflictError, EngineError
 
@@ -361,22 +362,30 @@ class _Fallback(Exception):
 
 
 class _Pending:
-    """A checked and evaluated vectorised batch whose writes are still to do: ``write()``,
-    the successful matches ``Dg`` (match × L node), the embeddings it rewrites (with
-    their orbit dimensions) and whether it accumulates."""
+    """A checked and evaluated vectorised batch whose writes are still to do:
+    ``delete()`` (its deletions), ``write(new)`` (the rest; *new*: the created darts,
+    created node × match, else taken by :func:`~.arrays.created_slots`), the successful
+    matches ``Dg`` (match × L node) and their indices ``good`` among the group's hooks,
+    the embeddings it rewrites (with their orbit dimensions), whether it accumulates and
+    how many darts a match creates."""
 
-    __slots__ = ("Dg", "dims", "rewritten", "use_acc", "write")
+    __slots__ = ("Dg", "delete", "dims", "good", "n_added", "rewritten", "use_acc", "write")
 
-    def __init__(self, write, Dg, rewritten, use_acc, dims) -> None:
+    def __init__(
+        self, write, Dg, rewritten, use_acc, dims, delete=None, n_added=0, good=None
+    ) -> None:
         self.write = write
         self.Dg = Dg
+        self.good = np.arange(len(Dg)) if good is None else good
         self.rewritten = set(rewritten)
         self.use_acc = use_acc
         self.dims = dims
+        self.delete = delete if delete is not None else (lambda: None)
+        self.n_added = n_added
 
     @classmethod
     def nothing(cls, nl: int) -> _Pending:
-        return cls(lambda: None, np.zeros((0, nl), dtype=np.int64), (), False, {})
+        return cls(lambda new=None: None, np.zeros((0, nl), dtype=np.int64), (), False, {})
 
 
 def apply_groups(
@@ -385,11 +394,16 @@ def apply_groups(
     params: Mapping[str, Any] | None = None,
     *,
     skip: Iterable[str] = DEFAULT_SKIP,
+    order: Iterable[Any] | None = None,
 ) -> list[BatchResult]:
     """Several rules — or several plans of one rule — each at its hooks, applied
     **simultaneously** by the vectorised path: every group's matches found and terms
     evaluated on the initial map (the checks of :func:`apply_batch`'s vectorised
-    ``simultaneous`` mode, group by group), then all written, group after group.
+    ``simultaneous`` mode, group by group), then all written, group after group —
+    except the deletions, all first, and the created darts, numbered by the one rule
+    (:func:`~.arrays.created_slots`: one block, match after match) in the batch's hook
+    order: *order* gives, per group, the position of each of its matches in it (default:
+    the groups one after another).
 
     Across groups the matches must be disjoint in darts and must not touch one orbit
     of an embedding that one of them rewrites (the ``simultaneous`` conflicts); an
@@ -429,14 +443,37 @@ def apply_groups(
                 for b, r, res in zip(binds, rows, out)
             ]
             _groups_disjoint(engine.M, pend)
-            for p, res in zip(pend, out):
-                p.write()
+            for p in pend:
+                p.delete()
+            news = _created_in_order(engine.M, journal, pend, order)
+            for p, new, res in zip(pend, news, out):
+                p.write(new)
                 res.vectorised = True
         except _Fallback as exc:
             raise EngineError(
                 f"{name!r}: the vectorised path does not apply to these groups: {exc}", rule=name
             ) from None
     return out
+
+
+def _created_in_order(M, journal: Journal, pend: list[_Pending], order) -> list[Any]:
+    """The created darts of every group (created node × match), numbered by the one
+    rule in the batch's hook order (*order*: per group its matches' positions)."""
+    sizes = [len(p.Dg) for p in pend]
+    if not any(p.n_added and n for p, n in zip(pend, sizes)):
+        return [None] * len(pend)
+    if order is None:
+        order = [np.arange(n) + o for n, o in zip(sizes, np.cumsum([0, *sizes])[:-1])]
+    # the applied matches' positions (skipped ones left out), ranked
+    at = [np.asarray(x, dtype=np.int64)[p.good] for x, p in zip(order, pend)]
+    rank = np.argsort(np.argsort(np.concatenate(at), kind="stable"), kind="stable")
+    pos = np.split(rank, np.cumsum(sizes)[:-1])
+    total = sum(sizes)
+    counts = np.zeros(total, dtype=np.int64)
+    for p, ps in zip(pend, pos):
+        counts[ps] = p.n_added
+    darts, _block = created_slots(M, journal.entries, counts, np.ones(total, np.int64))
+    return [darts[: p.n_added, ps] if p.n_added else None for p, ps in zip(pend, pos)]
 
 
 def _groups_disjoint(M, pend: list[_Pending]) -> None:
@@ -697,23 +734,32 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         progress(0, k)
 
     # -- writes (journalled) --------------------------------------------------------------------------
-    def write() -> None:
-        new = None
-        if plan.deleted:
+    released: list[bool] = []
+
+    def delete() -> None:
+        if plan.deleted and not released:
             dl = np.sort(Dg[:, list(plan.deleted)].ravel())
             _delete_many(M, dl, journal)
             res.deleted = len(dl)
+        released.append(True)
+
+    def write(new: np.ndarray | None = None) -> None:
+        delete()
         if plan.n_added:
-            got = _allocate_many(M, kg * plan.n_added, journal)
-            new = got.reshape(kg, plan.n_added)
-            res.created = got.size
+            if new is None:
+                # the engine's one numbering of created darts (engine.arrays.created_slots):
+                # one block, match after match, each match's in plan order
+                new, _block = created_slots(M, journal.entries, plan.n_added, np.ones(kg, np.int64))
+            res.created = new.size
+        else:
+            new = None
         A = M.lowlevel().alpha  # (grown by the allocation, or by an earlier group)
         # one contiguous index row per node (numpy scatters and gathers along a contiguous
         # index are ~4x faster than along a strided column); full = its (match, node) view
-        FT = np.empty((nl + (0 if new is None else new.shape[1]), kg), dtype=np.int64)
+        FT = np.empty((nl + (0 if new is None else len(new)), kg), dtype=np.int64)
         FT[:nl] = Dg.T
         if new is not None:
-            FT[nl:] = new.T
+            FT[nl:] = new
         full = FT.T
         if kg * len(plan.relinks) <= GROUP_RELINKS:
             for i, rr, tt, old_rr in lay.relinks:  # one scatter per dimension
@@ -821,7 +867,9 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
             progress(k, k)
 
     if defer:
-        return _Pending(write, Dg, plain_embs | acc_embs, use_acc, emb_dims)
+        return _Pending(
+            write, Dg, plain_embs | acc_embs, use_acc, emb_dims, delete, plan.n_added, good
+        )
     write()
     return None
 
@@ -1210,7 +1258,3 @@ def _accumulate(M, b, Dg, extra, journal, ids_of) -> None:
 
 def _delete_many(M, dl: np.ndarray, journal: Journal) -> None:
     M.lowlevel().release_slots(dl.tolist(), journal.entries)
-
-
-def _allocate_many(M, k: int, journal: Journal) -> np.ndarray:
-    return M.lowlevel().take_slots(k, journal.entries, array=True)

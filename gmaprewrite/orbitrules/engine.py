@@ -282,22 +282,18 @@ def _instances(
 def _whole(
     C: Compiled, M: GMap, reps: np.ndarray | None
 ) -> tuple[np.ndarray, list[np.ndarray], dict[str, np.ndarray], list[int]]:
-    """Vectorised X for single-hook rules: every ⟨o⟩-orbit (or those of *reps*)."""
+    """X for single-hook rules at every ⟨o⟩-orbit (or those of *reps*), each hooked at
+    its smallest dart and traversed as :func:`_aligned` traverses a batch (the order of
+    the shape plans, which hook every orbit there too)."""
     rule = C.rule
     lab = M.orbit_ids(rule.orbit)
     live = M.darts().astype(np.int64)
+    first = live[lab[live] == live]
     if reps is not None:
         keep = np.zeros(M.high_water, dtype=bool)
         keep[lab[np.asarray(reps, dtype=np.int64)]] = True
-        live = live[keep[lab[live]]]
-    order = np.argsort(lab[live], kind="stable")
-    X = live[order]
-    pos = np.full(M.high_water, -1, dtype=np.int64)
-    pos[X] = np.arange(len(X))
-    steps = [pos[M.lowlevel().alpha[i, X]] for i in rule.orbit]
-    roots = np.unique(lab[X])
-    sizes = np.bincount(np.searchsorted(roots, lab[X])).tolist()
-    return X, steps, {rule.hooks[0]: X}, sizes
+        first = first[keep[first]]
+    return _aligned(C, M, {rule.hooks[0]: first})
 
 
 def _aligned(
@@ -307,7 +303,10 @@ def _aligned(
     the matched orbits (not to the map): a breadth-first search from all first hooks
     together, carrying the instance and, for every other hook h, the dart
     ``φ_h(x)`` reached from hook h along the same steps; then ``φ_h`` is checked to be
-    an isomorphism of the orbits (``φ_h(x·α_i) = φ_h(x)·α_i``)."""
+    an isomorphism of the orbits (``φ_h(x·α_i) = φ_h(x)·α_i``).  Each instance's darts
+    come in the order of a first-in-first-out traversal from its first hook along the
+    orbit's dimensions in order — the order of the shape plans' hook orbits
+    (:func:`.plans._shape`), so that both number created darts alike."""
     rule = C.rule
     first = rule.hooks[0]
     others = rule.hooks[1:]
@@ -329,46 +328,42 @@ def _aligned(
     phis = {h: [sets[h]] for h in others}
     front, f_inst = reps, np.arange(n)
     f_phi = {h: phis[h][0] for h in others}
+    dims = np.asarray(rule.orbit, dtype=np.intp)
+    nd = len(dims)
+    flat = A.reshape(-1)  # α_i(x) = flat[i × capacity + x]
+    offs = dims[None, :] * A.shape[1]
     while len(front):
-        new_x, new_i, new_phi = [], [], {h: [] for h in others}
-        for i in rule.orbit:
-            nb = A[i, front].astype(np.int64)
-            o = owner[nb]
-            clash = (o >= 0) & (o != f_inst)
-            if clash.any():
-                raise MatchError(
-                    f"{rule.name!r}: two hooks are in the same {rule.orbit}-orbit; the "
-                    "matches of a batch must be disjoint"
-                )
-            fresh = o < 0
-            if not fresh.any():
-                continue
-            cand = nb[fresh]
-            at = first_occurrences(cand, scratch)
-            uniq = cand[at]
-            src = np.flatnonzero(fresh)[at]
-            owner[uniq] = f_inst[src]
-            if (owner[cand] != f_inst[fresh]).any():  # two instances reach one dart here
-                raise MatchError(
-                    f"{rule.name!r}: two hooks are in the same {rule.orbit}-orbit; the "
-                    "matches of a batch must be disjoint"
-                )
-            new_x.append(uniq)
-            new_i.append(f_inst[src])
-            for h in others:
-                new_phi[h].append(A[i, f_phi[h][src]].astype(np.int64))
-        if not new_x:
+        # every neighbour of the front at once, front dart by front dart and dimension by
+        # dimension: the order in which a first-in-first-out traversal meets them
+        f = len(front)
+        nb = flat.take(front[:, None] + offs).astype(np.int64).ravel()
+        finder = np.repeat(np.arange(f), nd)
+        o = owner[nb]
+        clash = (o >= 0) & (o != f_inst[finder])
+        if clash.any():
+            raise MatchError(
+                f"{rule.name!r}: two hooks are in the same {rule.orbit}-orbit; the "
+                "matches of a batch must be disjoint"
+            )
+        fresh = np.flatnonzero(o < 0)
+        if not len(fresh):
             break
-        front = np.concatenate(new_x)
-        f_inst = np.concatenate(new_i)
-        # a dart found twice in one round (from two positions) keeps its first finder
-        at = first_occurrences(front, scratch)
-        front = front[at]
-        f_inst = f_inst[at]
+        cand = nb[fresh]
+        at = first_occurrences(cand, scratch)  # each dart's first finder
+        front = cand[at]
+        src = finder[fresh[at]]
+        owner[front] = f_inst[src]
+        if (owner[cand] != f_inst[finder[fresh]]).any():  # two instances reach one dart here
+            raise MatchError(
+                f"{rule.name!r}: two hooks are in the same {rule.orbit}-orbit; the "
+                "matches of a batch must be disjoint"
+            )
+        step = dims[fresh[at] % nd]
+        f_inst = f_inst[src]
         xs.append(front)
         inst.append(f_inst)
         for h in others:
-            f_phi[h] = np.concatenate(new_phi[h])[at]
+            f_phi[h] = A[step, f_phi[h][src]].astype(np.int64)
             phis[h].append(f_phi[h])
     X_all = np.concatenate(xs)
     I_all = np.concatenate(inst)
@@ -783,6 +778,7 @@ def _core(
     params: Mapping[str, Any] | None,
     verify: bool,
     vectorise: bool | str = "auto",
+    sizes: Sequence[int] | None = None,
 ) -> OrbitApplication:
     rule = C.rule
     N = len(X)
@@ -820,6 +816,7 @@ def _core(
         tuple((a, x, steps[p]) for a, p, x in C.R_letters),
         tuple(C.R_arcs),
         tuple(layers),
+        None if sizes is None else tuple(sizes),
     )
     done = execute(M, plan)
     return OrbitApplication(rule, done.darts, done.added, done.deleted, n_inst, done.touched)
@@ -906,10 +903,11 @@ def apply_batch(
     read on the map before the change).
 
     The engine's batch executor runs it on the plans of the matches' hook-orbit shapes
-    (:func:`.plans.apply_batch_planned`; created darts numbered match by match, as the
-    single applications in hook order number them — group by group for several
-    shapes); what it does not decide, the numpy pass below (``OrbitApplication.path``
-    says which)."""
+    (:func:`.plans.apply_batch_planned`); what it does not decide, the numpy pass below
+    (``OrbitApplication.path`` says which).  Both number the created darts by the
+    engine's one rule (:func:`gmaprewrite.engine.arrays.created_slots`: one block, match
+    after match in hook order, each match's as its single application numbers them on a
+    map without free slots), so that both give the same map bit for bit."""
     C = _prepare(rule, M, unsafe)
     hs = C.rule.hooks
     arr = None
@@ -940,7 +938,7 @@ def apply_batch(
         if done is not None:
             return done
     X, steps, D, sizes = _aligned(C, M, sets)
-    return _core(C, M, X, steps, D, len(sizes), params, verify, vectorise)
+    return _core(C, M, X, steps, D, len(sizes), params, verify, vectorise, sizes)
 
 
 def apply_everywhere(
@@ -967,4 +965,4 @@ def apply_everywhere(
         if done is not None:
             return done
     X, steps, D, sizes = _whole(C, M, None)
-    return _core(C, M, X, steps, D, len(sizes), params, verify, vectorise)
+    return _core(C, M, X, steps, D, len(sizes), params, verify, vectorise, sizes)

@@ -385,10 +385,14 @@ def apply_batch_planned(
     batch back and returns ``None``; so does a batch of more than :data:`PER_MATCH`
     matches (or of several shapes) that the vectorised path declines.
 
-    Created darts are numbered match by match (group by group for several shapes),
-    each match's as its single application numbers them: a batch of one shape is the
-    singles applied in hook order, bit for bit, when no match reads what another one
-    writes; see ``tests/test_all_paths.py``.  Result darts are listed in hook order.
+    Created darts are numbered by the engine's one rule
+    (:func:`gmaprewrite.engine.arrays.created_slots`: one block, match after match in
+    hook order — for several shapes too —, each match's as its single application
+    numbers them), as the numpy batch numbers them: the same map bit for bit
+    (``tests/engine/test_created_numbering.py``); a batch of one shape is the singles
+    applied in hook order, bit for bit, when no match reads what another one writes and
+    the store has no free slot (``tests/test_all_paths.py``).  Result darts are listed
+    in hook order.
 
     Examples
     --------
@@ -491,7 +495,13 @@ def _apply_shapes(
         return None
     eng = engine_of(M, groups[0][0].overlap)
     try:
-        res = groups_executor(eng, [(sp.plan, rows[idx]) for sp, idx in groups], params, skip=())
+        res = groups_executor(
+            eng,
+            [(sp.plan, rows[idx]) for sp, idx in groups],
+            params,
+            skip=(),
+            order=[idx for _sp, idx in groups],
+        )
     except EngineError:
         return None
     parts = [
