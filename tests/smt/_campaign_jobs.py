@@ -51,3 +51,24 @@ def units(n: int, sleep: float, log: str, checkpoint=None) -> dict:
         if checkpoint is not None:
             checkpoint(lambda i=i, total=total: {"next": i, "total": total})
     return {"verdict": "proved", "detail": f"{n} units", "payload": {"total": total}}
+
+
+def units_dying_once(n: int, marker: str, die_at: int, checkpoint=None) -> dict:
+    """:func:`units` without sleeps that kills its worker process after unit *die_at*
+    on its first start (the marker file says), its checkpoint of that unit saved; the
+    payload says which unit each start began from."""
+    state = (checkpoint.state if checkpoint is not None else None) or {"next": 0, "total": 0}
+    p = Path(marker)
+    starts = p.read_text(encoding="utf-8").split() if p.exists() else []
+    p.write_text(" ".join([*starts, str(state["next"])]), encoding="utf-8")
+    i, total = state["next"], state["total"]
+    while i < n:
+        total += i * i
+        i += 1
+        if checkpoint is not None:
+            checkpoint(lambda i=i, total=total: {"next": i, "total": total})
+        if not starts and i == die_at:
+            # the start event reaches the scheduler first (as in die_once)
+            time.sleep(3.0)
+            os._exit(1)
+    return {"verdict": "proved", "detail": f"{n} units", "payload": {"total": total}}

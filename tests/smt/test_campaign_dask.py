@@ -3,12 +3,19 @@ killed under a job is retried on another worker and recorded."""
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 
 import pytest
 
-from gmaprewrite.smt.campaign import Job, library_jobs, run_campaign, run_job
+from gmaprewrite.smt.campaign import (
+    CHECKPOINT_METADATA,
+    Job,
+    library_jobs,
+    run_campaign,
+    run_job,
+)
 from gmaprewrite.smt.store import ResultStore
 
 if os.environ.get("CI"):  # CI installs the test extra: dask must be there
@@ -87,6 +94,31 @@ def test_a_worker_killed_mid_job_is_retried_and_recorded(client, tmp_path):
         assert {r.key: r for r in st.rows()}[job.key].attempt == 2
         # results already read are not recomputed when their worker dies
         assert all(len(st.attempts(o.key)) == 1 for o in others)
+    client.wait_for_workers(2, timeout=60)  # the nanny restarted it
+
+
+def test_a_job_retried_after_its_worker_died_starts_from_its_latest_checkpoint(client, tmp_path):
+    """The retry of a task whose worker died began again from the checkpoint its run
+    began with (none here: unit 0); now it asks the scheduler for the latest one its
+    first start published (unit 7), so only the work after it is done again."""
+    marker = tmp_path / "starts"
+    job = Job(
+        "py:tests.smt._campaign_jobs:units_dying_once",
+        "call",
+        0,
+        30.0,
+        (("n", 12), ("marker", str(marker)), ("die_at", 7)),
+    )
+    db = tmp_path / "c.sqlite"
+    (row,) = run_campaign([job], scheduler=client, store=db, checkpoint_every=0.0)
+    assert row.verdict == "proved" and row.attempt == 2
+    assert marker.read_text().split() == ["0", "7"]  # the second start began at unit 7
+    assert json.loads(row.payload) == {"total": sum(i * i for i in range(12))}
+    with ResultStore(db) as st:
+        assert st.checkpoints() == {}  # the row replaced the checkpoint
+    # the campaign's checkpoints on the scheduler are dropped at its end
+    folder = client.get_metadata([CHECKPOINT_METADATA], default={})
+    assert folder and all(v is None for v in folder.values())
     client.wait_for_workers(2, timeout=60)  # the nanny restarted it
 
 

@@ -75,6 +75,16 @@ def _rows(db: Path) -> int:
         return 0
 
 
+def _kill_when(cmd: list[str], env: dict, ready, poll: float = 0.02) -> None:
+    """Run *cmd* and SIGKILL it as soon as *ready()* holds (or it ended, or 180 s)."""
+    p = subprocess.Popen(cmd, cwd=ROOT, env=env)
+    deadline = time.time() + 180
+    while not ready() and time.time() < deadline and p.poll() is None:
+        time.sleep(poll)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+
+
 @pytest.mark.parametrize(("scheduler", "batch"), [("serial", 1), ("threads", 1), ("threads", 20)])
 def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(scheduler, batch, tmp_path):
     # batch=20: every job in one Dask task, killed half-way; the rows of its finished
@@ -89,12 +99,7 @@ def test_kill_and_resume_loses_no_row_and_redoes_no_finished_job(scheduler, batc
     seconds = 0.15 if batch == 1 else 0.5
     cmd = [sys.executable, "-c", _SCRIPT, str(db), str(log), scheduler, str(batch), str(seconds)]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    p = subprocess.Popen(cmd, cwd=ROOT, env=env)
-    deadline = time.time() + 180
-    while _rows(db) < 10 and time.time() < deadline and p.poll() is None:
-        time.sleep(0.05)
-    p.send_signal(signal.SIGKILL)
-    p.wait()
+    _kill_when(cmd, env, lambda: _rows(db) >= 10, poll=0.05)
     before = {r.key: r for r in ResultStore(db).rows()}
     assert 10 <= len(before) < 20, "the campaign was not killed half-way"
     subprocess.run(cmd, cwd=ROOT, env=env, check=True, timeout=180)
@@ -174,12 +179,7 @@ def test_a_job_killed_mid_way_continues_from_its_last_checkpoint(scheduler, tmp_
     log = tmp_path / "log"
     cmd = [sys.executable, "-c", _LONG, str(db), str(log), scheduler, "0"]  # save each unit
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    p = subprocess.Popen(cmd, cwd=ROOT, env=env)
-    deadline = time.time() + 180
-    while _saved(db) < 10 and time.time() < deadline and p.poll() is None:
-        time.sleep(0.02)
-    p.send_signal(signal.SIGKILL)
-    p.wait()
+    _kill_when(cmd, env, lambda: _saved(db) >= 10)
     killed = _units_done(log)
     with ResultStore(db) as st:
         assert st.rows() == [], "the job finished before the kill"
@@ -205,12 +205,7 @@ def test_without_checkpoints_the_job_is_redone_whole(tmp_path):
     log = tmp_path / "log"
     cmd = [sys.executable, "-c", _LONG, str(db), str(log), "serial", "1e9"]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    p = subprocess.Popen(cmd, cwd=ROOT, env=env)
-    deadline = time.time() + 180
-    while len(_units_done(log)) < 10 and time.time() < deadline and p.poll() is None:
-        time.sleep(0.02)
-    p.send_signal(signal.SIGKILL)
-    p.wait()
+    _kill_when(cmd, env, lambda: len(_units_done(log)) >= 10)
     killed = len(_units_done(log))
     with ResultStore(db) as st:
         assert st.checkpoints() == {}
