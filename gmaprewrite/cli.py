@@ -1939,8 +1939,10 @@ def _cmd_conflicts(args: argparse.Namespace) -> int:
                 timeout=args.timeout,
                 budget=args.budget,
             )
-    except MixedDimensionsError as exc:  # names given across groups (before any work)
-        raise CommandError(_mixed_dimensions_message(where, exc.groups, chosen=True)) from exc
+    except MixedDimensionsError as exc:  # refused by the library before any work
+        raise CommandError(
+            _mixed_dimensions_message(where, exc.groups, chosen=bool(args.names))
+        ) from exc
     except LimitError as exc:
         # the library decides the limits (before any work); worded here with the option
         if exc.subject in ("timeout", "budget"):
@@ -2018,24 +2020,24 @@ def _mixed_dimensions_message(
         )
         fix += ", or name rules of one dimension"
     return (
-        f"{what} {'mix' if chosen else 'mixes'} dimensions: {listing}; a rule of dimension n applies to n-G-maps only, "
-        f"so rules of different dimensions never run on one map and have no conflict; {fix}"
+        f"{what} {'mix' if chosen else 'mixes'} dimensions: {listing}; a rule of dimension "
+        "n applies to n-G-maps only, so rules of different dimensions never run on one map "
+        f"and have no conflict; {fix}"
     )
 
 
 def _conflicts_dimension(
     rules: Mapping[str, Any], names: list[str], args: argparse.Namespace, where: str
 ) -> list[str]:
-    """The rules ``conflicts`` compares: all of *names* of ``--dim`` when it is given
-    (a named rule of another dimension is bad input), else *names* when they share one
-    dimension; a whole file mixing dimensions is refused with its groups."""
+    """The rules ``conflicts`` compares: with ``--dim``, the file's rules of that
+    dimension (named rules must be of it: another is bad input); without, *names* —
+    rules across dimensions are refused by the library's ``conflict_matrix`` (one place
+    decides), worded by :func:`_mixed_dimensions_message`."""
     from .checks.critical_pairs import dimension_groups
 
-    groups = dimension_groups(rules, names)
     if args.dim is None:
-        if len(groups) > 1 and not args.names:
-            raise CommandError(_mixed_dimensions_message(where, groups, chosen=False))
-        return names  # names across groups: the library refuses them (one place)
+        return names
+    groups = dimension_groups(rules, names)
     if args.names:
         wrong = [x for n, g in groups.items() if n != args.dim for x in g]
         if wrong:
