@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 import time
 from collections.abc import Callable
@@ -55,6 +56,18 @@ CLOCK = time.process_time
 """The clock of every timing: CPU time of this process (the machine is shared, and CPU
 time does not count the time other processes hold the cores); ``use_clock("wall")``
 switches to ``time.perf_counter``."""
+
+
+_NEVER = ("never", "off", "none")
+JIT: int | None = None if os.environ.get("GMAPREWRITE_JIT_AFTER", "").strip().lower() in _NEVER else 0
+"""``Engine(jit=JIT)`` for the single-application timings (the local table, edge cutting,
+the subdivision sequence one application at a time): a rule the compiled tier (numba)
+compiles runs compiled from its first timed application — the steady state a long run
+reaches after ``engine.core.JIT_AFTER`` applications, and the same tier at every size (a
+row with fewer hooks than ``JIT_AFTER`` would otherwise stay on the Python tier) — its
+compile time outside the timing; without numba, or for a plan the kernel declines, the
+generated Python applier runs (``GMAPREWRITE_JIT_AFTER=never`` forces it: ``JIT`` is
+then ``None``)."""
 
 
 def use_clock(name: str) -> str:
@@ -229,7 +242,7 @@ def local_costs(
                 M, hooks, P = local_map(op, n, k, np.random.default_rng(rep), o)
                 N0 = len(M)
                 M.reserve(len(M) + 16 * k)
-                eng = Engine(M, history=history)
+                eng = Engine(M, history=history, jit=JIT)
                 eng.apply(rule, hooks[0], P)  # compile and bind outside the timing
                 t = chunked(partial(eng.apply, rule, params=P), hooks[1:]) * 1e6
                 out[key][N0] = min(out[key].get(N0, math.inf), t)
@@ -339,7 +352,7 @@ def cut_edges_on_polygon(n_sides: int, k: int, repeat: int = 3) -> float:
     def once() -> float:
         M = polygon(n_sides)
         M.reserve(len(M) + 2 * k + 8)
-        eng = Engine(M, history=0)
+        eng = Engine(M, history=0, jit=JIT)
         eng.apply(rule, 0, P)
         return chunked(lambda h: eng.apply(rule, h, P), [2 * j for j in range(1, k)])
 
@@ -371,7 +384,7 @@ def subdivide_cycle(n: int, k: int, repeat: int = 3) -> float:
 
     def once() -> float:
         M = polygon(n)
-        eng = Engine(M, history=0)
+        eng = Engine(M, history=0, jit=JIT)
         eng.bind(rule)
         t = CLOCK()
         for j in range(k):

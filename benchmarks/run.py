@@ -16,10 +16,11 @@ Tables printed:
    user does to lay out a large map for vertex rewriting at scattered hooks: the darts
    an application touches then share cache lines; ``GMap.compacted`` says what it
    changes); information rows (no target) time translation on the builders' numbering
-   and edge removal on the vertex numbering.  The line under the table names the tier that ran each
-   rule (with numba installed the compiled tier takes over a rule it compiles after
-   ``engine.core.JIT_AFTER`` applications; ``GMAPREWRITE_JIT_AFTER=never`` keeps the
-   generated Python appliers);
+   and edge removal on the vertex numbering.  The line under the table names the tier
+   that ran each rule: with numba installed the single-application rows run a rule the
+   compiled tier compiles on that tier from the first timed application
+   (``bench_engine.JIT``: the steady state, the same tier at every size), else the
+   generated Python applier (``GMAPREWRITE_JIT_AFTER=never`` keeps the Python ones);
 2. whole-map operations on quad grids of 10⁴ … 10⁶ darts (darts per second);
 3. jerboapy side by side (same run, same machine): repeated edge cutting at known hooks
    on a 10⁴-sided face, and translating a whole grid (jerboapy: one application of a
@@ -158,7 +159,7 @@ def profile_local(op: str, n: int, k: int = 600) -> str:
 
     M, hooks, P = be.local_map(op, n, k, np.random.default_rng(0), be.LOCAL_ORDERS.get(op))
     M.reserve(len(M) + 16 * k)
-    eng = Engine(M, history=0)
+    eng = Engine(M, history=0, jit=be.JIT)
     rule = be.LIB[op]
     eng.apply(rule, hooks[0], P)
     pr = cProfile.Profile()
