@@ -279,21 +279,40 @@ def _instances(
     return X, steps, D, sizes
 
 
+#: Whole-map applications list their orbits in the shape plans' breadth-first order when
+#: every orbit has at most this many darts (the default :data:`.plans.LIMIT`: a plan takes
+#: no larger orbit), dart by dart otherwise (see :func:`_whole`).
+TRAVERSED = 512
+
+
 def _whole(
     C: Compiled, M: GMap, reps: np.ndarray | None
 ) -> tuple[np.ndarray, list[np.ndarray], dict[str, np.ndarray], list[int]]:
     """X for single-hook rules at every ⟨o⟩-orbit (or those of *reps*), each hooked at
-    its smallest dart and traversed as :func:`_aligned` traverses a batch (the order of
-    the shape plans, which hook every orbit there too)."""
+    its smallest dart and, when every orbit has at most :data:`TRAVERSED` darts,
+    traversed as :func:`_aligned` traverses a batch — the order of the shape plans,
+    which hook every orbit there too, so that both number created darts alike.  Larger
+    orbits, which no shape plan takes, are listed dart by dart (one labelling and a
+    stable sort instead of a round per breadth-first level: catmull_clark on a 32×32
+    grid's component, 8 192 darts, 11 ms instead of 14–16 ms)."""
     rule = C.rule
     lab = M.orbit_ids(rule.orbit)
     live = M.darts().astype(np.int64)
-    first = live[lab[live] == live]
     if reps is not None:
         keep = np.zeros(M.high_water, dtype=bool)
         keep[lab[np.asarray(reps, dtype=np.int64)]] = True
-        first = first[keep[first]]
-    return _aligned(C, M, {rule.hooks[0]: first})
+        live = live[keep[lab[live]]]
+    counts = np.bincount(lab[live])
+    if not len(live) or counts.max() <= TRAVERSED:
+        return _aligned(C, M, {rule.hooks[0]: live[lab[live] == live]})
+    order = np.argsort(lab[live], kind="stable")
+    X = live[order]
+    pos = np.full(M.high_water, -1, dtype=np.int64)
+    pos[X] = np.arange(len(X))
+    steps = [pos[M.lowlevel().alpha[i, X]] for i in rule.orbit]
+    roots = np.unique(lab[X])
+    sizes = counts[roots].tolist()
+    return X, steps, {rule.hooks[0]: X}, sizes
 
 
 def _aligned(
