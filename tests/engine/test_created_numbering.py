@@ -130,3 +130,23 @@ def test_created_slots_is_one_block_cut_match_after_match():
             expect[j, m0 : m0 + s] = np.arange(pos, pos + s)
             pos += s
     assert darts.tolist() == expect.tolist()
+
+
+def test_orbits_no_plan_takes_are_listed_dart_by_dart_with_the_same_result(monkeypatch):
+    """A whole-map application on orbits above ``TRAVERSED`` darts (catmull_clark on a
+    12×12 grid's component: 1 152 darts) lists them dart by dart; traversing them
+    breadth first instead numbers the result otherwise, and gives an isomorphic map
+    with the same values."""
+    from gmaprewrite.orbitrules import engine as oengine
+
+    from ._kit import isomorphic
+
+    G = grid_quads(12, 12)
+    assert len(G) > oengine.TRAVERSED
+    A = G.copy()
+    assert apply_everywhere(ORBIT["catmull_clark"], A).path == "numpy"
+    monkeypatch.setattr(oengine, "TRAVERSED", 10**9)
+    B = G.copy()
+    apply_everywhere(ORBIT["catmull_clark"], B)
+    assert isomorphic(A, B)
+    assert not same_snapshot(snapshot(A), snapshot(B))  # (the other order)
