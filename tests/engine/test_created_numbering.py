@@ -150,3 +150,65 @@ def test_orbits_no_plan_takes_are_listed_dart_by_dart_with_the_same_result(monke
     apply_everywhere(ORBIT["catmull_clark"], B)
     assert isomorphic(A, B)
     assert not same_snapshot(snapshot(A), snapshot(B))  # (the other order)
+
+
+def test_a_fault_at_any_write_of_the_numbered_batches_changes_nothing(monkeypatch):
+    """The writes this numbering orders — several shapes at once (all deletions, then one
+    block of created darts: insert_vertex on a grid's border and inner edges), the numpy
+    executor creating darts (triangulate everywhere) and deleting them first
+    (collapse_edge on two far edges) — leave the map as it was when a fault hits any
+    of them."""
+    from gmaprewrite.orbitrules import apply as orbit_apply
+
+    from .._faults import check_every_position
+
+    G = grid_quads(3, 2)
+    assert orbit_everywhere_path(G) == "engine batch, vectorised, 2 shapes"
+    check_every_position(
+        monkeypatch, lambda: (G.copy(),), lambda s: apply_everywhere(ORBIT["insert_vertex"], s[0])
+    )
+    with numpy_path():
+        check_every_position(
+            monkeypatch, lambda: (G.copy(),), lambda s: apply_everywhere(ORBIT["triangulate"], s[0])
+        )
+        P = polygon(6)
+        assert orbit_apply(ORBIT["collapse_edge"], P.copy(), 0).path == "numpy"
+        check_every_position(
+            monkeypatch, lambda: (P.copy(),), lambda s: orbit_apply(ORBIT["collapse_edge"], s[0], 0)
+        )
+
+
+def orbit_everywhere_path(G):
+    return apply_everywhere(ORBIT["insert_vertex"], G.copy()).path
+
+
+def test_the_numpy_executor_releases_deleted_darts_before_creating(monkeypatch):
+    """A plan that deletes a node's darts and creates another's (no library orbit rule
+    does both): the deleted darts are released first, so the created ones take their
+    slots (free list first), and what linked to them is free before the rule's arcs
+    link it again — the engine's order (engine.core deletes, then allocates)."""
+    from gmaprewrite.engine.arrays import ArrayPlan, execute
+
+    from .._faults import check_every_position
+
+    M = polygon(2)  # darts 0-3: α0 pairs 0|1, 2|3; α1 pairs 1|2, 3|0
+    plan = ArrayPlan(
+        "swap",
+        2,
+        ("a", "b"),
+        {"a": np.array([0, 2]), "d": np.array([1, 3])},
+        kept=("a",),
+        created=("b",),
+        deleted=("d",),
+        letters=(),
+        arcs=(("a", "b", 0),),
+        embeddings=(),
+    )
+    D = M.copy()
+    r = execute(D, plan)
+    assert r.added.tolist() == [1, 3] and r.darts["b"].tolist() == [1, 3]
+    assert D.high_water == 4 and D.lowlevel().free == []
+    assert [D.alpha(0, 0), D.alpha(2, 0)] == [1, 3]
+    assert [D.alpha(0, 1), D.alpha(2, 1)] == [0, 2]  # were linked to deleted darts: free
+    assert all(D.alpha(D.alpha(d, i), i) == d for d in range(4) for i in range(3))
+    check_every_position(monkeypatch, lambda: (M.copy(),), lambda s: execute(s[0], plan))
