@@ -38,13 +38,14 @@ Lemma 2's non-overlap walks of ⟨i j⟩-orbits are compiled too (:func:`_same_o
 :func:`_meets2_nb`: the decisions of :func:`~.fast._meets2_pair` / :func:`~.fast._meets2`).
 
 **What the kernel does not handle** (the plan keeps the Python tier, and the reason is
-given by :meth:`Engine.tier <.core.Engine.tier>`): ``bary`` of a collect (sorted sums:
-the triangulations, cone, insert_vertex, collapse_edge), result orbits walked through
-created darts (no library rule has one), Lemma 2 walks of orbits of three or more
-dimensions, terms without an inline float form (a compiled closure), values that are
-not floats by construction.  Compiled: SewA3, UnSewA3, sew/unsew α0–α2, extrude_face
-(orbit rules' shape plans), translate_vertex, remove_edge, fold_edge, face_stretch,
-sew_edges, propagate_color (rule schemes).
+given by :meth:`Engine.tier <.core.Engine.tier>`): result orbits walked through created
+darts (no library rule has one), Lemma 2 walks of orbits of three or more dimensions,
+terms without an inline float form (a compiled closure), values that are not floats by
+construction, ``bary`` on Python ≥ 3.12 (its ``sum`` is compensated there).  Compiled:
+SewA3, UnSewA3, the sewings and unsewings α0–α2, triangulate, cone_face, extrude_face,
+insert_vertex, collapse_edge (orbit rules' shape plans), translate_vertex, remove_edge,
+fold_edge, triangulate_4 and the other triangulations, face_stretch, sew_edges,
+propagate_color (rule schemes).
 
 Examples
 --------
@@ -62,6 +63,7 @@ Examples
 
 from __future__ import annotations
 
+import sys
 import time
 from typing import Any
 
@@ -69,6 +71,7 @@ import numba
 import numpy as np
 
 from ..data.paper import Point, Vector
+from ..schemes.terms import Collect, LabelOf, NodeVar
 from .fast import _Gen, _NoInline, _width
 from .terms import TermCompiler, raw_of
 
@@ -127,9 +130,51 @@ class _KernelGen(_Gen):
             line = "return 0"
         self.lines.append("    " * ind + line)
 
-    # what the kernel does not inline ---------------------------------------------------------
+    # what the kernel inlines its own way ----------------------------------------------------
     def bary(self, t: Any, w: int, ind: int) -> list[str]:
-        raise _NoInline("bary of a collect (sorted sums) is not compiled")
+        """``bary(π⟨o′⟩(u))`` as the Python tier computes it (:meth:`~.fast._Gen.bary`):
+        the first labelled dart of each π-class, the points sorted as tuples
+        (:func:`_sort_points`), summed from 0 in that order, divided by their number.
+        The points go through the float scratch ``FX``."""
+        c = t.args[0]
+        if sys.version_info >= (3, 12):  # pragma: no cover (the CI's Python is 3.11)
+            raise _NoInline("bary: Python >= 3.12 sums floats compensated")
+        if not isinstance(c, Collect) or not w or not self.comp._paper_impl(t):
+            raise _NoInline("a bary the Python tier does not inline")
+        classes = self.comp.closed_collect(c)
+        if not classes or _width(self.embs_sort(c.embedding)) != w:
+            raise _NoInline("a bary the Python tier does not inline")
+        e = self.emb(c.embedding)
+        names = {k: nm for nm, k in self.plan.index.items()}
+        base = self.n_fx
+        self.n_fx += len(classes) * w
+        for p, cls in enumerate(classes):
+            at = base + p * w
+            hit = self.cache.get(LabelOf(NodeVar(names[cls[0]]), c.embedding))
+            if hit is not None and hit[0] == w:
+                if not all(x in self.floats for x in hit[1]):
+                    raise _NoInline("a bary of values that are not floats by construction")
+                for cc, x in enumerate(hit[1]):
+                    self.emit(f"FX[{at + cc}] = {x}", ind)
+                continue
+            for z, k in enumerate(cls):
+                self.emit(f"{'el' if z else ''}if mk{e}[m{k}]:", ind)
+                for cc in range(w):
+                    self.emit(f"FX[{at + cc}] = rw{e}_{cc}[m{k}]", ind + 1)
+            self.emit("else:", ind)
+            self.emit("return None", ind + 1)
+        n = len(classes)
+        self.emit(f"_sort_points(FX, {base}, {n}, {w})", ind)
+        out = [self.tmp("x") for _ in range(w)]
+        for cc, x in enumerate(out):
+            self.emit(f"{x} = 0.0", ind)
+            for p in range(n):
+                self.emit(f"{x} += FX[{base + p * w + cc}]", ind)
+            self.emit(f"{x} = {x} / {n}", ind)
+        self.floats.update(out)
+        return out
+
+    # what the kernel does not inline ---------------------------------------------------------
 
     def closure_term(self, j: int, ind: int) -> tuple[int, list[str]]:
         raise _NoInline(f"term {self.plan.terms[j]} has no inline float form")
@@ -166,6 +211,7 @@ class _KernelGen(_Gen):
         col_ix = {name: k for k, name in enumerate(cols)}
         nh = len(plan.hooks)
         self.n_scratch = 0
+        self.n_fx = 0
 
         for k in range(nh):
             E(f"if not alive[m{k}]:")
@@ -462,7 +508,8 @@ class _KernelGen(_Gen):
         datas = [f"D{e}" for e in self.emb_ix.values()]
         hooks = [f"m{k}" for k in range(nh)]
         fv = ["FV"] if two else []
-        args1 = [*hooks, "AL", "alive", *masks, *datas, *self.pargs, "S", *fv]
+        fx = ["FX"] if self.n_fx else []
+        args1 = [*hooks, "AL", "alive", *masks, *datas, *self.pargs, "S", *fx, *fv]
         if not two:
             args1.append("buf")
         args2 = ["AL", "alive", *masks, *datas, "S", "FV", "buf"]
@@ -507,12 +554,14 @@ class _KernelGen(_Gen):
         W.append(f"    S = SCRATCH(V, CAP, 1 + CAP + {n_small} + CAP * {self.n_walk} + 64)")
         W.append("    OUT = 1 + CAP")
         W.append(f"    OV = S[OUT : OUT + {nl + 1}]")
+        if self.n_fx:
+            W.append(f"    FX = _empty({self.n_fx})")
         if two:
             W.append(f"    FV = _empty({max(self.n_values, 1)})")
             W.append(f"    CR = S[OUT + {nl + 1 + self.cr} : OUT + {nl + 1 + self.cr + k_add}]")
         W.append("    NEED = [BUF0]")
         sample = ["0"] * nh + ["AL", "alive", *masks, *datas] + ["0.0"] * len(self.pargs)
-        sample += ["S", *fv] if two else ["S", "_empty(1)"]
+        sample += ["S", *fx, *fv] if two else ["S", *fx, "_empty(1)"]
         W.append(f"    K = ENTRY(({', '.join(sample)}), 0)")
         if two:
             W.append(
@@ -629,6 +678,29 @@ def _meets2_nb(Ai: Any, Aj: Any, d: int, sc: Any, lo: int, hi: int) -> bool:
                 return True
 
 
+@numba.njit(error_model="numpy", boundscheck=False)
+def _sort_points(FX: Any, base: int, n: int, w: int) -> None:
+    """Sort the *n* points of width *w* at ``FX[base:]`` as Python sorts tuples of
+    floats: stable (an insertion sort), ``<`` on the first component that is not ``==``.
+    (With a NaN the order may differ from Python's, but the mean is NaN and the
+    application declines on the finiteness check of the written values.)"""
+    for i in range(1, n):
+        j = i
+        while j > 0:
+            a, b = base + j * w, base + (j - 1) * w
+            less = False
+            for c in range(w):
+                if FX[a + c] == FX[b + c]:
+                    continue
+                less = FX[a + c] < FX[b + c]
+                break
+            if not less:
+                break
+            for c in range(w):
+                FX[a + c], FX[b + c] = FX[b + c], FX[a + c]
+            j -= 1
+
+
 def _type_key(a: Any) -> tuple:
     """What decides an argument's numba type (cheaper than ``numba.typeof``)."""
     if type(a) is np.ndarray:
@@ -669,7 +741,7 @@ def build_kernel(b: Any, M: Any, helpers: dict[str, Any]) -> Kernel | str:
     hit = _CACHE.get(key)
     if hit is None:
         kns: dict[str, Any] = dict(g.ns)
-        kns.update(_same_orbit2=_same_orbit2, _meets2_nb=_meets2_nb)
+        kns.update(_same_orbit2=_same_orbit2, _meets2_nb=_meets2_nb, _sort_points=_sort_points)
         exec(compile(g.kernel_src, f"<engine kernel of {plan.name!r}>", "exec"), kns)
         jit = numba.njit(error_model="numpy", boundscheck=False, fastmath=False)
         hit = tuple(jit(f) if f is not None else None for f in kns["make"]())

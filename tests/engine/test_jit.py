@@ -19,6 +19,7 @@ from gmaprewrite.data import Point, Vector
 from gmaprewrite.engine import Engine, EngineError, jit
 from gmaprewrite.engine import core as core_mod
 from gmaprewrite.engine.core import jit_after
+from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.build import from_faces, grid_quads, mobius, polygon, torus
 from gmaprewrite.gmap.transaction import StoreView
 from gmaprewrite.orbitrules import apply as orbit_apply
@@ -46,6 +47,18 @@ def _sew_plan(M, x):
 def _unsew_plan(M, x):
     C = _prepare(UNSEW, M, False)
     return _plans_here(C, M).plan(_shape(M, x, tuple(C.rule.orbit), 512))
+
+
+def _jittered(M, seed=0):
+    """*M* with every vertex moved by a random float (sums of such coordinates depend
+    on their order: a barycentre summed in another order differs in the last bits)."""
+    rng = np.random.default_rng(seed)
+    for r in M.representatives("<1 2>").tolist():
+        p = M.label(r, "pos")
+        if p is not None:
+            c = [x + float(rng.uniform(-0.3, 0.3)) for x in p.coords]
+            M.set_orbit_label(r, "pos", Point(*c))
+    return M
 
 
 def _engines(M, overlap, history, tiers=("compiled", "python", "generic")):
@@ -307,6 +320,7 @@ SLOT_RULES = {
     "remove_edge": {},
     "fold_edge": {"w": Vector(0.0, -0.5)},
     "face_stretch": {"v": Vector(0.25, 0.5)},
+    "triangulate_4": {},  # created darts, bary of the corners, colour mixes
 }
 
 
@@ -337,7 +351,7 @@ def test_rules_with_slots_compiled_are_the_python_tier_bit_for_bit(name, M0, pla
     reused, faces merged and grown): compiled, Python tier and generic path give the
     same results and maps bit for bit, and undo to the map."""
     rule, P = LIB[name], SLOT_RULES[name]
-    M0 = colour_faces(M0, PALETTE_FLOAT)
+    M0 = _jittered(colour_faces(M0, PALETTE_FLOAT))
     maps = {t: M0.copy() for t in ("compiled", "python", "generic")}
     eng = _engines(maps, True, len(places))
     assert eng["compiled"].tier(rule) == "compiled"
@@ -374,9 +388,9 @@ def test_a_fault_at_any_write_of_a_rule_with_slots_changes_nothing(monkeypatch, 
 def _small_surfaces():
     """Surfaces whose matches overlap (Lemma 2): a torus of one quad (its four corners
     one vertex, its edges each a loop of the face), of two, a pillow of two triangles,
-    a Möbius band, a 1-gon and a 2-gon."""
+    a Möbius band, a 1-gon and a 2-gon; and one square, where they all apply."""
     pillow = from_faces([[0, 1, 2], [0, 2, 1]], [(0.0, 0.0), (2.0, 0.0), (1.0, 2.0)], dim=2)
-    return [torus(1, 1), torus(2, 1), pillow, mobius(3), polygon(1), polygon(2)]
+    return [torus(1, 1), torus(2, 1), pillow, mobius(3), polygon(1), polygon(2), grid_quads(1, 1)]
 
 
 @pytest.mark.parametrize("name", sorted(SLOT_RULES))
@@ -387,7 +401,8 @@ def test_the_kernel_declines_exactly_where_the_python_tier_does(name):
     rule, P = LIB[name], SLOT_RULES[name]
     seen = set()
     for M0 in _small_surfaces():
-        M0 = colour_faces(M0, PALETTE_FLOAT)
+        M0 = _jittered(colour_faces(M0, PALETTE_FLOAT))
+        M0.reserve(len(M0) + 32)  # room for created darts (else both decline: capacity)
         n, k = len(M0), len(rule.hooks)
         for hl in itertools.product(range(n), repeat=k):
             out = []
@@ -402,3 +417,57 @@ def test_the_kernel_declines_exactly_where_the_python_tier_does(name):
             assert same_snapshot(out[1], out[3]), (name, hl)
             seen.add(out[0] is None)
     assert seen == {True, False}  # both cases met
+
+
+@settings(max_examples=60)
+@given(
+    st.lists(
+        st.tuples(
+            st.sampled_from([0.0, -0.0, 1.0, 0.5, -2.0, 1e-300]),
+            st.sampled_from([0.0, -0.0, 3.0, -1.0]),
+        ),
+        min_size=1,
+        max_size=8,
+    )
+)
+def test_the_kernels_sort_of_points_is_pythons(pts):
+    """``_sort_points`` (bary's order) is ``sorted`` of tuples: stable, ties and ±0.0
+    included (the sum then adds the same floats in the same order)."""
+    FX = np.array([5.0] + [x for p in pts for x in p])
+    jit._sort_points(FX, 1, len(pts), 2)
+    want = sorted(pts)
+    got = [(float(FX[1 + 2 * k]), float(FX[2 + 2 * k])) for k in range(len(pts))]
+    assert [tuple(map(repr, p)) for p in got] == [tuple(map(repr, p)) for p in want]
+    assert FX[0] == 5.0
+
+
+@pytest.mark.parametrize("name", ["triangulate", "insert_vertex", "collapse_edge"])
+@settings(max_examples=8)
+@given(w=st.integers(1, 3), h=st.integers(1, 3), places=st.lists(st.integers(0, 10**6), max_size=6))
+def test_orbit_rules_compiled_through_the_front_door_are_the_python_tier(name, w, h, places):
+    """Orbit rules whose shape plans create darts, compute barycentres (sorted sums) or
+    walk a result orbit, applied one after another at random darts of a grid through
+    the orbit rules' front door: the compiled tier gives the Python tier's map bit for
+    bit (and the same failures)."""
+    rule = OLIB[name]
+    M0 = _jittered(colour_faces(grid_quads(w, h), PALETTE_FLOAT))
+    got = []
+    for mode in (0, None):
+        with jit_after(mode):
+            M = M0.copy()
+            outcome = []
+            for p in places:
+                try:
+                    orbit_apply(rule, M, p % len(M))
+                    outcome.append("applied")
+                except GmapRewriteError as exc:
+                    outcome.append(type(exc).__name__)
+            got.append((outcome, snapshot(M)))
+            tiers = {b.tier for e in _engines_of(M) for b in e._bound.values()}
+            assert tiers <= ({"compiled"} if mode == 0 else {"python"}), tiers
+    assert got[0][0] == got[1][0]
+    assert same_snapshot(got[0][1], got[1][1])
+
+
+def _engines_of(M):
+    return [e for k, e in M.lowlevel().state.items() if isinstance(k, str) and "engine" in k]
