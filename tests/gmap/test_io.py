@@ -184,6 +184,17 @@ def test_native_round_trip_is_literal(M):
     assert back == M
 
 
+def test_a_map_renumbered_vertex_by_vertex_round_trips_literally():
+    """GMap.compacted(order=...) gives an ordinary map: the native format keeps its
+    numbering (== after the round trip), OFF the mesh (the same cells)."""
+    M = build.grid_quads(3, 2, col=Color(0.25, 0.5, 1.0))
+    V, _new = M.compacted(order="<1 2>")
+    back, _ = _round(write_gmap, read_gmap, V)
+    assert back == V and back != M and is_isomorphic(back, M)
+    off, _ = _round(write_off, read_off, V)
+    assert off.cell_counts() == M.cell_counts()
+
+
 def test_native_keeps_names_and_paper_values():
     from gmaprewrite.examples.objects import COL, POS, two_faces
 
