@@ -638,14 +638,15 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         if not M.lowlevel().columns[emb].mask.take(DT[nodes]).all():
             raise _Fallback("a term reads an unlabelled dart; locating it per match")
     try:
-        for j, ct in enumerate(b.cterms):
-            t = ct.term
-            if j not in needed and isinstance(t, LabelOf) and isinstance(t.node, NodeVar):
-                continue
-            if ct.vector is None:
-                raise _Fallback(f"the term {t} has no numpy form")
-            vals[j] = ct.vector(M, Dg, P)
-        extra = [ct.vector(M, Dg, P) if ct.vector is not None else None for ct in b.extra]
+        with np.errstate(all="ignore"):  # (NaN and ±inf are refused below, not warned)
+            for j, ct in enumerate(b.cterms):
+                t = ct.term
+                if j not in needed and isinstance(t, LabelOf) and isinstance(t.node, NodeVar):
+                    continue
+                if ct.vector is None:
+                    raise _Fallback(f"the term {t} has no numpy form")
+                vals[j] = ct.vector(M, Dg, P)
+            extra = [ct.vector(M, Dg, P) if ct.vector is not None else None for ct in b.extra]
     except (GmapRewriteError, ArithmeticError, ValueError) as exc:
         raise _Fallback(f"evaluation on arrays failed ({exc}); locating it per match") from None
     # m*

@@ -911,10 +911,12 @@ class _VectorCompiler(_Compile):
         fns = [p[1] for p in parts]
 
         def vapp(M, D, P):
+            # (numpy's floating-point warnings are silenced once by the caller, the
+            # vectorised batch, around all its evaluations: an errstate here costs
+            # ~2.7 µs per term and batch)
             vals = [f(M, D, P) for f in fns]
             try:
-                with np.errstate(all="ignore"):
-                    return kern(*vals)
+                return kern(*vals)
             except GmapRewriteError:
                 raise
             except Exception as exc:
