@@ -26,7 +26,8 @@ Workloads (3-G-maps; the same darts, links and positions on both sides):
   load spoils one round, not all;
 - **single applications** (ours only) — triangulate, cone, insert a vertex on every
   face of a grid one after another; extrude, cone, triangulate, insert a vertex on one
-  face of each cube of a row: µs per application, best of ``max(R, 3)`` runs.
+  face of each cube of a row: µs per application, best of ``max(R, 3)`` runs, with the
+  engine's compiled tier and with its Python tier.
 
 Columns: jerboapy seconds (from Python), ours with numpy expression evaluation
 (``vectorise="auto"``, the default), ours evaluating each orbit's expression in Python
@@ -261,22 +262,28 @@ def single_applications(w: int, k: int, reps: int) -> None:
         ("triangulate a cube face", "triangulate_3d", row, cubes, None),
         ("insert a vertex (3D edge)", "insert_vertex_3d", row, cubes, None),
     ]
-    head = f"{'one application (µs), ours':32} {'darts':>8} {'count':>8} {'ours':>9}"
+    head = (
+        f"{'one application (µs), ours':32} {'darts':>8} {'count':>8} {'compiled':>9} {'Python':>9}"
+    )
     print(head)
     print("-" * len(head))
     for label, name, base, hooks, params in work:
-        for _ in range(2):  # warm: plans, shapes and generated code of these matches
-            apply(LIB[name], base.copy(), hooks[0], params)
-            apply(LIB[name], base.copy(), hooks[-1], params)
-        best_t = float("inf")
-        for _ in range(max(reps, 3)):
-            M = base.copy()
-            M.reserve(4 * len(M))
-            t = CLOCK()
-            for h in hooks:
-                apply(LIB[name], M, h, params)
-            best_t = min(best_t, CLOCK() - t)
-        print(f"{label:32} {len(base):8d} {len(hooks):8d} {best_t / len(hooks) * 1e6:9.1f}")
+        row = []
+        for mode in (0, None):  # the compiled tier (kernels built here), the Python tier
+            with jit_after(mode):
+                for _ in range(2):  # warm: plans, shapes and generated code of these matches
+                    apply(LIB[name], base.copy(), hooks[0], params)
+                    apply(LIB[name], base.copy(), hooks[-1], params)
+                best_t = float("inf")
+                for _ in range(max(reps, 3)):
+                    M = base.copy()
+                    M.reserve(4 * len(M))
+                    t = CLOCK()
+                    for h in hooks:
+                        apply(LIB[name], M, h, params)
+                    best_t = min(best_t, CLOCK() - t)
+            row.append(best_t / len(hooks) * 1e6)
+        print(f"{label:32} {len(base):8d} {len(hooks):8d} {row[0]:9.1f} {row[1]:9.1f}")
 
 
 def fmt(x):
