@@ -34,16 +34,18 @@ generated applier in the process (or at once, ``Engine(M, jit=0)``, or within
 another engine or map with the same plan reuses it.  When numba is not importable the
 Python tier runs and :meth:`Engine.tier <.core.Engine.tier>` says so.
 
-Lemma 2's non-overlap walks of ⟨i j⟩-orbits are compiled too (:func:`_same_orbit2`,
-:func:`_meets2_nb`: the decisions of :func:`~.fast._meets2_pair` / :func:`~.fast._meets2`).
+Lemma 2's non-overlap walks are compiled too (:func:`_same_orbit2`, :func:`_meets2_nb`
+on ⟨i j⟩-orbits, :func:`_same_orbit_n`, :func:`_meets_own_nb` on larger ones: the
+decisions of the Python tier's ``_meets2_pair``, ``_meets2``, ``_meets_pair``,
+``_meets_own``).
 
 **What the kernel does not handle** (the plan keeps the Python tier, and the reason is
 given by :meth:`Engine.tier <.core.Engine.tier>`): result orbits walked through created
-darts (no library rule has one), Lemma 2 walks of orbits of three or more dimensions,
+darts (no library rule has one),
 terms without an inline float form (a compiled closure), values that are not floats by
 construction, ``bary`` on Python ≥ 3.12 (its ``sum`` is compensated there).  Compiled:
 SewA3, UnSewA3, the sewings and unsewings α0–α2, triangulate, cone_face, extrude_face,
-insert_vertex, collapse_edge (orbit rules' shape plans), translate_vertex, remove_edge,
+insert_vertex, collapse_edge and their 3D forms (orbit rules' shape plans), translate_vertex, remove_edge,
 fold_edge, triangulate_4 and the other triangulations, face_stretch, sew_edges,
 propagate_color (rule schemes).
 
@@ -274,11 +276,45 @@ class _KernelGen(_Gen):
             E(f"if not ({' and '.join(conds)}):")
             E("return None", 3)
 
-        # non-overlap (Lemma 2) on ⟨i j⟩-orbits: the same decisions as the Python tier's
-        # _meets2 / _meets2_pair (orbits are equal or disjoint)
+        E("ep = epa[0]")
+        E("if ep > 4000000000000000000:")
+        E("mark[:] = 0", 3)
+        E("ep = 0", 3)
+        # every epoch this call may use is taken at once, before any mark: a decline
+        # after some walks leaves marks that no later call's epochs can meet
+        E("epa[0] = ep + EPOCHS")
+        # non-overlap (Lemma 2): the same decisions as the Python tier's _meets2 /
+        # _meets2_pair on ⟨i j⟩-orbits, _meets_pair / _meets_own on larger ones (orbits
+        # are equal or disjoint); the larger ones walk with marks (epochs ep + 1 …)
+        n_ep = 0
+        self.wide = False
         for dims, classes, _embs in plan.overlap if b.overlap else ():
             if len(dims) != 2:
-                raise _NoInline("Lemma 2 walks of orbits of three or more dimensions")
+                if len(classes) == 2:
+                    c1, c2 = classes
+                    E(
+                        f"if _same_orbit_n(AL, {dims!r}, m{c1[0]}, m{c2[0]}, mark, wk, CAP, "
+                        f"ep + {n_ep + 1}, ep + {n_ep + 2}):"
+                    )
+                    E("return None", 3)
+                    n_ep += 2
+                    self.wide = True
+                    continue
+                so = self.scratch(len(classes))
+                for q, cl in enumerate(classes):
+                    E(f"sc[{so + q}] = m{cl[0]}")
+                own = [(k, ci) for ci, cl in enumerate(classes) for k in cl]
+                oo = self.scratch(2 * len(own))
+                for q, (k, ci) in enumerate(own):
+                    E(f"sc[{oo + q}] = m{k}")
+                    E(f"sc[{oo + len(own) + q}] = {ci}")
+                E(
+                    f"if _meets_own_nb(AL, {dims!r}, sc, {so}, {len(classes)}, {oo}, "
+                    f"{len(own)}, mark, wk, ep + {n_ep + 1}):"
+                )
+                E("return None", 3)
+                n_ep += 1
+                continue
             i, j = dims
             if len(classes) == 2:
                 c1, c2 = classes
@@ -320,10 +356,8 @@ class _KernelGen(_Gen):
         writes: list[tuple] = []  # (emb index, kind, darts (R indices), term id, orbit)
         n_orbits = 0
         walked_embs: set[int] = set()
-        E("ep = epa[0]")
-        E("if ep > 4000000000000000000:")
-        E("mark[:] = 0", 3)
-        E("ep = 0", 3)
+        if n_ep:
+            E(f"ep = ep + {n_ep}")  # the result orbits' epochs after the checks' ones
         E("top = 0")
         for emb, classes in b.active:
             e = self.emb(emb)
@@ -388,8 +422,9 @@ class _KernelGen(_Gen):
                 E(f"{o}hi = top", ind)
                 first_walk.append((n_orbits, j))
                 writes.append((e, "walk", None, j, o))
-        E(f"epa[0] = ep + {n_orbits}")
-        self.n_walk = max(1, len(walked_embs))
+        epochs = n_ep + n_orbits
+        self.lines = [ln.replace("ep + EPOCHS", f"ep + {epochs}") for ln in self.lines]
+        self.n_walk = max(2 if self.wide else 1, len(walked_embs))
         for k in range(nl):
             E(f"out[{k}] = m{k}")
 
@@ -679,6 +714,77 @@ def _meets2_nb(Ai: Any, Aj: Any, d: int, sc: Any, lo: int, hi: int) -> bool:
 
 
 @numba.njit(error_model="numpy", boundscheck=False)
+def _same_orbit_n(
+    AL: Any, dims: Any, d: int, e: int, mark: Any, wk: Any, cap: int, ea: int, eb: int
+) -> bool:
+    """Whether d and e lie in one ⟨dims⟩-orbit: breadth-first walks of both, one dart
+    expanded in turn (marks *ea*, *eb*; queues ``wk[0:]`` and ``wk[cap:]``), the first
+    to end without meeting the other proves them apart (``_meets_pair``)."""
+    mark[d] = ea
+    wk[0] = d
+    ha, ta = 0, 1
+    mark[e] = eb
+    wk[cap] = e
+    hb, tb = cap, cap + 1
+    while True:
+        if ha == ta:
+            return False
+        x = wk[ha]
+        ha += 1
+        for k in range(len(dims)):
+            y = AL[dims[k], x]
+            if y >= 0 and mark[y] != ea:
+                if mark[y] == eb:
+                    return True
+                mark[y] = ea
+                wk[ta] = y
+                ta += 1
+        if hb == tb:
+            return False
+        x = wk[hb]
+        hb += 1
+        for k in range(len(dims)):
+            y = AL[dims[k], x]
+            if y >= 0 and mark[y] != eb:
+                if mark[y] == ea:
+                    return True
+                mark[y] = eb
+                wk[tb] = y
+                tb += 1
+
+
+@numba.njit(error_model="numpy", boundscheck=False)
+def _meets_own_nb(
+    AL: Any, dims: Any, sc: Any, so: int, ns: int, oo: int, no: int, mark: Any, wk: Any, ep: int
+) -> bool:
+    """``_meets_own``: whether two classes lie in one ⟨dims⟩-orbit — the classes' first
+    darts at ``sc[so:so + ns]``, every class dart and its class at ``sc[oo:oo + no]``,
+    ``sc[oo + no:oo + 2 no]``; the orbits walked once each (marks *ep*: their union)."""
+    for ci in range(ns):
+        d = sc[so + ci]
+        if mark[d] == ep:  # an earlier class's orbit holds it
+            return True
+        if ci == ns - 1:
+            return False
+        mark[d] = ep
+        wk[0] = d
+        h, t = 0, 1
+        while h < t:
+            x = wk[h]
+            h += 1
+            for k in range(len(dims)):
+                y = AL[dims[k], x]
+                if mark[y] != ep:
+                    for q in range(no):
+                        if sc[oo + q] == y and sc[oo + no + q] != ci:
+                            return True
+                    mark[y] = ep
+                    wk[t] = y
+                    t += 1
+    return False
+
+
+@numba.njit(error_model="numpy", boundscheck=False)
 def _sort_points(FX: Any, base: int, n: int, w: int) -> None:
     """Sort the *n* points of width *w* at ``FX[base:]`` as Python sorts tuples of
     floats: stable (an insertion sort), ``<`` on the first component that is not ``==``.
@@ -741,7 +847,13 @@ def build_kernel(b: Any, M: Any, helpers: dict[str, Any]) -> Kernel | str:
     hit = _CACHE.get(key)
     if hit is None:
         kns: dict[str, Any] = dict(g.ns)
-        kns.update(_same_orbit2=_same_orbit2, _meets2_nb=_meets2_nb, _sort_points=_sort_points)
+        kns.update(
+            _same_orbit2=_same_orbit2,
+            _meets2_nb=_meets2_nb,
+            _same_orbit_n=_same_orbit_n,
+            _meets_own_nb=_meets_own_nb,
+            _sort_points=_sort_points,
+        )
         exec(compile(g.kernel_src, f"<engine kernel of {plan.name!r}>", "exec"), kns)
         jit = numba.njit(error_model="numpy", boundscheck=False, fastmath=False)
         hit = tuple(jit(f) if f is not None else None for f in kns["make"]())

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 from gmaprewrite.data import Point, Vector
 from gmaprewrite.engine import Engine, EngineError, jit
 from gmaprewrite.engine import core as core_mod
+from gmaprewrite.engine import fast as fast_mod
 from gmaprewrite.engine.core import jit_after
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.build import from_faces, grid_quads, mobius, polygon, torus
@@ -441,7 +442,7 @@ def test_the_kernels_sort_of_points_is_pythons(pts):
     assert FX[0] == 5.0
 
 
-@pytest.mark.parametrize("name", ["triangulate", "insert_vertex", "collapse_edge"])
+@pytest.mark.parametrize("name", ["triangulate", "insert_vertex", "collapse_edge", "cone_3d"])
 @settings(max_examples=8)
 @given(w=st.integers(1, 3), h=st.integers(1, 3), places=st.lists(st.integers(0, 10**6), max_size=6))
 def test_orbit_rules_compiled_through_the_front_door_are_the_python_tier(name, w, h, places):
@@ -450,7 +451,11 @@ def test_orbit_rules_compiled_through_the_front_door_are_the_python_tier(name, w
     the orbit rules' front door: the compiled tier gives the Python tier's map bit for
     bit (and the same failures)."""
     rule = OLIB[name]
-    M0 = _jittered(colour_faces(grid_quads(w, h), PALETTE_FLOAT))
+    if rule.dimension == 3:  # (Lemma 2 walks of <1 2 3>-orbits)
+        M0 = _jittered(cubes_row(w + h - 1))
+    else:
+        M0 = _jittered(colour_faces(grid_quads(w, h), PALETTE_FLOAT))
+    P = {"v": Vector(0.5, 0.25, 0.125)} if rule.params else None
     got = []
     for mode in (0, None):
         with jit_after(mode):
@@ -458,7 +463,7 @@ def test_orbit_rules_compiled_through_the_front_door_are_the_python_tier(name, w
             outcome = []
             for p in places:
                 try:
-                    orbit_apply(rule, M, p % len(M))
+                    orbit_apply(rule, M, p % len(M), P)
                     outcome.append("applied")
                 except GmapRewriteError as exc:
                     outcome.append(type(exc).__name__)
@@ -471,3 +476,46 @@ def test_orbit_rules_compiled_through_the_front_door_are_the_python_tier(name, w
 
 def _engines_of(M):
     return [e for k, e in M.lowlevel().state.items() if isinstance(k, str) and "engine" in k]
+
+
+@settings(max_examples=60)
+@given(st.integers(2, 30), st.randoms(use_true_random=False))
+def test_the_kernels_wide_overlap_walks_decide_as_the_python_tiers(n, rnd):
+    """``_same_orbit_n`` / ``_meets_own_nb`` (Lemma 2 on orbits of three dimensions)
+    against the Python tier's ``_meets_pair`` / ``_meets_own`` on random 3-maps of
+    random involutions, classes of random darts (each in one orbit)."""
+    from .test_fast import _matching
+
+    A = np.array([_matching(rnd, n) for _ in range(4)], dtype=np.int32)
+    dims = (1, 2, 3)
+    rows = [memoryview(A[i]) for i in range(4)]
+    ids = {}
+    for d in range(n):  # the <1 2 3>-orbit of each dart
+        if d not in ids:
+            seen, out = {d}, [d]
+            for x in out:
+                for i in dims:
+                    if A[i, x] not in seen:
+                        seen.add(int(A[i, x]))
+                        out.append(int(A[i, x]))
+            for x in out:
+                ids[x] = d
+    darts = list(range(n))
+    rnd.shuffle(darts)
+    k = rnd.randint(2, min(4, n))
+    classes = []
+    for c in range(k):  # a class: 1-2 distinct darts of one orbit
+        d = darts[c]
+        mates = [x for x in range(n) if ids[x] == ids[d] and x != d and x not in darts[:k]]
+        classes.append((d, *mates[:1]))
+    S = np.zeros(3 * n + 8, dtype=np.int64)
+    mark, wk = S[:n], S[n:]
+    if k == 2:
+        (d, *mine), (e, *other) = classes
+        want = fast_mod._meets_pair(rows, dims, d, (d, *mine), e, (e, *other))
+        assert jit._same_orbit_n(A, dims, d, e, mark, wk, n, 7, 8) == want
+    own = {x: ci for ci, cl in enumerate(classes) for x in cl}
+    want = fast_mod._meets_own(rows, dims, tuple(cl[0] for cl in classes), own)
+    sc = np.array([cl[0] for cl in classes] + list(own) + list(own.values()), dtype=np.int64)
+    got = jit._meets_own_nb(A, dims, sc, 0, k, k, len(own), mark, wk, 9)
+    assert got == want
