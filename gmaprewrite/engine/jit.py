@@ -41,13 +41,13 @@ decisions of the Python tier's ``_meets2_pair``, ``_meets2``, ``_meets_pair``,
 
 **What the kernel does not handle** (the plan keeps the Python tier, and the reason is
 given by :meth:`Engine.tier <.core.Engine.tier>`): result orbits walked through created
-darts (no library rule has one),
-terms without an inline float form (a compiled closure), values that are not floats by
-construction, ``bary`` on Python ≥ 3.12 (its ``sum`` is compensated there).  Compiled:
-SewA3, UnSewA3, the sewings and unsewings α0–α2, triangulate, cone_face, extrude_face,
-insert_vertex, collapse_edge and their 3D forms (orbit rules' shape plans), translate_vertex, remove_edge,
-fold_edge, triangulate_4 and the other triangulations, face_stretch, sew_edges,
-propagate_color (rule schemes).
+darts (no library rule has one), terms without an inline float form (a compiled
+closure), values that are not floats by construction, ``bary`` on Python ≥ 3.12 (its
+``sum`` is compensated there).  Compiled: SewA3, UnSewA3, the sewings and unsewings
+α0–α2, triangulate, cone_face, extrude_face, insert_vertex, collapse_edge and their 3D
+forms (orbit rules' shape plans), translate_vertex, remove_edge, fold_edge,
+triangulate_4 and the other triangulations, face_stretch, sew_edges, propagate_color
+(rule schemes).
 
 Examples
 --------
