@@ -23,8 +23,10 @@ edge, per vertex — :meth:`GMap.representatives` gives them).  Two semantics:
 The **vectorised path** (``vectorise="auto"``) does the same work with numpy on all
 hooks at once — the pattern walk as gathers along α, terms by the numpy kernels of
 :mod:`.terms` (same floating-point operations, in the same order, as the per-match
-path), deletions, allocations and relinks as scatters, relabelling through
-``GMap.orbit_ids`` when an orbit is not closed in R — when it provably gives the
+path), deletions, allocations (numbered by :func:`.arrays.created_slots`, as every
+batch writer numbers created darts) and relinks as scatters, the orbits the matches
+touch and the classes' result orbits walked from their darts at once
+(:func:`_orbit_owners`: O(those orbits), not O(the map)) — when it provably gives the
 result of the chosen semantics:
 
 - the rule passes Theorems 1 and 4 (or, on a safe plan or an engine without the
@@ -785,7 +787,8 @@ def _vectorised_impl(engine, b, rows, P, mode, skip, res, journal, progress, def
         mi = np.arange(kg)
         # the result orbits of the classes, walked from their darts at once (an
         # accumulation writes class by class below: then only checked here)
-        for wk in lay.unchecked if unchecked else () if use_acc else lay.checked:
+        walks = lay.unchecked if unchecked else [] if use_acc else lay.checked
+        for wk in walks:
             got = _orbit_owners(
                 M, wk.dims, FT[wk.seeds].ravel(), (wk.seed_rows[:, None] * kg + mi).ravel()
             )
