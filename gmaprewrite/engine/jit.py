@@ -903,7 +903,7 @@ def build_kernel(b: Any, M: Any, helpers: dict[str, Any]) -> Kernel | str:
     kern.factory = ns["factory"]
     try:
         kern.factory(b.reader, b.reader.M, None)  # binds once: compiles for these arrays
-    except numba.core.errors.NumbaError as exc:
+    except Exception as exc:  # a failed compile keeps the Python tier, and says why
         _CACHE.pop(key, None)
-        return f"the kernel did not compile ({type(exc).__name__})"
+        return f"the kernel did not compile ({type(exc).__name__}: {str(exc)[:200]})"
     return kern

@@ -519,3 +519,21 @@ def test_the_kernels_wide_overlap_walks_decide_as_the_python_tiers(n, rnd):
     sc = np.array([cl[0] for cl in classes] + list(own) + list(own.values()), dtype=np.int64)
     got = jit._meets_own_nb(A, dims, sc, 0, k, k, len(own), mark, wk, 9)
     assert got == want
+
+
+def test_a_kernel_that_does_not_compile_keeps_the_python_tier(monkeypatch):
+    """A compile failure (here: numba refusing every signature) is no error of the
+    application that triggered it: the tier says why and the Python tier runs."""
+
+    def refuse(self, sig):
+        raise jit.numba.core.errors.TypingError("refused by the test")
+
+    monkeypatch.setattr(jit.numba.core.dispatcher.Dispatcher, "compile", refuse)
+    monkeypatch.setattr(jit, "_CACHE", {})
+    M = grid_quads(2, 2)
+    eng = Engine(M, jit=1)
+    rule = LIB["fold_edge"]
+    eng.apply(rule, 0, {"w": Vector(0.0, -0.5)})  # promotes after this one: refused
+    assert eng.tier(rule).startswith("python (the kernel did not compile (TypingError")
+    eng.apply(rule, 8, {"w": Vector(0.0, -0.5)})
+    assert M.is_valid()
