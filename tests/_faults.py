@@ -120,7 +120,13 @@ def check_every_position(
     max_positions: int = 400,
 ) -> int:
     """Inject a fault at every write position of ``run(state)`` (``state = make()``
-    returns ``(M, ...)`` with the map first); the number of positions checked."""
+    returns ``(M, ...)`` with the map first); the number of positions checked.
+
+    *run* is first run once on a fresh state without faults, so that the counted run
+    takes the path the injected runs take: what an application leaves for the next one
+    (an orbit rule's last shape plan tried first, a rule's compiled tier) is then the
+    same for all of them."""
+    run(make())
     ref_state = make()
     inj = Injected()
     with monkeypatch.context() as mp:

@@ -323,9 +323,15 @@ class BoundRule:
             if importlib.util.find_spec("numba") is None:
                 k = "numba is not installed"
             else:
-                # the compiled tier imports numba (~0.3 s): only here, on first use
-                jit = importlib.import_module(".jit", __package__)
-                k = jit.build_kernel(self, self.reader.M, _FAST_HELPERS)
+                # the compiled tier imports numba (~0.3 s): only here, on first use; a
+                # numba that fails to import (e.g. built for another NumPy) keeps the
+                # Python tier, as a missing one does
+                try:
+                    jit = importlib.import_module(".jit", __package__)
+                except ImportError as exc:
+                    k = f"numba cannot be imported: {exc}"
+                else:
+                    k = jit.build_kernel(self, self.reader.M, _FAST_HELPERS)
             f.kernel = k  # type: ignore[attr-defined]
         if isinstance(k, str):
             self.tier = f"python ({k})"

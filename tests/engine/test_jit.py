@@ -7,8 +7,10 @@ walks) and fold_edge (created darts)."""
 
 from __future__ import annotations
 
+import importlib.machinery
 import importlib.util
 import itertools
+import sys
 
 import numpy as np
 import pytest
@@ -293,6 +295,36 @@ def test_without_numba_the_python_tier_runs_and_says_so(monkeypatch):
     assert eng.tier(rule) == "python (numba is not installed)"
     eng.apply(rule, 0, {"v": Vector(0.5, 0.0)})
     assert M.label(0, "pos") == Point(0.5, 0.0)
+
+
+class _BrokenNumba:
+    """A finder of a numba whose import fails, as numba's does on a NumPy it was not
+    built for."""
+
+    def find_spec(self, name, path=None, target=None):
+        return importlib.machinery.ModuleSpec(name, self) if name == "numba" else None
+
+    def create_module(self, spec):
+        raise ImportError("Numba needs NumPy 2.3 or less")
+
+    def exec_module(self, module):  # pragma: no cover (never reached)
+        pass
+
+
+def test_a_numba_that_fails_to_import_keeps_the_python_tier(monkeypatch):
+    """At the promotion (here the 3rd application) the compiled tier's import fails: the
+    rule keeps the Python tier, says why, and the applications go on (they raised the
+    ImportError)."""
+    monkeypatch.delitem(sys.modules, "gmaprewrite.engine.jit")
+    monkeypatch.delitem(sys.modules, "numba")
+    monkeypatch.setattr(sys, "meta_path", [_BrokenNumba(), *sys.meta_path])
+    M = grid_quads(2, 2)
+    eng = Engine(M, jit=2)
+    rule = LIB["translate_vertex"]
+    for _ in range(4):
+        eng.apply(rule, 0, {"v": Vector(0.5, 0.0)})
+    assert eng.tier(rule) == "python (numba cannot be imported: Numba needs NumPy 2.3 or less)"
+    assert M.label(0, "pos") == Point(2.0, 0.0)
 
 
 def test_the_undo_buffer_entry_restores_its_records():

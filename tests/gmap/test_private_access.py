@@ -18,7 +18,9 @@ from pathlib import Path
 import gmaprewrite
 from gmaprewrite.data import Vector
 from gmaprewrite.engine import Engine
+from gmaprewrite.engine import core as core_mod
 from gmaprewrite.engine import fast as fast_mod
+from gmaprewrite.engine import jit as jit_mod
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.build import grid_quads
 from gmaprewrite.gmap.store import GMap
@@ -80,6 +82,16 @@ def generated_sources(monkeypatch) -> list[tuple[str, str]]:
         return compile(src, fname, *a, **k)
 
     monkeypatch.setattr(fast_mod, "compile", capture, raising=False)
+    bound = []  # every bound rule given a generated applier: its compiled tier's sources too
+    real_build = core_mod.build_fast
+
+    def build(b, M, helpers):
+        f = real_build(b, M, helpers)
+        if f is not None:
+            bound.append((b, M))
+        return f
+
+    monkeypatch.setattr(core_mod, "build_fast", build)
     for rule in load_library().values():
         M = colour_faces(grid_quads(3, 3), PALETTE_FLOAT)
         with contextlib.suppress(GmapRewriteError):
@@ -92,6 +104,12 @@ def generated_sources(monkeypatch) -> list[tuple[str, str]]:
             M = colour_faces(grid_quads(3, 3), PALETTE_FLOAT)
             with contextlib.suppress(GmapRewriteError):
                 apply(rule, M, 0, params if rule.params else None)
+    for b, M in bound:  # the numba tier's wrapper and kernel (generated, not compiled here)
+        g = jit_mod._KernelGen(b, M)
+        with contextlib.suppress(fast_mod._NoInline):
+            src = g.build()
+            sources.append((f"<engine compiled tier of {b.plan.name!r}>", src))
+            sources.append((f"<engine kernel of {b.plan.name!r}>", g.kernel_src))
     return sources
 
 
@@ -101,6 +119,9 @@ def test_generated_sources_touch_no_private_of_the_store(monkeypatch):
     assert "<engine" in kinds, kinds
     # orbit rules run on engine plans: their appliers are generated there too
     assert any("_unfolded" in f for f, _ in sources), [f for f, _ in sources][:5]
+    # the compiled tier's sources, of rule schemes and of orbit rules' shape plans
+    kernels = [f for f, _ in sources if f.startswith("<engine kernel")]
+    assert any("_unfolded" in f for f in kernels) and len(kernels) > 5, kernels
     found = []
     for fname, src in sources:
         found += violations(ast.parse(src), fname)
