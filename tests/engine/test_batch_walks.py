@@ -23,16 +23,18 @@ from hypothesis import strategies as st
 from gmaprewrite.data import Point, Vector
 from gmaprewrite.engine import Engine, EngineError
 from gmaprewrite.engine import batch as batch_mod
-from gmaprewrite.engine.batch import _orbit_owners, apply_batch
+from gmaprewrite.engine.batch import _layout, _orbit_owners, apply_batch
+from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.build import grid_quads, polygon
-from gmaprewrite.orbitrules import load_orbit_library
+from gmaprewrite.orbitrules import apply_batch as orbit_batch
+from gmaprewrite.orbitrules import apply_everywhere, load_orbit_library
 from gmaprewrite.orbitrules import plans as plans_mod
 from gmaprewrite.orbitrules.engine import _prepare
 from gmaprewrite.schemes.library import load_library
 from gmaprewrite.strategies import embedded_gmaps, gmaps, surfaces
 
 from .._faults import check_every_position
-from ..orbitrules._kit import cubes_row, sewing_pairs
+from ..orbitrules._kit import cubes_row, params_for, sewing_pairs
 from ._kit import same_snapshot, snapshot
 
 ORBIT = load_orbit_library()
@@ -331,7 +333,6 @@ def batches():
 
 
 def _orbit_batch(rule, D, hooks, params):
-    from gmaprewrite.orbitrules import apply_batch as orbit_batch
 
     app = orbit_batch(rule, D, hooks, params)
     assert app.path == "engine batch, vectorised", app.path
@@ -377,11 +378,6 @@ def test_walking_or_labelling_the_whole_map_gives_the_same_batch(data):
     """Random orbit-rule batches (1–4 places, or every orbit) on random maps: walking the
     orbits and labelling the whole map give the same outcome and the same map bit for
     bit."""
-    from gmaprewrite.errors import GmapRewriteError
-    from gmaprewrite.orbitrules import apply_batch as orbit_batch
-    from gmaprewrite.orbitrules import apply_everywhere
-
-    from ..orbitrules._kit import params_for
 
     M = data.draw(float_maps_2d)
     rule = ORBIT[data.draw(st.sampled_from(ORBIT_NAMES))]
@@ -429,7 +425,6 @@ def test_which_embeddings_only_grow():
     """``_Layout.grows`` (a match's orbits lie in its classes' result orbits): the sewings
     replace loops of L and delete nothing; a triangulation relinks face darts (it splits
     the face) and collapse_edge deletes darts."""
-    from gmaprewrite.engine.batch import _layout
 
     P4 = polygon(4)
     C = cubes_row(2)

@@ -13,16 +13,19 @@ import numpy as np
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from gmaprewrite.engine.arrays import created_slots
+from gmaprewrite.engine.arrays import ArrayPlan, created_slots, execute
 from gmaprewrite.errors import GmapRewriteError
 from gmaprewrite.gmap.build import grid_quads, polygon
+from gmaprewrite.orbitrules import apply as orbit_apply
 from gmaprewrite.orbitrules import apply_batch as orbit_batch
 from gmaprewrite.orbitrules import apply_everywhere, load_orbit_library
+from gmaprewrite.orbitrules import engine as oengine
 from gmaprewrite.orbitrules import plans as plans_mod
 from gmaprewrite.strategies import surfaces
 
+from .._faults import check_every_position
 from ..orbitrules._kit import params_for
-from ._kit import same_snapshot, snapshot
+from ._kit import isomorphic, same_snapshot, snapshot
 
 ORBIT = load_orbit_library()
 #: Library orbit rules that create darts (2D), with the orbit their hooks name.
@@ -137,9 +140,6 @@ def test_orbits_no_plan_takes_are_listed_dart_by_dart_with_the_same_result(monke
     12×12 grid's component: 1 152 darts) lists them dart by dart; traversing them
     breadth first instead numbers the result otherwise, and gives an isomorphic map
     with the same values."""
-    from gmaprewrite.orbitrules import engine as oengine
-
-    from ._kit import isomorphic
 
     G = grid_quads(12, 12)
     assert len(G) > oengine.TRAVERSED
@@ -158,9 +158,6 @@ def test_a_fault_at_any_write_of_the_numbered_batches_changes_nothing(monkeypatc
     executor creating darts (triangulate everywhere) and deleting them first
     (collapse_edge on two far edges) — leave the map as it was when a fault hits any
     of them."""
-    from gmaprewrite.orbitrules import apply as orbit_apply
-
-    from .._faults import check_every_position
 
     G = grid_quads(3, 2)
     assert orbit_everywhere_path(G) == "engine batch, vectorised, 2 shapes"
@@ -187,9 +184,6 @@ def test_the_numpy_executor_releases_deleted_darts_before_creating(monkeypatch):
     does both): the deleted darts are released first, so the created ones take their
     slots (free list first), and what linked to them is free before the rule's arcs
     link it again — the engine's order (engine.core deletes, then allocates)."""
-    from gmaprewrite.engine.arrays import ArrayPlan, execute
-
-    from .._faults import check_every_position
 
     M = polygon(2)  # darts 0-3: α0 pairs 0|1, 2|3; α1 pairs 1|2, 3|0
     plan = ArrayPlan(
