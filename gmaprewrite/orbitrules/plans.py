@@ -293,14 +293,16 @@ def _record(rule: Any, sp: ShapePlan, app: Any) -> OrbitApplication:
     def per_node() -> dict[str, list[int]]:
         return {a: [darts[i] for i in ix] for a, ix in rows.items()}
 
+    dl = sp.deleted
     return OrbitApplication(
         rule,
         per_node,
         app.created,
-        [darts[i] for i in sp.deleted],
+        [darts[i] for i in dl] if dl else [],
         1,
         app.relabelled,
-        path="plan",
+        None,
+        "plan",
     )
 
 
