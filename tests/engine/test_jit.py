@@ -569,3 +569,29 @@ def test_a_kernel_that_does_not_compile_keeps_the_python_tier(monkeypatch):
     assert eng.tier(rule).startswith("python (the kernel did not compile (TypingError")
     eng.apply(rule, 8, {"w": Vector(0.0, -0.5)})
     assert M.is_valid()
+
+
+def test_a_decline_after_the_walks_leaves_no_mark_for_the_next_call():
+    """SewA3 hooked at two faces of one cube declines after walking result orbits (two
+    corners of the hook face meet in one vertex with different centres).  The epochs of
+    a call are taken before its first mark, so a later call never meets its marks: the
+    epoch counter moved (this assertion is what fails when the epochs are taken at the
+    end of the walks — no sequence of SewA3 applications on cube rows was found where
+    the stale marks change a map, 96 × 96 hook pairs tried), and the next application
+    gives the Python tier's map bit for bit."""
+    M0 = cubes_row(2)
+    ((x, y),) = sewing_pairs(M0, 2)
+    sp = _sew_plan(M0.copy(), x)
+    maps = {"compiled": M0.copy(), "python": M0.copy()}
+    eng = {
+        t: Engine(M, check_overlap=sp.overlap, jit=0 if t == "compiled" else None)
+        for t, M in maps.items()
+    }
+    b = eng["compiled"].bind(sp.plan)
+    S = maps["compiled"].lowlevel().state["compiled tier scratch"][0]
+    before = int(S[0])
+    assert b.fast([0, 16], {}, []) is None  # declined ...
+    assert int(S[0]) > before  # ... after taking epochs (it had walked)
+    for e in eng.values():
+        e.apply(sp.plan, [x, y])
+    assert same_snapshot(snapshot(maps["compiled"]), snapshot(maps["python"]))
