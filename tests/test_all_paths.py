@@ -6,7 +6,9 @@ consistent random labels, and surfaces with float positions), random rules of th
 libraries (the paper's rule schemes, the modeller's orbit rules) and random hook darts.
 
 Rule schemes run by the engine's generic reference path (``Engine(fast=False)``), its
-generated applier (``Engine()``), as a batch of one (``sequential`` and
+generated applier (``Engine()``) and that applier's compiled tier (``Engine(jit=0)``,
+numba; the orbit rules' compiled shape plans are compared in tests/engine/test_jit.py:
+compiling every shape's kernel here would cost ~90 s), as a batch of one (``sequential`` and
 ``simultaneous``, vectorised when it applies and not) and literally
 (:func:`~gmaprewrite.schemes.apply_scheme` on the literal graph).  Orbit rules run
 through their shape plan on the generated applier and on the generic path, by the numpy
@@ -95,8 +97,8 @@ def scheme_paths(rule, hooks):
     hl = list(hooks)
     row = [hl] if len(hl) > 1 else hl
 
-    def single(fast):
-        return lambda D: Engine(D, fast=fast).apply(rule, hl, SCHEME_PARAMS)
+    def single(fast, jit=None):
+        return lambda D: Engine(D, fast=fast, jit=jit).apply(rule, hl, SCHEME_PARAMS)
 
     def batch(mode, vectorise):
         def run(D):
@@ -109,6 +111,7 @@ def scheme_paths(rule, hooks):
     return {
         "generic": single(False),
         "generated": single(True),
+        "compiled": single(True, 0),  # the generated applier's numba tier (jit: at once)
         "sequential": batch("sequential", False),
         "simultaneous": batch("simultaneous", False),
         "vectorised sequential": batch("sequential", "auto"),
