@@ -258,7 +258,11 @@ def main(argv: list[str] | None = None) -> int:
             f"  {f'translate a whole grid of {N:,} darts (darts/s)':<52}"
             f"{f'{N / ours_t / 1e6:.2f}M/s':>14}{jb_s:>14}{ratio:>15}"
         )
-    _print(f"  (ratio > 1: gmaprewrite is faster; best of {args.repeat} on both sides)\n")
+    cut_tier = be.Engine(be.polygon(8), jit=be.JIT).tier(be.LIB["fold_edge"])
+    _print(
+        f"  (ratio > 1: gmaprewrite is faster; best of {args.repeat} on both sides; "
+        f"ours: edge cutting on the {cut_tier} tier)\n"
+    )
 
     # -- ReGraph / networkx ----------------------------------------------------------------------------
     ours_sub = be.subdivide_cycle(n_face, k_sub, args.repeat)
@@ -323,7 +327,7 @@ def main(argv: list[str] | None = None) -> int:
         big_n = max(loc[op])
         v = loc[op][big_n]
         verdict(
-            f"{be.LOCAL_OPS[op]} ≤ {TARGET_LOCAL_US:.0f} µs at {big_n:,} darts",
+            f"{be.local_label(op)} ≤ {TARGET_LOCAL_US:.0f} µs at {big_n:,} darts",
             f"{v:.1f} µs",
             v <= TARGET_LOCAL_US if big >= 1_000_000 else None,
             "local",
