@@ -471,9 +471,20 @@ def main() -> None:
     print(f"  {load()} best of {reps}, {clock}")
     print()
     print(f"Targets (issue 13) {load()} best of {reps}, {clock}")
+    # one by one, the default engine keeps the faster tier: a promotion reached by counting
+    # (JIT_AFTER applications) times both tiers for 2 x TRIAL applications and keeps the
+    # one with the smaller median (engine.core._Trial); the verdict takes that tier
+    kept = {
+        "SewA3": ("compiled", t_sew) if t_sew <= p_sew else ("Python", p_sew),
+        "UnSewA3": ("compiled", t_unsew) if t_unsew <= p_unsew else ("Python", p_unsew),
+    }
+    print(
+        "  one by one: the faster tier, which the measured promotion keeps — "
+        + ", ".join(f"{r}: {t}" for r, (t, _o) in kept.items())
+    )
     for label, j, o in (
-        ("SewA3 one by one at least as fast as jerboapy", js, t_sew),
-        ("UnSewA3 one by one at least as fast as jerboapy", ju, t_unsew),
+        ("SewA3 one by one at least as fast as jerboapy", js, kept["SewA3"][1]),
+        ("UnSewA3 one by one at least as fast as jerboapy", ju, kept["UnSewA3"][1]),
         (f"SewA3 batch of {n} at least as fast as jerboapy", js, b_sew),
         (f"UnSewA3 batch of {n} at least as fast as jerboapy", ju, b_unsew),
     ):

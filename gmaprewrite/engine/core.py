@@ -30,7 +30,11 @@ below then decide — they are the reference the generated code is tested agains
 After :data:`JIT_AFTER` applications of a rule (or at once: ``Engine(M, jit=0)``) its
 applier gets its compiled tier (:mod:`.jit`: the same generator's numba kernel, the
 same results and undo), when numba is installed and the plan is one it handles
-(:meth:`Engine.tier`).
+(:meth:`Engine.tier`).  A promotion reached by counting is *measured*: the next
+2 × :data:`TRIAL` applications alternate the two tiers and the faster one (median time
+per application) is kept — the compiled tier's call costs about a microsecond, which a
+rule with little work per application (an unsewing, an edge fold) does not win back.
+``jit=0`` asks for the compiled tier itself and is not measured.
 
 Examples
 --------
@@ -57,6 +61,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import os
+import time
 from collections import deque
 from collections.abc import Hashable, Iterator, Mapping
 from contextlib import contextmanager
@@ -230,6 +235,7 @@ class BoundRule:
         "signature",
         "sorts",
         "tier",
+        "trial",
         "walks",
     )
 
@@ -299,6 +305,8 @@ class BoundRule:
         plan or numba is missing) or ``"generic"`` (prepare/commit only)."""
         self.countdown = 0
         """Applications left before the compiled tier is built (0: not counting)."""
+        self.trial: _Trial | None = None
+        """The measured promotion under way (:class:`_Trial`), else None."""
         self.rebind(reader)
 
     def rebind(self, reader: Reader) -> None:
@@ -307,13 +315,19 @@ class BoundRule:
         f = self.fast_factory
         self.fast = f(reader, reader.M) if f is not None else None
         if self.jit is not None:
-            self.fast = self.jit.factory(reader, reader.M, self.fast)
+            py = self.fast
+            self.fast = self.jit.factory(reader, reader.M, py)
+            tr = self.trial
+            if tr is not None:  # measuring: both appliers, re-pointed at the new views
+                tr.py, tr.cc = py, self.fast
+                self.fast = tr
 
-    def promote(self) -> None:
+    def promote(self, measured: bool = False) -> None:
         """Build (or reuse) the compiled tier of this rule's generated applier
         (:mod:`.jit`); a plan it does not handle, or no numba, keeps the Python tier and
         :attr:`tier` says why.  The kernel is kept with the generated factory, so every
-        copy bound to another map shares it."""
+        copy bound to another map shares it.  *measured*: the next 2 × :data:`TRIAL`
+        applications alternate the two tiers and the faster is kept (:class:`_Trial`)."""
         self.countdown = 0
         f = self.fast_factory
         if f is None or self.jit is not None:
@@ -338,6 +352,24 @@ class BoundRule:
             return
         self.jit = k
         self.tier = "compiled"
+        if measured:
+            self.trial = _Trial(self)
+            self.tier = "compiled (measuring against the Python tier)"
+        self.rebind(self.reader)
+
+    def decide(self, py_ns: float, cc_ns: float) -> None:
+        """End of the measured promotion: keep the compiled tier when its median time per
+        application *cc_ns* is at most the Python tier's *py_ns*, else drop it (and say
+        so in :attr:`tier`)."""
+        self.trial = None
+        if cc_ns <= py_ns:
+            self.tier = "compiled"
+        else:
+            self.jit = None
+            self.tier = (
+                f"python (measured faster: {py_ns / 1000:.2f} µs per application against "
+                f"{cc_ns / 1000:.2f} compiled)"
+            )
         self.rebind(self.reader)
 
     def for_reader(self, reader: Reader) -> BoundRule:
@@ -347,8 +379,47 @@ class BoundRule:
         new = object.__new__(BoundRule)
         for k in BoundRule.__slots__:
             setattr(new, k, getattr(self, k))
+        if self.trial is not None:  # a copy measures on its own
+            new.trial = _Trial(new)
         new.rebind(reader)
         return new
+
+
+TRIAL = 16
+"""Applications per tier in a measured promotion (:meth:`BoundRule.promote`)."""
+
+_CLOCK = time.perf_counter_ns
+"""The clock of measured promotions (a module attribute: tests replace it)."""
+
+
+class _Trial:
+    """A measured promotion: an applier (same signature as the generated ones) that
+    alternates the Python tier's applier *py* and the compiled one *cc*, times each
+    call with :data:`_CLOCK`, and after :data:`TRIAL` calls of each hands the medians
+    to :meth:`BoundRule.decide`.  Both tiers give the same results bit for bit (the
+    compiled tier's tests), so which one ran changes no map — only the time."""
+
+    __slots__ = ("b", "cc", "clock", "n", "py", "times")
+
+    def __init__(self, b: BoundRule) -> None:
+        self.b = b
+        self.py: Any = None
+        self.cc: Any = None
+        self.clock = _CLOCK
+        self.n = 0
+        self.times: tuple[list[int], list[int]] = ([], [])
+
+    def __call__(self, hl: Any, P: Any, E: Any) -> Any:
+        k = self.n & 1
+        self.n += 1
+        clock = self.clock
+        t0 = clock()
+        app = (self.cc if k else self.py)(hl, P, E)
+        self.times[k].append(clock() - t0)
+        py, cc = self.times
+        if len(cc) >= TRIAL and self.b.trial is self:
+            self.b.decide(float(np.median(py)), float(np.median(cc)))
+        return app
 
 
 JIT_AFTER = 200
@@ -642,6 +713,7 @@ class Engine:
         after = _JIT[0] if self._jit == "auto" else self._jit
         if after is None and b.jit is not None:  # a copy of a compiled rule: not here
             b.jit = None
+            b.trial = None
             b.tier = "python"
             b.rebind(b.reader)
         if b.jit is not None or b.fast_factory is None or after is None:
@@ -718,7 +790,7 @@ class Engine:
         if n:
             b.countdown = n - 1
             if n == 1:
-                b.promote()
+                b.promote(measured=True)
         return app
 
     def _rollback(self, tx: Transaction) -> None:

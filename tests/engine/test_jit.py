@@ -272,7 +272,8 @@ def test_the_tier_is_built_after_the_threshold_and_said():
     for k in range(3):
         assert eng.tier(rule) == "python", k
         eng.apply(rule, 0, {"v": Vector(0.5, 0.0)})
-    assert eng.tier(rule) == "compiled"
+    # reached by counting: measured against the Python tier for 2 x TRIAL applications
+    assert eng.tier(rule) == "compiled (measuring against the Python tier)"
     assert M.label(0, "pos") == Point(1.5, 0.0)
     assert "translate_vertex" in jit.compile_seconds()
     # a plan the kernel does not handle keeps the Python tier, and says why
@@ -595,3 +596,55 @@ def test_a_decline_after_the_walks_leaves_no_mark_for_the_next_call():
     for e in eng.values():
         e.apply(sp.plan, [x, y])
     assert same_snapshot(snapshot(maps["compiled"]), snapshot(maps["python"]))
+
+
+def _tier_clock(py_ns: int, cc_ns: int):
+    """A clock for measured promotions: each call of the trial reads it twice (start,
+    end); the trial alternates the Python tier (even calls) and the compiled one."""
+    reads = [0]
+
+    def clock() -> int:
+        c = reads[0]
+        reads[0] += 1
+        if c % 2 == 0:
+            return 0
+        return py_ns if (c // 2) % 2 == 0 else cc_ns
+
+    return clock
+
+
+@pytest.mark.parametrize(
+    ("py_ns", "cc_ns", "kept"), [(1000, 5000, "python"), (5000, 1000, "compiled")]
+)
+def test_a_counted_promotion_keeps_the_faster_tier(monkeypatch, py_ns, cc_ns, kept):
+    """After the threshold the two tiers alternate for 2 x TRIAL applications and the one
+    with the smaller median time is kept (a fake clock decides here); the maps are the
+    Python tier's bit for bit all along, whichever tier ran."""
+    monkeypatch.setattr(core_mod, "_CLOCK", _tier_clock(py_ns, cc_ns))
+    rule = LIB["translate_vertex"]
+    maps = {t: grid_quads(4, 4) for t in ("measured", "python")}
+    eng = {"measured": Engine(maps["measured"], jit=2), "python": Engine(maps["python"], jit=None)}
+    hooks = [d for d in maps["python"].darts() if d % 3 == 0]
+    for i in range(2 + 2 * core_mod.TRIAL):
+        for e in eng.values():
+            e.apply(rule, hooks[i % len(hooks)], {"v": Vector(0.25 * (i % 5), -0.5)})
+    assert same_snapshot(snapshot(maps["measured"]), snapshot(maps["python"]))
+    tier = eng["measured"].tier(rule)
+    if kept == "compiled":
+        assert tier == "compiled"
+    else:
+        assert tier == "python (measured faster: 1.00 µs per application against 5.00 compiled)"
+    # after the decision the kept tier runs alone (the Python tier: no trial left)
+    b = eng["measured"].bind(rule)
+    assert b.trial is None and (b.jit is None) == (kept == "python")
+    eng["measured"].apply(rule, hooks[0], {"v": Vector(1.0, 0.0)})
+    eng["python"].apply(rule, hooks[0], {"v": Vector(1.0, 0.0)})
+    assert same_snapshot(snapshot(maps["measured"]), snapshot(maps["python"]))
+
+
+def test_an_explicit_promotion_is_not_measured():
+    """``jit=0`` asks for the compiled tier itself: no trial."""
+    eng = Engine(grid_quads(2, 2), jit=0)
+    rule = LIB["translate_vertex"]
+    assert eng.tier(rule) == "compiled"
+    assert eng.bind(rule).trial is None
