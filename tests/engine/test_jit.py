@@ -475,7 +475,20 @@ def test_the_kernels_sort_of_points_is_pythons(pts):
     assert FX[0] == 5.0
 
 
-@pytest.mark.parametrize("name", ["triangulate", "insert_vertex", "collapse_edge", "cone_3d"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "triangulate",
+        "insert_vertex",
+        "collapse_edge",
+        "cone_3d",
+        "cone_face",
+        "extrude_face",
+        "unsew_a0",
+        "unsew_a1",
+        "unsew_a2",
+    ],
+)
 @settings(max_examples=8)
 @given(w=st.integers(1, 3), h=st.integers(1, 3), places=st.lists(st.integers(0, 10**6), max_size=6))
 def test_orbit_rules_compiled_through_the_front_door_are_the_python_tier(name, w, h, places):
@@ -488,7 +501,9 @@ def test_orbit_rules_compiled_through_the_front_door_are_the_python_tier(name, w
         M0 = _jittered(cubes_row(w + h - 1))
     else:
         M0 = _jittered(colour_faces(grid_quads(w, h), PALETTE_FLOAT))
-    P = {"v": Vector(0.5, 0.25, 0.125)} if rule.params else None
+    P = None
+    if rule.params:
+        P = {"v": Vector(0.5, 0.25, 0.125) if rule.dimension == 3 else Vector(0.5, 0.25)}
     got = []
     for mode in (0, None):
         with jit_after(mode):
@@ -505,6 +520,21 @@ def test_orbit_rules_compiled_through_the_front_door_are_the_python_tier(name, w
             assert tiers <= ({"compiled"} if mode == 0 else {"python"}), tiers
     assert got[0][0] == got[1][0]
     assert same_snapshot(got[0][1], got[1][1])
+
+
+def test_the_front_door_comparison_applies_something():
+    """The comparison above is not vacuous: each of its rules applies at dart 0 of its
+    map with its parameter (a refusal everywhere would compare two unchanged maps)."""
+    for name in ("cone_face", "extrude_face", "unsew_a1", "cone_3d"):
+        rule = OLIB[name]
+        M = cubes_row(2) if rule.dimension == 3 else colour_faces(grid_quads(2, 2), PALETTE_FLOAT)
+        P = None
+        if rule.params:
+            P = {"v": Vector(0.5, 0.25, 0.125) if rule.dimension == 3 else Vector(0.5, 0.25)}
+        with jit_after(None):
+            before = len(M), M.alphas().tolist()
+            orbit_apply(rule, M, 0, P)
+            assert (len(M), M.alphas().tolist()) != before, name
 
 
 def _engines_of(M):
