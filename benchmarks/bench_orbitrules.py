@@ -23,7 +23,10 @@ Workloads (3-G-maps; the same darts, links and positions on both sides):
   cost of one application (µs) of the one-by-one rows, side by side.  These rows take the
   best of ``max(R, 3)`` rounds on both sides (they last milliseconds: load noise), a
   round being ours one by one, ours as batches and jerboapy's run, so that a burst of
-  load spoils one round, not all;
+  load spoils one round, not all; each of these timings follows its own untimed warm-up:
+  the same sewings and unsewings once on a throwaway row, the same way (one by one, as a
+  batch, and in jerboapy's subprocess before its timed loop), so no side is timed cold
+  after the other's run;
 - **single applications** (ours only) — triangulate, cone, insert a vertex on every
   face of a grid one after another; extrude, cone, triangulate, insert a vertex on one
   face of each cube of a row: µs per application, best of ``max(R, 3)`` runs, with the
@@ -145,6 +148,13 @@ if task in ("menger", "doosabin"):
     out = {"seconds": times, "darts": g.size()}
 elif task == "sew":
     sew, unsew = jr.rule_sew_SewA3(), jr.rule_sew_UnSewA3()
+    # warm-up as on our side: the same sewings and unsewings once, untimed, on a throwaway row
+    w = mod.make_gmap()
+    cubes(w, args["k"])
+    for a, b in args["pairs"]:
+        w.apply(sew, [a, b])
+    for a, _b in args["pairs"]:
+        w.apply(unsew, [a])
     g = mod.make_gmap()
     cubes(g, args["k"])
     t = clock()
@@ -379,14 +389,14 @@ def main() -> None:
     js = ju = None
     why = ""
     for _ in range(reps):
-        # caches warm again after the previous round's jerboapy subprocess (which builds
-        # its map right before timing): a few untimed applications on a throwaway copy
+        # caches warm again after the previous round's jerboapy subprocess (which warms
+        # up the same way in its process): the same applications, untimed, on a throwaway copy
         for mode in (0, None):
             with jit_after(mode):
                 w = M.copy()
-                for x, y in pairs[:8]:
+                for x, y in pairs:
                     apply(LIB["sew_a3_3d"], w, [x, y])
-                for x, _y in pairs[:8]:
+                for x, _y in pairs:
                     apply(LIB["unsew_a3_3d"], w, x)
         with jit_after(0):
             seq = M.copy()
@@ -408,6 +418,11 @@ def main() -> None:
             for x, _y in pairs:
                 apply(LIB["unsew_a3_3d"], seq, x)
             p_unsew = min(p_unsew, CLOCK() - t)
+        # the batch path's code and data warm again after the one-by-one rows: the same
+        # batches once, untimed, on a throwaway copy (as the one-by-one rows above)
+        w = M.copy()
+        apply_batch(LIB["sew_a3_3d"], w, pairs)
+        apply_batch(LIB["unsew_a3_3d"], w, [x for x, _ in pairs])
         bat = M.copy()
         t = CLOCK()
         apply_batch(LIB["sew_a3_3d"], bat, pairs)
