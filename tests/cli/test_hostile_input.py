@@ -3,8 +3,10 @@ tables as a regression test.
 
 Each file is small; the command runs in a subprocess under an address-space limit
 (``RLIMIT_AS``), and the command itself (after the imports, which the commands do lazily)
-must finish in under 2 s of CPU time (load-independent; a hang is caught by the
-subprocess time-out) with exit 2 and a message located at ``file:line:column``.
+must finish in under 2 s of user CPU time (load-independent, and not the system time of
+the machine's page faults; 6 s for the whole-file limits, which read up to 160 MB first;
+a hang is caught by the subprocess time-out) with exit 2 and a message located at
+``file:line:column``.
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ import pytest
 #: address-space limit of the subprocess (numpy and the library need ~0.5 GB virtual)
 MEMORY = 1 << 30
 SECONDS = 2.0
+#: the bound of the whole-file limits' rows, which read up to 160 MB before refusing
+#: (0.6 s of user time measured; the hang they guard against tokenised for minutes)
+BIG_SECONDS = 6.0
 
 _RUNNER = textwrap.dedent(
     """
@@ -35,10 +40,14 @@ _RUNNER = textwrap.dedent(
     out = []
     for argv in {argvs!r}:
         err = io.StringIO()
-        t0 = time.process_time()  # CPU time: the work done, whatever the machine's load
+        # user CPU time: the work done, whatever the machine's load; the system time of
+        # reading a large file (page faults, zeroing, compaction on a fragmented machine:
+        # 0.03-1.7 s for the same 160 MB read) measures the machine, not the command
+        t0 = resource.getrusage(resource.RUSAGE_SELF).ru_utime
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
             code = cli.main(argv)
-        out.append({{"code": code, "seconds": time.process_time() - t0, "stderr": err.getvalue()}})
+        t1 = resource.getrusage(resource.RUSAGE_SELF).ru_utime
+        out.append({{"code": code, "seconds": t1 - t0, "stderr": err.getvalue()}})
     print(json.dumps(out))
     """
 )
@@ -343,7 +352,7 @@ def test_whole_file_limit_on_every_command(tmp_path):
     assert "--max-rule-file-size raises it" in rules["stderr"]
     assert "raises it" not in raised["stderr"], raised  # read (duplicate names refused)
     for res in (big, obj, info, small, rules):
-        assert res["seconds"] < SECONDS, res
+        assert res["seconds"] < BIG_SECONDS, res
         assert "internal error" not in res["stderr"]
 
 
