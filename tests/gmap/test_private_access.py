@@ -92,6 +92,10 @@ def generated_sources(monkeypatch) -> list[tuple[str, str]]:
         return f
 
     monkeypatch.setattr(core_mod, "build_fast", build)
+    # the bound plans shared by every engine are cached process-wide: start from an empty
+    # cache, so that the orbit rules' shape plans below are generated here even when
+    # earlier tests applied the same rules (the test passed only when run first)
+    monkeypatch.setattr(core_mod, "_SHARED", {})
     for rule in load_library().values():
         M = colour_faces(grid_quads(3, 3), PALETTE_FLOAT)
         with contextlib.suppress(GmapRewriteError):
