@@ -872,7 +872,15 @@ class ConflictMatrix:
         )
 
     def decided(self, a: str, b: str) -> bool:
-        """Whether every map of the pair (a, b) was enumerated (not stopped at a time-out)."""
+        """Whether every map of the pair (a, b) was enumerated (not stopped at a time-out).
+
+        Examples
+        --------
+        >>> from gmaprewrite.schemes.library import load_library
+        >>> cm = conflict_matrix(load_library(), 2, names=["translate_vertex", "red_face"])
+        >>> cm.decided("translate_vertex", "red_face"), sorted(cm.undecided)
+        (True, [])
+        """
         return (a, b) not in self.undecided and (b, a) not in self.undecided
 
     def entry(self, a: str, b: str) -> tuple[CriticalPair, ...]:

@@ -91,7 +91,18 @@ _BUF_RECORDS = 256
 
 
 def compile_seconds() -> dict[str, float]:
-    """Seconds spent compiling kernels in this process, per plan name."""
+    """Seconds spent compiling kernels in this process, per plan name.
+
+    Examples
+    --------
+    >>> from gmaprewrite.engine import Engine
+    >>> from gmaprewrite.gmap.build import grid_quads
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> Engine(grid_quads(2, 2), jit=0).tier(load_library()["fold_edge"])
+    'compiled'
+    >>> compile_seconds()["fold_edge"] > 0
+    True
+    """
     return dict(_SECONDS)
 
 
@@ -101,6 +112,16 @@ class Kernel:
     ``factory(reader, M, python_applier) → applier`` binds the kernel to one map's
     arrays; the applier has the Python tier's signature ``fast(hooks, params, entries)``
     and result (the :class:`~.core.Application` or ``None`` before any write).
+
+    Examples
+    --------
+    >>> from gmaprewrite.engine import Engine
+    >>> from gmaprewrite.gmap.build import grid_quads
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> eng = Engine(grid_quads(2, 2), jit=0)
+    >>> k = eng.bind(load_library()["fold_edge"]).jit
+    >>> isinstance(k, Kernel), "def kernel" in k.kernel_source
+    (True, True)
     """
 
     __slots__ = ("dispatcher", "factory", "kernel_source", "seconds", "source")
@@ -834,7 +855,19 @@ def _cache_key(src: str, ns: dict[str, Any]) -> tuple:
 def build_kernel(b: Any, M: Any, helpers: dict[str, Any]) -> Kernel | str:
     """The compiled tier of bound rule *b*: a :class:`Kernel`, or the reason (a string)
     why the plan keeps the Python tier.  The kernel is compiled for the arrays' types at
-    its first binding (and cached for the process by its source)."""
+    its first binding (and cached for the process by its source).
+
+    Examples
+    --------
+    The engine calls it at a promotion; a plan it does not handle keeps the Python tier
+    with its reason:
+
+    >>> from gmaprewrite.engine import Engine
+    >>> from gmaprewrite.gmap.build import grid_quads
+    >>> from gmaprewrite.schemes.library import load_library
+    >>> Engine(grid_quads(2, 2), jit=0).tier(load_library()["enlarge_triangle"])
+    'python (a written value is not a float by construction)'
+    """
     plan = b.plan
     if plan.safe or plan.dangling:
         return "a safe or always-dangling plan (the generic path runs)"
