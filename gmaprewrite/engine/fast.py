@@ -694,6 +694,17 @@ class _Gen:
             if f"m{k}" in tested:
                 self.lines[at] = self.lines[at].replace(f" and alive[m{k}])", ")")
 
+    def emit_pattern_walk(self) -> None:
+        """The match's darts read from the hooks along L's spanning arcs (``plan.walk``),
+        then L's other arcs checked (``plan.closes``: a missing one declines before any
+        write) — the same lines in the Python tier and in the compiled tier's kernel."""
+        E = self.emit
+        for s, i, t in self.plan.walk:
+            E(f"m{t} = A{i}[m{s}]")
+        for s, i, t in self.plan.closes:
+            E(f"if A{i}[m{s}] != m{t}:")
+            E("return None", 3)
+
     # -- the applier ----------------------------------------------------------------------------------
     def build(self) -> str:
         from .terms import TermCompiler
@@ -713,11 +724,7 @@ class _Gen:
             hook_lines[k] = len(self.lines)
             E(f"if not (0 <= m{k} < size and alive[m{k}]):")
             E("return None", 3)
-        for s, i, t in plan.walk:
-            E(f"m{t} = A{i}[m{s}]")
-        for s, i, t in plan.closes:
-            E(f"if A{i}[m{s}] != m{t}:")
-            E("return None", 3)
+        self.emit_pattern_walk()
         if nl == 2:
             E("if m0 == m1:")
             E("return None", 3)

@@ -239,11 +239,7 @@ class _KernelGen(_Gen):
         for k in range(nh):
             E(f"if not alive[m{k}]:")
             E("return None", 3)
-        for s, i, t in plan.walk:
-            E(f"m{t} = A{i}[m{s}]")
-        for s, i, t in plan.closes:
-            E(f"if A{i}[m{s}] != m{t}:")
-            E("return None", 3)
+        self.emit_pattern_walk()
         if nl == 2:
             E("if m0 == m1:")
             E("return None", 3)
